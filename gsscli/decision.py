@@ -1,0 +1,426 @@
+r"""The decision map (paper sec. 3.4) and the choice of a ball control action (eqs. 17–21).
+
+For the robot holding the ball at :math:`b_0` with heading :math:`\theta_0`:
+
+1. a polar grid of objective points :math:`p_m` around :math:`b_0`;
+2. ideal scores :math:`\pi_m = GSS(rep(p_m))` (eq. 17), with goal crossings;
+3. for each point the kick of least dribbling time (eqs. 19–20), using the
+   obstacle-avoiding axis when the straight one is blocked;
+4. filtered scores :math:`\tilde\pi_m` — the expected π where the ball really stops
+   (eq. 18), by a Gaussian filter on the polar grid or by Monte Carlo;
+5. final scores :math:`\hat\pi_m = \tilde\pi_m - \nu_2 t_d` when feasible, −1 otherwise
+   (eq. 21); the largest wins, ties to the shorter dribble.
+
+Every step is an array computation over all M points (and kicks) at once.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+from functools import lru_cache
+
+import numpy as np
+from numpy.typing import NDArray
+
+from gsscli.config import KickTable, ModelParams
+from gsscli.geometry import FloatArray, wrap
+from gsscli.rules import GOAL_AGAINST, GOAL_FOR, OUT, ball_path
+from gsscli.scoring import ModelContext, gss
+
+
+@dataclass(frozen=True)
+class KickArrays:
+    """A kick table as arrays (K,): names, μ_r (m), μ_θ, σ_r (m), σ_θ (rad)."""
+
+    names: tuple[str, ...]
+    mu_r: FloatArray
+    mu_theta: FloatArray
+    sigma_r: FloatArray
+    sigma_theta: FloatArray
+
+    @classmethod
+    def from_table(cls, table: KickTable) -> KickArrays:
+        return cls(
+            names=tuple(k.name for k in table.kicks),
+            mu_r=np.array([k.mu_r for k in table.kicks]),
+            mu_theta=np.array([k.mu_theta for k in table.kicks]),
+            sigma_r=np.array([k.sigma_r for k in table.kicks]),
+            sigma_theta=np.array([k.sigma_theta for k in table.kicks]),
+        )
+
+
+@dataclass(frozen=True)
+class DecisionMap:
+    """The whole decision map; grid arrays have shape (n_r, n_θ) unless noted.
+
+    Attributes
+    ----------
+    radii : (n_r,) m; headings : (n_θ,) rad (field frame) of the grid around ``ball``.
+    points : (n_r, n_θ, 2) objective points p_m.
+    code : rules outcome (IN_PLAY, GOAL_FOR, GOAL_AGAINST, OUT) of the roll b0 → p_m.
+    replaced : (n_r, n_θ, 2) rep(p_m) (= p_m when in the field or a goal).
+    ideal, filtered, score : π, π̃, π̂.
+    kick : index of l(p_m) into ``kick_names`` (−1 when no kick is possible).
+    dribble_time : t_d(l(p_m), m) in s (inf when no free axis).
+    axis : kick axis angle (rad); spot : (n_r, n_θ, 2) where the robot kicks from.
+    rotation : Δθ (rad); feasible : t_d < T_hold − t_held.
+    best : flat index of the chosen point.
+    """
+
+    ball: FloatArray
+    heading: float
+    radii: FloatArray
+    headings: FloatArray
+    points: FloatArray
+    code: NDArray[np.int8]
+    replaced: FloatArray
+    ideal: FloatArray
+    filtered: FloatArray
+    score: FloatArray
+    kick: NDArray[np.intp]
+    dribble_time: FloatArray
+    axis: FloatArray
+    spot: FloatArray
+    rotation: FloatArray
+    feasible: NDArray[np.bool_]
+    kick_names: tuple[str, ...]
+    best: int
+    gss_now: float
+    order: NDArray[np.intp] = field(repr=False)  # flat indices, best first
+
+    def action(self, flat_index: int | None = None) -> BallControlAction:
+        """The ball control action for a grid point (default: the chosen one)."""
+        i = self.best if flat_index is None else int(flat_index)
+        ir, it = np.unravel_index(i, self.score.shape)
+        k = int(self.kick[ir, it])
+        spot = self.spot[ir, it]
+        code = int(self.code[ir, it])
+        return BallControlAction(
+            target=(float(self.points[ir, it, 0]), float(self.points[ir, it, 1])),
+            kick=self.kick_names[k] if k >= 0 else "",
+            kick_index=k,
+            displacement=(float(spot[0] - self.ball[0]), float(spot[1] - self.ball[1])),
+            rotation=float(self.rotation[ir, it]),
+            dribble_time=float(self.dribble_time[ir, it]),
+            score=float(self.score[ir, it]),
+            filtered=float(self.filtered[ir, it]),
+            ideal=float(self.ideal[ir, it]),
+            goal=code == GOAL_FOR,
+            own_goal=code == GOAL_AGAINST,
+            out_of_field=code == OUT,
+            replaced=(float(self.replaced[ir, it, 0]), float(self.replaced[ir, it, 1])),
+            axis=float(self.axis[ir, it]),
+            feasible=bool(self.feasible[ir, it]),
+            flat_index=i,
+        )
+
+    def alternatives(self, k: int, min_separation_m: float = 0.25) -> list[BallControlAction]:
+        """The next ``k`` best points after the choice, each at least
+        ``min_separation_m`` from the ones listed before it, so that the list shows
+        different options rather than the chosen point's neighbours."""
+        flat_pts = self.points.reshape(-1, 2)
+        chosen: list[int] = [self.best]
+        for i in self.order[1:]:
+            if len(chosen) > k:
+                break
+            d = np.hypot(*(flat_pts[chosen] - flat_pts[i]).T)
+            if np.all(d >= min_separation_m):
+                chosen.append(int(i))
+        return [self.action(i) for i in chosen[1:]]
+
+
+@dataclass(frozen=True)
+class BallControlAction:
+    """BCA = (Δx, Δθ, kick) for one objective point, with its scores (eq. 2)."""
+
+    target: tuple[float, float]
+    kick: str
+    kick_index: int
+    displacement: tuple[float, float]
+    rotation: float
+    dribble_time: float
+    score: float
+    filtered: float
+    ideal: float
+    goal: bool
+    own_goal: bool
+    out_of_field: bool
+    replaced: tuple[float, float]
+    axis: float
+    feasible: bool
+    flat_index: int
+
+
+def polar_grid(
+    ball: FloatArray, r_max: float, n_r: int, n_theta: int
+) -> tuple[FloatArray, FloatArray, FloatArray]:
+    """Grid of sec. 3.4: n_r radii evenly in (0, r_max], n_θ headings around the circle.
+
+    Returns radii (n_r,), headings (n_θ,), points (n_r, n_θ, 2).
+    """
+    radii = r_max * np.arange(1, n_r + 1) / n_r
+    headings = 2.0 * np.pi * np.arange(n_theta) / n_theta
+    pts = np.empty((n_r, n_theta, 2))
+    pts[..., 0] = ball[0] + radii[:, None] * np.cos(headings)[None, :]
+    pts[..., 1] = ball[1] + radii[:, None] * np.sin(headings)[None, :]
+    return radii, headings, pts
+
+
+def ideal_scores(
+    ctx: ModelContext, b0: FloatArray, points: FloatArray, own: FloatArray, opp: FloatArray
+) -> tuple[FloatArray, NDArray[np.int8], FloatArray]:
+    """π = GSS(rep(p)) (eq. 17) with goal crossings worth ±1, for (P, 2) points."""
+    path = ball_path(ctx.geo, b0, points)
+    val = np.empty(len(points))
+    goal = path.code == GOAL_FOR
+    against = path.code == GOAL_AGAINST
+    play = ~(goal | against)
+    val[goal] = 1.0
+    val[against] = -1.0
+    if np.any(play):
+        val[play] = gss(ctx, path.final[play], own, opp).gss
+    return val, path.code, path.final
+
+
+def _block_half_widths(rho: FloatArray, mu: FloatArray, radius: float) -> FloatArray:
+    """Half-width of the cone of axis directions blocked by one opponent.
+
+    A kick path is the segment of length μ from the target p back to the kick spot,
+    in direction α + π. An opponent at distance ρ from p, at angle β, lies within
+    ``radius`` of that segment iff |wrap(α + π − β)| < w with
+    w = asin(R/ρ) when the segment reaches the tangent point (μ ≥ √(ρ² − R²)),
+    else w = acos((ρ² + μ² − R²) / (2ρμ)) (the spot's own disc), none if that
+    exceeds 1. An opponent within R of p blocks every axis (w = 4 > π).
+    """
+    r2 = radius * radius
+    with np.errstate(invalid="ignore", divide="ignore"):
+        tangent = np.sqrt(np.maximum(rho * rho - r2, 0.0))
+        w_tan = np.arcsin(np.clip(radius / rho, 0.0, 1.0))
+        c = (rho * rho + mu * mu - r2) / (2.0 * rho * mu)
+        w_end = np.where(c < 1.0, np.arccos(np.clip(c, -1.0, 1.0)), -1.0)
+    w = np.where(mu >= tangent, w_tan, w_end)
+    return np.where(rho <= radius, 4.0, w)
+
+
+def kick_per_point(
+    ctx: ModelContext,
+    params: ModelParams,
+    kicks: KickArrays,
+    b0: FloatArray,
+    theta0: float,
+    points: FloatArray,
+    opp: FloatArray,
+) -> tuple[NDArray[np.intp], FloatArray, FloatArray, FloatArray, FloatArray]:
+    """Eqs. 19–20 for (P, 2) points: the kick of least dribbling time and its axis.
+
+    Returns
+    -------
+    kick : (P,) index of l(p) (−1 if no kick has a free axis)
+    t_d : (P,) dribbling time (inf if none)
+    axis : (P,) kick axis angle (rad); spot : (P, 2) kick spot; rotation : (P,) Δθ.
+    """
+    n_p, n_k = len(points), len(kicks.names)
+    base = np.arctan2(points[:, 1] - b0[1], points[:, 0] - b0[0])  # (P,)
+    axis = np.broadcast_to(base[:, None], (n_p, n_k)).copy()  # (P, K)
+    available = np.ones((n_p, n_k), dtype=bool)
+
+    if len(opp) and params.block_radius_m > 0:
+        q = opp[None, :, :2] - points[:, None, :]  # (P, O, 2) opponent relative to p
+        rho = np.hypot(q[..., 0], q[..., 1])
+        beta = np.arctan2(q[..., 1], q[..., 0])
+        hw = _block_half_widths(
+            rho[:, None, :], kicks.mu_r[None, :, None], params.block_radius_m
+        )  # (P, K, O)
+        diff0 = np.abs(wrap(base[:, None] + np.pi - beta))  # (P, O)
+        blocked = np.any(diff0[:, None, :] < hw, axis=2)  # (P, K)
+        if np.any(blocked):
+            step = np.radians(params.avoid_step_deg)
+            n_steps = int(np.floor(params.avoid_max_deg / params.avoid_step_deg + 1e-9))
+            ks = np.arange(1, n_steps + 1)
+            offsets = np.stack([ks, -ks], axis=1).ravel() * step  # +δ, −δ, +2δ, −2δ, …
+            pb, kb = np.nonzero(blocked)
+            cand = base[pb, None] + offsets[None, :]  # (B, C)
+            d = np.abs(wrap(cand[:, :, None] + np.pi - beta[pb, None, :]))  # (B, C, O)
+            free = ~np.any(d < hw[pb, kb][:, None, :], axis=2)  # (B, C)
+            has_free = np.any(free, axis=1)
+            first = np.argmax(free, axis=1)
+            axis[pb, kb] = np.where(has_free, cand[np.arange(len(pb)), first], np.nan)
+            available[pb, kb] = has_free
+
+    ca, sa = np.cos(axis), np.sin(axis)
+    spot_x = points[:, 0:1] - kicks.mu_r[None, :] * ca  # (P, K)
+    spot_y = points[:, 1:2] - kicks.mu_r[None, :] * sa
+    dx = np.hypot(spot_x - b0[0], spot_y - b0[1])
+    rot = wrap(axis - kicks.mu_theta[None, :] - theta0)
+    t_d = dx / ctx.v + np.abs(rot) / ctx.omega  # eq. 20
+    t_d = np.where(available, t_d, np.inf)
+
+    best = np.argmin(t_d, axis=1)  # eq. 19 (ties: first kick in the table)
+    rows = np.arange(n_p)
+    t_best = t_d[rows, best]
+    ok = np.isfinite(t_best)
+    kick = np.where(ok, best, -1).astype(np.intp)
+    spot = np.stack([spot_x[rows, best], spot_y[rows, best]], axis=1)
+    return kick, t_best, axis[rows, best], spot, rot[rows, best]
+
+
+@lru_cache(maxsize=256)
+def _radial_kernel(r_max: float, n_r: int, sigma: float) -> FloatArray:
+    r = r_max * np.arange(1, n_r + 1) / n_r
+    k = np.exp(-0.5 * ((r[:, None] - r[None, :]) / sigma) ** 2)
+    k /= k.sum(axis=1, keepdims=True)  # truncated at the grid's ends, renormalised
+    k.setflags(write=False)
+    return k
+
+
+@lru_cache(maxsize=256)
+def _angular_kernel(n_theta: int, sigma: float) -> FloatArray:
+    h = 2.0 * np.pi * np.arange(n_theta) / n_theta
+    d = wrap(h[:, None] - h[None, :])  # wraps around the circle
+    k = np.exp(-0.5 * (d / sigma) ** 2)
+    k /= k.sum(axis=1, keepdims=True)
+    k.setflags(write=False)
+    return k
+
+
+def gaussian_filter(
+    ideal: FloatArray, kick: NDArray[np.intp], kicks: KickArrays, r_max: float
+) -> FloatArray:
+    r"""Eq. 18 by a Gaussian low-pass filter on the polar grid (the default).
+
+    Each point takes the map filtered with the σ_r (along the radius) and σ_θ (along
+    the heading, wrapping) of its own kick l(p_m); one filtered map per distinct kick,
+    each as two small matrix products :math:`K_r \, \pi \, K_\theta^T`. The radial
+    kernel is cut at the grid's ends and renormalised (an interpretation: the paper
+    does not say how the filter treats the edges).
+    """
+    n_r, n_t = ideal.shape
+    out = np.array(ideal, copy=True)
+    for k in np.unique(kick[kick >= 0]):
+        kr = _radial_kernel(float(r_max), n_r, float(kicks.sigma_r[k]))
+        kt = _angular_kernel(n_t, float(kicks.sigma_theta[k]))
+        filt = kr @ ideal @ kt.T
+        sel = kick == k
+        out[sel] = filt[sel]
+    return out
+
+
+def montecarlo_filter(
+    ctx: ModelContext,
+    kicks: KickArrays,
+    kick: NDArray[np.intp],
+    axis: FloatArray,
+    spot: FloatArray,
+    own: FloatArray,
+    opp: FloatArray,
+    n_samples: int,
+    rng: np.random.Generator,
+) -> FloatArray:
+    """Eq. 18 by Monte Carlo: mean GSS(rep(·)) over ``n_samples`` kick outcomes per point.
+
+    Each sample draws r ~ N(μ_r, σ_r²), θ ~ N(μ_θ, σ_θ²) relative to the robot's kick
+    pose (at ``spot``, heading ``axis − μ_θ``) and rolls the ball from the spot.
+    Points without a kick keep NaN (they are infeasible).
+    """
+    flat_k = kick.ravel()
+    ok = flat_k >= 0
+    out = np.full(flat_k.shape, np.nan)
+    if not np.any(ok):
+        return out.reshape(kick.shape)
+    k = flat_k[ok]
+    sp = spot.reshape(-1, 2)[ok]
+    kick_heading = axis.ravel()[ok] - kicks.mu_theta[k]
+    n = len(k)
+    r = kicks.mu_r[k][:, None] + kicks.sigma_r[k][:, None] * rng.standard_normal((n, n_samples))
+    th = kicks.mu_theta[k][:, None] + kicks.sigma_theta[k][:, None] * rng.standard_normal(
+        (n, n_samples)
+    )
+    ang = kick_heading[:, None] + th
+    finals = np.stack([sp[:, 0:1] + r * np.cos(ang), sp[:, 1:2] + r * np.sin(ang)], axis=-1)
+    starts = np.broadcast_to(sp[:, None, :], finals.shape).reshape(-1, 2)
+    vals = _path_values(ctx, starts, finals.reshape(-1, 2), own, opp)
+    out[ok] = vals.reshape(n, n_samples).mean(axis=1)
+    return out.reshape(kick.shape)
+
+
+def _path_values(
+    ctx: ModelContext, starts: FloatArray, ends: FloatArray, own: FloatArray, opp: FloatArray
+) -> FloatArray:
+    """π of rolls starts[i] → ends[i] (goal ±1, else GSS at rep(end))."""
+    path = ball_path(ctx.geo, starts, ends)
+    val = np.where(path.code == GOAL_FOR, 1.0, np.where(path.code == GOAL_AGAINST, -1.0, 0.0))
+    play = (path.code != GOAL_FOR) & (path.code != GOAL_AGAINST)
+    if np.any(play):
+        val[play] = gss(ctx, path.final[play], own, opp).gss
+    return val
+
+
+def decide(
+    ctx: ModelContext,
+    params: ModelParams,
+    kicks: KickArrays,
+    ball: FloatArray,
+    own: FloatArray,
+    opp: FloatArray,
+    holder: int,
+    held_s: float = 0.0,
+    rng: np.random.Generator | None = None,
+) -> DecisionMap:
+    """Build the decision map for the robot ``own[holder]`` holding the ball and choose.
+
+    Parameters
+    ----------
+    ctx, params, kicks : model constants, decision-map settings, the holder's kicks.
+    ball : (2,) b0; own : (n, 3); opp : (m, 3), own frame (m, rad).
+    holder : index into ``own``; held_s : time the ball has been held already (s).
+    rng : Generator for the Monte Carlo filter (default: seeded from ``params.mc_seed``).
+    """
+    b0 = np.asarray(ball, dtype=np.float64).reshape(2)
+    own = np.asarray(own, dtype=np.float64).reshape(-1, 3)
+    opp = np.asarray(opp, dtype=np.float64).reshape(-1, 3)
+    theta0 = float(own[holder, 2])
+    remaining = ctx.t_hold - held_s
+    r_max = float(kicks.mu_r.max()) + ctx.v * max(remaining, 0.0)
+    n_r, n_t = params.grid_radii, params.grid_headings
+    radii, headings, pts = polar_grid(b0, r_max, n_r, n_t)
+    flat = pts.reshape(-1, 2)
+
+    ideal, code, final = ideal_scores(ctx, b0, flat, own, opp)
+    kick, t_d, axis, spot, rot = kick_per_point(ctx, params, kicks, b0, theta0, flat, opp)
+    shape = (n_r, n_t)
+    ideal_g, kick_g = ideal.reshape(shape), kick.reshape(shape)
+    if params.filter == "gaussian":
+        filtered = gaussian_filter(ideal_g, kick_g, kicks, r_max)
+    else:
+        gen = rng if rng is not None else np.random.default_rng(params.mc_seed)
+        filtered = montecarlo_filter(
+            ctx, kicks, kick_g, axis.reshape(shape), spot, own, opp, params.mc_samples, gen
+        )
+    t_d_g = t_d.reshape(shape)
+    feasible = t_d_g < remaining
+    score = np.where(feasible, filtered - ctx.nu2 * t_d_g, -1.0)  # eq. 21
+    # Best first: largest π̂, ties to the shorter dribble (then grid order).
+    order = np.lexsort((t_d, -score.ravel()))
+    gss_now = float(gss(ctx, b0[None, :], own, opp).gss[0])
+    return DecisionMap(
+        ball=b0,
+        heading=theta0,
+        radii=radii,
+        headings=headings,
+        points=pts,
+        code=code.reshape(shape),
+        replaced=final.reshape(n_r, n_t, 2),
+        ideal=ideal_g,
+        filtered=filtered,
+        score=score,
+        kick=kick_g,
+        dribble_time=t_d_g,
+        axis=axis.reshape(shape),
+        spot=spot.reshape(n_r, n_t, 2),
+        rotation=rot.reshape(shape),
+        feasible=feasible,
+        kick_names=kicks.names,
+        best=int(order[0]),
+        gss_now=gss_now,
+        order=order,
+    )

@@ -1,0 +1,90 @@
+"""Angles, poses and field tests, as numpy array functions.
+
+Frames: origin at the centre spot, +x towards the goal the viewing team attacks,
++y to its left (``spec/gss.md``, "Frame and units"). Angles in radians.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+from numpy.typing import ArrayLike, NDArray
+
+FloatArray = NDArray[np.float64]
+TWO_PI = 2.0 * np.pi
+
+
+def wrap(a: ArrayLike) -> FloatArray:
+    """Map angles into (−π, π].
+
+    ``π`` stays ``π`` and ``−π`` becomes ``π``, so ``|wrap(a)|`` is symmetric.
+    """
+    a = np.asarray(a, dtype=np.float64)
+    w = np.pi - np.mod(np.pi - a, TWO_PI)
+    return w
+
+
+def wrap_scalar(a: float) -> float:
+    """Scalar :func:`wrap`."""
+    return float(np.pi - (np.pi - a) % TWO_PI)
+
+
+def rotate_pi(poses: FloatArray) -> FloatArray:
+    """Turn poses (…, 2 or 3) by 180° about the centre spot: (x, y, θ) → (−x, −y, θ+π)."""
+    out = np.array(poses, dtype=np.float64, copy=True)
+    out[..., 0] = -out[..., 0]
+    out[..., 1] = -out[..., 1]
+    if out.shape[-1] >= 3:
+        out[..., 2] = wrap(out[..., 2] + np.pi)
+    return out
+
+
+def point_segment_distance(
+    p: FloatArray, a: FloatArray, b: FloatArray
+) -> FloatArray:
+    """Distance from points ``p`` to segments ``a``–``b``; all (…, 2), broadcast."""
+    ab = b - a
+    ap = p - a
+    den = np.einsum("...i,...i->...", ab, ab)
+    t = np.einsum("...i,...i->...", ap, ab) / np.where(den > 0, den, 1.0)
+    t = np.clip(t, 0.0, 1.0)
+    closest = a + t[..., None] * ab
+    d: FloatArray = np.hypot(*(p - closest).transpose(-1, *range(p.ndim - 1)))
+    return d
+
+
+@dataclass(frozen=True)
+class Geometry:
+    """Field dimensions as plain floats for the hot paths (m)."""
+
+    half_length: float
+    half_width: float
+    half_goal: float
+    throw_in_y: float  # |y| of the throw-in lines
+    throw_in_x: float  # |x| of the throw-in lines' ends (1 m from the goal lines)
+    out_shift: float  # side-line replacement shift against the last toucher
+    border_side: float
+    border_end: float
+    goal_depth: float
+
+    @property
+    def opp_goal(self) -> FloatArray:
+        return np.array([self.half_length, 0.0])
+
+    @property
+    def own_goal(self) -> FloatArray:
+        return np.array([-self.half_length, 0.0])
+
+    def in_opp_goal(self, xy: FloatArray) -> NDArray[np.bool_]:
+        """Ball beyond the attacked goal line between the posts (eq. 4)."""
+        return (xy[..., 0] > self.half_length) & (np.abs(xy[..., 1]) < self.half_goal)
+
+    def in_own_goal(self, xy: FloatArray) -> NDArray[np.bool_]:
+        return (xy[..., 0] < -self.half_length) & (np.abs(xy[..., 1]) < self.half_goal)
+
+    def in_field(self, xy: FloatArray) -> NDArray[np.bool_]:
+        """Inside the lines (inclusive)."""
+        return (np.abs(xy[..., 0]) <= self.half_length) & (
+            np.abs(xy[..., 1]) <= self.half_width
+        )

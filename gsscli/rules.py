@@ -1,0 +1,138 @@
+"""Where a kicked ball ends: goal crossings and the referee's rep() (eqs. 17–18).
+
+Pure, vectorised functions over arrays of segments b0 → p. The replacement spots
+follow ``spec/rules.md`` ("Ball out"); the decision map uses them with the own team
+as last toucher, the simulator's referee with whichever team touched the ball last.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+from numpy.typing import NDArray
+
+from gsscli.geometry import FloatArray, Geometry
+
+# Outcome codes of a ball path.
+IN_PLAY = 0
+GOAL_FOR = 1  # crossed the goal line at +x between the posts
+GOAL_AGAINST = -1  # crossed the goal line at −x between the posts
+OUT = 2  # crossed a side line or an end line outside the posts
+
+# Which line an out ball crossed.
+LINE_NONE = 0
+LINE_SIDE = 1
+LINE_END_PLUS = 2  # end line at x = +L/2
+LINE_END_MINUS = 3  # end line at x = −L/2
+
+
+@dataclass(frozen=True)
+class PathOutcome:
+    """Result of rolling the ball along segments b0 → p.
+
+    Attributes
+    ----------
+    code : (N,) int — IN_PLAY, GOAL_FOR, GOAL_AGAINST or OUT.
+    line : (N,) int — the line crossed first (LINE_*), LINE_NONE when in play.
+    crossing : (N, 2) — the point where the first line was crossed (p when in play).
+    final : (N, 2) — where play continues: p in play, rep(p) when out, p for goals.
+    """
+
+    code: NDArray[np.int8]
+    line: NDArray[np.int8]
+    crossing: FloatArray
+    final: FloatArray
+
+
+def first_crossing(
+    geo: Geometry, b0: FloatArray, p: FloatArray
+) -> tuple[NDArray[np.int8], FloatArray]:
+    """First field line crossed by each segment ``b0 → p``.
+
+    Parameters
+    ----------
+    b0 : (2,) or (N, 2) start points (m); p : (N, 2) end points (m).
+
+    Returns
+    -------
+    line : (N,) LINE_* code of the first line crossed (LINE_NONE if p is in the field)
+    crossing : (N, 2) crossing point (p where no line is crossed)
+    """
+    b0 = np.broadcast_to(np.asarray(b0, dtype=np.float64), p.shape)
+    d = p - b0
+    hl, hw = geo.half_length, geo.half_width
+    big = np.inf
+    with np.errstate(divide="ignore", invalid="ignore"):
+        # Parameter t in [0, 1] along the segment where each line is met; inf if not.
+        t_xp = np.where(p[:, 0] > hl, np.clip((hl - b0[:, 0]) / d[:, 0], 0.0, 1.0), big)
+        t_xm = np.where(p[:, 0] < -hl, np.clip((-hl - b0[:, 0]) / d[:, 0], 0.0, 1.0), big)
+        t_yp = np.where(p[:, 1] > hw, np.clip((hw - b0[:, 1]) / d[:, 1], 0.0, 1.0), big)
+        t_ym = np.where(p[:, 1] < -hw, np.clip((-hw - b0[:, 1]) / d[:, 1], 0.0, 1.0), big)
+    t_all = np.stack([t_yp, t_ym, t_xp, t_xm], axis=1)
+    t_all = np.nan_to_num(t_all, nan=0.0, posinf=big)
+    which = np.argmin(t_all, axis=1)
+    t = t_all[np.arange(len(p)), which]
+    out = np.isfinite(t)
+    tt = np.where(out, t, 1.0)
+    crossing = b0 + tt[:, None] * d
+    line_of = np.array([LINE_SIDE, LINE_SIDE, LINE_END_PLUS, LINE_END_MINUS], dtype=np.int8)
+    line = np.where(out, line_of[which], LINE_NONE).astype(np.int8)
+    return line, crossing
+
+
+def replacement(
+    geo: Geometry,
+    line: NDArray[np.int8],
+    crossing: FloatArray,
+    toucher_attacks_plus: NDArray[np.bool_] | bool,
+) -> FloatArray:
+    """Referee's replacement spot for balls that crossed ``line`` at ``crossing``.
+
+    ``toucher_attacks_plus``: the last team to touch the ball attacks +x. The rules
+    (``spec/rules.md``): side line → throw-in line of that side, ``out_shift`` towards
+    the toucher's own goal, clipped to the end margins; end line of the goal the
+    toucher attacks → halfway point of the throw-in line on that side; end line of
+    the toucher's own goal → corner point of the throw-in line on that side.
+    Rows with LINE_NONE are returned unchanged.
+    """
+    att = np.broadcast_to(np.asarray(toucher_attacks_plus, dtype=bool), line.shape)
+    own_dir = np.where(att, -1.0, 1.0)  # direction of the toucher's own goal along x
+    side = np.where(crossing[:, 1] >= 0, 1.0, -1.0)
+    yt = side * geo.throw_in_y
+    xt = geo.throw_in_x
+    side_x = np.clip(crossing[:, 0] + own_dir * geo.out_shift, -xt, xt)
+    # End line at +x: attacked by the toucher if att, else it is its own end line.
+    end_plus_x = np.where(att, 0.0, xt)
+    end_minus_x = np.where(att, -xt, 0.0)
+    x = np.select(
+        [line == LINE_SIDE, line == LINE_END_PLUS, line == LINE_END_MINUS],
+        [side_x, end_plus_x, end_minus_x],
+        crossing[:, 0],
+    )
+    y = np.where(line == LINE_NONE, crossing[:, 1], yt)
+    return np.stack([x, y], axis=1)
+
+
+def ball_path(geo: Geometry, b0: FloatArray, p: FloatArray) -> PathOutcome:
+    """Classify the free roll ``b0 → p`` for the own team (attacking +x, last toucher).
+
+    Implements the goal test and rep() of ``spec/gss.md`` ("Where a kicked ball
+    ends"): a segment that first crosses the attacked goal line between the posts
+    scores (value 1), the own goal line between the posts concedes (−1); otherwise
+    an out target is replaced by rep(p) with the own team as last toucher.
+    """
+    p = np.asarray(p, dtype=np.float64).reshape(-1, 2)
+    line, crossing = first_crossing(geo, np.asarray(b0, dtype=np.float64), p)
+    between_posts = np.abs(crossing[:, 1]) < geo.half_goal
+    goal_for = (line == LINE_END_PLUS) & between_posts
+    goal_against = (line == LINE_END_MINUS) & between_posts
+    out = (line != LINE_NONE) & ~goal_for & ~goal_against
+    code = np.full(len(p), IN_PLAY, dtype=np.int8)
+    code[goal_for] = GOAL_FOR
+    code[goal_against] = GOAL_AGAINST
+    code[out] = OUT
+    final = np.where(
+        out[:, None], replacement(geo, np.where(out, line, LINE_NONE), crossing, True), p
+    )
+    return PathOutcome(code=code, line=line.astype(np.int8), crossing=crossing, final=final)

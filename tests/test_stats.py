@@ -1,0 +1,271 @@
+"""Tests for gsscli.stats: hand-computed values, scipy cross-checks, paper scenarios."""
+
+from __future__ import annotations
+
+import json
+import math
+
+import numpy as np
+import pytest
+from hypothesis import given
+from hypothesis import strategies as st
+from scipy import stats as sps
+
+from gsscli.stats import (
+    ELO_PER_NAT,
+    bradley_terry,
+    cross_table,
+    elo_difference,
+    mean_ci_bootstrap,
+    mean_ci_t,
+    sign_test,
+    summarize_pairing,
+    wilcoxon_test,
+    wilson_interval,
+)
+
+Z95 = 1.959963984540054  # norm.ppf(0.975)
+
+# Paper, Table 1: 10 matches, A won all, mean goal difference 8.5.
+TABLE1_DIFFS = np.array([9, 8, 10, 7, 9, 8, 9, 8, 10, 7])  # sum 85 -> mean 8.5
+TABLE1_B = np.array([0, 1, 0, 0, 1, 0, 0, 2, 0, 1])
+TABLE1_A = TABLE1_B + TABLE1_DIFFS
+
+
+# --- Wilson -------------------------------------------------------------------------
+
+
+def test_wilson_10_of_10() -> None:
+    # p = 1: centre = (1 + z²/20)/(1 + z²/10), half = (z²/20)/(1 + z²/10)
+    # -> lo = 1/(1 + z²/10) = 10/(10 + z²) ≈ 0.72246, hi = 1.
+    lo, hi = wilson_interval(10, 10)
+    assert lo == pytest.approx(10 / (10 + Z95**2))
+    assert lo == pytest.approx(0.72246, abs=1e-5)
+    assert hi == pytest.approx(1.0)
+
+
+def test_wilson_7_of_10() -> None:
+    # p = 0.7, n = 10, z² ≈ 3.8415: denom = 1.38415, centre = (0.7 + 0.19207)/1.38415
+    # ≈ 0.64449, half = z/denom · sqrt(0.021 + 0.0096) ≈ 0.24779 -> (0.39677, 0.87227).
+    z2 = Z95**2
+    denom = 1 + z2 / 10
+    centre = (0.7 + z2 / 20) / denom
+    half = Z95 / denom * math.sqrt(0.7 * 0.3 / 10 + z2 / 400)
+    lo, hi = wilson_interval(7, 10)
+    assert (lo, hi) == pytest.approx((centre - half, centre + half))
+    assert (lo, hi) == pytest.approx((0.39677, 0.87227), abs=1e-5)
+
+
+def test_wilson_draws_count_half_and_empty() -> None:
+    # 6 wins + 2 draws of 10 is the same proportion as 7 of 10.
+    assert wilson_interval(6 + 0.5 * 2, 10) == pytest.approx(wilson_interval(7, 10))
+    assert wilson_interval(0, 0) == (0.0, 1.0)
+    with pytest.raises(ValueError):
+        wilson_interval(11, 10)
+
+
+@given(st.integers(1, 500), st.floats(0.0, 1.0))
+def test_wilson_contains_estimate_within_unit(n: int, frac: float) -> None:
+    s = frac * n
+    lo, hi = wilson_interval(s, n)
+    assert 0.0 <= lo <= s / n + 1e-12
+    assert s / n - 1e-12 <= hi <= 1.0
+
+
+# --- t and bootstrap intervals -------------------------------------------------------
+
+
+def test_mean_ci_t_hand() -> None:
+    # x = 1..5: mean 3, s = sqrt(2.5), half = t_{4,0.975} · s / sqrt(5) ≈ 2.7764 · 0.7071.
+    half = sps.t.ppf(0.975, 4) * math.sqrt(2.5) / math.sqrt(5)
+    assert mean_ci_t([1, 2, 3, 4, 5]) == pytest.approx((3 - half, 3 + half))
+    assert half == pytest.approx(1.96324, abs=1e-5)
+
+
+def test_mean_ci_t_degenerate() -> None:
+    assert all(math.isnan(v) for v in mean_ci_t([4.0]))
+    assert mean_ci_t([2.0, 2.0, 2.0]) == (2.0, 2.0)
+
+
+def test_bootstrap_deterministic_and_contains_mean() -> None:
+    x = np.array([3.0, -1.0, 4.0, 1.0, 5.0, -2.0, 6.0, 2.0])
+    first = mean_ci_bootstrap(x, np.random.default_rng(42))
+    second = mean_ci_bootstrap(x, np.random.default_rng(42))
+    other = mean_ci_bootstrap(x, np.random.default_rng(43))
+    assert first == second
+    assert first != other
+    assert first[0] < x.mean() < first[1]
+
+
+def test_bootstrap_constant_sample() -> None:
+    assert mean_ci_bootstrap([5.0] * 6, np.random.default_rng(0)) == (5.0, 5.0)
+
+
+# --- tests -----------------------------------------------------------------------
+
+
+def test_sign_test_10_of_10() -> None:
+    assert sign_test([1] * 10) == pytest.approx(2 * 0.5**10)
+    assert 2 * 0.5**10 == 0.001953125
+    # Zeros are dropped.
+    assert sign_test([1] * 10 + [0, 0]) == pytest.approx(0.001953125)
+    assert sign_test([0, 0, 0]) == 1.0
+
+
+def test_wilcoxon_matches_scipy() -> None:
+    d = np.array([3, -1, 4, 1, 5, 9, -2, 6, 0, 5, 3, 5])
+    expected = sps.wilcoxon(d, zero_method="wilcox").pvalue
+    assert wilcoxon_test(d) == pytest.approx(expected)
+
+
+def test_wilcoxon_no_nonzero_is_one() -> None:
+    assert wilcoxon_test([0, 0, 0]) == 1.0
+    assert wilcoxon_test([]) == 1.0
+
+
+# --- Elo -----------------------------------------------------------------------
+
+
+def test_elo_values() -> None:
+    assert elo_difference(0.5, 100).elo == pytest.approx(0.0)
+    # s = 0.75: -400 log10(1/0.75 - 1) = -400 log10(1/3) = 400 log10 3 ≈ 190.85.
+    est = elo_difference(0.75, 1000)
+    assert est.elo == pytest.approx(400 * math.log10(3))
+    assert est.elo == pytest.approx(190.85, abs=0.01)
+    assert est.lo < est.elo < est.hi
+    assert not est.clamped
+
+
+def test_elo_perfect_record_is_clamped_and_finite() -> None:
+    # s = 1, n = 10 -> clipped to 1 - 1/20 = 0.95 -> 400 log10(19) ≈ 511.5.
+    est = elo_difference(1.0, 10)
+    assert est.clamped
+    assert est.elo == pytest.approx(400 * math.log10(19))
+    assert all(math.isfinite(v) for v in (est.elo, est.lo, est.hi))
+    assert est.lo < est.elo == est.hi
+    # The clip is monotone: a worse record never gets a higher upper bound.
+    assert elo_difference(0.9, 10).hi <= est.hi
+
+
+# --- summarize_pairing -----------------------------------------------------------
+
+
+def test_table1_unpaired_end_to_end() -> None:
+    s = summarize_pairing(TABLE1_A, TABLE1_B, rng=np.random.default_rng(1))
+    assert (s.n, s.n_units, s.wins, s.draws, s.losses) == (10, 10, 10, 0, 0)
+    assert s.mean_diff == pytest.approx(8.5)
+    assert s.goals_for - s.goals_against == 85
+    assert s.win_rate == 1.0
+    # 10 non-zero units -> Wilcoxon; all positive, so its exact p equals the sign test's.
+    assert s.test_name == "wilcoxon"
+    assert s.p_value == pytest.approx(0.001953125)
+    assert s.p_sign == pytest.approx(0.001953125)
+    assert s.ci_t[0] > 0.0
+    assert s.ci_bootstrap[0] <= 8.5 <= s.ci_bootstrap[1]
+    assert s.win_rate_ci == pytest.approx(wilson_interval(10, 10))
+    assert s.elo_clamped
+
+
+def test_table1_paired_design_uses_sign_test() -> None:
+    # The same 10 matches as 5 seeds x 2 ends: 5 units < 10 -> sign test,
+    # p = 2 · 0.5**5 = 0.0625, the smallest a 5-pair sign test can give.
+    ids = np.repeat(np.arange(5), 2)
+    s = summarize_pairing(TABLE1_A, TABLE1_B, pair_ids=ids, rng=np.random.default_rng(1))
+    assert (s.n, s.n_units, s.paired) == (10, 5, True)
+    assert s.test_name == "sign"
+    assert s.p_value == pytest.approx(0.0625)
+    assert s.ci_t[0] > 0.0
+
+
+def test_pair_ids_use_per_pair_means() -> None:
+    # 10 seeds; A wins one end 3-0 and loses the other 0-1. Per match: 10 W, 10 L, the
+    # sign test sees 10+ / 10- -> p = 1. Per pair the mean difference is always +1:
+    # 10 of 10 positive -> p = 2 · 0.5**10, and the t interval is the point (1, 1).
+    goals_a = np.tile([3, 0], 10)
+    goals_b = np.tile([0, 1], 10)
+    rng = np.random.default_rng(0)
+    unpaired = summarize_pairing(goals_a, goals_b, rng=rng)
+    assert unpaired.p_sign == pytest.approx(1.0)
+    # Ids need not be contiguous integers.
+    ids = [f"seed{i}" for i in range(10) for _ in range(2)][::-1]
+    paired = summarize_pairing(goals_a, goals_b, pair_ids=ids, rng=rng)
+    assert (paired.wins, paired.losses, paired.n, paired.n_units) == (10, 10, 20, 10)
+    assert paired.p_sign == pytest.approx(0.001953125)
+    assert paired.p_wilcoxon == pytest.approx(0.001953125)
+    assert paired.ci_t == (1.0, 1.0)
+    assert paired.ci_bootstrap == (1.0, 1.0)
+    assert paired.mean_diff == pytest.approx(unpaired.mean_diff)
+
+
+def test_summary_deterministic_and_json() -> None:
+    kwargs = {"pair_ids": [0, 0, 1, 1]}
+    a = summarize_pairing([2, 1, 0, 3], [1, 1, 2, 0], rng=np.random.default_rng(7), **kwargs)
+    b = summarize_pairing([2, 1, 0, 3], [1, 1, 2, 0], rng=np.random.default_rng(7), **kwargs)
+    assert a == b
+    one = summarize_pairing([1], [0], rng=np.random.default_rng(7))
+    d = one.to_dict()
+    json.dumps(d, allow_nan=False)
+    assert d["ci_t"] == [None, None]
+    assert isinstance(d["wins"], int) and isinstance(d["elo"], float)
+
+
+def test_summary_rejects_bad_input() -> None:
+    rng = np.random.default_rng(0)
+    with pytest.raises(ValueError):
+        summarize_pairing([1, 2], [0], rng=rng)
+    with pytest.raises(ValueError):
+        summarize_pairing([], [], rng=rng)
+    with pytest.raises(ValueError):
+        summarize_pairing([1, 2], [0, 0], pair_ids=[0], rng=rng)
+
+
+# --- Bradley–Terry and cross tables ---------------------------------------------------
+
+
+def test_bt_two_teams_three_of_four() -> None:
+    # MLE: pi_A / pi_B = 3 -> rating diff = 400/ln10 · ln 3 = 400 log10 3.
+    # Information: n p q = 4 · 0.75 · 0.25 = 0.75 on the Laplacian [[1,-1],[-1,1]];
+    # its pseudo-inverse gives var(theta_A) = 1/(4 · 0.75) = 1/3.
+    bt = bradley_terry(["A", "B"], np.array([[0, 3], [1, 0]]))
+    assert bt.rating[0] - bt.rating[1] == pytest.approx(400 * math.log10(3), abs=1e-6)
+    assert sum(bt.rating) == pytest.approx(0.0, abs=1e-9)
+    assert bt.se[0] == pytest.approx(ELO_PER_NAT * math.sqrt(1 / 3))
+    assert bt.converged and not bt.regularized
+    assert bt.rating_lo[0] < bt.rating[0] < bt.rating_hi[0]
+
+
+def test_bt_transitive_order() -> None:
+    wins = np.array([[0, 3, 3], [1, 0, 3], [1, 1, 0]], dtype=float)
+    bt = bradley_terry(["A", "B", "C"], wins)
+    assert bt.rating[0] > bt.rating[1] > bt.rating[2]
+    assert not bt.regularized
+
+
+def test_bt_won_everything_is_finite_and_flagged() -> None:
+    # A beat B and C 4-0; B and C drew each other twice (1 win each as halves).
+    wins = np.array([[0, 4, 4], [0, 0, 1], [0, 1, 0]], dtype=float)
+    bt = bradley_terry(["A", "B", "C"], wins)
+    assert bt.regularized and bt.converged
+    assert all(math.isfinite(v) for v in bt.rating + bt.rating_lo + bt.rating_hi)
+    assert bt.rating[0] > bt.rating[1] == pytest.approx(bt.rating[2])
+    json.dumps(bt.to_dict(), allow_nan=False)
+
+
+def test_cross_table_shapes_and_bt_input() -> None:
+    teams = ["A", "B", "C"]
+    results = [("A", "B", 3, 1), ("B", "A", 2, 2), ("C", "A", 0, 1), ("B", "C", 0, 2)]
+    ct = cross_table(teams, results)
+    np.testing.assert_array_equal(ct.wins, [[0, 1, 1], [0, 0, 0], [0, 1, 0]])
+    np.testing.assert_array_equal(ct.draws, [[0, 1, 0], [1, 0, 0], [0, 0, 0]])
+    np.testing.assert_array_equal(ct.losses, ct.wins.T)
+    # A vs B: 3-1 and 2-2 -> A scored 5, B scored 3; A vs C 1-0; B vs C 0-2.
+    np.testing.assert_array_equal(ct.goals, [[0, 5, 1], [3, 0, 0], [0, 2, 0]])
+    np.testing.assert_array_equal(ct.goal_diff, -ct.goal_diff.T)
+    assert ct.goal_diff[0, 1] == 2
+    np.testing.assert_array_equal(ct.bt_wins, [[0, 1.5, 1], [0.5, 0, 0], [0, 1, 0]])
+    json.dumps(ct.to_dict())
+    assert bradley_terry(teams, ct.bt_wins).regularized  # A lost nothing
+    with pytest.raises(KeyError):
+        cross_table(teams, [("A", "Z", 1, 0)])
+    with pytest.raises(ValueError):
+        cross_table(teams, [("A", "A", 1, 0)])
