@@ -41,9 +41,23 @@ def _z(confidence: float) -> float:
     return float(stats.norm.ppf(0.5 + confidence / 2.0))
 
 
-def _json_float(v: float) -> float | None:
-    """NaN and ±inf are not JSON; they become ``None``."""
-    return float(v) if math.isfinite(v) else None
+def _jsonable(v: Any) -> Any:
+    """Plain JSON value: tuples and arrays become lists, NaN and ±inf become ``None``."""
+    if isinstance(v, np.ndarray):
+        v = v.tolist()
+    if isinstance(v, tuple | list):
+        return [_jsonable(x) for x in v]
+    if isinstance(v, bool | int | str) or v is None:
+        return v
+    f = float(v)
+    return f if math.isfinite(f) else None
+
+
+class _ToDict:
+    """Mixin giving a dataclass a ``to_dict()`` of plain JSON values."""
+
+    def to_dict(self) -> dict[str, Any]:
+        return {k: _jsonable(v) for k, v in asdict(self).items()}  # type: ignore[call-overload]
 
 
 def wilson_interval(successes: float, n: int, confidence: float = 0.95) -> tuple[float, float]:
@@ -143,21 +157,13 @@ def wilcoxon_test(diffs: ArrayLike) -> float:
 
 
 @dataclass(frozen=True)
-class EloEstimate:
+class EloEstimate(_ToDict):
     """Elo difference (A minus B) with its interval; ``clamped`` if a rate was clipped."""
 
     elo: float
     lo: float
     hi: float
     clamped: bool
-
-    def to_dict(self) -> dict[str, Any]:
-        return {
-            "elo": _json_float(self.elo),
-            "lo": _json_float(self.lo),
-            "hi": _json_float(self.hi),
-            "clamped": self.clamped,
-        }
 
 
 def _elo(s: float) -> float:
@@ -188,7 +194,7 @@ def elo_difference(score_rate: float, n: int, confidence: float = 0.95) -> EloEs
 
 
 @dataclass(frozen=True)
-class PairingSummary:
+class PairingSummary(_ToDict):
     """Summary of A vs B; counts and goals per match, tests and intervals per unit.
 
     A *unit* is a match, or a pair of ends-swapped matches when ``paired``.
@@ -216,17 +222,6 @@ class PairingSummary:
     elo_ci: tuple[float, float]
     elo_clamped: bool
     confidence: float
-
-    def to_dict(self) -> dict[str, Any]:
-        out: dict[str, Any] = {}
-        for key, value in asdict(self).items():
-            if isinstance(value, tuple):
-                out[key] = [_json_float(v) for v in value]
-            elif isinstance(value, float):
-                out[key] = _json_float(value)
-            else:
-                out[key] = value
-        return out
 
 
 def _unit_means(values: FloatArray, pair_ids: ArrayLike) -> FloatArray:
@@ -305,7 +300,7 @@ def summarize_pairing(
 
 
 @dataclass(frozen=True)
-class BTResult:
+class BTResult(_ToDict):
     """Bradley–Terry fit; per-team tuples are in the order of ``teams``.
 
     ``rating`` and its interval ``(rating_lo, rating_hi)`` are on the Elo scale and sum
@@ -322,15 +317,6 @@ class BTResult:
     converged: bool
     n_iter: int
     confidence: float
-
-    def to_dict(self) -> dict[str, Any]:
-        out: dict[str, Any] = {}
-        for key, value in asdict(self).items():
-            if key != "teams" and isinstance(value, tuple):
-                out[key] = [_json_float(v) for v in value]
-            else:
-                out[key] = list(value) if isinstance(value, tuple) else value
-        return out
 
 
 def _strongly_connected(w: FloatArray) -> bool:

@@ -46,14 +46,15 @@ def test_wilson_10_of_10() -> None:
 
 def test_wilson_7_of_10() -> None:
     # p = 0.7, n = 10, z² ≈ 3.8415: denom = 1.38415, centre = (0.7 + 0.19207)/1.38415
-    # ≈ 0.64449, half = z/denom · sqrt(0.021 + 0.0096) ≈ 0.24779 -> (0.39677, 0.87227).
+    # ≈ 0.64449, half = z/denom · sqrt(0.021 + 0.0096) ≈ 1.41601 · 0.17493 ≈ 0.24771
+    # -> (0.39678, 0.89221).
     z2 = Z95**2
     denom = 1 + z2 / 10
     centre = (0.7 + z2 / 20) / denom
     half = Z95 / denom * math.sqrt(0.7 * 0.3 / 10 + z2 / 400)
     lo, hi = wilson_interval(7, 10)
     assert (lo, hi) == pytest.approx((centre - half, centre + half))
-    assert (lo, hi) == pytest.approx((0.39677, 0.87227), abs=1e-5)
+    assert (lo, hi) == pytest.approx((0.39678, 0.89221), abs=1e-5)
 
 
 def test_wilson_draws_count_half_and_empty() -> None:
@@ -88,7 +89,7 @@ def test_mean_ci_t_degenerate() -> None:
 
 
 def test_bootstrap_deterministic_and_contains_mean() -> None:
-    x = np.array([3.0, -1.0, 4.0, 1.0, 5.0, -2.0, 6.0, 2.0])
+    x = np.random.default_rng(123).normal(2.0, 3.0, size=25)
     first = mean_ci_bootstrap(x, np.random.default_rng(42))
     second = mean_ci_bootstrap(x, np.random.default_rng(42))
     other = mean_ci_bootstrap(x, np.random.default_rng(43))
@@ -264,7 +265,10 @@ def test_cross_table_shapes_and_bt_input() -> None:
     assert ct.goal_diff[0, 1] == 2
     np.testing.assert_array_equal(ct.bt_wins, [[0, 1.5, 1], [0.5, 0, 0], [0, 1, 0]])
     json.dumps(ct.to_dict())
-    assert bradley_terry(teams, ct.bt_wins).regularized  # A lost nothing
+    # A lost no match, but the 2-2 draw is half a win for B: A->C->B->A is a cycle
+    # of (partial) wins, so the MLE is finite without the prior.
+    assert not bradley_terry(teams, ct.bt_wins).regularized
+    assert bradley_terry(teams, ct.wins).regularized  # without draws A won everything
     with pytest.raises(KeyError):
         cross_table(teams, [("A", "Z", 1, 0)])
     with pytest.raises(ValueError):

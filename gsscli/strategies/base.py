@@ -1,0 +1,124 @@
+"""The strategy interface: the only thing in which two simulated teams differ.
+
+A strategy sees the world in its own team's frame (attacking +x; the simulator
+turns the field by 180° for the team attacking −x) and returns a ball control
+action, BCA = (Δx, Δθ, kick) (paper eq. 2), for the robot that holds the ball.
+"""
+
+from __future__ import annotations
+
+from abc import ABC, abstractmethod
+from dataclasses import dataclass
+from dataclasses import field as dc_field
+from functools import cached_property
+from typing import Any, ClassVar
+
+import numpy as np
+from pydantic import BaseModel, ConfigDict
+
+from gsscli.config import FieldConfig, KickTable, ModelParams, RefereeConfig, RobotConfig
+from gsscli.decision import KickArrays
+from gsscli.geometry import FloatArray
+from gsscli.scoring import ModelContext, make_context
+
+
+class StrategyParams(BaseModel):
+    """Base of every strategy's parameter block (strict, like all configs)."""
+
+    model_config = ConfigDict(extra="forbid", allow_inf_nan=False, frozen=True)
+
+
+@dataclass(frozen=True)
+class TeamContext:
+    """What a team knows about the game it plays: configs of its own side.
+
+    ``kicks`` is the team's own table, ``kicks_opp`` the opponents' (used by the
+    GSS model for the rival's chances; defaults to ``kicks``).
+    """
+
+    field: FieldConfig = dc_field(default_factory=FieldConfig)
+    referee: RefereeConfig = dc_field(default_factory=RefereeConfig)
+    robot: RobotConfig = dc_field(default_factory=RobotConfig)
+    params: ModelParams = dc_field(default_factory=ModelParams)
+    kicks: KickTable = dc_field(default_factory=lambda: _default_kicks())
+    kicks_opp: KickTable | None = None
+
+    @cached_property
+    def model(self) -> ModelContext:
+        return make_context(
+            self.field, self.robot, self.params, self.kicks, self.kicks_opp, self.referee
+        )
+
+    @cached_property
+    def kick_arrays(self) -> KickArrays:
+        return KickArrays.from_table(self.kicks)
+
+
+def _default_kicks() -> KickTable:
+    from gsscli.config import default_kick_table
+
+    return default_kick_table()
+
+
+@dataclass(frozen=True)
+class WorldView:
+    """The world as one team sees it, in its own frame (m, rad).
+
+    ball : (2,); own : (n, 3) own robots (x, y, θ), index 0 the goalkeeper;
+    opponents : (m, 3); holder : index into ``own`` of the robot with the ball;
+    held_s : how long it has held it; time_s : match clock.
+    """
+
+    ball: FloatArray
+    own: FloatArray
+    opponents: FloatArray
+    holder: int
+    held_s: float = 0.0
+    time_s: float = 0.0
+
+
+@dataclass(frozen=True)
+class Action:
+    """A ball control action in the team's own frame.
+
+    displacement : (Δx, Δy) from the ball to the spot the robot kicks from (m);
+    rotation : Δθ, the turn relative to the holder's current heading (rad);
+    kick : the kick's name in the team's table;
+    target : where the strategy means the ball to stop (m), if it has one;
+    info : compact decision data for replays and reports (only when asked).
+    """
+
+    displacement: tuple[float, float]
+    rotation: float
+    kick: str
+    target: tuple[float, float] | None = None
+    info: dict[str, Any] | None = None
+
+
+class Strategy(ABC):
+    """Decides what the ball holder does. Subclasses set ``name`` and ``Params``."""
+
+    name: ClassVar[str] = ""
+    description: ClassVar[str] = ""
+    Params: ClassVar[type[StrategyParams]] = StrategyParams
+
+    def __init__(self, team: TeamContext, params: StrategyParams | None = None) -> None:
+        self.team = team
+        self.params = params if params is not None else self.Params()
+
+    @abstractmethod
+    def decide(
+        self, view: WorldView, rng: np.random.Generator, *, record: bool = False
+    ) -> Action:
+        """Choose the BCA for ``view.own[view.holder]``; ``record`` asks for ``info``."""
+
+
+def turn_in_place(view: WorldView, heading: float) -> float:
+    """Δθ (rad, wrapped) that turns the holder to ``heading``."""
+    from gsscli.geometry import wrap_scalar
+
+    return wrap_scalar(heading - float(view.own[view.holder, 2]))
+
+
+def as_array(x: Any) -> FloatArray:
+    return np.asarray(x, dtype=np.float64)
