@@ -57,7 +57,7 @@ class _ToDict:
     """Mixin giving a dataclass a ``to_dict()`` of plain JSON values."""
 
     def to_dict(self) -> dict[str, Any]:
-        return {k: _jsonable(v) for k, v in asdict(self).items()}  # type: ignore[call-overload]
+        return {k: _jsonable(v) for k, v in asdict(self).items()}  # type: ignore[call-overload]  # subclasses are dataclasses
 
 
 def wilson_interval(successes: float, n: int, confidence: float = 0.95) -> tuple[float, float]:
