@@ -18,7 +18,7 @@ References
 from __future__ import annotations
 
 import math
-from collections.abc import Sequence
+from collections.abc import Iterable, Sequence
 from dataclasses import asdict, dataclass
 from typing import Any
 
@@ -29,7 +29,8 @@ from scipy.sparse.csgraph import connected_components
 
 FloatArray = NDArray[np.float64]
 
-#: Below this many non-zero paired units the sign test is the primary test.
+#: Below this many units (matches or pairs) with a non-zero difference, the sign test
+#: rather than the Wilcoxon test gives a pairing's primary p-value.
 WILCOXON_MIN_UNITS = 10
 #: Elo points per unit of natural log-strength, :math:`400 / \ln 10`.
 ELO_PER_NAT = 400.0 / math.log(10.0)
@@ -57,7 +58,8 @@ class _ToDict:
     """Mixin giving a dataclass a ``to_dict()`` of plain JSON values."""
 
     def to_dict(self) -> dict[str, Any]:
-        return {k: _jsonable(v) for k, v in asdict(self).items()}  # type: ignore[call-overload]  # subclasses are dataclasses
+        # asdict() wants a dataclass instance; every subclass is one.
+        return {k: _jsonable(v) for k, v in asdict(self).items()}  # type: ignore[call-overload]
 
 
 def wilson_interval(successes: float, n: int, confidence: float = 0.95) -> tuple[float, float]:
@@ -396,7 +398,7 @@ def bradley_terry(
 
 
 @dataclass(frozen=True, eq=False)
-class CrossTable:
+class CrossTable(_ToDict):
     """Round-robin cross table; every matrix has shape ``(k, k)``, row vs column.
 
     ``wins[i, j]``, ``draws[i, j]`` and ``losses[i, j]`` count matches of team ``i``
@@ -421,38 +423,24 @@ class CrossTable:
         return self.wins + 0.5 * self.draws
 
     def to_dict(self) -> dict[str, Any]:
-        return {
-            "teams": list(self.teams),
-            "wins": self.wins.tolist(),
-            "draws": self.draws.tolist(),
-            "losses": self.losses.tolist(),
-            "goals": self.goals.tolist(),
-            "goal_diff": self.goal_diff.tolist(),
-        }
+        return {**super().to_dict(), "goal_diff": self.goal_diff.tolist()}
 
 
-def cross_table(teams: Sequence[str], results: Sequence[tuple[str, str, int, int]]) -> CrossTable:
+def cross_table(teams: Sequence[str], results: Iterable[tuple[str, str, int, int]]) -> CrossTable:
     """Build a :class:`CrossTable` from ``(team_a, team_b, goals_a, goals_b)`` results.
 
-    Each result is entered from both sides. An unknown team name raises ``KeyError``;
-    a team playing itself raises ``ValueError``.
+    An unknown team name raises ``KeyError``; a team playing itself ``ValueError``.
     """
     index = {t: i for i, t in enumerate(teams)}
+    rows = [(index[ta], index[tb], int(ga), int(gb)) for ta, tb, ga, gb in results]
+    a, b, ga, gb = np.array(rows, dtype=np.int64).reshape(-1, 4).T
+    if (a == b).any():
+        raise ValueError("a team cannot play itself in a cross table")
     k = len(teams)
-    wins = np.zeros((k, k), dtype=np.int64)
-    draws = np.zeros((k, k), dtype=np.int64)
-    goals = np.zeros((k, k), dtype=np.int64)
-    if results:
-        a = np.array([index[r[0]] for r in results])
-        b = np.array([index[r[1]] for r in results])
-        ga = np.array([r[2] for r in results], dtype=np.int64)
-        gb = np.array([r[3] for r in results], dtype=np.int64)
-        if (a == b).any():
-            raise ValueError("a team cannot play itself in a cross table")
-        np.add.at(goals, (a, b), ga)
-        np.add.at(goals, (b, a), gb)
-        np.add.at(wins, (a, b), ga > gb)
-        np.add.at(wins, (b, a), gb > ga)
-        np.add.at(draws, (a, b), ga == gb)
-        np.add.at(draws, (b, a), ga == gb)
+    wins, draws, goals = (np.zeros((k, k), dtype=np.int64) for _ in range(3))
+    # Every result enters from both sides; add.at accumulates repeated (i, j) pairs.
+    for (i, j), g_i, g_j in (((a, b), ga, gb), ((b, a), gb, ga)):
+        np.add.at(goals, (i, j), g_i)
+        np.add.at(wins, (i, j), g_i > g_j)
+        np.add.at(draws, (i, j), g_i == g_j)
     return CrossTable(tuple(teams), wins, draws, wins.T.copy(), goals)

@@ -199,9 +199,9 @@ def test_pair_ids_use_per_pair_means() -> None:
 
 
 def test_summary_deterministic_and_json() -> None:
-    kwargs = {"pair_ids": [0, 0, 1, 1]}
-    a = summarize_pairing([2, 1, 0, 3], [1, 1, 2, 0], rng=np.random.default_rng(7), **kwargs)
-    b = summarize_pairing([2, 1, 0, 3], [1, 1, 2, 0], rng=np.random.default_rng(7), **kwargs)
+    ids = [0, 0, 1, 1]
+    a = summarize_pairing([2, 1, 0, 3], [1, 1, 2, 0], pair_ids=ids, rng=np.random.default_rng(7))
+    b = summarize_pairing([2, 1, 0, 3], [1, 1, 2, 0], pair_ids=ids, rng=np.random.default_rng(7))
     assert a == b
     one = summarize_pairing([1], [0], rng=np.random.default_rng(7))
     d = one.to_dict()
@@ -273,3 +273,20 @@ def test_cross_table_shapes_and_bt_input() -> None:
         cross_table(teams, [("A", "Z", 1, 0)])
     with pytest.raises(ValueError):
         cross_table(teams, [("A", "A", 1, 0)])
+
+
+def test_bt_solves_score_equations() -> None:
+    # At the MLE each team's wins equal its expected wins: W_i = sum_j n_ij P(i beats j).
+    wins = np.array([[0, 5, 2, 7], [3, 0, 4, 1.5], [6, 2, 0, 3], [1, 4.5, 5, 0]])
+    bt = bradley_terry(["A", "B", "C", "D"], wins)
+    theta = np.array(bt.log_strength)
+    p = 1 / (1 + np.exp(theta[None, :] - theta[:, None]))
+    expected = ((wins + wins.T) * p).sum(axis=1)  # diagonal of wins is 0
+    np.testing.assert_allclose(expected, wins.sum(axis=1), rtol=1e-8)
+    assert not bt.regularized
+
+
+def test_cross_table_empty_results() -> None:
+    ct = cross_table(["A", "B"], iter([]))
+    assert ct.wins.shape == (2, 2)
+    assert not ct.wins.any()

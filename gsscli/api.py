@@ -1,0 +1,108 @@
+"""The Python API: load a situation, score it, decide it, get the map back as arrays.
+
+>>> from gsscli.api import load_situation, score, decide
+>>> sit = load_situation("configs/situations/open_goal.yaml")
+>>> score(sit)["gss"]                                          # doctest: +SKIP
+>>> dm = decide(sit); dm.action().kick, dm.score.shape         # doctest: +SKIP
+
+The dictionaries returned by :func:`score` and :func:`decision_dict` are the JSON
+output contract of ``spec/gss.md`` (plain floats, radians, field frame).
+"""
+
+from __future__ import annotations
+
+import math
+from typing import Any
+
+import numpy as np
+
+from gsscli.decision import BallControlAction, DecisionMap
+from gsscli.decision import decide as _decide
+from gsscli.loading import ConfigError
+from gsscli.scoring import GSSBreakdown, gss
+from gsscli.situation import Situation, load_situation
+
+__all__ = [
+    "breakdown",
+    "decide",
+    "decision_dict",
+    "load_situation",
+    "score",
+]
+
+_TERMS = (
+    "p_catch", "t_catch", "t_catch_opp", "t_free", "t_free_opp", "t_align", "t_align_opp",
+    "opening", "opening_opp", "own_after_own", "own_after_opp", "opp_after_opp",
+    "opp_after_own",
+)
+
+
+def breakdown(sit: Situation) -> GSSBreakdown:
+    """GSS terms for the situation's ball position (arrays of length 1)."""
+    return gss(sit.team.model, sit.ball[None, :], sit.own, sit.opponents)
+
+
+def score(sit: Situation) -> dict[str, Any]:
+    """GSS of the situation and its breakdown, as the JSON contract's dict."""
+    b = breakdown(sit)
+    out: dict[str, Any] = {
+        "gss": float(b.gss[0]),
+        "p_own": float(b.p_own[0]),
+        "p_opp": float(b.p_opp[0]),
+        "in_goal": int(b.in_goal[0]),
+    }
+    if b.in_goal[0] == 0:
+        for k in _TERMS:
+            out[k] = float(getattr(b, k)[0])
+        out["catcher"] = int(b.catcher[0])
+        out["catcher_opp"] = int(b.catcher_opp[0])
+    return out
+
+
+def decide(sit: Situation, rng: np.random.Generator | None = None) -> DecisionMap:
+    """The decision map for the situation's holder (ConfigError if it names none)."""
+    if sit.holder is None:
+        raise ConfigError(
+            f"{sit.path or sit.name}: holder: no robot holds the ball; add `holder: <index "
+            "into own>` to decide", path=sit.path,
+        )
+    t = sit.team
+    return _decide(
+        t.model, t.params, t.kick_arrays, sit.ball, sit.own, sit.opponents, sit.holder,
+        sit.held_s, rng=rng,
+    )
+
+
+def _num(v: float) -> float | None:
+    """JSON has no inf/NaN: non-finite numbers (an infinite dribble) become null."""
+    return float(v) if math.isfinite(v) else None
+
+
+def action_dict(a: BallControlAction) -> dict[str, Any]:
+    return {
+        "target": [a.target[0], a.target[1]],
+        "kick": a.kick or None,
+        "score": a.score,
+        "filtered": _num(a.filtered),
+        "ideal": a.ideal,
+        "dribble_time": _num(a.dribble_time),
+        "displacement": [a.displacement[0], a.displacement[1]],
+        "rotation": a.rotation,
+        "out_of_field": a.out_of_field,
+        "replaced": [a.replaced[0], a.replaced[1]],
+        "goal": a.goal,
+        "own_goal": a.own_goal,
+        "feasible": a.feasible,
+        "axis": a.axis,
+    }
+
+
+def decision_dict(dm: DecisionMap, top: int = 3) -> dict[str, Any]:
+    """The chosen BCA and ``top`` alternatives, as the JSON contract's dict."""
+    out = action_dict(dm.action())
+    out["gss_now"] = dm.gss_now
+    out["alternatives"] = [action_dict(a) for a in dm.alternatives(top)]
+    out["grid"] = {"radii": len(dm.radii), "headings": len(dm.headings),
+                   "r_max": float(dm.radii[-1]),
+                   "feasible_points": int(dm.feasible.sum())}
+    return out

@@ -1,0 +1,200 @@
+"""`gss score`, `gss decide`, `gss validate`: one situation at a time."""
+
+from __future__ import annotations
+
+import json
+import math
+from pathlib import Path
+from typing import Annotated, Any
+
+import typer
+
+from gsscli.cli.app import app, fail, guarded
+
+SituationArg = Annotated[
+    Path, typer.Argument(help="Situation YAML file (see configs/situations/).", show_default=False)
+]
+JsonOpt = Annotated[bool, typer.Option("--json", help="Print one JSON object (the spec's contract).")]
+
+
+def _console() -> Any:
+    from rich.console import Console
+
+    return Console()
+
+
+def _deg(rad: float) -> str:
+    return f"{math.degrees(rad):+.1f}°"
+
+
+@app.command(
+    epilog="Examples:\n\n  gss score configs/situations/open_goal.yaml\n\n"
+    "  gss score configs/situations/fig2a_out_of_field.yaml --json",
+)
+@guarded
+def score(
+    situation: SituationArg,
+    as_json: JsonOpt = False,
+    heatmap: Annotated[
+        Path | None,
+        typer.Option("--heatmap", help="Also draw GSS over the whole field to this PNG."),
+    ] = None,
+) -> None:
+    """Score a game situation: GSS = P(we score next) − P(they score next), with its terms."""
+    from gsscli import api
+
+    sit = api.load_situation(situation)
+    res = api.score(sit)
+    if heatmap is not None:
+        _heatmap(sit, heatmap)
+    if as_json:
+        typer.echo(json.dumps(res))
+        return
+    _render_score(sit, res)
+
+
+def _heatmap(sit: Any, out: Path) -> None:
+    try:
+        from gsscli.plotting import heatmap_figure, save
+    except ImportError as err:  # pragma: no cover - only before the heatmap exists
+        raise fail(f"--heatmap is not available: {err}") from None
+    save(heatmap_figure(sit), out)
+
+
+def _render_score(sit: Any, res: dict[str, Any]) -> None:
+    from rich.table import Table
+
+    con = _console()
+    con.print(f"[bold]{sit.name}[/bold]  ball at ({sit.ball[0]:.2f}, {sit.ball[1]:.2f}) m")
+    con.print(f"GSS = [bold]{res['gss']:+.4f}[/bold]   P(we score next) = {res['p_own']:.4f}   "
+              f"P(they score next) = {res['p_opp']:.4f}")
+    if res["in_goal"]:
+        con.print("The ball is in a goal (eq. 4): the segment is decided.")
+        return
+    t = Table(title="Breakdown (eqs. 6–16)", show_lines=False)
+    t.add_column("term")
+    t.add_column("own team", justify="right")
+    t.add_column("opponents", justify="right")
+    t.add_row("catcher (robot index)", str(res["catcher"]), str(res["catcher_opp"]))
+    t.add_row("time to the ball t_c (s), eq. 8", f"{res['t_catch']:.3f}",
+              f"{res['t_catch_opp']:.3f}")
+    t.add_row("catch probability, eq. 7", f"{res['p_catch']:.4f}", f"{1 - res['p_catch']:.4f}")
+    t.add_row("free time t_f (s), eq. 10", f"{res['t_free']:.3f}", f"{res['t_free_opp']:.3f}")
+    t.add_row("aligning time t_a (s), eq. 11", f"{res['t_align']:.3f}",
+              f"{res['t_align_opp']:.3f}")
+    t.add_row("goal opening angle seen from the ball", _deg(res["opening"]),
+              _deg(res["opening_opp"]))
+    t.add_row("P(score | own catch), eqs. 9–13", f"{res['own_after_own']:.4f}",
+              f"{res['opp_after_own']:.4f}")
+    t.add_row("P(score | rival catch), eqs. 15–16", f"{res['own_after_opp']:.4f}",
+              f"{res['opp_after_opp']:.4f}")
+    con.print(t)
+
+
+@app.command(
+    epilog="Examples:\n\n  gss decide configs/situations/fig2b_leading_pass.yaml\n\n"
+    "  gss decide configs/situations/fig2a_out_of_field.yaml --plot fig2a.png --top 5\n\n"
+    "  gss decide configs/situations/open_goal.yaml --json",
+)
+@guarded
+def decide(
+    situation: SituationArg,
+    as_json: JsonOpt = False,
+    plot: Annotated[
+        Path | None, typer.Option("--plot", help="Draw the field and decision map to this PNG.")
+    ] = None,
+    top: Annotated[int, typer.Option("--top", min=0, max=50,
+                                     help="How many alternatives to list.")] = 3,
+) -> None:
+    """Decide one ball control action for the robot holding the ball, and explain it."""
+    from gsscli import api
+
+    sit = api.load_situation(situation)
+    dm = api.decide(sit)
+    res = api.decision_dict(dm, top=top)
+    if plot is not None:
+        from gsscli.plotting import decision_figure, save
+
+        a = dm.action()
+        title = (f"{sit.name}: decision map of own robot {sit.holder} — "
+                 f"{a.kick} to ({a.target[0]:.2f}, {a.target[1]:.2f})")
+        save(decision_figure(dm, sit.team.field, sit.own, sit.opponents,
+                             sit.team.robot.radius_m, title, top=top), plot)
+    if as_json:
+        typer.echo(json.dumps(res))
+        return
+    _render_decision(sit, res, plot)
+
+
+def _what(a: dict[str, Any]) -> str:
+    if a["goal"]:
+        return "shot on goal"
+    if a["own_goal"]:
+        return "own goal"
+    if a["out_of_field"]:
+        r = a["replaced"]
+        return f"out of the field, replaced at ({r[0]:.2f}, {r[1]:.2f})"
+    return "ball stays in play"
+
+
+def _render_decision(sit: Any, res: dict[str, Any], plot: Path | None) -> None:
+    from rich.table import Table
+
+    con = _console()
+    con.print(f"[bold]{sit.name}[/bold]  robot {sit.holder} holds the ball at "
+              f"({sit.ball[0]:.2f}, {sit.ball[1]:.2f}) m, held {sit.held_s:.1f} s; "
+              f"GSS now {res['gss_now']:+.4f}")
+    dx, dy = res["displacement"]
+    td = res["dribble_time"]
+    con.print(
+        f"Choice: [bold]{res['kick']}[/bold] to ({res['target'][0]:.2f}, {res['target'][1]:.2f})"
+        f" — {_what(res)}\n"
+        f"  dribble Δx = ({dx:+.2f}, {dy:+.2f}) m, turn Δθ = {_deg(res['rotation'])}, "
+        f"dribbling time t_d = {'∞' if td is None else f'{td:.2f} s'}\n"
+        f"  ideal π = {res['ideal']:+.4f}, filtered π̃ = {res['filtered']:+.4f}, "
+        f"final π̂ = π̃ − ν₂·t_d = [bold]{res['score']:+.4f}[/bold]"
+    )
+    if res["alternatives"]:
+        t = Table(title="Next best alternatives (at least 0.25 m apart)")
+        for col in ("#", "kick", "target (m)", "outcome", "t_d (s)", "π", "π̃", "π̂"):
+            t.add_column(col, justify="right" if col not in ("kick", "outcome") else "left")
+        for i, a in enumerate(res["alternatives"], 1):
+            t.add_row(str(i), a["kick"] or "—", f"({a['target'][0]:.2f}, {a['target'][1]:.2f})",
+                      _what(a), "∞" if a["dribble_time"] is None else f"{a['dribble_time']:.2f}",
+                      f"{a['ideal']:+.3f}",
+                      "—" if a["filtered"] is None else f"{a['filtered']:+.3f}",
+                      f"{a['score']:+.3f}")
+        con.print(t)
+    g = res["grid"]
+    con.print(f"[dim]decision map: {g['radii']} × {g['headings']} points out to "
+              f"{g['r_max']:.2f} m, {g['feasible_points']} feasible[/dim]")
+    if plot is not None:
+        con.print(f"picture: {plot}")
+
+
+@app.command(
+    epilog="Examples:\n\n  gss validate kick_tables/aibo_ers7.yaml configs/*.yaml\n\n"
+    "  gss validate my_situation.yaml --kind situation",
+)
+def validate(
+    files: Annotated[list[Path], typer.Argument(help="Config files to check.",
+                                                show_default=False)],
+    kind: Annotated[str | None, typer.Option(
+        "--kind", help="Kind of config (default: detected from the keys).")] = None,
+) -> None:
+    """Check config files of any kind; print OK or exactly what is wrong (exit 2 if any fail)."""
+    from gsscli.kinds import validate_file
+    from gsscli.loading import ConfigError
+
+    bad = 0
+    for f in files:
+        try:
+            k = validate_file(f, kind)
+        except ConfigError as err:
+            bad += 1
+            for ln in err.lines:
+                typer.echo(f"error: {ln}", err=True)
+            continue
+        typer.echo(f"OK  {f}  ({k.name})")
+    if bad:
+        raise typer.Exit(2)

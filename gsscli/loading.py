@@ -1,0 +1,441 @@
+"""Turn user files into Python data, with errors a user can act on.
+
+Everything a user can get wrong in a YAML file (a missing file, malformed YAML, a
+key typo, a wrong value) becomes a :class:`ConfigError` whose lines read
+``file:line:col: field.path: message``. YAML goes through a guarded SafeLoader:
+plain data only, one document, bounded nesting and alias expansion, so a hostile
+or broken file fails fast. No typer, rich or matplotlib here; the CLI prints.
+"""
+
+from __future__ import annotations
+
+import difflib
+import reprlib
+import stat
+from collections.abc import Iterator, Sequence
+from contextlib import contextmanager
+from pathlib import Path
+from typing import TYPE_CHECKING, Any, TypeAlias, TypeVar, get_args
+
+import yaml
+from pydantic import BaseModel, ValidationError
+from yaml.composer import Composer
+from yaml.events import StreamEndEvent
+from yaml.nodes import MappingNode, Node, ScalarNode, SequenceNode
+
+__all__ = ["ConfigError", "NodeIndex", "load_model", "load_yaml", "validate_model"]
+
+M = TypeVar("M", bound=BaseModel)
+FieldPath: TypeAlias = tuple[str | int, ...]
+Position: TypeAlias = tuple[int, int]
+
+MAX_DEPTH = 64  # nesting of lists/mappings; far above any real config
+MAX_ALIAS_NODES = 100_000  # values aliases may expand to, in total ("billion laughs")
+MAX_SHOWN_ERRORS = 5
+
+_TAG = "tag:yaml.org,2002:"
+# Plain scalars only: !!binary, !!set, !!omap and every !!python/* tag are refused.
+_SCALAR_TAGS = frozenset(_TAG + t for t in ("null", "bool", "int", "float", "str", "timestamp"))
+_repr = reprlib.Repr()  # bounded, so a huge input cannot make a huge message
+_repr.maxstring = _repr.maxother = 60
+_repr.maxlist = _repr.maxdict = 5
+
+
+class ConfigError(Exception):
+    """A problem in a user's file: complete human-readable ``lines`` and the ``path``."""
+
+    def __init__(self, lines: str | Sequence[str], path: str | Path | None = None) -> None:
+        self.lines: list[str] = [lines] if isinstance(lines, str) else list(lines)
+        self.path: str | None = None if path is None else str(path)
+        super().__init__("\n".join(self.lines))
+
+    def __reduce__(self) -> tuple[type[ConfigError], tuple[list[str], str | None]]:
+        # Tournament workers send errors across processes; keep lines and path.
+        return (type(self), (self.lines, self.path))
+
+
+class NodeIndex:
+    """Where values (and the keys naming them) start in a YAML file, 1-based (line, col).
+
+    A path is a tuple of mapping keys (str) and list indices (int); ``()`` is the
+    whole document.
+    """
+
+    __slots__ = ("_keys", "_values")
+
+    def __init__(self, values: dict[FieldPath, Position] | None = None,
+                 keys: dict[FieldPath, Position] | None = None) -> None:
+        self._values = values or {}
+        self._keys = keys or {}
+
+    def locate(self, path: Sequence[str | int]) -> Position | None:
+        """Return where the value at ``path`` starts, or None."""
+        return self._values.get(tuple(path))
+
+    def locate_key(self, path: Sequence[str | int]) -> Position | None:
+        """Return where the mapping key that is the last item of ``path`` starts, or None."""
+        return self._keys.get(tuple(path))
+
+    def nearest(self, path: Sequence[str | int]) -> Position | None:
+        """Return where the value at the deepest indexed prefix of ``path`` starts."""
+        path = tuple(path)
+        for end in range(len(path), -1, -1):
+            if (pos := self._values.get(path[:end])) is not None:
+                return pos
+        return None
+
+    def __len__(self) -> int:
+        return len(self._values)
+
+
+def _pos(mark: Any) -> Position:
+    return (mark.line + 1, mark.column + 1)
+
+
+def _tag_name(tag: str) -> str:
+    return "!!" + tag.removeprefix(_TAG) if tag.startswith(_TAG) else tag
+
+
+if TYPE_CHECKING or not getattr(yaml, "__with_libyaml__", False):
+    _Base = yaml.SafeLoader
+else:
+    class _Base(Composer, yaml.CSafeLoader):
+        """libyaml's parser under PyYAML's Python composer: about 4x faster than
+        the pure-Python SafeLoader, and the composer stays overridable."""
+
+        def __init__(self, stream: str) -> None:
+            yaml.CSafeLoader.__init__(self, stream)
+            Composer.__init__(self)
+
+
+class _GuardedLoader(_Base):
+    """A SafeLoader composing one document under limits, then building plain data
+    and a :class:`NodeIndex` from the node graph."""
+
+    def __init__(self, text: str, name: str) -> None:
+        super().__init__(text)
+        self._name, self._depth, self._expanded = name, 0, 0
+        self._values: dict[FieldPath, Position] = {}
+        self._keys: dict[FieldPath, Position] = {}
+        self._seen: set[int] = set()  # nodes built once; meeting one again is an alias
+        self._active: set[int] = set()  # collections being built, to catch cycles
+        self._merging: set[int] = set()
+        self._pairs_of: dict[int, dict[str, tuple[Node, Node]]] = {}
+
+    def _fail(self, mark: Any, message: str) -> ConfigError:
+        line, col = _pos(mark)
+        return ConfigError(f"{self._name}:{line}:{col}: {message}", path=self._name)
+
+    def compose_single(self) -> Node | None:
+        """Compose the only document, or return None for an empty stream."""
+        self.get_event()  # stream start
+        if self.check_event(StreamEndEvent):
+            return None
+        node = self.compose_document()
+        if not self.check_event(StreamEndEvent):
+            raise self._fail(self.peek_event().start_mark,
+                             "a second YAML document starts here; put everything in one")
+        return node
+
+    @contextmanager
+    def _level(self) -> Iterator[None]:
+        # The composer recurses once per level: stop long before Python would.
+        # Guarding the collection composers, not compose_node, spares scalars.
+        if self._depth >= MAX_DEPTH:
+            raise self._fail(self.peek_event().start_mark, f"nested deeper than {MAX_DEPTH} levels")
+        self._depth += 1
+        try:
+            yield
+        finally:
+            self._depth -= 1
+
+    def compose_sequence_node(self, anchor: Any) -> SequenceNode:
+        with self._level():
+            return super().compose_sequence_node(anchor)
+
+    def compose_mapping_node(self, anchor: Any) -> MappingNode:
+        with self._level():
+            return super().compose_mapping_node(anchor)
+
+    def build(self, root: Node) -> tuple[Any, NodeIndex]:
+        """Construct plain data from ``root`` and index where each value starts."""
+        return self._build(root, (), False), NodeIndex(self._values, self._keys)
+
+    def _build(self, node: Node, path: FieldPath, via_alias: bool) -> Any:
+        # Aliased values are copied, so the result is a tree callers may mutate;
+        # every copied value counts against the expansion budget.
+        via_alias = via_alias or id(node) in self._seen
+        self._seen.add(id(node))
+        if via_alias:
+            self._expanded += 1
+            if self._expanded > MAX_ALIAS_NODES:
+                raise self._fail(node.start_mark, "aliases expand to more than "
+                                 f"{MAX_ALIAS_NODES} values; refusing an alias bomb")
+        self._values[path] = _pos(node.start_mark)
+        if isinstance(node, ScalarNode):
+            return self._scalar(node)
+        if id(node) in self._active:
+            raise self._fail(node.start_mark, "an alias refers to a value that contains it")
+        if node.tag != _TAG + ("seq" if isinstance(node, SequenceNode) else "map"):
+            raise self._unsupported(node)
+        self._active.add(id(node))
+        try:
+            if isinstance(node, SequenceNode):
+                return [self._build(item, (*path, i), via_alias)
+                        for i, item in enumerate(node.value)]
+            out: dict[str, Any] = {}
+            for key, (key_node, value_node) in self._pairs(node).items():
+                self._keys[(*path, key)] = _pos(key_node.start_mark)
+                out[key] = self._build(value_node, (*path, key), via_alias)
+            return out
+        finally:
+            self._active.discard(id(node))
+
+    def _pairs(self, node: Node) -> dict[str, tuple[Node, Node]]:
+        """Return a mapping's (key node, value node) by key, ``<<`` merges applied."""
+        if (cached := self._pairs_of.get(id(node))) is not None:
+            return cached  # a merge source reused many times is resolved once
+        if not isinstance(node, MappingNode) or node.tag != _TAG + "map":
+            raise self._fail(node.start_mark, "'<<' must merge a mapping or a list of mappings")
+        if id(node) in self._merging:
+            raise self._fail(node.start_mark, "a '<<' merge refers to itself")
+        explicit: dict[str, tuple[Node, Node]] = {}
+        merged: dict[str, tuple[Node, Node]] = {}
+        self._merging.add(id(node))
+        for key_node, value_node in node.value:
+            if key_node.tag == _TAG + "merge":
+                sources = value_node.value if isinstance(value_node, SequenceNode) else [value_node]
+                for source in sources:
+                    for key, pair in self._pairs(source).items():
+                        merged.setdefault(key, pair)  # earlier sources win, as in YAML 1.1
+                continue
+            key = self._key(key_node)
+            if key in explicit:
+                first = explicit[key][0].start_mark.line + 1
+                raise self._fail(key_node.start_mark,
+                                 f"duplicate key '{key}' (first defined at line {first})")
+            explicit[key] = (key_node, value_node)
+        self._merging.discard(id(node))
+        pairs = {k: v for k, v in merged.items() if k not in explicit} | explicit
+        self._pairs_of[id(node)] = pairs
+        return pairs
+
+    def _key(self, node: Node) -> str:
+        if not isinstance(node, ScalarNode):
+            raise self._fail(node.start_mark, "mapping keys must be plain strings")
+        key = self._scalar(node)
+        if not isinstance(key, str):  # YAML 1.1 reads `yes`, `on`, `1`, `~` as non-strings
+            raise self._fail(node.start_mark, f"key {node.value!r} is read as "
+                             f"{type(key).__name__}, not a string; put it in quotes")
+        return key
+
+    def _scalar(self, node: ScalarNode) -> Any:
+        if node.tag not in _SCALAR_TAGS:
+            raise self._unsupported(node)
+        try:
+            return self.yaml_constructors[node.tag](self, node)
+        except (ValueError, yaml.YAMLError):  # e.g. `!!int abc`, `2024-13-45`
+            raise self._fail(node.start_mark,
+                             f"cannot read {node.value!r} as {_tag_name(node.tag)}") from None
+
+    def _unsupported(self, node: Node) -> ConfigError:
+        return self._fail(node.start_mark, f"unsupported YAML tag '{_tag_name(node.tag)}' "
+                          "(only plain mappings, lists and scalars are allowed)")
+
+
+def _read_text(path: Path, name: str, max_bytes: int) -> str:
+    """Read ``path`` as UTF-8 text, refusing anything but a small text file."""
+    def fail(message: str) -> ConfigError:
+        return ConfigError(f"{name}: {message}", path=name)
+
+    try:
+        info = path.stat()
+        if stat.S_ISDIR(info.st_mode):
+            raise fail("is a directory, not a file")
+        if info.st_size > max_bytes:
+            raise fail(f"file is too large ({info.st_size} bytes; the limit is {max_bytes})")
+        with path.open("rb") as fh:
+            raw = fh.read(max_bytes + 1)  # bounded even for /dev/zero or a growing file
+    except (FileNotFoundError, NotADirectoryError):
+        raise fail("no such file") from None
+    except IsADirectoryError:
+        raise fail("is a directory, not a file") from None
+    except PermissionError:
+        raise fail("cannot read file (permission denied)") from None
+    except OSError as exc:
+        raise fail(f"cannot read file ({exc.strerror or exc})") from None
+    if len(raw) > max_bytes:
+        raise fail(f"file is too large (more than {max_bytes} bytes)")
+    if b"\0" in raw:
+        raise fail("not a text YAML file (it contains NUL bytes)")
+    try:
+        return raw.decode("utf-8-sig")  # a BOM from a Windows editor is harmless
+    except UnicodeDecodeError as exc:
+        raise fail(f"not a text YAML file (invalid UTF-8 at byte {exc.start})") from None
+
+
+def _yaml_error_line(name: str, text: str, exc: yaml.YAMLError) -> str:
+    if isinstance(exc, yaml.MarkedYAMLError):
+        mark = exc.problem_mark or exc.context_mark
+        where = f"{name}:{mark.line + 1}:{mark.column + 1}" if mark is not None else name
+        line = f"{where}: malformed YAML: {exc.problem or exc.context}"
+        if exc.problem and exc.context:
+            started = f" at line {exc.context_mark.line + 1}" if exc.context_mark else ""
+            line += f" ({exc.context}{started})"
+        return line
+    if isinstance(exc, yaml.reader.ReaderError):
+        # The C and Python readers count positions differently; find the character.
+        char = chr(exc.character) if isinstance(exc.character, int) else str(exc.character)
+        at = max(text.find(char), 0)
+        line_no, col = text.count("\n", 0, at) + 1, at - text.rfind("\n", 0, at)
+        return f"{name}:{line_no}:{col}: not a text YAML file ({exc.reason}: {char!r})"
+    return f"{name}: malformed YAML: {exc}"
+
+
+def load_yaml(path: str | Path, *, max_bytes: int = 2_000_000) -> tuple[Any, NodeIndex]:
+    """Read one YAML document as plain data, with the position of every value.
+
+    Parameters
+    ----------
+    path
+        The file to read; named as given in error messages.
+    max_bytes
+        Larger files are refused before parsing.
+
+    Returns
+    -------
+    data : Any
+        Dicts with string keys, lists and scalars (aliases copied, so a tree).
+    index : NodeIndex
+        Field path to 1-based (line, column) where each value starts.
+
+    Raises
+    ------
+    ConfigError
+        For anything wrong with the file, naming it and the line where possible.
+    """
+    name = str(path)
+    text = _read_text(Path(path), name, max_bytes)
+    loader = None
+    try:
+        loader = _GuardedLoader(text, name)  # the pure-Python reader checks text here
+        root = loader.compose_single()
+        if root is None or (root.tag == _TAG + "null" and root.value == ""):
+            raise ConfigError(f"{name}: file is empty (expected a mapping of keys)", path=name)
+        return loader.build(root)
+    except yaml.YAMLError as exc:
+        raise ConfigError(_yaml_error_line(name, text, exc), path=name) from None
+    finally:
+        if loader is not None:
+            loader.dispose()
+
+
+def _kind(value: Any) -> str:
+    kinds = {dict: "a mapping", list: "a list", str: "a string", bool: "true/false",
+             int: "a number", float: "a number", type(None): "null"}
+    return kinds.get(type(value), f"a {type(value).__name__}")
+
+
+def _submodels(annotation: Any) -> list[type[BaseModel]]:
+    """The pydantic models an annotation can hold (through Optional, list, dict, ...)."""
+    if isinstance(annotation, type) and issubclass(annotation, BaseModel):
+        return [annotation]
+    return [m for arg in get_args(annotation) for m in _submodels(arg)]
+
+
+def _keys_at(model: type[BaseModel], loc: Sequence[str | int]) -> list[str]:
+    """Best effort: the keys accepted at ``loc`` (a pydantic error loc) below ``model``."""
+    models = [model]
+    for item in loc:
+        if isinstance(item, int):
+            continue  # a list index: `models` already holds the element type
+        inner = [sub for m in models for name, field in m.model_fields.items()
+                 if item in (name, field.alias) for sub in _submodels(field.annotation)]
+        # Not a field: a dict key, a union tag or a validator name; a model name
+        # (pydantic's tag for a plain union) narrows the candidates.
+        models = inner or [m for m in models if m.__name__ == item] or models
+    return sorted({field.alias or name for m in models for name, field in m.model_fields.items()})
+
+
+def _walk(data: Any, loc: Sequence[str | int], err_type: str) -> tuple[FieldPath, FieldPath]:
+    """Split a pydantic loc into the path shown to the user and the path in ``data``."""
+    shown: list[str | int] = []
+    found: list[str | int] = []
+    current = data
+    for i, item in enumerate(loc):
+        if isinstance(current, dict) and isinstance(item, str) and item in current:
+            current = current[item]
+        elif isinstance(current, list) and isinstance(item, int) and 0 <= item < len(current):
+            current = current[item]
+        else:  # union tags and model names are not in the file, but a missing key is the news
+            if i == len(loc) - 1 and err_type == "missing":
+                shown.append(item)
+            continue
+        shown.append(item)
+        found.append(item)
+    return tuple(shown), tuple(found)
+
+
+def _error_line(model: type[BaseModel], err: Any, data: Any, name: str | None,
+                index: NodeIndex | None) -> tuple[Position | None, str]:
+    loc, err_type, message = tuple(err["loc"]), err["type"], err["msg"]
+    shown, found = _walk(data, loc, err_type)
+    pos = None
+    if index is not None:
+        pos = (index.locate_key(found) if err_type == "extra_forbidden" else None) \
+            or index.nearest(found)
+    if err_type == "extra_forbidden":
+        allowed = _keys_at(model, loc[:-1])
+        close = difflib.get_close_matches(str(loc[-1]), allowed, n=1)
+        message = (f"unknown key, did you mean '{close[0]}'?" if close
+                   else "unknown key" + (f"; allowed: {', '.join(allowed)}" if allowed else ""))
+    elif err_type in ("value_error", "assertion_error"):
+        message = message.split(", ", 1)[-1]  # drop pydantic's "Value error, " prefix
+    if err_type not in ("missing", "extra_forbidden"):
+        got = _repr.repr(err.get("input"))
+        message += f" (got {got if len(got) <= 60 else got[:57] + '...'})"
+    field = "".join(f"[{p}]" if isinstance(p, int) else f".{p}" for p in shown).lstrip(".")
+    where = ":".join([*([name] if name else []), *(map(str, pos) if pos else [])])
+    return pos, "".join([f"{where}: " if where else "", f"{field}: " if field else "", message])
+
+
+def validate_model(model: type[M], data: Any, *, path: str | Path | None,
+                   index: NodeIndex | None, context: dict[str, Any] | None = None) -> M:
+    """Validate ``data`` as ``model``, reporting failures as ``file:line:col: field: ...``.
+
+    ``path`` and ``index`` (from :func:`load_yaml`) serve only the messages;
+    ``context`` is passed to pydantic validators.
+
+    Raises
+    ------
+    ConfigError
+        One line per error in file order, at most five, then a count of the rest.
+    """
+    try:
+        return model.model_validate(data, context=context)
+    except ValidationError as exc:
+        name = None if path is None else str(path)
+        errors = exc.errors(include_url=False)
+        located = [_error_line(model, err, data, name, index) for err in errors]
+        # Users read files top-down; pydantic reports in field order. Stable sort.
+        located.sort(key=lambda item: item[0] or (1 << 62, 0))
+        lines = [line for _, line in located[:MAX_SHOWN_ERRORS]]
+        if (extra := len(errors) - MAX_SHOWN_ERRORS) > 0:
+            lines.append(f"... and {extra} more error{'s' if extra > 1 else ''}")
+        raise ConfigError(lines, path=name) from exc
+
+
+def load_model(model: type[M], path: str | Path, *, context: dict[str, Any] | None = None) -> M:
+    """Load a YAML file whose top level is a mapping and validate it as ``model``.
+
+    Raises
+    ------
+    ConfigError
+        For any problem with the file or its contents.
+    """
+    data, index = load_yaml(path)
+    if not isinstance(data, dict):
+        line, col = index.locate(()) or (1, 1)
+        raise ConfigError(f"{path}:{line}:{col}: expected a mapping of keys at the top "
+                          f"level, got {_kind(data)}", path=path)
+    return validate_model(model, data, path=path, index=index, context=context)

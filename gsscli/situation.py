@@ -1,0 +1,201 @@
+"""Situation files: one game situation to score or decide (``spec/gss.md``, "Situation files").
+
+A situation names the ball, the own robots (attacking +x), the opponents, which own
+robot holds the ball and for how long, and optionally the configs to use — each
+either a path (relative to the situation file) or an inline mapping. Anything not
+given comes from the shipped defaults, which are the paper's values.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+from pathlib import Path
+from typing import Annotated, Any, TypeVar
+
+import numpy as np
+from pydantic import BaseModel, Discriminator, Field, Tag
+
+from gsscli.config import (
+    FieldConfig,
+    KickTable,
+    ModelParams,
+    RefereeConfig,
+    RobotConfig,
+    Strict,
+    default_kick_table,
+)
+from gsscli.geometry import FloatArray
+from gsscli.loading import ConfigError, NodeIndex, load_model, load_yaml, validate_model
+from gsscli.strategies.base import TeamContext
+
+M = TypeVar("M", bound=BaseModel)
+
+# At most this many robots a team: the league plays 4, the simulator may try more.
+MAX_ROBOTS = 11
+
+
+def _ref_kind(v: Any) -> str:
+    return "path" if isinstance(v, str) else "inline"
+
+
+def Ref(model: type[M]) -> Any:  # noqa: N802 — reads like a type in the models below
+    """A config given as a path (str, relative to the file) or inline as ``model``.
+
+    The callable discriminator makes pydantic report only the errors of the form the
+    user chose, not of both.
+    """
+    return Annotated[
+        Annotated[str, Tag("path")] | Annotated[model, Tag("inline")],  # type: ignore[valid-type]
+        Discriminator(_ref_kind),
+    ]
+
+
+class Ball(Strict):
+    x: float
+    y: float
+
+
+class Pose(Strict):
+    x: float
+    y: float
+    theta_deg: float = 0.0
+
+
+class SituationFile(Strict):
+    """The YAML schema of a situation file."""
+
+    name: str | None = None
+    description: str | None = None
+    ball: Ball
+    own: Annotated[list[Pose], Field(min_length=1, max_length=MAX_ROBOTS)]
+    opponents: Annotated[list[Pose], Field(min_length=1, max_length=MAX_ROBOTS)]
+    holder: Annotated[int, Field(ge=0)] | None = None
+    held_s: Annotated[float, Field(ge=0)] = 0.0
+    field: Ref(FieldConfig) | None = None  # type: ignore[valid-type]
+    referee: Ref(RefereeConfig) | None = None  # type: ignore[valid-type]
+    robot: Ref(RobotConfig) | None = None  # type: ignore[valid-type]
+    model: Ref(ModelParams) | None = None  # type: ignore[valid-type]
+    kicks: Ref(KickTable) | None = None  # type: ignore[valid-type]
+    kicks_opp: Ref(KickTable) | None = None  # type: ignore[valid-type]
+
+
+@dataclass(frozen=True)
+class Situation:
+    """A resolved situation: arrays in the own frame (m, rad) and the team's configs.
+
+    ball : (2,); own : (n, 3); opponents : (m, 3); holder : index or None.
+    """
+
+    ball: FloatArray
+    own: FloatArray
+    opponents: FloatArray
+    holder: int | None
+    held_s: float
+    team: TeamContext
+    name: str
+    description: str | None = None
+    path: str | None = None
+
+    def with_ball(self, x: float, y: float) -> Situation:
+        from dataclasses import replace
+
+        return replace(self, ball=np.array([x, y], dtype=np.float64))
+
+
+def _poses(items: list[Pose]) -> FloatArray:
+    return np.array([[p.x, p.y, math.radians(p.theta_deg)] for p in items], dtype=np.float64)
+
+
+def _resolve(value: Any, model: type[M], base: Path, default: M) -> M:
+    if value is None:
+        return default
+    if isinstance(value, str):
+        return load_model(model, base / value)
+    assert isinstance(value, model)
+    return value
+
+
+def _where(path: str | None, index: NodeIndex | None, loc: tuple[str | int, ...]) -> str:
+    pos = index.nearest(loc) if index is not None else None
+    parts = [p for p in (path, *(map(str, pos) if pos else ())) if p]
+    return ":".join(parts)
+
+
+def _check_placement(
+    raw: SituationFile, fld: FieldConfig, robot: RobotConfig, params: ModelParams,
+    path: str | None, index: NodeIndex | None,
+) -> None:
+    """Cross-file rules: everything on the carpet, a real holder, a sane hold time."""
+    errors: list[str] = []
+    hx = fld.half_length + fld.border_end_m
+    hy = fld.half_width + fld.border_side_m
+    allowed = f"allowed: |x| ≤ {hx:g} m, |y| ≤ {hy:g} m (field plus carpet border)"
+
+    def check(loc: tuple[str | int, ...], x: float, y: float, what: str) -> None:
+        if not (abs(x) <= hx and abs(y) <= hy):
+            errors.append(
+                f"{_where(path, index, loc)}: {'.'.join(map(str, loc)).replace('.[', '[')}: "
+                f"{what} at ({x:g}, {y:g}) is off the carpet; {allowed}"
+            )
+
+    check(("ball",), raw.ball.x, raw.ball.y, "the ball")
+    for team in ("own", "opponents"):
+        for i, p in enumerate(getattr(raw, team)):
+            check((team, i), p.x, p.y, "robot")
+    if raw.holder is not None and raw.holder >= len(raw.own):
+        errors.append(
+            f"{_where(path, index, ('holder',))}: holder: index {raw.holder} does not exist; "
+            f"allowed: 0 to {len(raw.own) - 1} (an index into `own`)"
+        )
+    if raw.held_s > params.hold_time_s:
+        errors.append(
+            f"{_where(path, index, ('held_s',))}: held_s: {raw.held_s:g} s exceeds the holding "
+            f"limit T_hold = {params.hold_time_s:g} s"
+        )
+    if errors:
+        raise ConfigError(errors, path=path)
+
+
+def situation_from_data(
+    data: Any, *, path: str | Path | None = None, index: NodeIndex | None = None,
+    base_dir: Path | None = None,
+) -> Situation:
+    """Validate plain data as a situation and resolve its config references."""
+    if not isinstance(data, dict):
+        raise ConfigError(
+            f"{path or '<situation>'}: expected a mapping of keys at the top level, "
+            f"got {type(data).__name__}", path=None if path is None else str(path)
+        )
+    raw = validate_model(SituationFile, data, path=path, index=index)
+    base = base_dir if base_dir is not None else (Path(path).parent if path else Path("."))
+    fld = _resolve(raw.field, FieldConfig, base, FieldConfig())
+    referee = _resolve(raw.referee, RefereeConfig, base, RefereeConfig())
+    robot = _resolve(raw.robot, RobotConfig, base, RobotConfig())
+    params = _resolve(raw.model, ModelParams, base, ModelParams())
+    kicks = _resolve(raw.kicks, KickTable, base, default_kick_table())
+    kicks_opp = _resolve(raw.kicks_opp, KickTable, base, kicks)
+    spath = None if path is None else str(path)
+    _check_placement(raw, fld, robot, params, spath, index)
+    team = TeamContext(
+        field=fld, referee=referee, robot=robot, params=params, kicks=kicks,
+        kicks_opp=kicks_opp,
+    )
+    name = raw.name or (Path(path).stem if path else "situation")
+    return Situation(
+        ball=np.array([raw.ball.x, raw.ball.y], dtype=np.float64),
+        own=_poses(raw.own),
+        opponents=_poses(raw.opponents),
+        holder=raw.holder,
+        held_s=raw.held_s,
+        team=team,
+        name=name,
+        description=raw.description,
+        path=spath,
+    )
+
+
+def load_situation(path: str | Path) -> Situation:
+    """Load and resolve a situation file (ConfigError on any user error)."""
+    data, index = load_yaml(path)
+    return situation_from_data(data, path=str(path), index=index)
