@@ -23,9 +23,13 @@ import numpy as np
 from numpy.typing import NDArray
 
 from gsscli.config import KickTable, ModelParams
-from gsscli.geometry import FloatArray, wrap
+from gsscli.geometry import FloatArray, norm2, wrap
 from gsscli.rules import GOAL_AGAINST, GOAL_FOR, OUT, ball_path
 from gsscli.scoring import ModelContext, gss
+
+
+# Detour axes tried per array operation in the obstacle-avoiding search.
+_AXIS_CHUNK = 12
 
 
 @dataclass(frozen=True)
@@ -182,24 +186,38 @@ def ideal_scores(
     return val, path.code, path.final
 
 
-def _block_half_widths(rho: FloatArray, mu: FloatArray, radius: float) -> FloatArray:
-    """Half-width of the cone of axis directions blocked by one opponent.
+def _block_cosines(rho: FloatArray, mu: FloatArray, radius: float) -> FloatArray:
+    """Cosine of the half-width of the cone of axis directions blocked by one opponent.
 
     A kick path is the segment of length μ from the target p back to the kick spot,
     in direction α + π. An opponent at distance ρ from p, at angle β, lies within
-    ``radius`` of that segment iff |wrap(α + π − β)| < w with
-    w = asin(R/ρ) when the segment reaches the tangent point (μ ≥ √(ρ² − R²)),
-    else w = acos((ρ² + μ² − R²) / (2ρμ)) (the spot's own disc), none if that
-    exceeds 1. An opponent within R of p blocks every axis (w = 4 > π).
+    R = ``radius`` of that segment iff |wrap(α + π − β)| < w, where
+    w = asin(R/ρ) when the segment reaches the tangent point (μ ≥ √(ρ² − R²)), else
+    w = acos((ρ² + μ² − R²) / (2ρμ)) (only the spot's end can touch the disc), and no
+    direction at all when that cosine is ≥ 1. Returned as cos w, because the test
+    |wrap(d)| < w is cos d > cos w and needs no angle wrapping: cos(asin(R/ρ)) =
+    √(ρ² − R²)/ρ. An opponent within R of p blocks every axis (−2); one that blocks
+    none gets 2.
+
+    Parameters
+    ----------
+    rho : (O, P) distances from the opponents to the points; mu : (K,) kick distances.
+
+    Returns
+    -------
+    (K, O, P) cosines (points innermost: numpy is slow on short inner axes).
     """
     r2 = radius * radius
     with np.errstate(invalid="ignore", divide="ignore"):
-        tangent = np.sqrt(np.maximum(rho * rho - r2, 0.0))
-        w_tan = np.arcsin(np.clip(radius / rho, 0.0, 1.0))
-        c = (rho * rho + mu * mu - r2) / (2.0 * rho * mu)
-        w_end = np.where(c < 1.0, np.arccos(np.clip(c, -1.0, 1.0)), -1.0)
-    w = np.where(mu >= tangent, w_tan, w_end)
-    return np.where(rho <= radius, 4.0, w)
+        inv = 1.0 / rho
+        tangent = np.sqrt(np.maximum(rho * rho - r2, 0.0))  # (O, P)
+        c_tan = tangent * inv
+        half_a = 0.5 * (rho * rho - r2) * inv  # c_end = half_a / μ + μ / (2ρ)
+        half_b = 0.5 * inv
+        m = mu[:, None, None]
+        c_end = half_a / m + m * half_b  # (K, O, P)
+    c = np.where(m >= tangent, c_tan, np.minimum(c_end, 2.0))
+    return np.where(rho <= radius, -2.0, c)
 
 
 def kick_per_point(
@@ -213,55 +231,100 @@ def kick_per_point(
 ) -> tuple[NDArray[np.intp], FloatArray, FloatArray, FloatArray, FloatArray]:
     """Eqs. 19–20 for (P, 2) points: the kick of least dribbling time and its axis.
 
+    On the straight axis b0 → p the robot walks |d_m − μ_r,l| and turns
+    wrap(angle(p − b0) − μ_θ,l − θ0); when an opponent blocks that path, the nearest
+    free axis through p (±δ, ±2δ, …) is used instead, walking to the spot μ_r,l
+    before p on it; no free axis: t_d = ∞.
+
     Returns
     -------
     kick : (P,) index of l(p) (−1 if no kick has a free axis)
     t_d : (P,) dribbling time (inf if none)
     axis : (P,) kick axis angle (rad); spot : (P, 2) kick spot; rotation : (P,) Δθ.
     """
-    n_p, n_k = len(points), len(kicks.names)
-    base = np.arctan2(points[:, 1] - b0[1], points[:, 0] - b0[0])  # (P,)
-    axis = np.broadcast_to(base[:, None], (n_p, n_k)).copy()  # (P, K)
-    available = np.ones((n_p, n_k), dtype=bool)
+    n_p = len(points)
+    rel = points - b0
+    base = np.arctan2(rel[:, 1], rel[:, 0])  # (P,)
+    d_m = norm2(rel[:, 0], rel[:, 1])
+    # Straight axis for every point and kick (eq. 20).
+    walk = np.abs(d_m[:, None] - kicks.mu_r[None, :])  # (P, K)
+    rot = wrap(base[:, None] - kicks.mu_theta[None, :] - theta0)
+    t_d = walk / ctx.v + np.abs(rot) / ctx.omega
+    axis = np.broadcast_to(base[:, None], t_d.shape).copy()
 
     if len(opp) and params.block_radius_m > 0:
-        q = opp[None, :, :2] - points[:, None, :]  # (P, O, 2) opponent relative to p
-        rho = np.hypot(q[..., 0], q[..., 1])
-        beta = np.arctan2(q[..., 1], q[..., 0])
-        hw = _block_half_widths(
-            rho[:, None, :], kicks.mu_r[None, :, None], params.block_radius_m
-        )  # (P, K, O)
-        diff0 = np.abs(wrap(base[:, None] + np.pi - beta))  # (P, O)
-        blocked = np.any(diff0[:, None, :] < hw, axis=2)  # (P, K)
-        if np.any(blocked):
-            step = np.radians(params.avoid_step_deg)
-            n_steps = int(np.floor(params.avoid_max_deg / params.avoid_step_deg + 1e-9))
-            ks = np.arange(1, n_steps + 1)
-            offsets = np.stack([ks, -ks], axis=1).ravel() * step  # +δ, −δ, +2δ, −2δ, …
-            pb, kb = np.nonzero(blocked)
-            cand = base[pb, None] + offsets[None, :]  # (B, C)
-            d = np.abs(wrap(cand[:, :, None] + np.pi - beta[pb, None, :]))  # (B, C, O)
-            free = ~np.any(d < hw[pb, kb][:, None, :], axis=2)  # (B, C)
-            has_free = np.any(free, axis=1)
-            first = np.argmax(free, axis=1)
-            axis[pb, kb] = np.where(has_free, cand[np.arange(len(pb)), first], np.nan)
-            available[pb, kb] = has_free
-
-    ca, sa = np.cos(axis), np.sin(axis)
-    spot_x = points[:, 0:1] - kicks.mu_r[None, :] * ca  # (P, K)
-    spot_y = points[:, 1:2] - kicks.mu_r[None, :] * sa
-    dx = np.hypot(spot_x - b0[0], spot_y - b0[1])
-    rot = wrap(axis - kicks.mu_theta[None, :] - theta0)
-    t_d = dx / ctx.v + np.abs(rot) / ctx.omega  # eq. 20
-    t_d = np.where(available, t_d, np.inf)
+        _avoid_obstacles(ctx, params, kicks, b0, theta0, points, opp, base, d_m, t_d, axis,
+                         rot)
 
     best = np.argmin(t_d, axis=1)  # eq. 19 (ties: first kick in the table)
     rows = np.arange(n_p)
     t_best = t_d[rows, best]
-    ok = np.isfinite(t_best)
-    kick = np.where(ok, best, -1).astype(np.intp)
-    spot = np.stack([spot_x[rows, best], spot_y[rows, best]], axis=1)
-    return kick, t_best, axis[rows, best], spot, rot[rows, best]
+    kick = np.where(np.isfinite(t_best), best, -1).astype(np.intp)
+    ax = axis[rows, best]
+    mu = kicks.mu_r[best]
+    spot = np.stack([points[:, 0] - mu * np.cos(ax), points[:, 1] - mu * np.sin(ax)], axis=1)
+    return kick, t_best, ax, spot, rot[rows, best]
+
+
+def _avoid_obstacles(
+    ctx: ModelContext, params: ModelParams, kicks: KickArrays, b0: FloatArray, theta0: float,
+    points: FloatArray, opp: FloatArray, base: FloatArray, d_m: FloatArray,
+    t_d: FloatArray, axis: FloatArray, rot: FloatArray,
+) -> None:
+    """Replace blocked straight axes by the nearest free one; updates t_d, axis, rot.
+
+    Arrays are laid out with the points innermost, (…, P), for speed.
+    """
+    qx = opp[:, 0:1] - points[None, :, 0]  # (O, P) opponent relative to p
+    qy = opp[:, 1:2] - points[None, :, 1]
+    rho = norm2(qx, qy)
+    # Unit vector from p towards each opponent; the kick path leaves p in direction
+    # α + π, so cos(α + π − β) = −(u(α) · û_opp).
+    with np.errstate(invalid="ignore", divide="ignore"):
+        ux = np.where(rho > 0, qx / rho, 1.0)
+        uy = np.where(rho > 0, qy / rho, 0.0)
+    cos_hw = _block_cosines(rho, kicks.mu_r, params.block_radius_m)  # (K, O, P)
+    c0 = -(np.cos(base) * ux + np.sin(base) * uy)  # (O, P)
+    blocked = np.any(c0 > cos_hw, axis=1).T  # (P, K)
+    if not np.any(blocked):
+        return
+    t_straight = np.where(blocked, np.inf, t_d)
+    t_d[blocked] = np.inf
+    axis[blocked] = np.nan
+    # An opponent standing on p blocks every axis: no search for those. And a detour
+    # cannot beat a free kick of the same point that is already quicker: on any axis
+    # the walk is at least |d_m − μ_r,l| (the spot lies on the circle of radius μ_r,l
+    # around p), so those searches could not change l(p_m) or its t_d (eq. 19).
+    hopeless = np.any(rho <= params.block_radius_m, axis=0)  # (P,)
+    lower = np.abs(d_m[:, None] - kicks.mu_r[None, :]) / ctx.v
+    best_free = np.min(t_straight, axis=1)
+    pb, kb = np.nonzero(blocked & ~hopeless[:, None] & (lower < best_free[:, None]))
+    step = np.radians(params.avoid_step_deg)
+    n_steps = int(np.floor(params.avoid_max_deg / params.avoid_step_deg + 1e-9))
+    ks = np.arange(1, n_steps + 1)
+    offsets = np.stack([ks, -ks], axis=1).ravel() * step  # +δ, −δ, +2δ, −2δ, …
+    # Try the axes in order on the pairs still blocked, a chunk of offsets at a time
+    # (one array operation per chunk): most detours are found in the first chunk.
+    for lo in range(0, len(offsets), _AXIS_CHUNK):
+        if len(pb) == 0:
+            break
+        cand = base[None, pb] + offsets[lo:lo + _AXIS_CHUNK, None]  # (C, B)
+        c = -(np.cos(cand)[None] * ux[:, None, pb] + np.sin(cand)[None] * uy[:, None, pb])
+        free = ~np.any(c > cos_hw[kb, :, pb].T[:, None, :], axis=0)  # (C, B)
+        found = np.any(free, axis=0)
+        if not np.any(found):
+            continue
+        first = np.argmax(free[:, found], axis=0)
+        pf, kf = pb[found], kb[found]
+        alpha = cand[first, np.nonzero(found)[0]]
+        mu = kicks.mu_r[kf]
+        walk = norm2(points[pf, 0] - mu * np.cos(alpha) - b0[0],
+                        points[pf, 1] - mu * np.sin(alpha) - b0[1])
+        r = wrap(alpha - kicks.mu_theta[kf] - theta0)
+        axis[pf, kf] = alpha
+        rot[pf, kf] = r
+        t_d[pf, kf] = walk / ctx.v + np.abs(r) / ctx.omega  # eq. 20 on the detour
+        pb, kb = pb[~found], kb[~found]
 
 
 @lru_cache(maxsize=256)

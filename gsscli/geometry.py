@@ -21,13 +21,21 @@ def wrap(a: ArrayLike) -> FloatArray:
     ``π`` stays ``π`` and ``−π`` becomes ``π``, so ``|wrap(a)|`` is symmetric.
     """
     a = np.asarray(a, dtype=np.float64)
-    w = np.pi - np.mod(np.pi - a, TWO_PI)
+    # floor is several times faster than np.mod on floats, and this form keeps π at π.
+    w: FloatArray = a + TWO_PI * np.floor((np.pi - a) * (1.0 / TWO_PI))
     return w
 
 
 def wrap_scalar(a: float) -> float:
     """Scalar :func:`wrap`."""
     return float(np.pi - (np.pi - a) % TWO_PI)
+
+
+def norm2(x: FloatArray, y: FloatArray) -> FloatArray:
+    """√(x² + y²): np.hypot guards against overflow and is several times slower,
+    which the hot paths cannot afford for field-sized numbers."""
+    r: FloatArray = np.sqrt(x * x + y * y)
+    return r
 
 
 def rotate_pi(poses: FloatArray) -> FloatArray:
@@ -50,7 +58,8 @@ def point_segment_distance(
     t = np.einsum("...i,...i->...", ap, ab) / np.where(den > 0, den, 1.0)
     t = np.clip(t, 0.0, 1.0)
     closest = a + t[..., None] * ab
-    d: FloatArray = np.hypot(*(p - closest).transpose(-1, *range(p.ndim - 1)))
+    diff = p - closest
+    d: FloatArray = norm2(diff[..., 0], diff[..., 1])
     return d
 
 

@@ -23,7 +23,7 @@ if TYPE_CHECKING:
 
 OWN_COLOUR = "#d62728"  # the paper draws the deciding team red
 OPP_COLOUR = "#1f5fbf"  # and the opponents blue
-CARPET = "#2e7d32"
+CARPET = "#6b8f6b"
 LINE = "white"
 
 
@@ -103,9 +103,9 @@ def decision_figure(
     pts = dm.points.reshape(-1, 2)
     score = dm.score.ravel()
     feas = dm.feasible.ravel()
-    sc = ax.scatter(pts[feas, 0], pts[feas, 1], c=score[feas], cmap="viridis", s=14,
+    sc = ax.scatter(pts[feas, 0], pts[feas, 1], c=score[feas], cmap="viridis", s=18, linewidths=0.2,
                     vmin=max(-1.0, float(np.min(score[feas])) if feas.any() else -1.0),
-                    vmax=1.0, zorder=3, edgecolors="none")
+                    vmax=1.0, zorder=3, edgecolors="black")
     if (~feas).any():
         ax.scatter(pts[~feas, 0], pts[~feas, 1], c="#555555", s=4, zorder=2, alpha=0.5,
                    label="infeasible (π̂ = −1)")

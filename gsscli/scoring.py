@@ -21,7 +21,7 @@ from dataclasses import asdict, dataclass
 import numpy as np
 
 from gsscli.config import FieldConfig, KickTable, ModelParams, RefereeConfig, RobotConfig
-from gsscli.geometry import FloatArray, Geometry, wrap
+from gsscli.geometry import FloatArray, Geometry, norm2, wrap
 
 _AT_BALL = 1e-9  # below this distance a robot is "at the ball": no turning term (eq. 8)
 _TINY = 1e-12
@@ -142,15 +142,20 @@ def reach_times(
 
     Returns
     -------
-    t : (N, n) seconds; heading : (N, n) the heading a robot arrives with —
-    angle(b − x), or its own θ when it already stands at the ball.
+    t : (n, N) seconds; heading : (n, N) the heading a robot arrives with —
+    angle(b − x), or its own θ when it already stands at the ball. Robots come
+    first so that the long axis of ball positions is innermost (numpy is slow on
+    short inner axes).
     """
-    dx = ball[:, 0:1] - robots[None, :, 0]
-    dy = ball[:, 1:2] - robots[None, :, 1]
-    dist = np.hypot(dx, dy)
+    dx = ball[None, :, 0] - robots[:, 0:1]
+    dy = ball[None, :, 1] - robots[:, 1:2]
+    dist = norm2(dx, dy)
+    theta = robots[:, 2:3]
+    heading = np.arctan2(dy, dx)
     at_ball = dist < _AT_BALL
-    heading = np.where(at_ball, robots[None, :, 2], np.arctan2(dy, dx))
-    turn = np.abs(wrap(heading - robots[None, :, 2]))
+    if np.any(at_ball):
+        heading = np.where(at_ball, theta, heading)
+    turn = np.abs(wrap(heading - theta))
     t = dist / ctx.v + turn / ctx.omega
     return t, heading
 
@@ -214,10 +219,10 @@ def gss(
     # eq. 8: time to reach; the catcher is the fastest robot of each team.
     t_own, head_own = reach_times(ctx, ball, own)
     t_opp, head_opp = reach_times(ctx, ball, opp)
-    i_c = np.argmin(t_own, axis=1)
-    j_c = np.argmin(t_opp, axis=1)
-    t_c = t_own[rows, i_c]
-    t_co = t_opp[rows, j_c]
+    i_c = np.argmin(t_own, axis=0)
+    j_c = np.argmin(t_opp, axis=0)
+    t_c = t_own[i_c, rows]
+    t_co = t_opp[j_c, rows]
 
     # eq. 7: catch probability.
     tot = t_c + t_co
@@ -230,14 +235,14 @@ def gss(
     # eq. 11: aligning times towards the goal each team attacks.
     ang_opp_goal = np.arctan2(-ball[:, 1], geo.half_length - ball[:, 0])
     ang_own_goal = np.arctan2(-ball[:, 1], -geo.half_length - ball[:, 0])
-    t_a = np.abs(wrap(head_own[rows, i_c] - ang_opp_goal)) / ctx.omega
-    t_ao = np.abs(wrap(head_opp[rows, j_c] - ang_own_goal)) / ctx.omega
+    t_a = np.abs(wrap(head_own[i_c, rows] - ang_opp_goal)) / ctx.omega
+    t_ao = np.abs(wrap(head_opp[j_c, rows] - ang_own_goal)) / ctx.omega
 
     # Opening angles and distances to the goals (eq. 12 and eqs. 13, 16).
     phi_opp_goal = _opening(ball, geo.half_length, geo.half_goal)  # φ'
     phi_own_goal = _opening(ball, -geo.half_length, geo.half_goal)  # φ
-    d_opp_goal = np.maximum(np.hypot(geo.half_length - ball[:, 0], ball[:, 1]), _TINY)  # d'
-    d_own_goal = np.maximum(np.hypot(geo.half_length + ball[:, 0], ball[:, 1]), _TINY)  # d
+    d_opp_goal = np.maximum(norm2(geo.half_length - ball[:, 0], ball[:, 1]), _TINY)  # d'
+    d_own_goal = np.maximum(norm2(geo.half_length + ball[:, 0], ball[:, 1]), _TINY)  # d
 
     own_after_own = _score_given_catch(
         t_f, t_a, phi_opp_goal, d_opp_goal, ctx.mu_max, ctx.sigma_theta, ctx

@@ -1,0 +1,239 @@
+"""The base behaviour every team runs: roles, positioning, goalkeeper, ball holding.
+
+Only what a robot does *with* the ball comes from the team's strategy; everything
+here is shared, as in the paper's experiment (both teams ran the same UChile code
+but for the strategy module):
+
+- **Roles.** Of a team's field players, the one with the smallest eq. 8 time to the
+  ball is the *attacker* (it keeps the role unless another is faster by
+  ``role_hysteresis_s``, so roles do not flicker); of the others the one nearer the
+  support spot supports, the other defends.
+- **Attacker** walks to the ball (to where a rolling ball will be when it gets
+  there), turning first so that the ball arrives at its front.
+- **Supporter** waits ahead of the ball on the far side; **defender** stands on the
+  line from the own goal to the ball, outside the own penalty area.
+- **Goalkeeper** keeps on the line from its goal's centre to the ball and goes for
+  a ball inside its penalty area (then its team's strategy, or a plain clearance,
+  decides the kick).
+- Field players never walk into their own penalty area (the illegal defender rule).
+
+Targets are computed in the team's own frame (attacking +x) and turned into the
+world frame with ``World.sign``.
+"""
+
+from __future__ import annotations
+
+import math
+
+from gsscli.config import KickTable
+from gsscli.sim.config import BehaviourConfig
+from gsscli.sim.dynamics import drive, keep_out_of_area
+from gsscli.sim.state import N_TEAM, Consts, Plan, World, is_keeper, team_robots, wrap
+from gsscli.strategies.base import Action
+
+
+def reach_time(w: World, c: Consts, i: int, px: float, py: float) -> float:
+    """Eq. 8: time for robot ``i`` to reach (px, py), turning first (s)."""
+    dx, dy = px - w.x[i], py - w.y[i]
+    d = math.hypot(dx, dy)
+    if d < 1e-9:
+        return 0.0
+    return d / c.speed[i] + abs(wrap(math.atan2(dy, dx) - w.th[i])) / c.omega[i]
+
+
+def ball_ahead(w: World, c: Consts, t: float) -> tuple[float, float]:
+    """Where the free ball will be after ``t`` seconds of free rolling."""
+    s = math.hypot(w.bvx, w.bvy)
+    if s <= 0.0 or w.holder >= 0:
+        return w.bx, w.by
+    t = min(t, s / c.decel)
+    d = s * t - 0.5 * c.decel * t * t
+    return w.bx + w.bvx / s * d, w.by + w.bvy / s * d
+
+
+def choose_attacker(w: World, c: Consts, b: BehaviourConfig, team: int) -> int:
+    """The team's attacker (global index) or −1 when its goalkeeper holds the ball."""
+    if w.holder >= 0 and w.holder // N_TEAM == team:
+        return -1 if is_keeper(w.holder) else w.holder
+    best, best_t = -1, math.inf
+    cur = w.attacker[team]
+    cur_t = math.inf
+    for i in team_robots(team):
+        if is_keeper(i) or not w.active[i]:
+            continue
+        t = reach_time(w, c, i, w.bx, w.by)
+        if t < best_t:
+            best, best_t = i, t
+        if i == cur:
+            cur_t = t
+    if cur_t < math.inf and cur_t <= best_t + b.role_hysteresis_s:
+        return cur
+    return best
+
+
+def chase(w: World, c: Consts, i: int) -> None:
+    """Walk to the ball so that it ends at the robot's front."""
+    t = reach_time(w, c, i, w.bx, w.by)
+    px, py = ball_ahead(w, c, t)
+    dx, dy = px - w.x[i], py - w.y[i]
+    d = math.hypot(dx, dy)
+    if d < 1e-9:
+        return
+    stop = c.robot_r[i] + c.ball_r
+    heading = math.atan2(dy, dx)
+    k = max(d - stop, 0.0) / d
+    drive(w, c, i, w.x[i] + dx * k, w.y[i] + dy * k, heading, c.dt)
+
+
+def go_to(w: World, c: Consts, b: BehaviourConfig, i: int, tx: float, ty: float) -> None:
+    """Walk to a position (world frame), facing the way when far and the ball when near."""
+    dx, dy = tx - w.x[i], ty - w.y[i]
+    d = math.hypot(dx, dy)
+    if d > b.approach_face_dist_m:
+        heading = math.atan2(dy, dx)
+    else:
+        heading = math.atan2(w.by - w.y[i], w.bx - w.x[i])
+        if d < 0.01 and abs(wrap(heading - w.th[i])) < 0.05:
+            w.vx[i] = w.vy[i] = 0.0
+            return  # in place: no jitter
+    drive(w, c, i, tx, ty, heading, c.dt)
+
+
+def _outside_area(c: Consts, b: BehaviourConfig, x: float, y: float, r: float) -> tuple[float, float]:
+    """A team-frame target moved out of the own penalty area (with the robot's radius)."""
+    if x < -c.area_x + r + b.area_margin_m and abs(y) < c.area_y + r:
+        x = -c.area_x + r + b.area_margin_m
+    return x, y
+
+
+def support_spots(c: Consts, b: BehaviourConfig, bx: float, by: float) -> list[tuple[float, float]]:
+    """Team-frame support and defence spots for a ball at (bx, by) (team frame)."""
+    r = max(c.robot_r)
+    side = -math.copysign(b.support_side_m, by)
+    sx = min(max(bx + b.support_ahead_m, -c.area_x + r + 0.3), c.half_length - 0.4)
+    sy = min(max(side, -c.half_width + r), c.half_width - r)
+    gx = -c.half_length
+    dx = gx + b.defend_fraction * (bx - gx)
+    dy = b.defend_fraction * by
+    dx = min(dx, max(bx - 0.3, -c.half_length + r))
+    return [_outside_area(c, b, sx, sy, r), _outside_area(c, b, dx, dy, r)]
+
+
+def keeper_wants_ball(w: World, c: Consts, b: BehaviourConfig, i: int) -> bool:
+    """The ball is free (or an opponent's) and inside the keeper's area plus a margin."""
+    if w.holder >= 0 and w.holder // N_TEAM == i // N_TEAM:
+        return False
+    s = w.sign[i // N_TEAM]
+    bx, by = s * w.bx, s * w.by
+    m = b.keeper_clear_margin_m
+    return bx < -c.area_x + m and abs(by) < c.area_y + m and bx > -c.half_length - 0.05
+
+
+def keeper(w: World, c: Consts, b: BehaviourConfig, i: int) -> None:
+    """Guard the line from the own goal's centre to the ball; clear balls in the area."""
+    if keeper_wants_ball(w, c, b, i):
+        chase(w, c, i)
+        return
+    s = w.sign[i // N_TEAM]
+    bx, by = s * w.bx, s * w.by
+    gx = -c.half_length
+    dx, dy = bx - gx, by
+    d = math.hypot(dx, dy)
+    kd = b.keeper_distance_m
+    tx, ty = (gx + kd, 0.0) if d < 1e-9 else (gx + kd * dx / d, kd * dy / d)
+    tx = max(tx, gx + c.robot_r[i] * 0.5)
+    go_to(w, c, b, i, s * tx, s * ty)
+
+
+def behave(w: World, c: Consts, b: BehaviourConfig, team: int) -> None:
+    """One step of the base behaviour for every active robot of ``team`` except the
+    ball holder (whose plan :func:`execute_plan` runs)."""
+    att = choose_attacker(w, c, b, team)
+    w.attacker[team] = att
+    s = w.sign[team]
+    others = [i for i in team_robots(team)
+              if w.active[i] and not is_keeper(i) and i != att and i != w.holder]
+    if others:
+        spots = support_spots(c, b, s * w.bx, s * w.by)
+        pos = [(s * w.x[i], s * w.y[i]) for i in others]
+        if len(others) == 1:
+            # One player left: defend when the ball is in the own half, else support.
+            order = [1 if s * w.bx < 0 else 0]
+        else:
+            d_keep = math.dist(pos[0], spots[0]) + math.dist(pos[1], spots[1])
+            d_swap = math.dist(pos[0], spots[1]) + math.dist(pos[1], spots[0])
+            order = [0, 1] if d_keep <= d_swap else [1, 0]
+        for i, k in zip(others, order, strict=False):
+            tx, ty = spots[k]
+            go_to(w, c, b, i, s * tx, s * ty)
+    for i in team_robots(team):
+        if not w.active[i] or i == w.holder:
+            continue
+        if is_keeper(i):
+            keeper(w, c, b, i)
+        elif i == att:
+            chase(w, c, i)
+        keep_out_of_area(w, c, i, b.area_margin_m)
+
+
+def make_plan(w: World, i: int, action: Action, kicks: KickTable) -> Plan:
+    """Turn a team-frame :class:`Action` into a world-frame :class:`Plan` for robot ``i``."""
+    s = w.sign[i // N_TEAM]
+    dx, dy = action.displacement
+    names = [k.name for k in kicks.kicks]
+    kick = names.index(action.kick) if action.kick in names else -1
+    ok = kick >= 0 and all(map(math.isfinite, (dx, dy, action.rotation)))
+    if not ok:
+        # The strategy found no feasible kick: hold and let the referee call it.
+        return Plan(i, w.bx, w.by, w.th[i], -1, action, phase=3)
+    return Plan(i, w.bx + s * dx, w.by + s * dy, wrap(w.th[i] + action.rotation), kick, action)
+
+
+def clearance(w: World, c: Consts, i: int, kicks: KickTable) -> Action:
+    """The keeper's plain clearance: turn away from the own goal, longest kick."""
+    s = w.sign[i // N_TEAM]
+    longest = max(kicks.kicks, key=lambda k: k.mu_r)
+    away = math.atan2(w.by, w.bx + s * c.half_length)  # from own goal centre to the ball
+    rot = wrap(away - longest.mu_theta - w.th[i])
+    return Action(displacement=(0.0, 0.0), rotation=rot, kick=longest.name)
+
+
+def execute_plan(w: World, c: Consts, budget: float) -> bool:
+    """Advance the holder's plan by ``budget`` seconds; True when it is time to kick.
+
+    Dribbling moves robot and ball together at v_R (omnidirectional walk), the turn
+    pivots the robot about the ball at ω_R, so an unobstructed plan takes exactly
+    the dribbling time t_d of eq. 20.
+    """
+    p = w.plan
+    i = w.holder
+    if p is None or i < 0:
+        return False
+    x0, y0 = w.x[i], w.y[i]
+    if p.phase == 0:
+        dx, dy = p.spot_x - w.bx, p.spot_y - w.by
+        d = math.hypot(dx, dy)
+        step = min(d, c.speed[i] * budget)
+        if d > 1e-12:
+            w.x[i] += dx / d * step
+            w.y[i] += dy / d * step
+            w.bx += dx / d * step
+            w.by += dy / d * step
+        if step >= d - 1e-9:
+            p.phase = 1
+            budget -= step / c.speed[i]
+        else:
+            budget = 0.0
+    if p.phase == 1 and budget > 0.0:
+        err = wrap(p.heading - w.th[i])
+        turn = min(abs(err), c.omega[i] * budget)
+        th = wrap(w.th[i] + math.copysign(turn, err))
+        reach = c.robot_r[i] + c.ball_r
+        w.th[i] = th
+        w.x[i] = w.bx - reach * math.cos(th)
+        w.y[i] = w.by - reach * math.sin(th)
+        if turn >= abs(err) - 1e-9:
+            p.phase = 2
+    w.vx[i] = (w.x[i] - x0) / c.dt
+    w.vy[i] = (w.y[i] - y0) / c.dt
+    return p.phase == 2

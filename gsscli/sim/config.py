@@ -1,0 +1,291 @@
+"""Match configuration: two teams, the field and referee, physics and base behaviour.
+
+A match config is one YAML file (``configs/match.yaml`` is the shipped example)::
+
+    teams:
+      - name: GSS
+        strategy: gss                 # or {name: gss, params: {...}}
+        kicks: ../kick_tables/aibo_ers7.yaml   # optional: path or inline table
+        robot: {speed_m_s: 0.40}      # optional: path or inline RobotConfig
+      - name: Greedy
+        strategy: greedy
+    field: ...      # optional: path or inline FieldConfig
+    referee: ...    # optional: path or inline RefereeConfig
+    model: ...      # optional: path or inline ModelParams
+    half_length_s: 600
+    halves: 2
+    dt_s: 0.05
+    seed: 1
+
+Every model is strict (unknown keys are errors, NaN/inf rejected) and units are in
+the key names. Sub-configs given as a string are file paths, resolved against the
+directory of the config file when it is loaded by :func:`load_match_config` (or
+against ``context={"base_dir": ...}`` / the working directory when validated in
+code); after validation they are always model instances, never strings.
+
+The team's strategy block is one model, :class:`StrategySpec`, so that a later
+change (a discriminated union of strategy variants) replaces it in one place.
+"""
+
+from __future__ import annotations
+
+from pathlib import Path
+from typing import Annotated, Any, Literal, TypeVar
+
+from pydantic import (
+    BaseModel,
+    Field,
+    ValidationError,
+    ValidationInfo,
+    field_validator,
+    model_validator,
+)
+
+from gsscli.config import (
+    FieldConfig,
+    KickTable,
+    ModelParams,
+    RefereeConfig,
+    RobotConfig,
+    Strict,
+    default_kick_table,
+)
+from gsscli.loading import ConfigError, NodeIndex, load_model, load_yaml, validate_model
+from gsscli.strategies import BUILTIN, StrategyParams, get_strategy
+
+__all__ = [
+    "BehaviourConfig",
+    "LogConfig",
+    "MatchConfig",
+    "PhysicsConfig",
+    "StrategySpec",
+    "TeamConfig",
+    "load_match_config",
+]
+
+M = TypeVar("M", bound=BaseModel)
+Pos = Annotated[float, Field(gt=0)]
+NonNeg = Annotated[float, Field(ge=0)]
+Unit = Annotated[float, Field(ge=0, le=1)]
+
+
+def _resolve(value: str, info: ValidationInfo) -> Path:
+    base = (info.context or {}).get("base_dir")
+    p = Path(value).expanduser()
+    return p if p.is_absolute() or base is None else Path(base) / p
+
+
+def _maybe_file(model: type[M], value: Any, info: ValidationInfo) -> Any:
+    """A string is a path to a YAML file holding ``model``; load it (ConfigError if bad)."""
+    if isinstance(value, str):
+        return load_model(model, _resolve(value, info))
+    return value
+
+
+class StrategySpec(Strict):
+    """Which strategy a team runs and its parameters.
+
+    ``name`` must be registered (:func:`gsscli.strategies.get_strategy`); ``params``
+    is validated against that strategy's ``Params`` model. A bare string is accepted
+    as shorthand for ``{name: <string>}``.
+    """
+
+    name: str
+    params: dict[str, Any] = Field(default_factory=dict)
+
+    @model_validator(mode="before")
+    @classmethod
+    def _shorthand(cls, data: Any) -> Any:
+        return {"name": data} if isinstance(data, str) else data
+
+    @field_validator("name")
+    @classmethod
+    def _known(cls, name: str) -> str:
+        if name not in BUILTIN:
+            raise ValueError(f"unknown strategy '{name}' (known: {', '.join(sorted(BUILTIN))})")
+        return name
+
+    @model_validator(mode="after")
+    def _params_valid(self) -> StrategySpec:
+        try:
+            get_strategy(self.name).Params.model_validate(self.params)
+        except ValidationError as exc:
+            msgs = [f"{'.'.join(map(str, e['loc'])) or '(params)'}: {e['msg']}"
+                    for e in exc.errors(include_url=False)]
+            raise ValueError(f"bad params for strategy '{self.name}': " + "; ".join(msgs)) from None
+        return self
+
+    def build_params(self) -> StrategyParams:
+        """The validated parameter model of the strategy."""
+        return get_strategy(self.name).Params.model_validate(self.params)
+
+
+class TeamConfig(Strict):
+    """One team: its name, strategy, kick table and robot kinematics.
+
+    ``kicks`` and ``robot`` may be given inline or as a path to a YAML file
+    (relative to the match config); the defaults are the shipped AIBO ERS-7 table
+    (:func:`gsscli.config.default_kick_table`) and :class:`RobotConfig`'s defaults.
+    ``colour`` is only for replays.
+    """
+
+    name: Annotated[str, Field(min_length=1, max_length=40)]
+    strategy: StrategySpec
+    kicks: KickTable = Field(default_factory=default_kick_table)
+    robot: RobotConfig = Field(default_factory=RobotConfig)
+    colour: Annotated[str, Field(max_length=40)] | None = None
+
+    @field_validator("kicks", mode="before")
+    @classmethod
+    def _kicks_file(cls, v: Any, info: ValidationInfo) -> Any:
+        return _maybe_file(KickTable, v, info)
+
+    @field_validator("robot", mode="before")
+    @classmethod
+    def _robot_file(cls, v: Any, info: ValidationInfo) -> Any:
+        return _maybe_file(RobotConfig, v, info)
+
+
+class PhysicsConfig(Strict):
+    """The simulator's ball and contact model (``spec/rules.md``, "What the simulator models").
+
+    The ball decelerates at a constant rate, so a kick of distance r starts at
+    ``sqrt(2 a r)`` and stops at r when unobstructed. These values are illustrative,
+    not measured.
+    """
+
+    ball_deceleration_m_s2: Pos = 0.5
+    restitution_robot: Unit = 0.3
+    restitution_post: Unit = 0.5
+    post_radius_m: NonNeg = 0.03
+    take_margin_m: NonNeg = Field(0.03, description="gap to the robot's front that still takes")
+    take_angle_deg: Annotated[float, Field(gt=0, le=180)] = 30.0
+    take_speed_m_s: Pos = Field(0.8, description="a faster ball bounces instead of being taken")
+    kick_cooldown_s: NonNeg = Field(0.5, description="a kicker may not take the ball again sooner")
+
+
+class BehaviourConfig(Strict):
+    """The base behaviour every team shares (roles, positioning, goalkeeper).
+
+    ``keeper_ball``: what a goalkeeper does with the ball — ``strategy`` (the team's
+    strategy decides, as for field players) or ``clear`` (turn away from the own goal
+    and make the longest kick).
+    """
+
+    role_hysteresis_s: NonNeg = Field(0.2, description="the current attacker keeps its role "
+                                      "unless another is faster by this much (eq. 8 time)")
+    support_ahead_m: float = 0.8
+    support_side_m: NonNeg = 0.9
+    defend_fraction: Annotated[float, Field(gt=0, lt=1)] = 0.4
+    keeper_distance_m: NonNeg = 0.3
+    keeper_clear_margin_m: NonNeg = 0.1
+    keeper_ball: Literal["strategy", "clear"] = "strategy"
+    area_margin_m: NonNeg = 0.02
+    approach_face_dist_m: NonNeg = Field(0.3, description="positioning robots face where "
+                                         "they walk when farther than this, else the ball")
+
+
+class LogConfig(Strict):
+    """Event log settings; ``frame_interval_s`` 0 writes no frames."""
+
+    frame_interval_s: NonNeg = 0.1
+
+
+class MatchConfig(Strict):
+    """A whole match. Team A is ``teams[0]``; it attacks +x in the first half unless
+    ``swap_ends``. Ends swap at half time when ``swap_at_half``."""
+
+    name: str | None = None
+    teams: Annotated[list[TeamConfig], Field(min_length=2, max_length=2)]
+    field: FieldConfig = Field(default_factory=FieldConfig)
+    referee: RefereeConfig = Field(default_factory=RefereeConfig)
+    model: ModelParams = Field(default_factory=ModelParams)
+    physics: PhysicsConfig = Field(default_factory=PhysicsConfig)
+    behaviour: BehaviourConfig = Field(default_factory=BehaviourConfig)
+    log: LogConfig = Field(default_factory=LogConfig)
+    half_length_s: Annotated[float, Field(gt=0, le=36_000)] = 600.0
+    halves: Annotated[int, Field(ge=1, le=8)] = 2
+    dt_s: Annotated[float, Field(gt=0, le=0.2)] = 0.05
+    seed: Annotated[int, Field(ge=0)] = 0
+    swap_ends: bool = False
+    swap_at_half: bool = True
+
+    @field_validator("field", mode="before")
+    @classmethod
+    def _field_file(cls, v: Any, info: ValidationInfo) -> Any:
+        return _maybe_file(FieldConfig, v, info)
+
+    @field_validator("referee", mode="before")
+    @classmethod
+    def _referee_file(cls, v: Any, info: ValidationInfo) -> Any:
+        return _maybe_file(RefereeConfig, v, info)
+
+    @field_validator("model", mode="before")
+    @classmethod
+    def _model_file(cls, v: Any, info: ValidationInfo) -> Any:
+        return _maybe_file(ModelParams, v, info)
+
+    @model_validator(mode="after")
+    def _consistent(self) -> MatchConfig:
+        a, b = self.teams
+        if a.name == b.name:
+            raise ValueError(f"the two teams need different names (both are '{a.name}')")
+        robot_r = max(a.robot.radius_m, b.robot.radius_m)
+        if 2 * robot_r >= self.field.width_m / 4:
+            raise ValueError("robot radius_m is too large for the field")
+        return self
+
+    @property
+    def duration_s(self) -> float:
+        return self.half_length_s * self.halves
+
+
+# Where sub-config paths may appear in a match file, and what they hold.
+_FILE_FIELDS: list[tuple[tuple[str | int, ...], type[BaseModel]]] = [
+    (("field",), FieldConfig),
+    (("referee",), RefereeConfig),
+    (("model",), ModelParams),
+]
+
+
+def _preload(data: dict[str, Any], path: Path, index: NodeIndex) -> None:
+    """Replace path strings by loaded models, reporting a bad path at its line."""
+    slots = list(_FILE_FIELDS)
+    teams = data.get("teams")
+    if isinstance(teams, list):
+        for i, team in enumerate(teams):
+            if isinstance(team, dict):
+                slots += [(("teams", i, "kicks"), KickTable), (("teams", i, "robot"), RobotConfig)]
+    for loc, model in slots:
+        parent: Any = data
+        for key in loc[:-1]:
+            parent = parent[key]
+        value = parent.get(loc[-1])
+        if not isinstance(value, str):
+            continue
+        target = Path(value).expanduser()
+        target = target if target.is_absolute() else path.parent / target
+        if not target.is_file():
+            line, col = index.locate(loc) or (1, 1)
+            dotted = ".".join(f"[{k}]" if isinstance(k, int) else k for k in loc).replace(".[", "[")
+            raise ConfigError(f"{path}:{line}:{col}: {dotted}: no such file '{value}' "
+                              f"(looked for {target})", path=path)
+        parent[loc[-1]] = load_model(model, target)
+
+
+def load_match_config(path: str | Path) -> MatchConfig:
+    """Load and validate a match config; relative sub-config paths are resolved
+    against the config file's directory.
+
+    Raises
+    ------
+    ConfigError
+        For any problem in the file or the files it refers to, with file and line.
+    """
+    path = Path(path)
+    data, index = load_yaml(path)
+    if not isinstance(data, dict):
+        raise ConfigError(f"{path}:1:1: expected a mapping of keys at the top level", path=path)
+    _preload(data, path, index)
+    return validate_model(MatchConfig, data, path=path, index=index,
+                          context={"base_dir": str(path.parent)})

@@ -1,0 +1,253 @@
+r"""Kinematics: robots that turn then walk, contacts, and a rolling ball.
+
+Robots are discs with pose (x, y, θ). In one step of length dt a robot first spends
+time turning towards its wanted heading at ω_R, then walks (omnidirectionally)
+towards its target at v_R with the time left, so the time to reach a point with the
+heading pointing at it is exactly eq. 8 of the scorer,
+
+.. math:: t = \frac{|b - x|}{v_R} + \frac{|wrap(\angle(b - x) - \theta)|}{\omega_R}.
+
+The ball rolls with constant deceleration a: a kick of distance r starts at speed
+:math:`\sqrt{2 a r}` and, integrated exactly per step, stops at r when nothing is in
+the way. It bounces (restitution e, relative to the obstacle's velocity) off robots
+and the goal posts, found by a swept-circle test so that it cannot tunnel through a
+post in one step. With the referee's goal/out rules off the carpet edge acts as a
+wall, so the ball always stays on the carpet.
+
+All functions mutate the :class:`~gsscli.sim.state.World` they are given; they use
+plain floats (8 robots: cheaper than numpy per call).
+"""
+
+from __future__ import annotations
+
+import math
+
+from gsscli.sim.state import N_ROBOTS, Consts, World, is_keeper, team_of, wrap
+
+
+def drive(w: World, c: Consts, i: int, tx: float, ty: float, heading: float,
+          budget: float) -> None:
+    """Turn robot ``i`` towards ``heading``, then walk towards (tx, ty) with the time left."""
+    x0, y0, th = w.x[i], w.y[i], w.th[i]
+    err = wrap(heading - th)
+    om = c.omega[i]
+    turn_t = abs(err) / om
+    if turn_t >= budget:
+        w.th[i] = wrap(th + math.copysign(om * budget, err))
+        rest = 0.0
+    else:
+        w.th[i] = heading
+        rest = budget - turn_t
+    if rest > 0.0:
+        dx, dy = tx - x0, ty - y0
+        d = math.hypot(dx, dy)
+        if d > 1e-12:
+            step = min(d, c.speed[i] * rest)
+            w.x[i] = x0 + dx / d * step
+            w.y[i] = y0 + dy / d * step
+    w.vx[i] = (w.x[i] - x0) / c.dt
+    w.vy[i] = (w.y[i] - y0) / c.dt
+
+
+def separate(w: World, c: Consts, passes: int = 2) -> None:
+    """Push overlapping robots apart (half each) and robots off the held ball.
+
+    The held ball counts as part of its holder: other robots are pushed clear of it,
+    so no robot walks through a dribbled ball.
+    """
+    act = [i for i in range(N_ROBOTS) if w.active[i]]
+    x, y, r = w.x, w.y, c.robot_r
+    n = len(act)
+    for _ in range(passes):
+        moved = False
+        for a in range(n):
+            i = act[a]
+            for b in range(a + 1, n):
+                j = act[b]
+                dx, dy = x[j] - x[i], y[j] - y[i]
+                dmin = r[i] + r[j]
+                d2 = dx * dx + dy * dy
+                if d2 >= dmin * dmin:
+                    continue
+                d = math.sqrt(d2)
+                if d < 1e-9:  # coincident: split along x, lower index to −x
+                    dx, dy, d = 1.0, 0.0, 1.0
+                    d2 = 0.0
+                push = 0.5 * (dmin - math.sqrt(d2)) / d
+                x[i] -= dx * push
+                y[i] -= dy * push
+                x[j] += dx * push
+                y[j] += dy * push
+                moved = True
+        if not moved:
+            break
+    h = w.holder
+    if h >= 0:
+        w.attach_ball(c)
+        for j in act:
+            if j == h:
+                continue
+            dx, dy = x[j] - w.bx, y[j] - w.by
+            dmin = r[j] + c.ball_r
+            d2 = dx * dx + dy * dy
+            if d2 < dmin * dmin and d2 > 1e-18:
+                d = math.sqrt(d2)
+                x[j] = w.bx + dx / d * dmin
+                y[j] = w.by + dy / d * dmin
+
+
+def confine(w: World, c: Consts, i: int) -> None:
+    """Keep robot ``i`` on the carpet and out of the goals."""
+    r = c.robot_r[i]
+    lim_x, lim_y = c.carpet_x - r, c.carpet_y - r
+    x = min(max(w.x[i], -lim_x), lim_x)
+    y = min(max(w.y[i], -lim_y), lim_y)
+    ax, ay = abs(x), abs(y)
+    if ax > c.half_length and ay < c.half_goal + r:
+        # Inside a goal: leave by the shorter way, back over the line or out sideways.
+        if ax - c.half_length <= c.half_goal + r - ay:
+            x = math.copysign(c.half_length, x)
+        else:
+            y = math.copysign(c.half_goal + r, y if y != 0.0 else 1.0)
+    w.x[i], w.y[i] = x, y
+
+
+def in_own_area(w: World, c: Consts, i: int) -> bool:
+    """Robot ``i``'s centre is in its own team's penalty area."""
+    xt = w.sign[team_of(i)] * w.x[i]
+    return -c.half_length <= xt <= -c.area_x and abs(w.y[i]) <= c.area_y
+
+
+def keep_out_of_area(w: World, c: Consts, i: int, margin: float) -> None:
+    """Move field player ``i`` to the nearest point just outside its own penalty area."""
+    if is_keeper(i) or not in_own_area(w, c, i):
+        return
+    s = w.sign[team_of(i)]
+    xt, y = s * w.x[i], w.y[i]
+    to_front = -c.area_x + margin - xt
+    to_side = c.area_y + margin - abs(y)
+    if to_front <= to_side:
+        w.x[i] = s * (-c.area_x + margin)
+    else:
+        w.y[i] = math.copysign(c.area_y + margin, y if y != 0.0 else 1.0)
+
+
+def _bounce(w: World, nx: float, ny: float, ovx: float, ovy: float, e: float) -> None:
+    """Reflect the ball's velocity relative to an obstacle moving at (ovx, ovy)."""
+    vn = (w.bvx - ovx) * nx + (w.bvy - ovy) * ny
+    if vn < 0.0:
+        w.bvx -= (1.0 + e) * vn * nx
+        w.bvy -= (1.0 + e) * vn * ny
+
+
+def _obstacles(w: World, c: Consts) -> list[tuple[float, float, float, int]]:
+    """Discs the ball can hit: (x, y, contact radius, robot index or −1 for a post)."""
+    rb = c.ball_r
+    obs = [(w.x[j], w.y[j], c.robot_r[j] + rb, j)
+           for j in range(N_ROBOTS) if w.active[j] and j != w.immune]
+    if c.post_r > 0.0:
+        pr = c.post_r + rb
+        hl, hg = c.half_length, c.half_goal
+        obs += [(hl, hg, pr, -1), (hl, -hg, pr, -1), (-hl, hg, pr, -1), (-hl, -hg, pr, -1)]
+    return obs
+
+
+def push_ball(w: World, c: Consts) -> None:
+    """Robots that walked into the free ball push it out of their disc (and kick it
+    along with their own velocity); each contact is a touch."""
+    for j in range(N_ROBOTS):
+        if not w.active[j] or j == w.immune:
+            continue
+        dx, dy = w.bx - w.x[j], w.by - w.y[j]
+        dmin = c.robot_r[j] + c.ball_r
+        d2 = dx * dx + dy * dy
+        if d2 >= dmin * dmin:
+            continue
+        d = math.sqrt(d2)
+        if d < 1e-9:
+            dx, dy, d = math.cos(w.th[j]), math.sin(w.th[j]), 1.0
+        nx, ny = dx / d, dy / d
+        w.bx, w.by = w.x[j] + nx * dmin, w.y[j] + ny * dmin
+        _bounce(w, nx, ny, w.vx[j], w.vy[j], c.e_robot)
+        w.last_touch = j
+
+
+def roll_ball(w: World, c: Consts) -> None:
+    """Advance the free ball by one step: constant deceleration, swept bounces."""
+    if w.immune >= 0:
+        j = w.immune
+        clear = c.robot_r[j] + c.ball_r + 1e-3
+        if (w.bx - w.x[j]) ** 2 + (w.by - w.y[j]) ** 2 > clear * clear:
+            w.immune = -1
+    push_ball(w, c)
+    s = math.hypot(w.bvx, w.bvy)
+    if s <= 0.0:
+        return
+    a, tau = c.decel, c.dt
+    obs = _obstacles(w, c)
+    for _ in range(4):  # at most a few bounces in one step
+        ux, uy = w.bvx / s, w.bvy / s
+        s_end = s - a * tau
+        dist = (s + s_end) * 0.5 * tau if s_end > 0.0 else s * s / (2.0 * a)
+        hit_f, hit = 2.0, None
+        for ox, oy, rho, j in obs:
+            mx, my = w.bx - ox, w.by - oy
+            reach = dist + rho
+            mm = mx * mx + my * my
+            if mm > reach * reach:
+                continue
+            bq = mx * ux + my * uy  # half of the linear coefficient, per unit distance
+            if bq >= 0.0:
+                continue  # moving away
+            cq = mm - rho * rho
+            disc = bq * bq - cq
+            if disc < 0.0:
+                continue
+            f = (-bq - math.sqrt(disc)) / dist if cq > 0.0 else 0.0
+            if f < hit_f:
+                hit_f, hit = f, (ox, oy, rho, j)
+        if hit is None or hit_f > 1.0:
+            w.bx += ux * dist
+            w.by += uy * dist
+            s = max(s_end, 0.0)
+            w.bvx, w.bvy = ux * s, uy * s
+            break
+        ox, oy, rho, j = hit
+        travel = hit_f * dist
+        w.bx += ux * travel
+        w.by += uy * travel
+        s_c = math.sqrt(max(s * s - 2.0 * a * travel, 0.0))
+        tau -= (s - s_c) / a
+        w.bvx, w.bvy = ux * s_c, uy * s_c
+        nx, ny = (w.bx - ox) / rho, (w.by - oy) / rho
+        if j >= 0:
+            _bounce(w, nx, ny, w.vx[j], w.vy[j], c.e_robot)
+            w.last_touch = j
+        else:
+            _bounce(w, nx, ny, 0.0, 0.0, c.e_post)
+        s = math.hypot(w.bvx, w.bvy)
+        if s <= 1e-9 or tau <= 1e-9:
+            break
+    _carpet_walls(w, c)
+
+
+def _carpet_walls(w: World, c: Consts) -> None:
+    """Reflect the ball at the carpet's edge (reached only with goal/out rules off)."""
+    lx, ly = c.carpet_x - c.ball_r, c.carpet_y - c.ball_r
+    if abs(w.bx) > lx:
+        w.bx = math.copysign(2 * lx - abs(w.bx), w.bx)
+        w.bvx = -w.bvx * c.e_post
+    if abs(w.by) > ly:
+        w.by = math.copysign(2 * ly - abs(w.by), w.by)
+        w.bvy = -w.bvy * c.e_post
+
+
+def launch(w: World, c: Consts, i: int, r: float, angle: float) -> None:
+    """Kick: the ball leaves robot ``i``'s front at sqrt(2 a r) along ``angle`` (world)."""
+    v0 = math.sqrt(2.0 * c.decel * max(r, 0.0))
+    w.bvx, w.bvy = v0 * math.cos(angle), v0 * math.sin(angle)
+    w.holder = -1
+    w.plan = None
+    w.immune = i  # a side or back kick passes through the kicker's own disc
+    w.last_touch = i
+    w.no_take_until[i] = w.t + c.kick_cooldown

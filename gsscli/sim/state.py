@@ -1,0 +1,189 @@
+"""The simulator's mutable world state and the flat constants it is stepped with.
+
+Indexing: 8 robots, global index ``i`` in 0..7; team ``i // 4`` (0 = team A, the
+config's first team), ``i % 4 == 0`` is that team's goalkeeper. Positions are in
+the *world* frame (origin at the centre spot, goals at x = ±L/2); each team's
+direction of attack is ``World.sign[team]`` (+1 attacks +x). A team's own frame
+is the world frame times ``sign`` — (x, y, θ) → (s·x, s·y, θ + (s < 0)·π) — which
+is its own inverse.
+
+Hot paths run on plain Python floats: with 8 robots, list indexing beats numpy's
+per-call overhead by an order of magnitude (measured; see the bench in ``match``).
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from gsscli.geometry import Geometry
+from gsscli.scoring import make_geometry
+from gsscli.sim.config import MatchConfig
+from gsscli.strategies.base import Action, WorldView
+
+N_TEAM = 4
+N_ROBOTS = 2 * N_TEAM
+TAU = 2.0 * math.pi
+
+
+def wrap(a: float) -> float:
+    """Angle into [−π, π) (scalar, fast)."""
+    return (a + math.pi) % TAU - math.pi
+
+
+def team_of(i: int) -> int:
+    return i // N_TEAM
+
+
+def is_keeper(i: int) -> bool:
+    return i % N_TEAM == 0
+
+
+@dataclass(frozen=True)
+class Consts:
+    """Flat floats for the step loop (SI units, radians), built from a MatchConfig."""
+
+    dt: float
+    half_length: float  # L/2
+    half_width: float  # W/2
+    half_goal: float
+    carpet_x: float  # |x| limit of the carpet
+    carpet_y: float
+    area_x: float  # |x| of the penalty area's front line (L/2 − depth)
+    area_y: float  # half width of the penalty area
+    circle_r: float
+    ball_r: float
+    robot_r: tuple[float, ...]  # per robot (8)
+    speed: tuple[float, ...]  # v_R per robot
+    omega: tuple[float, ...]  # ω_R per robot
+    decel: float
+    e_robot: float
+    e_post: float
+    post_r: float
+    take_margin: float
+    take_cos: float  # cos of the take half-angle
+    take_speed: float
+    kick_cooldown: float
+    geo: Geometry  # world-frame geometry for rules.first_crossing / replacement
+
+
+def make_consts(cfg: MatchConfig) -> Consts:
+    f, ph = cfg.field, cfg.physics
+    robots = [cfg.teams[i // N_TEAM].robot for i in range(N_ROBOTS)]
+    return Consts(
+        dt=cfg.dt_s,
+        half_length=f.half_length,
+        half_width=f.half_width,
+        half_goal=f.half_goal,
+        carpet_x=f.half_length + f.border_end_m,
+        carpet_y=f.half_width + f.border_side_m,
+        area_x=f.half_length - f.penalty_area_depth_m,
+        area_y=f.penalty_area_width_m / 2,
+        circle_r=f.centre_circle_diameter_m / 2,
+        ball_r=f.ball_radius_m,
+        robot_r=tuple(r.radius_m for r in robots),
+        speed=tuple(r.speed_m_s for r in robots),
+        omega=tuple(r.turn_rate_rad_s for r in robots),
+        decel=ph.ball_deceleration_m_s2,
+        e_robot=ph.restitution_robot,
+        e_post=ph.restitution_post,
+        post_r=ph.post_radius_m,
+        take_margin=ph.take_margin_m,
+        take_cos=math.cos(math.radians(ph.take_angle_deg)),
+        take_speed=ph.take_speed_m_s,
+        kick_cooldown=ph.kick_cooldown_s,
+        geo=make_geometry(f, cfg.referee),
+    )
+
+
+@dataclass
+class Plan:
+    """The ball holder's ball control action, executed phase by phase.
+
+    ``phase``: 0 dribble the ball to (spot_x, spot_y), 1 pivot about the ball to
+    ``heading``, 2 kick. ``action`` is what the strategy returned (team frame).
+    """
+
+    robot: int
+    spot_x: float
+    spot_y: float
+    heading: float
+    kick: int  # index into the team's kick table, −1: no kick (hold until called)
+    action: Action
+    phase: int = 0
+
+
+@dataclass
+class World:
+    """Everything that changes during a match (world frame, m, s, rad)."""
+
+    x: list[float]
+    y: list[float]
+    th: list[float]
+    vx: list[float] = field(default_factory=lambda: [0.0] * N_ROBOTS)  # last step's velocity
+    vy: list[float] = field(default_factory=lambda: [0.0] * N_ROBOTS)
+    active: list[bool] = field(default_factory=lambda: [True] * N_ROBOTS)
+    penalised_until: list[float] = field(default_factory=lambda: [0.0] * N_ROBOTS)
+    no_take_until: list[float] = field(default_factory=lambda: [0.0] * N_ROBOTS)
+    attacker: list[int] = field(default_factory=lambda: [-1, -1])  # per team
+    bx: float = 0.0
+    by: float = 0.0
+    bvx: float = 0.0
+    bvy: float = 0.0
+    holder: int = -1
+    hold_start: float = 0.0
+    last_touch: int = -1  # robot that touched the ball last (−1: nobody yet)
+    immune: int = -1  # the kicker, which the ball passes through until it is clear
+    plan: Plan | None = None
+    t: float = 0.0
+    half: int = 0
+    sign: list[float] = field(default_factory=lambda: [1.0, -1.0])
+    score: list[int] = field(default_factory=lambda: [0, 0])
+
+    def pose(self, i: int) -> tuple[float, float, float]:
+        return self.x[i], self.y[i], self.th[i]
+
+    def attach_ball(self, c: Consts) -> None:
+        """Put the ball at the holder's front (contact distance)."""
+        i = self.holder
+        d = c.robot_r[i] + c.ball_r
+        self.bx = self.x[i] + d * math.cos(self.th[i])
+        self.by = self.y[i] + d * math.sin(self.th[i])
+        self.bvx = self.bvy = 0.0
+
+
+def new_world() -> World:
+    z = [0.0] * N_ROBOTS
+    return World(x=list(z), y=list(z), th=list(z))
+
+
+def team_robots(team: int) -> range:
+    return range(team * N_TEAM, (team + 1) * N_TEAM)
+
+
+def view_for(w: World, team: int) -> tuple[WorldView, list[int]]:
+    """The team's :class:`WorldView` (own frame) and the global index of each ``own`` row.
+
+    Only active robots are shown; the goalkeeper is always ``own[0]``.
+    """
+    s = w.sign[team]
+    flip = math.pi if s < 0 else 0.0
+    own_idx = [i for i in team_robots(team) if w.active[i]]
+    opp_idx = [i for i in team_robots(1 - team) if w.active[i]]
+
+    def rows(idx: list[int]) -> np.ndarray:
+        return np.array([[s * w.x[i], s * w.y[i], wrap(w.th[i] + flip)] for i in idx],
+                        dtype=np.float64).reshape(-1, 3)
+
+    holder = own_idx.index(w.holder) if w.holder in own_idx else -1
+    view = WorldView(
+        ball=np.array([s * w.bx, s * w.by]),
+        own=rows(own_idx),
+        opponents=rows(opp_idx),
+        holder=holder,
+        held_s=max(0.0, w.t - w.hold_start) if holder >= 0 else 0.0,
+        time_s=w.t,
+    )
+    return view, own_idx
