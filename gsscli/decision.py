@@ -201,23 +201,26 @@ def _block_cosines(rho: FloatArray, mu: FloatArray, radius: float) -> FloatArray
 
     Parameters
     ----------
-    rho : (O, P) distances from the opponents to the points; mu : (K,) kick distances.
+    rho : (P,) distances from one opponent to the points; mu : (K,) kick distances.
 
     Returns
     -------
-    (K, O, P) cosines (points innermost: numpy is slow on short inner axes).
+    (K, P) cosines.
     """
     r2 = radius * radius
     with np.errstate(invalid="ignore", divide="ignore"):
         inv = 1.0 / rho
-        tangent = np.sqrt(np.maximum(rho * rho - r2, 0.0))  # (O, P)
+        tangent = np.sqrt(np.maximum(rho * rho - r2, 0.0))  # (P,)
         c_tan = tangent * inv
         half_a = 0.5 * (rho * rho - r2) * inv  # c_end = half_a / μ + μ / (2ρ)
         half_b = 0.5 * inv
-        m = mu[:, None, None]
-        c_end = half_a / m + m * half_b  # (K, O, P)
-    c = np.where(m >= tangent, c_tan, np.minimum(c_end, 2.0))
-    return np.where(rho <= radius, -2.0, c)
+        m = mu[:, None]
+        c = np.divide(half_a, m)  # (K, P)
+        c += m * half_b
+    np.minimum(c, 2.0, out=c)
+    np.copyto(c, np.broadcast_to(c_tan, c.shape), where=m >= tangent)
+    np.copyto(c, -2.0, where=np.broadcast_to(rho <= radius, c.shape))
+    return c
 
 
 def kick_per_point(
@@ -273,7 +276,9 @@ def _avoid_obstacles(
 ) -> None:
     """Replace blocked straight axes by the nearest free one; updates t_d, axis, rot.
 
-    Arrays are laid out with the points innermost, (…, P), for speed.
+    The loops run over the few opponents and offset chunks, never over points: each
+    step is one array operation over all points (kept innermost and below a few
+    hundred kB, where numpy's temporaries are cheap).
     """
     qx = opp[:, 0:1] - points[None, :, 0]  # (O, P) opponent relative to p
     qy = opp[:, 1:2] - points[None, :, 1]
@@ -283,9 +288,13 @@ def _avoid_obstacles(
     with np.errstate(invalid="ignore", divide="ignore"):
         ux = np.where(rho > 0, qx / rho, 1.0)
         uy = np.where(rho > 0, qy / rho, 0.0)
-    cos_hw = _block_cosines(rho, kicks.mu_r, params.block_radius_m)  # (K, O, P)
-    c0 = -(np.cos(base) * ux + np.sin(base) * uy)  # (O, P)
-    blocked = np.any(c0 > cos_hw, axis=1).T  # (P, K)
+    cos_hw = [_block_cosines(rho[o], kicks.mu_r, params.block_radius_m)
+              for o in range(len(opp))]  # O × (K, P)
+    cb, sb = np.cos(base), np.sin(base)
+    blocked_kp = np.zeros(t_d.shape[::-1], dtype=bool)  # (K, P)
+    for o, ch in enumerate(cos_hw):
+        blocked_kp |= -(cb * ux[o] + sb * uy[o]) > ch
+    blocked = blocked_kp.T  # (P, K)
     if not np.any(blocked):
         return
     t_straight = np.where(blocked, np.inf, t_d)
@@ -303,14 +312,17 @@ def _avoid_obstacles(
     n_steps = int(np.floor(params.avoid_max_deg / params.avoid_step_deg + 1e-9))
     ks = np.arange(1, n_steps + 1)
     offsets = np.stack([ks, -ks], axis=1).ravel() * step  # +δ, −δ, +2δ, −2δ, …
-    # Try the axes in order on the pairs still blocked, a chunk of offsets at a time
-    # (one array operation per chunk): most detours are found in the first chunk.
+    # Try the axes in order on the pairs still blocked, a chunk of offsets at a time:
+    # most detours are found in the first chunk.
     for lo in range(0, len(offsets), _AXIS_CHUNK):
         if len(pb) == 0:
             break
         cand = base[None, pb] + offsets[lo:lo + _AXIS_CHUNK, None]  # (C, B)
-        c = -(np.cos(cand)[None] * ux[:, None, pb] + np.sin(cand)[None] * uy[:, None, pb])
-        free = ~np.any(c > cos_hw[kb, :, pb].T[:, None, :], axis=0)  # (C, B)
+        cc, sc = np.cos(cand), np.sin(cand)
+        hit = np.zeros(cand.shape, dtype=bool)
+        for o, ch in enumerate(cos_hw):
+            hit |= -(cc * ux[o, pb] + sc * uy[o, pb]) > ch[kb, pb]
+        free = ~hit
         found = np.any(free, axis=0)
         if not np.any(found):
             continue
@@ -319,7 +331,7 @@ def _avoid_obstacles(
         alpha = cand[first, np.nonzero(found)[0]]
         mu = kicks.mu_r[kf]
         walk = norm2(points[pf, 0] - mu * np.cos(alpha) - b0[0],
-                        points[pf, 1] - mu * np.sin(alpha) - b0[1])
+                     points[pf, 1] - mu * np.sin(alpha) - b0[1])
         r = wrap(alpha - kicks.mu_theta[kf] - theta0)
         axis[pf, kf] = alpha
         rot[pf, kf] = r

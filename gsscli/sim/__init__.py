@@ -1,0 +1,24 @@
+"""The built-in 4 vs 4 kinematic simulator with a referee (``spec/rules.md``).
+
+Modules: :mod:`~gsscli.sim.config` (MatchConfig), :mod:`~gsscli.sim.state` (the
+world), :mod:`~gsscli.sim.dynamics` (kinematics, ball, contacts),
+:mod:`~gsscli.sim.behaviour` (roles, goalkeeper, the holder's plan),
+:mod:`~gsscli.sim.referee` (rules), :mod:`~gsscli.sim.match` (the loop),
+:mod:`~gsscli.sim.log` (the JSON Lines event log), :mod:`~gsscli.sim.result`,
+:mod:`~gsscli.sim.invariants` (debug checks), :mod:`~gsscli.sim.bench` (speed).
+"""
+
+from __future__ import annotations
+
+from gsscli.sim.config import MatchConfig, StrategySpec, TeamConfig, load_match_config
+from gsscli.sim.match import play_match
+from gsscli.sim.result import MatchResult
+
+__all__ = [
+    "MatchConfig",
+    "MatchResult",
+    "StrategySpec",
+    "TeamConfig",
+    "load_match_config",
+    "play_match",
+]

@@ -1,0 +1,130 @@
+"""The match event log: JSON Lines, one object per line, enough to replay a match.
+
+Schema (version 1)
+------------------
+All positions are in the **world frame** (origin at the centre spot, goals at
+x = ±L/2; team A attacks +x in the first half unless ``swap_ends``), metres,
+rounded to 1 mm; angles in radians (3 decimals); ``t`` is the match clock in
+seconds (it runs on across halves). Robot indices are global: 0–3 team A (0 its
+goalkeeper), 4–7 team B (4 its goalkeeper). ``team`` is a team *name*;
+``team_index`` 0 (A) or 1 (B).
+
+Line 1, ``{"type": "header", ...}``: ``version``, ``teams`` ([{name, strategy,
+colour}] ×2), ``field`` (the FieldConfig as a mapping, ``*_m`` keys),
+``robot_radius_m`` ([8]), ``ball_radius_m``, ``post_radius_m``, ``dt_s``,
+``half_length_s``, ``halves``, ``seed`` (or null), ``swap_ends``,
+``frame_interval_s`` and ``kicks`` ({team name: [kick names]}).
+
+Then, in time order, records with ``t`` and ``type``:
+
+- ``frame`` — every ``frame_interval_s`` of sim time (0: none): ``ball`` [x, y],
+  ``robots`` [[x, y, θ] ×8], ``holder`` (robot index or null), ``off`` (indices of
+  removed robots, omitted when none).
+- ``half`` — a half starts: ``half`` (0-based), ``attacks_plus`` (name of the team
+  attacking +x).
+- ``kickoff`` — ``team`` kicks off; ``reason`` "half" or "goal".
+- ``take`` — ``robot`` of ``team`` takes the ball; ``pass_from`` (robot index) when
+  a team-mate's kick reached it untouched by an opponent, ``self_pass`` true when
+  its own kick did.
+- ``kick`` — ``robot``, ``kick`` (name), ``ball`` (where the kick starts),
+  ``target`` (the strategy's intended stop, world frame, or null), ``r`` and
+  ``angle`` (the drawn distance, m, and world direction, rad), ``end`` (where a
+  free roll would stop), ``on_target`` (that free roll would enter the attacked
+  goal), ``decision`` (the strategy's ``Action.info`` when decisions are recorded).
+- ``goal`` — for ``team``; ``robot`` the last toucher; ``own_goal``; ``crossing``
+  [x, y]; ``score`` [A, B] after it.
+- ``out`` — against ``team`` (the last toucher's); ``line`` "side" or "end";
+  ``crossing`` and ``replaced`` [x, y].
+- ``hold`` — the referee took the ball from ``robot`` after ``held_s`` seconds.
+- ``penalty`` — ``robot`` removed; ``reason`` "illegal_defender"; ``until`` (s).
+- ``return`` — a removed ``robot`` is back.
+- ``end`` — ``score`` [A, B].
+
+Event records (all but ``frame``) also carry ``ball`` and ``robots`` as in frames.
+"""
+
+from __future__ import annotations
+
+import json
+from collections.abc import Iterator
+from pathlib import Path
+from typing import IO, Any, Protocol
+
+SCHEMA_VERSION = 1
+
+
+class EventSink(Protocol):
+    """Where the match loop sends records (dicts of plain JSON data)."""
+
+    def emit(self, record: dict[str, Any]) -> None: ...
+
+
+class MemoryLog:
+    """Keeps the records in a list (tests, in-process analysis)."""
+
+    def __init__(self) -> None:
+        self.records: list[dict[str, Any]] = []
+
+    def emit(self, record: dict[str, Any]) -> None:
+        self.records.append(record)
+
+    def lines(self) -> list[str]:
+        """The records as they would be written, one JSON string each."""
+        return [dumps(r) for r in self.records]
+
+
+class JsonlWriter:
+    """Writes each record as one line to a text stream or a file path."""
+
+    def __init__(self, target: str | Path | IO[str]) -> None:
+        if isinstance(target, str | Path):
+            self._fh: IO[str] = Path(target).open("w", encoding="utf-8")
+            self._owned = True
+        else:
+            self._fh, self._owned = target, False
+
+    def emit(self, record: dict[str, Any]) -> None:
+        self._fh.write(dumps(record))
+        self._fh.write("\n")
+
+    def close(self) -> None:
+        if self._owned:
+            self._fh.close()
+        else:
+            self._fh.flush()
+
+    def __enter__(self) -> JsonlWriter:
+        return self
+
+    def __exit__(self, *exc: object) -> None:
+        self.close()
+
+
+def dumps(record: dict[str, Any]) -> str:
+    """Compact, key-order-preserving JSON (the log is compared byte for byte)."""
+    return json.dumps(record, separators=(",", ":"), allow_nan=False)
+
+
+def iter_log(path: str | Path) -> Iterator[dict[str, Any]]:
+    """Yield the records of a log file, header first."""
+    with Path(path).open(encoding="utf-8") as fh:
+        for n, line in enumerate(fh, 1):
+            if line.strip():
+                try:
+                    yield json.loads(line)
+                except json.JSONDecodeError as exc:
+                    raise ValueError(f"{path}:{n}: not a JSON line ({exc.msg})") from None
+
+
+def read_log(path: str | Path) -> tuple[dict[str, Any], list[dict[str, Any]]]:
+    """The header and the other records of a log file.
+
+    Raises
+    ------
+    ValueError
+        If the file is not a gsscli match log (no header first, bad JSON).
+    """
+    records = list(iter_log(path))
+    if not records or records[0].get("type") != "header":
+        raise ValueError(f"{path}: not a match log (the first line is not a header)")
+    return records[0], records[1:]

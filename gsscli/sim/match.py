@@ -1,0 +1,350 @@
+"""The match loop: fixed time step, both teams' base behaviour, strategies, referee.
+
+:func:`play_match` is pure (no printing, no files unless a log is asked for) and
+deterministic: every random draw — kick outcomes and anything a strategy samples —
+comes from one ``np.random.Generator``, so the same config and seed give the same
+log, bit for bit. A tournament passes its own generator (from ``SeedSequence``).
+
+One step (dt): the holder executes its ball control action (dribble at v_R, pivot
+at ω_R, kick); every other robot runs the base behaviour; contacts are resolved;
+the free ball rolls; a robot may take it (its team's strategy then decides the
+action once, in the team's own frame); the referee looks at the ball's move and
+the robots. A strategy decision costs milliseconds but happens only on a take.
+"""
+
+from __future__ import annotations
+
+import math
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+
+from gsscli.rules import GOAL_FOR, ball_path
+from gsscli.sim import behaviour as bh
+from gsscli.sim import referee as rf
+from gsscli.sim.config import MatchConfig
+from gsscli.sim.dynamics import confine, launch, roll_ball, separate
+from gsscli.sim.invariants import check_world
+from gsscli.sim.log import SCHEMA_VERSION, EventSink, JsonlWriter
+from gsscli.sim.result import MatchResult, TeamTally
+from gsscli.sim.state import (
+    N_ROBOTS,
+    Consts,
+    World,
+    is_keeper,
+    make_consts,
+    new_world,
+    team_of,
+    view_for,
+)
+from gsscli.strategies import TeamContext, get_strategy
+from gsscli.strategies.base import Strategy
+
+__all__ = ["MatchResult", "play_match"]
+
+
+def _r(v: float) -> float:
+    return round(v, 3)
+
+
+class _Match:
+    """One match in progress (internal; use :func:`play_match`)."""
+
+    def __init__(self, cfg: MatchConfig, rng: np.random.Generator, sink: EventSink | None,
+                 record: bool, debug: bool, swap_ends: bool) -> None:
+        self.cfg, self.rng, self.sink, self.record, self.debug = cfg, rng, sink, record, debug
+        self.swap_ends = swap_ends
+        self.c: Consts = make_consts(cfg)
+        self.w: World = new_world()
+        self.kicks = [t.kicks for t in cfg.teams]
+        self.strategies: list[Strategy] = []
+        for k, team in enumerate(cfg.teams):
+            ctx = TeamContext(field=cfg.field, referee=cfg.referee, robot=team.robot,
+                              params=cfg.model, kicks=team.kicks, kicks_opp=self.kicks[1 - k])
+            cls = get_strategy(team.strategy.name)
+            self.strategies.append(cls(ctx, team.strategy.build_params()))
+        self.tally = [TeamTally(), TeamTally()]
+        self.names = (cfg.teams[0].name, cfg.teams[1].name)
+        self.events = 0
+        self.pos_team = -1  # team that held the ball last (possession)
+        self.last_kick = -1  # robot whose kick is rolling, for passes
+        self.kick_touched = False  # an opponent touched the ball since that kick
+        self.half_scores: list[tuple[int, int]] = []
+        fi = cfg.log.frame_interval_s
+        self.frame_every = max(1, round(fi / cfg.dt_s)) if fi > 0 else 0
+
+    # ---- logging -------------------------------------------------------------
+    def snapshot(self) -> dict[str, Any]:
+        w = self.w
+        return {"ball": [_r(w.bx), _r(w.by)],
+                "robots": [[_r(w.x[i]), _r(w.y[i]), _r(w.th[i])] for i in range(N_ROBOTS)]}
+
+    def event(self, kind: str, team: int | None = None, **data: Any) -> None:
+        self.events += 1
+        if self.sink is None:
+            return
+        rec: dict[str, Any] = {"t": round(self.w.t, 4), "type": kind}
+        if team is not None:
+            rec["team"] = self.names[team]
+            rec["team_index"] = team
+        rec.update(data)
+        rec.update(self.snapshot())
+        self.sink.emit(rec)
+
+    def frame(self) -> None:
+        if self.sink is None:
+            return
+        w = self.w
+        rec: dict[str, Any] = {"t": round(w.t, 4), "type": "frame"}
+        rec.update(self.snapshot())
+        rec["holder"] = w.holder if w.holder >= 0 else None
+        off = [i for i in range(N_ROBOTS) if not w.active[i]]
+        if off:
+            rec["off"] = off
+        self.sink.emit(rec)
+
+    def header(self) -> None:
+        if self.sink is None:
+            return
+        cfg, c = self.cfg, self.c
+        self.sink.emit({
+            "type": "header", "version": SCHEMA_VERSION,
+            "teams": [{"name": t.name, "strategy": t.strategy.name, "colour": t.colour}
+                      for t in cfg.teams],
+            "field": cfg.field.model_dump(), "robot_radius_m": list(c.robot_r),
+            "ball_radius_m": c.ball_r, "post_radius_m": c.post_r, "dt_s": cfg.dt_s,
+            "half_length_s": cfg.half_length_s, "halves": cfg.halves,
+            "seed": self.seed, "swap_ends": self.swap_ends,
+            "frame_interval_s": self.frame_every * cfg.dt_s if self.frame_every else 0.0,
+            "kicks": {t.name: t.kicks.names() for t in cfg.teams},
+        })
+
+    # ---- ball control --------------------------------------------------------
+    def take(self, i: int) -> None:
+        w, c = self.w, self.c
+        team = team_of(i)
+        d = c.robot_r[i] + c.ball_r
+        w.x[i] = w.bx - d * math.cos(w.th[i])  # the ball stays; the robot settles behind it
+        w.y[i] = w.by - d * math.sin(w.th[i])
+        w.holder, w.hold_start, w.last_touch = i, w.t, i
+        w.bvx = w.bvy = 0.0
+        w.immune = -1
+        self.pos_team = team
+        tally = self.tally[team]
+        tally.takes += 1
+        extra: dict[str, Any] = {}
+        lk = self.last_kick
+        if lk >= 0 and not self.kick_touched and team_of(lk) == team:
+            if lk == i:
+                tally.self_passes += 1
+                extra["self_pass"] = True
+            else:
+                tally.passes_received += 1
+                extra["pass_from"] = lk
+        self.last_kick = -1
+        self.event("take", team, robot=i, **extra)
+        self.decide(i)
+
+    def decide(self, i: int) -> None:
+        w, team = self.w, team_of(i)
+        if is_keeper(i) and self.cfg.behaviour.keeper_ball == "clear":
+            action = bh.clearance(w, self.c, i, self.kicks[team])
+        else:
+            view, _ = view_for(w, team)
+            action = self.strategies[team].decide(view, self.rng, record=self.record)
+        self.tally[team].decisions += 1
+        w.plan = bh.make_plan(w, i, action, self.kicks[team])
+        if w.plan.kick < 0:
+            self.tally[team].no_kick_decisions += 1
+
+    def kick(self) -> None:
+        w, c = self.w, self.c
+        plan = w.plan
+        assert plan is not None
+        i, team = plan.robot, team_of(plan.robot)
+        k = self.kicks[team].kicks[plan.kick]
+        r = max(0.0, float(self.rng.normal(k.mu_r, k.sigma_r)))
+        ang = w.th[i] + float(self.rng.normal(k.mu_theta, k.sigma_theta))
+        s = w.sign[team]
+        ex, ey = w.bx + r * math.cos(ang), w.by + r * math.sin(ang)
+        path = ball_path(c.geo, np.array([s * w.bx, s * w.by]), np.array([[s * ex, s * ey]]))
+        on_target = bool(path.code[0] == GOAL_FOR)
+        tally = self.tally[team]
+        tally.kicks += 1
+        tally.kicks_by_type[k.name] = tally.kicks_by_type.get(k.name, 0) + 1
+        tally.shots_on_goal += on_target
+        tgt = plan.action.target
+        extra: dict[str, Any] = {}
+        if self.record and plan.action.info is not None:
+            extra["decision"] = plan.action.info
+        self.event("kick", team, robot=i, kick=k.name,
+                   target=None if tgt is None else [_r(s * tgt[0]), _r(s * tgt[1])],
+                   r=_r(r), angle=_r(ang), end=[_r(ex), _r(ey)], on_target=on_target,
+                   **extra)
+        launch(w, c, i, r, ang)
+        self.last_kick, self.kick_touched = i, False
+
+    # ---- referee -------------------------------------------------------------
+    def kickoff(self, team: int, reason: str) -> None:
+        rf.kickoff(self.w, self.c, team)
+        self.pos_team, self.last_kick = -1, -1
+        self.event("kickoff", team, reason=reason)
+
+    def referee(self, x0: float, y0: float) -> None:
+        w, c, ref = self.w, self.c, self.cfg.referee
+        call = rf.check_ball(w, c, ref, x0, y0)
+        if call is not None and call.kind == "goal":
+            scorer = call.team
+            w.score[scorer] += 1
+            self.tally[scorer].goals += 1
+            own = w.last_touch >= 0 and team_of(w.last_touch) != scorer
+            if own:
+                self.tally[1 - scorer].own_goals_conceded += 1
+            self.event("goal", scorer, robot=call.robot, own_goal=own,
+                       crossing=[_r(v) for v in call.data["crossing"]], score=list(w.score))
+            self.kickoff(1 - scorer, "goal")
+            return
+        if call is not None:  # out
+            self.tally[call.team].balls_out += 1
+            self.pos_team, self.last_kick = -1, -1
+            self.event("out", call.team, robot=call.robot, line=call.data["line"],
+                       crossing=[_r(v) for v in call.data["crossing"]],
+                       replaced=[_r(v) for v in call.data["replaced"]])
+        hold = rf.check_holding(w, ref)
+        if hold is not None:
+            self.tally[hold.team].holding_calls += 1
+            self.event("hold", hold.team, robot=hold.robot, held_s=_r(hold.data["held_s"]))
+        for pen in rf.check_illegal_defenders(w, c, ref):
+            self.tally[pen.team].illegal_defender_calls += 1
+            self.event("penalty", pen.team, robot=pen.robot, reason="illegal_defender",
+                       until=_r(pen.data["until"]))
+        for back in rf.return_robots(w, c):
+            self.event("return", back.team, robot=back.robot)
+
+    # ---- the step ------------------------------------------------------------
+    def try_take(self) -> None:
+        w, c = self.w, self.c
+        if w.holder >= 0 or math.hypot(w.bvx, w.bvy) > c.take_speed:
+            return
+        best, best_d = -1, math.inf
+        for i in range(N_ROBOTS):
+            if not w.active[i] or w.t < w.no_take_until[i] or i == w.immune:
+                continue
+            dx, dy = w.bx - w.x[i], w.by - w.y[i]
+            d = math.hypot(dx, dy)
+            if d > c.robot_r[i] + c.ball_r + c.take_margin or d < 1e-12:
+                continue
+            if (dx * math.cos(w.th[i]) + dy * math.sin(w.th[i])) / d < c.take_cos:
+                continue
+            if d < best_d:
+                best, best_d = i, d
+        if best >= 0:
+            self.take(best)
+
+    def step(self) -> None:
+        w, c, b = self.w, self.c, self.cfg.behaviour
+        x0, y0 = w.bx, w.by
+        if w.holder >= 0 and bh.execute_plan(w, c, c.dt):
+            self.kick()
+        bh.behave(w, c, b, 0)
+        bh.behave(w, c, b, 1)
+        separate(w, c)
+        for i in range(N_ROBOTS):
+            if w.active[i]:
+                confine(w, c, i)
+                if i != w.holder:
+                    bh.keep_out_of_area(w, c, i, b.area_margin_m)
+        if w.holder >= 0:
+            w.attach_ball(c)
+        else:
+            roll_ball(w, c)
+            if self.last_kick >= 0 and w.last_touch >= 0 and \
+                    team_of(w.last_touch) != team_of(self.last_kick):
+                self.kick_touched = True
+            self.try_take()
+        self.referee(x0, y0)
+        if self.pos_team >= 0:
+            self.tally[self.pos_team].possession_s += c.dt
+
+    def run(self, seed: int | None) -> MatchResult:
+        cfg, w = self.cfg, self.w
+        self.seed = seed
+        self.header()
+        steps_half = round(cfg.half_length_s / cfg.dt_s)
+        first_sign = -1.0 if self.swap_ends else 1.0
+        k = 0
+        for half in range(cfg.halves):
+            flip = cfg.swap_at_half and half % 2 == 1
+            w.sign = [-first_sign, first_sign] if flip else [first_sign, -first_sign]
+            w.half = half
+            rf.restore_all(w)
+            before = tuple(w.score)
+            w.t = k * cfg.dt_s
+            self.event("half", None, half=half, attacks_plus=self.names[0 if w.sign[0] > 0 else 1])
+            self.kickoff(half % 2, "half")
+            for _ in range(steps_half):
+                k += 1
+                self.step()
+                w.t = k * cfg.dt_s
+                if self.frame_every and k % self.frame_every == 0:
+                    self.frame()
+                if self.debug:
+                    check_world(w, self.c, cfg)
+            self.half_scores.append((w.score[0] - before[0], w.score[1] - before[1]))
+        self.event("end", None, score=list(w.score))
+        total = self.tally[0].possession_s + self.tally[1].possession_s
+        return MatchResult(
+            teams=self.names,
+            strategies=(cfg.teams[0].strategy.name, cfg.teams[1].strategy.name),
+            score=(w.score[0], w.score[1]),
+            half_scores=tuple(self.half_scores),
+            duration_s=round(steps_half * cfg.halves * cfg.dt_s, 6),
+            stats={self.names[j]: self.tally[j].as_dict(total) for j in (0, 1)},
+            seed=seed,
+            events_count=self.events,
+            swap_ends=self.swap_ends,
+        )
+
+
+def play_match(
+    config: MatchConfig,
+    seed: int | np.random.Generator | None = None,
+    *,
+    rng: np.random.Generator | None = None,
+    log: EventSink | str | Path | None = None,
+    record_decisions: bool = False,
+    debug: bool = False,
+    swap_ends: bool | None = None,
+) -> MatchResult:
+    """Play one match and return its result.
+
+    Parameters
+    ----------
+    config : the match.
+    seed : an int seed (default ``config.seed``) or a Generator.
+    rng : a Generator to use instead (a tournament's, from ``SeedSequence``); the
+        result's ``seed`` is then None.
+    log : an :class:`~gsscli.sim.log.EventSink` (e.g. ``MemoryLog``) or a path for a
+        JSON Lines file (schema in :mod:`gsscli.sim.log`); None logs nothing.
+    record_decisions : put the strategy's decision info (``Action.info``; the GSS
+        strategy's compact decision map) into kick events.
+    debug : check the world's invariants after every step
+        (:func:`gsscli.sim.invariants.check_world`; raises ``InvariantError``).
+    swap_ends : team A attacks −x in the first half (default ``config.swap_ends``).
+    """
+    if rng is None and isinstance(seed, np.random.Generator):
+        rng, seed = seed, None
+    used_seed: int | None = None
+    if rng is None:
+        used_seed = config.seed if seed is None else int(seed)
+        rng = np.random.default_rng(used_seed)
+    swap = config.swap_ends if swap_ends is None else swap_ends
+    writer = JsonlWriter(log) if isinstance(log, str | Path) else None
+    sink = writer if writer is not None else log
+    try:
+        match = _Match(config, rng, sink, record_decisions, debug, swap)  # type: ignore[arg-type]
+        return match.run(used_seed)
+    finally:
+        if writer is not None:
+            writer.close()
