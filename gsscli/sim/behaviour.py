@@ -51,6 +51,22 @@ def ball_ahead(w: World, c: Consts, t: float) -> tuple[float, float]:
     return w.bx + w.bvx / s * d, w.by + w.bvy / s * d
 
 
+def intercept(w: World, c: Consts, i: int) -> tuple[float, float, float]:
+    """Where robot ``i`` can meet the ball and how long it takes (eq. 8 time).
+
+    For a rolling ball two fixed-point rounds of "where will the ball be when I get
+    there" — enough for a decelerating ball, and it makes the robot that a pass is
+    meant for the one that goes for it.
+    """
+    px, py = w.bx, w.by
+    t = reach_time(w, c, i, px, py)
+    if w.holder < 0 and (w.bvx != 0.0 or w.bvy != 0.0):
+        for _ in range(2):
+            px, py = ball_ahead(w, c, t)
+            t = reach_time(w, c, i, px, py)
+    return px, py, t
+
+
 def choose_attacker(w: World, c: Consts, b: BehaviourConfig, team: int) -> int:
     """The team's attacker (global index) or −1 when its goalkeeper holds the ball."""
     if w.holder >= 0 and w.holder // N_TEAM == team:
@@ -61,7 +77,7 @@ def choose_attacker(w: World, c: Consts, b: BehaviourConfig, team: int) -> int:
     for i in team_robots(team):
         if is_keeper(i) or not w.active[i]:
             continue
-        t = reach_time(w, c, i, w.bx, w.by)
+        t = intercept(w, c, i)[2]
         if t < best_t:
             best, best_t = i, t
         if i == cur:
@@ -72,9 +88,8 @@ def choose_attacker(w: World, c: Consts, b: BehaviourConfig, team: int) -> int:
 
 
 def chase(w: World, c: Consts, i: int) -> None:
-    """Walk to the ball so that it ends at the robot's front."""
-    t = reach_time(w, c, i, w.bx, w.by)
-    px, py = ball_ahead(w, c, t)
+    """Walk to where the ball can be met so that it ends at the robot's front."""
+    px, py, _ = intercept(w, c, i)
     dx, dy = px - w.x[i], py - w.y[i]
     d = math.hypot(dx, dy)
     if d < 1e-9:

@@ -1,0 +1,212 @@
+"""The decision map (eqs. 17–21): kicks per point, filters, feasibility, the choice."""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+import pytest
+from hypothesis import given, settings
+from hypothesis import strategies as st
+
+from gsscli.config import FieldConfig, ModelParams, RobotConfig, default_kick_table
+from gsscli.decision import (
+    KickArrays,
+    _angular_kernel,
+    _radial_kernel,
+    decide,
+    gaussian_filter,
+    kick_per_point,
+)
+from gsscli.geometry import point_segment_distance
+from gsscli.scoring import ModelContext, make_context
+
+KICKS = KickArrays.from_table(default_kick_table())
+PARAMS = ModelParams()
+NAMES = list(KICKS.names)
+
+
+def test_eq20_straight_axis_no_dribble_for_a_point_at_the_kick_distance(
+    ctx: ModelContext,
+) -> None:
+    # Robot at the ball facing +x; a point 2.2 m straight ahead is the forward kick's
+    # mean: no walk, no turn.
+    kick, t_d, axis, spot, rot = kick_per_point(
+        ctx, PARAMS, KICKS, np.zeros(2), 0.0, np.array([[2.2, 0.0]]), np.empty((0, 3))
+    )
+    assert NAMES[kick[0]] == "forward"
+    assert t_d[0] == pytest.approx(0.0, abs=1e-12)
+    np.testing.assert_allclose(spot[0], [0.0, 0.0], atol=1e-12)
+
+
+def test_eq19_picks_the_kick_of_least_dribbling_time(ctx: ModelContext) -> None:
+    # Point 1 m straight ahead (eq. 20, v = 0.4 m/s, ω = 120°/s):
+    #   forward       |1 − 2.2| / 0.4                  = 3.0 s
+    #   soft-forward  |1 − 0.6| / 0.4                  = 1.0 s
+    #   head-left     |1 − 1.2| / 0.4 + 75° / 120°/s   = 0.5 + 0.625 = 1.125 s
+    #   side-left     |1 − 0.7| / 0.4 + 90° / 120°/s   = 0.75 + 0.75 = 1.5 s
+    kick, t_d, _, _, rot = kick_per_point(
+        ctx, PARAMS, KICKS, np.zeros(2), 0.0, np.array([[1.0, 0.0]]), np.empty((0, 3))
+    )
+    assert NAMES[kick[0]] == "soft-forward"
+    assert t_d[0] == pytest.approx(1.0)
+    assert rot[0] == pytest.approx(0.0)
+
+
+def test_eq20_turn_uses_the_kick_angle(ctx: ModelContext) -> None:
+    # Point 1.2 m to the left (+y): head-left (μ_θ = 75°) needs heading 15°, a 15° turn
+    # = 0.125 s and no walk; side-left (90°) needs no turn but walks 0.5 m = 1.25 s.
+    kick, t_d, _, _, rot = kick_per_point(
+        ctx, PARAMS, KICKS, np.zeros(2), 0.0, np.array([[0.0, 1.2]]), np.empty((0, 3))
+    )
+    assert NAMES[kick[0]] == "head-left"
+    assert t_d[0] == pytest.approx(0.125)
+    assert rot[0] == pytest.approx(math.radians(15))
+
+
+def _blocked(spot: np.ndarray, p: np.ndarray, opp: np.ndarray, radius: float) -> bool:
+    d = point_segment_distance(opp[:, :2], spot[None, :], p[None, :])
+    return bool(np.any(d < radius))
+
+
+@settings(max_examples=60, deadline=None)
+@given(
+    st.lists(st.tuples(st.floats(-1.5, 1.5), st.floats(-1.5, 1.5)), min_size=1, max_size=4),
+    st.floats(-math.pi, math.pi),
+)
+def test_obstacle_avoiding_axis_agrees_with_brute_force(
+    opps: list[tuple[float, float]], theta0: float
+) -> None:
+    """The analytic blocking cones give the same axis as checking every candidate axis
+    by point–segment distances: the chosen axis is free, and every axis tried before it
+    (0, +δ, −δ, +2δ, …) is blocked."""
+    ctx = make_context(FieldConfig(), RobotConfig(), PARAMS, default_kick_table())
+    opp = np.array([[x, y, 0.0] for x, y in opps])
+    b0 = np.array([0.0, 0.0])
+    rng = np.random.default_rng(len(opps))
+    pts = rng.uniform(-2.0, 2.0, (40, 2))
+    kick, t_d, axis, spot, _ = kick_per_point(ctx, PARAMS, KICKS, b0, theta0, pts, opp)
+    radius = PARAMS.block_radius_m
+    step = math.radians(PARAMS.avoid_step_deg)
+    for i, p in enumerate(pts):
+        if kick[i] < 0:
+            # No kick has a free axis: check it for the straight axis of each kick.
+            base = math.atan2(p[1], p[0])
+            for mu in KICKS.mu_r:
+                s = p - mu * np.array([math.cos(base), math.sin(base)])
+                assert _blocked(s, p, opp, radius + 1e-9)
+            continue
+        mu = KICKS.mu_r[kick[i]]
+        assert not _blocked(spot[i], p, opp, radius - 1e-9)
+        base = math.atan2(p[1], p[0])
+        k = round(float(np.angle(np.exp(1j * (axis[i] - base)))) / step)
+        order = [0] + [s * j for j in range(1, 19) for s in (1, -1)]
+        for earlier in order[: order.index(k)]:
+            a = base + earlier * step
+            s = p - mu * np.array([math.cos(a), math.sin(a)])
+            assert _blocked(s, p, opp, radius + 1e-9)
+
+
+def test_kernels_are_normalised_and_a_constant_map_stays_constant() -> None:
+    kr = _radial_kernel(3.4, 24, 0.3)
+    kt = _angular_kernel(48, math.radians(15))
+    np.testing.assert_allclose(kr.sum(axis=1), 1.0)
+    np.testing.assert_allclose(kt.sum(axis=1), 1.0)
+    ideal = np.full((24, 48), 0.37)
+    kick = np.zeros((24, 48), dtype=np.intp)
+    np.testing.assert_allclose(gaussian_filter(ideal, kick, KICKS, 3.4), 0.37)
+
+
+def test_gaussian_filter_wraps_around_the_circle() -> None:
+    ideal = np.zeros((24, 48))
+    ideal[:, 0] = 1.0  # a spike at heading 0 spreads to headings 47 and 1 alike
+    kick = np.zeros((24, 48), dtype=np.intp)
+    f = gaussian_filter(ideal, kick, KICKS, 3.4)
+    np.testing.assert_allclose(f[:, 1], f[:, 47])
+    assert np.all(f[:, 1] > 0)
+
+
+def _open_situation() -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    ball = np.array([-0.3, 0.2])
+    own = np.array([[-2.5, 0.0, 0.0], [-0.4, 0.2, 0.0], [0.6, -1.0, 0.0], [-1.2, 1.0, 0.0]])
+    opp = np.array([[2.5, 0.0, math.pi], [1.6, 1.2, math.pi], [1.4, -1.3, math.pi],
+                    [0.8, 0.1, math.pi]])
+    return ball, own, opp
+
+
+def test_eq21_final_score_and_infeasible_points(ctx: ModelContext) -> None:
+    ball, own, opp = _open_situation()
+    dm = decide(ctx, PARAMS, KICKS, ball, own, opp, holder=1, held_s=2.0)
+    remaining = 3.0 - 2.0
+    feas = dm.dribble_time < remaining
+    assert np.array_equal(feas, dm.feasible)
+    assert np.all(dm.score[~feas] == -1.0)
+    np.testing.assert_allclose(dm.score[feas], dm.filtered[feas] - 0.12 * dm.dribble_time[feas])
+    assert (~feas).sum() > 0 and feas.sum() > 0
+    # The grid reaches μ_max + v_R (T_hold − t_held) = 2.2 + 0.4 = 2.6 m.
+    assert dm.radii[-1] == pytest.approx(2.6)
+
+
+def test_nothing_is_feasible_when_the_holding_time_is_used_up(ctx: ModelContext) -> None:
+    ball, own, opp = _open_situation()
+    dm = decide(ctx, PARAMS, KICKS, ball, own, opp, holder=1, held_s=3.0)
+    assert not dm.feasible.any()
+    assert np.all(dm.score == -1.0)
+
+
+def test_choice_is_the_maximum_with_ties_to_the_shorter_dribble(ctx: ModelContext) -> None:
+    ball, own, opp = _open_situation()
+    dm = decide(ctx, PARAMS, KICKS, ball, own, opp, holder=1)
+    flat_score, flat_td = dm.score.ravel(), dm.dribble_time.ravel()
+    best = dm.best
+    assert flat_score[best] == flat_score.max()
+    tied = np.flatnonzero(flat_score == flat_score.max())
+    assert flat_td[best] == flat_td[tied].min()
+    a = dm.action()
+    assert a.score == flat_score.max()
+    assert a.kick in NAMES
+
+
+def test_montecarlo_filter_agrees_with_the_gaussian_one_where_no_dribbling_is_needed(
+    ctx: ModelContext,
+) -> None:
+    """Both filters estimate E[π] under the kick's PDF (eq. 18). Where the robot kicks
+    (nearly) from the ball (t_d < 0.2 s: the kick spot lies within 8 cm of b0, so the
+    polar grid's axes are the PDF's axes), and the map is smooth (no opponent near the
+    ball), they must agree up to Monte Carlo noise and the grid's discretisation.
+
+    Tolerance: with N = 4000 samples the standard error of a mean of π ∈ [−1, 1]
+    (observed spread ≲ 0.3) is ≲ 0.005; the polar grid samples the Gaussian at
+    ≈ 0.1 m and 7.5° steps and truncates it at the grid's ends, which we bound at
+    0.02 on a smooth map. So |MC − gaussian| ≤ 0.02 + 4 · SE."""
+    ball, own, opp = _open_situation()
+    gauss = decide(ctx, PARAMS, KICKS, ball, own, opp, holder=1)
+    mc_params = PARAMS.model_copy(update={"filter": "montecarlo", "mc_samples": 4000})
+    mc = decide(ctx, mc_params, KICKS, ball, own, opp, holder=1,
+                rng=np.random.default_rng(7))
+    no_dribble = (gauss.dribble_time < 0.2) & (gauss.code == 0)
+    assert no_dribble.sum() >= 20
+    diff = np.abs(mc.filtered[no_dribble] - gauss.filtered[no_dribble])
+    se = 0.3 / math.sqrt(4000)
+    assert diff.max() <= 0.02 + 4 * se, diff.max()
+
+
+def test_montecarlo_filter_is_deterministic_for_a_seed(ctx: ModelContext) -> None:
+    ball, own, opp = _open_situation()
+    p = PARAMS.model_copy(update={"filter": "montecarlo", "mc_samples": 32})
+    a = decide(ctx, p, KICKS, ball, own, opp, 1, rng=np.random.default_rng(3))
+    b = decide(ctx, p, KICKS, ball, own, opp, 1, rng=np.random.default_rng(3))
+    c = decide(ctx, p, KICKS, ball, own, opp, 1, rng=np.random.default_rng(4))
+    assert np.array_equal(a.filtered, b.filtered, equal_nan=True)
+    assert not np.array_equal(a.filtered, c.filtered, equal_nan=True)
+
+
+def test_alternatives_are_distinct_options(ctx: ModelContext) -> None:
+    ball, own, opp = _open_situation()
+    dm = decide(ctx, PARAMS, KICKS, ball, own, opp, holder=1)
+    alts = dm.alternatives(4)
+    pts = np.array([dm.action().target, *[a.target for a in alts]])
+    d = np.hypot(*(pts[:, None, :] - pts[None, :, :]).transpose(2, 0, 1))
+    assert np.all(d[np.triu_indices(len(pts), 1)] >= 0.25)
+    scores = [dm.action().score, *[a.score for a in alts]]
+    assert scores == sorted(scores, reverse=True)
