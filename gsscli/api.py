@@ -23,6 +23,8 @@ from gsscli.scoring import GSSBreakdown, gss
 from gsscli.situation import Situation, load_situation
 
 __all__ = [
+    "DecisionMap",
+    "Situation",
     "breakdown",
     "decide",
     "decision_dict",
