@@ -51,13 +51,13 @@ def score(sit: Situation) -> dict[str, Any]:
         "gss": float(b.gss[0]),
         "p_own": float(b.p_own[0]),
         "p_opp": float(b.p_opp[0]),
-        "in_goal": int(b.in_goal[0]),
+        "in_goal": bool(b.in_goal[0] != 0),
     }
     if b.in_goal[0] == 0:
         for k in _TERMS:
             out[k] = float(getattr(b, k)[0])
-        out["catcher"] = int(b.catcher[0])
-        out["catcher_opp"] = int(b.catcher_opp[0])
+        # Robot indices, kept apart so that every top-level number is a float.
+        out["catchers"] = {"own": int(b.catcher[0]), "opp": int(b.catcher_opp[0])}
     return out
 
 

@@ -120,7 +120,9 @@ class ModelParams(Strict):
     nu2_hz: NonNeg = Field(0.12, description="eq. 21 dribbling punishment ν2")
     tau_s: NonNeg = Field(0.3, description="eq. 16 constant τ")
     hold_time_s: Pos = Field(3.0, description="maximum ball holding time T_hold")
-    block_radius_m: NonNeg = Field(0.15, description="opponent within this of a kick path blocks it")
+    block_radius_m: NonNeg = Field(
+        0.15, description="an opponent centre this close to a kick path blocks it"
+    )
     avoid_step_deg: Annotated[float, Field(gt=0, le=90)] = 5.0
     avoid_max_deg: Annotated[float, Field(ge=0, le=180)] = 90.0
     grid_radii: Annotated[int, Field(ge=1)] = 24
@@ -216,7 +218,7 @@ def default_kick_table() -> KickTable:
         kicks=[
             Kick(
                 name=n, mu_r=r, mu_theta_deg=t, sigma_r=sr, sigma_theta_deg=st,
-                status=s,  # type: ignore[arg-type]
+                status=s,
             )
             for n, r, t, sr, st, s in rows
         ],

@@ -28,10 +28,6 @@ from gsscli.rules import GOAL_AGAINST, GOAL_FOR, OUT, ball_path
 from gsscli.scoring import ModelContext, gss
 
 
-# Detour axes tried per array operation in the obstacle-avoiding search.
-_AXIS_CHUNK = 12
-
-
 @dataclass(frozen=True)
 class KickArrays:
     """A kick table as arrays (K,): names, μ_r (m), μ_θ, σ_r (m), σ_θ (rad)."""
@@ -174,6 +170,15 @@ def ideal_scores(
     ctx: ModelContext, b0: FloatArray, points: FloatArray, own: FloatArray, opp: FloatArray
 ) -> tuple[FloatArray, NDArray[np.int8], FloatArray]:
     """π = GSS(rep(p)) (eq. 17) with goal crossings worth ±1, for (P, 2) points."""
+    val, code, final, _ = _ideal_and_now(ctx, b0, points, own, opp)
+    return val, code, final
+
+
+def _ideal_and_now(
+    ctx: ModelContext, b0: FloatArray, points: FloatArray, own: FloatArray, opp: FloatArray
+) -> tuple[FloatArray, NDArray[np.int8], FloatArray, float]:
+    """:func:`ideal_scores` plus GSS at b0 itself, in one scorer call (it has a fixed
+    cost of a few hundred numpy calls, worth sharing)."""
     path = ball_path(ctx.geo, b0, points)
     val = np.empty(len(points))
     goal = path.code == GOAL_FOR
@@ -181,9 +186,9 @@ def ideal_scores(
     play = ~(goal | against)
     val[goal] = 1.0
     val[against] = -1.0
-    if np.any(play):
-        val[play] = gss(ctx, path.final[play], own, opp).gss
-    return val, path.code, path.final
+    g = gss(ctx, np.concatenate([path.final[play], b0[None, :]]), own, opp).gss
+    val[play] = g[:-1]
+    return val, path.code, path.final, float(g[-1])
 
 
 def _block_cosines(rho: FloatArray, mu: FloatArray, radius: float) -> FloatArray:
@@ -308,35 +313,56 @@ def _avoid_obstacles(
     lower = np.abs(d_m[:, None] - kicks.mu_r[None, :]) / ctx.v
     best_free = np.min(t_straight, axis=1)
     pb, kb = np.nonzero(blocked & ~hopeless[:, None] & (lower < best_free[:, None]))
+    if len(pb) == 0:
+        return
     step = np.radians(params.avoid_step_deg)
     n_steps = int(np.floor(params.avoid_max_deg / params.avoid_step_deg + 1e-9))
-    ks = np.arange(1, n_steps + 1)
-    offsets = np.stack([ks, -ks], axis=1).ravel() * step  # +δ, −δ, +2δ, −2δ, …
-    # Try the axes in order on the pairs still blocked, a chunk of offsets at a time:
-    # most detours are found in the first chunk.
-    for lo in range(0, len(offsets), _AXIS_CHUNK):
-        if len(pb) == 0:
-            break
-        cand = base[None, pb] + offsets[lo:lo + _AXIS_CHUNK, None]  # (C, B)
-        cc, sc = np.cos(cand), np.sin(cand)
-        hit = np.zeros(cand.shape, dtype=bool)
-        for o, ch in enumerate(cos_hw):
-            hit |= -(cc * ux[o, pb] + sc * uy[o, pb]) > ch[kb, pb]
-        free = ~hit
-        found = np.any(free, axis=0)
-        if not np.any(found):
-            continue
-        first = np.argmax(free[:, found], axis=0)
-        pf, kf = pb[found], kb[found]
-        alpha = cand[first, np.nonzero(found)[0]]
-        mu = kicks.mu_r[kf]
-        walk = norm2(points[pf, 0] - mu * np.cos(alpha) - b0[0],
-                     points[pf, 1] - mu * np.sin(alpha) - b0[1])
-        r = wrap(alpha - kicks.mu_theta[kf] - theta0)
-        axis[pf, kf] = alpha
-        rot[pf, kf] = r
-        t_d[pf, kf] = walk / ctx.v + np.abs(r) / ctx.omega  # eq. 20 on the detour
-        pb, kb = pb[~found], kb[~found]
+    k = _first_free_offset(base[pb], kb, pb, cos_hw, ux, uy, step, n_steps)
+    ok = k != 0
+    pf, kf = pb[ok], kb[ok]
+    alpha = base[pf] + k[ok] * step
+    mu = kicks.mu_r[kf]
+    walk = norm2(points[pf, 0] - mu * np.cos(alpha) - b0[0],
+                 points[pf, 1] - mu * np.sin(alpha) - b0[1])
+    r = wrap(alpha - kicks.mu_theta[kf] - theta0)
+    axis[pf, kf] = alpha
+    rot[pf, kf] = r
+    t_d[pf, kf] = walk / ctx.v + np.abs(r) / ctx.omega  # eq. 20 on the detour
+
+
+def _first_free_offset(
+    base: FloatArray, kb: NDArray[np.intp], pb: NDArray[np.intp], cos_hw: list[FloatArray],
+    ux: FloatArray, uy: FloatArray, step: float, n_steps: int,
+) -> NDArray[np.int64]:
+    """First free axis offset k (axis = base + kδ) in the order +1, −1, +2, −2, …, ±n.
+
+    Each opponent blocks the axes within its cone: an open interval of offsets
+    (c − w, c + w)/δ, c = wrap(β + π... ) its centre relative to the straight axis and
+    w its half-width, so the blocked offsets of one opponent are a run of integers.
+    Walking up from +1 (down from −1) past every run that contains the current offset
+    finds the first free one on each side; the nearer wins, + on a tie. Returns 0 where
+    no offset within ±n is free. Loops run over opponents only.
+    """
+    n_b, n_o = len(pb), len(cos_hw)
+    lo = np.empty((n_o, n_b), dtype=np.int64)
+    hi = np.empty((n_o, n_b), dtype=np.int64)
+    for o in range(n_o):
+        c = cos_hw[o][kb, pb]
+        w = np.arccos(np.clip(c, -1.0, 1.0))
+        # The cone's axis: α with α + π pointing at the opponent.
+        centre = wrap(np.arctan2(-uy[o, pb], -ux[o, pb]) - base)
+        none = c >= 1.0  # this opponent blocks no axis of this pair
+        lo[o] = np.where(none, 1, np.floor((centre - w) / step).astype(np.int64) + 1)
+        hi[o] = np.where(none, 0, np.ceil((centre + w) / step).astype(np.int64) - 1)
+    up = np.ones(n_b, dtype=np.int64)
+    down = -np.ones(n_b, dtype=np.int64)
+    for _ in range(n_o):  # each pass clears at least one run, so n_o passes suffice
+        for o in range(n_o):
+            up = np.where((up >= lo[o]) & (up <= hi[o]), hi[o] + 1, up)
+            down = np.where((down >= lo[o]) & (down <= hi[o]), lo[o] - 1, down)
+    up_ok = up <= n_steps
+    down_ok = -down <= n_steps
+    return np.where(up_ok & (~down_ok | (up <= -down)), up, np.where(down_ok, down, 0))
 
 
 @lru_cache(maxsize=256)
@@ -460,7 +486,7 @@ def decide(
     radii, headings, pts = polar_grid(b0, r_max, n_r, n_t)
     flat = pts.reshape(-1, 2)
 
-    ideal, code, final = ideal_scores(ctx, b0, flat, own, opp)
+    ideal, code, final, gss_now = _ideal_and_now(ctx, b0, flat, own, opp)
     kick, t_d, axis, spot, rot = kick_per_point(ctx, params, kicks, b0, theta0, flat, opp)
     shape = (n_r, n_t)
     ideal_g, kick_g = ideal.reshape(shape), kick.reshape(shape)
@@ -476,7 +502,6 @@ def decide(
     score = np.where(feasible, filtered - ctx.nu2 * t_d_g, -1.0)  # eq. 21
     # Best first: largest π̂, ties to the shorter dribble (then grid order).
     order = np.lexsort((t_d, -score.ravel()))
-    gss_now = float(gss(ctx, b0[None, :], own, opp).gss[0])
     return DecisionMap(
         ball=b0,
         heading=theta0,

@@ -146,3 +146,37 @@ def save(fig: Figure, path: str | Path) -> Path:
     fig.savefig(p, bbox_inches="tight")
     plt.close(fig)
     return p
+
+
+def heatmap_figure(sit: Any, resolution_m: float = 0.04) -> Figure:
+    """GSS over the whole field for the ball at every point, robots fixed.
+
+    A value surface like the expected-threat maps of soccer analytics: where would
+    we like the ball to be, given where everybody stands?
+    """
+    from gsscli.scoring import gss
+
+    plt = _plt()
+    fld = sit.team.field
+    hl = fld.half_length + fld.border_end_m
+    hw = fld.half_width + fld.border_side_m
+    xs = np.arange(-hl, hl + 1e-9, resolution_m)
+    ys = np.arange(-hw, hw + 1e-9, resolution_m)
+    gx, gy = np.meshgrid(xs, ys)
+    vals = gss(sit.team.model, np.stack([gx.ravel(), gy.ravel()], axis=1), sit.own,
+               sit.opponents).gss.reshape(gx.shape)
+    fig, ax = plt.subplots(figsize=(10, 7), dpi=120)
+    draw_field(ax, fld)
+    im = ax.imshow(vals, origin="lower", extent=(xs[0], xs[-1], ys[0], ys[-1]), cmap="RdBu_r",
+                   vmin=-1, vmax=1, alpha=0.9, zorder=0.5, interpolation="bilinear")
+    radius = sit.team.robot.radius_m
+    draw_robots(ax, sit.own, OWN_COLOUR, radius, "own team (attacks +x)")
+    draw_robots(ax, sit.opponents, OPP_COLOUR, radius, "opponents")
+    draw_ball(ax, sit.ball, fld.ball_radius_m)
+    cb = fig.colorbar(im, ax=ax, shrink=0.8)
+    cb.set_label("GSS if the ball were here = P(we score next) − P(they score next)")
+    ax.set_title(f"{sit.name}: Game Situation Score over the field (robots fixed)")
+    ax.legend(loc="upper left", fontsize=7, framealpha=0.85, bbox_to_anchor=(0.0, -0.08),
+              ncol=3)
+    fig.tight_layout()
+    return fig

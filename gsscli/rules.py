@@ -123,16 +123,28 @@ def ball_path(geo: Geometry, b0: FloatArray, p: FloatArray) -> PathOutcome:
     an out target is replaced by rep(p) with the own team as last toucher.
     """
     p = np.asarray(p, dtype=np.float64).reshape(-1, 2)
-    line, crossing = first_crossing(geo, np.asarray(b0, dtype=np.float64), p)
-    between_posts = np.abs(crossing[:, 1]) < geo.half_goal
-    goal_for = (line == LINE_END_PLUS) & between_posts
-    goal_against = (line == LINE_END_MINUS) & between_posts
-    out = (line != LINE_NONE) & ~goal_for & ~goal_against
-    code = np.full(len(p), IN_PLAY, dtype=np.int8)
-    code[goal_for] = GOAL_FOR
-    code[goal_against] = GOAL_AGAINST
-    code[out] = OUT
-    final = np.where(
-        out[:, None], replacement(geo, np.where(out, line, LINE_NONE), crossing, True), p
-    )
-    return PathOutcome(code=code, line=line.astype(np.int8), crossing=crossing, final=final)
+    b0 = np.asarray(b0, dtype=np.float64)
+    n = len(p)
+    code = np.full(n, IN_PLAY, dtype=np.int8)
+    line = np.full(n, LINE_NONE, dtype=np.int8)
+    crossing = p.copy()
+    final = p.copy()
+    # The field is convex: a roll that ends inside it never left it, so only the
+    # targets outside the lines need the crossing geometry.
+    leaving = ~geo.in_field(p)
+    if not np.any(leaving):
+        return PathOutcome(code=code, line=line, crossing=crossing, final=final)
+    starts = b0[leaving] if b0.ndim == 2 else b0
+    ln, cr = first_crossing(geo, starts, p[leaving])
+    between_posts = np.abs(cr[:, 1]) < geo.half_goal
+    goal_for = (ln == LINE_END_PLUS) & between_posts
+    goal_against = (ln == LINE_END_MINUS) & between_posts
+    out = (ln != LINE_NONE) & ~goal_for & ~goal_against
+    sub = np.full(len(ln), IN_PLAY, dtype=np.int8)
+    sub[goal_for] = GOAL_FOR
+    sub[goal_against] = GOAL_AGAINST
+    sub[out] = OUT
+    fin = np.where(out[:, None], replacement(geo, np.where(out, ln, LINE_NONE), cr, True),
+                   p[leaving])
+    code[leaving], line[leaving], crossing[leaving], final[leaving] = sub, ln, cr, fin
+    return PathOutcome(code=code, line=line, crossing=crossing, final=final)

@@ -14,7 +14,7 @@ from pathlib import Path
 from typing import Annotated, Any, TypeVar
 
 import numpy as np
-from pydantic import BaseModel, Discriminator, Field, Tag
+from pydantic import BaseModel, BeforeValidator, Discriminator, Field, Tag
 
 from gsscli.config import (
     FieldConfig,
@@ -35,31 +35,41 @@ M = TypeVar("M", bound=BaseModel)
 MAX_ROBOTS = 11
 
 
+def _no_bool(v: Any) -> Any:
+    # YAML 1.1 reads `yes`/`on` as true; pydantic would take it for 1.0.
+    if isinstance(v, bool):
+        raise ValueError("expected a number, got a boolean")
+    return v
+
+
+StrictNumber = Annotated[float, BeforeValidator(_no_bool)]
+
+
 def _ref_kind(v: Any) -> str:
     return "path" if isinstance(v, str) else "inline"
 
 
-def Ref(model: type[M]) -> Any:  # noqa: N802 — reads like a type in the models below
+def Ref(model: type[M]) -> Any:
     """A config given as a path (str, relative to the file) or inline as ``model``.
 
     The callable discriminator makes pydantic report only the errors of the form the
     user chose, not of both.
     """
     return Annotated[
-        Annotated[str, Tag("path")] | Annotated[model, Tag("inline")],  # type: ignore[valid-type]
+        Annotated[str, Tag("path")] | Annotated[model, Tag("inline")],
         Discriminator(_ref_kind),
     ]
 
 
 class Ball(Strict):
-    x: float
-    y: float
+    x: StrictNumber
+    y: StrictNumber
 
 
 class Pose(Strict):
-    x: float
-    y: float
-    theta_deg: float = 0.0
+    x: StrictNumber
+    y: StrictNumber
+    theta_deg: StrictNumber = 0.0
 
 
 class SituationFile(Strict):
@@ -70,7 +80,7 @@ class SituationFile(Strict):
     ball: Ball
     own: Annotated[list[Pose], Field(min_length=1, max_length=MAX_ROBOTS)]
     opponents: Annotated[list[Pose], Field(min_length=1, max_length=MAX_ROBOTS)]
-    holder: Annotated[int, Field(ge=0)] | None = None
+    holder: Annotated[int, Field(ge=0, strict=True)] | None = None
     held_s: Annotated[float, Field(ge=0)] = 0.0
     field: Ref(FieldConfig) | None = None  # type: ignore[valid-type]
     referee: Ref(RefereeConfig) | None = None  # type: ignore[valid-type]
@@ -107,19 +117,32 @@ def _poses(items: list[Pose]) -> FloatArray:
     return np.array([[p.x, p.y, math.radians(p.theta_deg)] for p in items], dtype=np.float64)
 
 
-def _resolve(value: Any, model: type[M], base: Path, default: M) -> M:
+def _resolve(value: Any, model: type[M], base: Path, default: M, key: str,
+             path: str | None, index: NodeIndex | None) -> M:
+    """A referenced (path) or inline config; errors in a referenced file also name the
+    situation file and the key that points at it."""
     if value is None:
         return default
     if isinstance(value, str):
-        return load_model(model, base / value)
+        if not value.strip():
+            raise ConfigError(f"{_where(path, index, (key,))}empty path; give a file name "
+                              "relative to this file, or an inline mapping", path=path)
+        try:
+            return load_model(model, base / value)
+        except ConfigError as err:
+            head = f"{_where(path, index, (key,))}in the referenced file '{value}':"
+            raise ConfigError([head, *err.lines], path=path) from None
     assert isinstance(value, model)
     return value
 
 
 def _where(path: str | None, index: NodeIndex | None, loc: tuple[str | int, ...]) -> str:
+    """``file:line:col: field.path[i]: `` — the prefix of an error line (parts may be absent)."""
     pos = index.nearest(loc) if index is not None else None
     parts = [p for p in (path, *(map(str, pos) if pos else ())) if p]
-    return ":".join(parts)
+    where = ":".join(parts)
+    field = "".join(f"[{p}]" if isinstance(p, int) else f".{p}" for p in loc).lstrip(".")
+    return "".join([f"{where}: " if where else "", f"{field}: " if field else ""])
 
 
 def _check_placement(
@@ -135,8 +158,8 @@ def _check_placement(
     def check(loc: tuple[str | int, ...], x: float, y: float, what: str) -> None:
         if not (abs(x) <= hx and abs(y) <= hy):
             errors.append(
-                f"{_where(path, index, loc)}: {'.'.join(map(str, loc)).replace('.[', '[')}: "
-                f"{what} at ({x:g}, {y:g}) is off the carpet; {allowed}"
+                f"{_where(path, index, loc)}{what} at ({x:g}, {y:g}) is off the carpet; "
+                f"{allowed}"
             )
 
     check(("ball",), raw.ball.x, raw.ball.y, "the ball")
@@ -145,12 +168,12 @@ def _check_placement(
             check((team, i), p.x, p.y, "robot")
     if raw.holder is not None and raw.holder >= len(raw.own):
         errors.append(
-            f"{_where(path, index, ('holder',))}: holder: index {raw.holder} does not exist; "
+            f"{_where(path, index, ('holder',))}index {raw.holder} does not exist; "
             f"allowed: 0 to {len(raw.own) - 1} (an index into `own`)"
         )
     if raw.held_s > params.hold_time_s:
         errors.append(
-            f"{_where(path, index, ('held_s',))}: held_s: {raw.held_s:g} s exceeds the holding "
+            f"{_where(path, index, ('held_s',))}{raw.held_s:g} s exceeds the holding "
             f"limit T_hold = {params.hold_time_s:g} s"
         )
     if errors:
@@ -169,13 +192,14 @@ def situation_from_data(
         )
     raw = validate_model(SituationFile, data, path=path, index=index)
     base = base_dir if base_dir is not None else (Path(path).parent if path else Path("."))
-    fld = _resolve(raw.field, FieldConfig, base, FieldConfig())
-    referee = _resolve(raw.referee, RefereeConfig, base, RefereeConfig())
-    robot = _resolve(raw.robot, RobotConfig, base, RobotConfig())
-    params = _resolve(raw.model, ModelParams, base, ModelParams())
-    kicks = _resolve(raw.kicks, KickTable, base, default_kick_table())
-    kicks_opp = _resolve(raw.kicks_opp, KickTable, base, kicks)
     spath = None if path is None else str(path)
+    fld = _resolve(raw.field, FieldConfig, base, FieldConfig(), "field", spath, index)
+    referee = _resolve(raw.referee, RefereeConfig, base, RefereeConfig(), "referee", spath,
+                       index)
+    robot = _resolve(raw.robot, RobotConfig, base, RobotConfig(), "robot", spath, index)
+    params = _resolve(raw.model, ModelParams, base, ModelParams(), "model", spath, index)
+    kicks = _resolve(raw.kicks, KickTable, base, default_kick_table(), "kicks", spath, index)
+    kicks_opp = _resolve(raw.kicks_opp, KickTable, base, kicks, "kicks_opp", spath, index)
     _check_placement(raw, fld, robot, params, spath, index)
     team = TeamContext(
         field=fld, referee=referee, robot=robot, params=params, kicks=kicks,

@@ -31,7 +31,7 @@ def test_eq20_straight_axis_no_dribble_for_a_point_at_the_kick_distance(
 ) -> None:
     # Robot at the ball facing +x; a point 2.2 m straight ahead is the forward kick's
     # mean: no walk, no turn.
-    kick, t_d, axis, spot, rot = kick_per_point(
+    kick, t_d, _axis, spot, _rot = kick_per_point(
         ctx, PARAMS, KICKS, np.zeros(2), 0.0, np.array([[2.2, 0.0]]), np.empty((0, 3))
     )
     assert NAMES[kick[0]] == "forward"
@@ -85,7 +85,7 @@ def test_obstacle_avoiding_axis_agrees_with_brute_force(
     b0 = np.array([0.0, 0.0])
     rng = np.random.default_rng(len(opps))
     pts = rng.uniform(-2.0, 2.0, (40, 2))
-    kick, t_d, axis, spot, _ = kick_per_point(ctx, PARAMS, KICKS, b0, theta0, pts, opp)
+    kick, _t_d, axis, spot, _ = kick_per_point(ctx, PARAMS, KICKS, b0, theta0, pts, opp)
     radius = PARAMS.block_radius_m
     step = math.radians(PARAMS.avoid_step_deg)
     for i, p in enumerate(pts):

@@ -9,12 +9,14 @@ from typing import Annotated, Any
 
 import typer
 
-from gsscli.cli.app import app, fail, guarded
+from gsscli.cli.app import app, guarded
 
 SituationArg = Annotated[
     Path, typer.Argument(help="Situation YAML file (see configs/situations/).", show_default=False)
 ]
-JsonOpt = Annotated[bool, typer.Option("--json", help="Print one JSON object (the spec's contract).")]
+JsonOpt = Annotated[
+    bool, typer.Option("--json", help="Print one JSON object (the spec's contract).")
+]
 
 
 def _console() -> Any:
@@ -54,10 +56,8 @@ def score(
 
 
 def _heatmap(sit: Any, out: Path) -> None:
-    try:
-        from gsscli.plotting import heatmap_figure, save
-    except ImportError as err:  # pragma: no cover - only before the heatmap exists
-        raise fail(f"--heatmap is not available: {err}") from None
+    from gsscli.plotting import heatmap_figure, save
+
     save(heatmap_figure(sit), out)
 
 
@@ -75,7 +75,8 @@ def _render_score(sit: Any, res: dict[str, Any]) -> None:
     t.add_column("term")
     t.add_column("own team", justify="right")
     t.add_column("opponents", justify="right")
-    t.add_row("catcher (robot index)", str(res["catcher"]), str(res["catcher_opp"]))
+    t.add_row("catcher (robot index)", str(res["catchers"]["own"]),
+              str(res["catchers"]["opp"]))
     t.add_row("time to the ball t_c (s), eq. 8", f"{res['t_catch']:.3f}",
               f"{res['t_catch_opp']:.3f}")
     t.add_row("catch probability, eq. 7", f"{res['p_catch']:.4f}", f"{1 - res['p_catch']:.4f}")
