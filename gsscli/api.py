@@ -19,6 +19,7 @@ import numpy as np
 from gsscli.decision import BallControlAction, DecisionMap
 from gsscli.decision import decide as _decide
 from gsscli.loading import ConfigError
+from gsscli.rules import GOAL_FOR
 from gsscli.scoring import GSSBreakdown, gss
 from gsscli.situation import Situation, load_situation
 
@@ -104,6 +105,8 @@ def decision_dict(dm: DecisionMap, top: int = 3) -> dict[str, Any]:
     out = action_dict(dm.action())
     out["gss_now"] = dm.gss_now
     out["alternatives"] = [action_dict(a) for a in dm.alternatives(top)]
+    shot = dm.best_of(dm.code == GOAL_FOR)
+    out["best_shot"] = None if shot is None else action_dict(shot)
     out["grid"] = {"radii": len(dm.radii), "headings": len(dm.headings),
                    "r_max": float(dm.radii[-1]),
                    "feasible_points": int(dm.feasible.sum())}

@@ -114,6 +114,16 @@ class DecisionMap:
             flat_index=i,
         )
 
+    def best_of(self, mask: NDArray[np.bool_]) -> BallControlAction | None:
+        """The best feasible point among ``mask`` (grid-shaped), or None."""
+        sel = (mask & self.feasible).ravel()
+        if not sel.any():
+            return None
+        for i in self.order:
+            if sel[i]:
+                return self.action(int(i))
+        return None  # pragma: no cover - sel.any() guarantees a hit
+
     def alternatives(self, k: int, min_separation_m: float = 0.25) -> list[BallControlAction]:
         """The next ``k`` best points after the choice, each at least
         ``min_separation_m`` from the ones listed before it, so that the list shows
@@ -206,26 +216,27 @@ def _block_cosines(rho: FloatArray, mu: FloatArray, radius: float) -> FloatArray
 
     Parameters
     ----------
-    rho : (P,) distances from one opponent to the points; mu : (K,) kick distances.
+    rho : (…,) distances from opponents to points; mu : (K,) kick distances.
 
     Returns
     -------
-    (K, P) cosines.
+    (K, …) cosines.
     """
     r2 = radius * radius
+    shape = rho.shape
+    rho = rho.ravel()
     with np.errstate(invalid="ignore", divide="ignore"):
         inv = 1.0 / rho
-        tangent = np.sqrt(np.maximum(rho * rho - r2, 0.0))  # (P,)
-        c_tan = tangent * inv
-        half_a = 0.5 * (rho * rho - r2) * inv  # c_end = half_a / μ + μ / (2ρ)
-        half_b = 0.5 * inv
-        m = mu[:, None]
-        c = np.divide(half_a, m)  # (K, P)
-        c += m * half_b
+        rr = rho * rho - r2
+        tangent = np.sqrt(np.maximum(rr, 0.0))
+        # c_end(μ) = (ρ² − R² + μ²) / (2ρμ) falls to c_tan at μ = tangent and rises
+        # after it, so cos w = c_end(min(μ, tangent)) covers both cases at once.
+        mp = np.minimum(mu[:, None], tangent)  # (K, P)
+        c = (0.5 * rr * inv) / mp
+        c += mp * (0.5 * inv)
     np.minimum(c, 2.0, out=c)
-    np.copyto(c, np.broadcast_to(c_tan, c.shape), where=m >= tangent)
-    np.copyto(c, -2.0, where=np.broadcast_to(rho <= radius, c.shape))
-    return c
+    c[:, rho <= radius] = -2.0
+    return c.reshape(len(mu), *shape)
 
 
 def kick_per_point(
@@ -293,8 +304,8 @@ def _avoid_obstacles(
     with np.errstate(invalid="ignore", divide="ignore"):
         ux = np.where(rho > 0, qx / rho, 1.0)
         uy = np.where(rho > 0, qy / rho, 0.0)
-    cos_hw = [_block_cosines(rho[o], kicks.mu_r, params.block_radius_m)
-              for o in range(len(opp))]  # O × (K, P)
+    cos_all = _block_cosines(rho, kicks.mu_r, params.block_radius_m)  # (K, O, P)
+    cos_hw = [cos_all[:, o, :] for o in range(len(opp))]  # O × (K, P)
     cb, sb = np.cos(base), np.sin(base)
     blocked_kp = np.zeros(t_d.shape[::-1], dtype=bool)  # (K, P)
     for o, ch in enumerate(cos_hw):

@@ -127,45 +127,57 @@ def decide(
     _render_decision(sit, res, plot)
 
 
-def _what(a: dict[str, Any]) -> str:
+def _what(a: dict[str, Any], short: bool = False) -> str:
     if a["goal"]:
-        return "shot on goal"
+        return "goal" if short else "shot on goal"
     if a["own_goal"]:
         return "own goal"
     if a["out_of_field"]:
         r = a["replaced"]
-        return f"out of the field, replaced at ({r[0]:.2f}, {r[1]:.2f})"
-    return "ball stays in play"
+        return (f"out→{r[0]:.2f},{r[1]:.2f}" if short
+                else f"out of the field, replaced at ({r[0]:.2f}, {r[1]:.2f})")
+    return "in play" if short else "ball stays in play"
 
 
 def _render_decision(sit: Any, res: dict[str, Any], plot: Path | None) -> None:
     from rich.table import Table
 
     con = _console()
-    con.print(f"[bold]{sit.name}[/bold]  robot {sit.holder} holds the ball at "
-              f"({sit.ball[0]:.2f}, {sit.ball[1]:.2f}) m, held {sit.held_s:.1f} s; "
-              f"GSS now {res['gss_now']:+.4f}")
+    con.print(f"[bold]{sit.name}[/bold]: robot {sit.holder} holds the ball at "
+              f"({sit.ball[0]:.2f}, {sit.ball[1]:.2f}) m, held {sit.held_s:.1f} s")
+    con.print(f"GSS now {res['gss_now']:+.4f}")
     dx, dy = res["displacement"]
     td = res["dribble_time"]
     con.print(
-        f"Choice: [bold]{res['kick']}[/bold] to ({res['target'][0]:.2f}, {res['target'][1]:.2f})"
-        f" — {_what(res)}\n"
+        f"Choice: [bold]{res['kick']}[/bold] to ({res['target'][0]:.2f}, "
+        f"{res['target'][1]:.2f}) — {_what(res)}\n"
         f"  dribble Δx = ({dx:+.2f}, {dy:+.2f}) m, turn Δθ = {_deg(res['rotation'])}, "
-        f"dribbling time t_d = {'∞' if td is None else f'{td:.2f} s'}\n"
-        f"  ideal π = {res['ideal']:+.4f}, filtered π̃ = {res['filtered']:+.4f}, "
-        f"final π̂ = π̃ − ν₂·t_d = [bold]{res['score']:+.4f}[/bold]"
+        f"t_d = {'∞' if td is None else f'{td:.2f} s'} (eq. 20)\n"
+        f"  ideal π = {res['ideal']:+.4f} (eq. 17), filtered π̃ = {res['filtered']:+.4f} "
+        f"(eq. 18)\n"
+        f"  final π̂ = π̃ − ν₂·t_d = [bold]{res['score']:+.4f}[/bold] (eq. 21)"
     )
     if res["alternatives"]:
-        t = Table(title="Next best alternatives (at least 0.25 m apart)")
-        for col in ("#", "kick", "target (m)", "outcome", "t_d (s)", "π", "π̃", "π̂"):
-            t.add_column(col, justify="right" if col not in ("kick", "outcome") else "left")
-        for i, a in enumerate(res["alternatives"], 1):
-            t.add_row(str(i), a["kick"] or "—", f"({a['target'][0]:.2f}, {a['target'][1]:.2f})",
-                      _what(a), "∞" if a["dribble_time"] is None else f"{a['dribble_time']:.2f}",
-                      f"{a['ideal']:+.3f}",
+        from rich import box
+
+        t = Table(title="Next best alternatives (at least 0.25 m apart)", box=box.SIMPLE_HEAD)
+        for col in ("kick", "target (m)", "outcome", "t_d (s)", "π filtered", "π̂ final"):
+            t.add_column(col, justify="left" if col in ("kick", "outcome") else "right",
+                         no_wrap=True)
+        for a in res["alternatives"]:
+            td = a["dribble_time"]
+            t.add_row(a["kick"] or "—", f"{a['target'][0]:.2f}, {a['target'][1]:.2f}",
+                      _what(a, short=True), "∞" if td is None else f"{td:.2f}",
                       "—" if a["filtered"] is None else f"{a['filtered']:+.3f}",
                       f"{a['score']:+.3f}")
         con.print(t)
+    shot = res.get("best_shot")
+    if shot is not None and not res["goal"]:
+        con.print(f"Best shot on goal: {shot['kick']} to ({shot['target'][0]:.2f}, "
+                  f"{shot['target'][1]:.2f}), π̂ = {shot['score']:+.4f} "
+                  f"({res['score'] - shot['score']:.4f} below the choice)")
+    elif shot is None and not res["goal"]:
+        con.print("No feasible shot on goal from here.")
     g = res["grid"]
     con.print(f"[dim]decision map: {g['radii']} × {g['headings']} points out to "
               f"{g['r_max']:.2f} m, {g['feasible_points']} feasible[/dim]")

@@ -1,0 +1,60 @@
+# A full match of the built-in 4 vs 4 simulator: the paper's GSS strategy against
+# `greedy` (turn to the goal, longest kick). Play it with
+#
+#     gss match configs/match.yaml [--seed N] [--json] [--log match.jsonl]
+#
+# Both teams run the same base behaviour (roles, goalkeeper, positioning); only the
+# strategy — what the robot holding the ball does with it — differs.
+# Units are in the key names; anything left out takes the shipped default (the
+# paper's values and the RoboCup 2006 Four-Legged League field, spec/rules.md).
+
+name: GSS vs greedy
+
+teams:
+  # Team A (listed first in every result). It attacks +x in the first half.
+  - name: GSS
+    strategy:
+      name: gss            # the decision map of the paper (sec. 3.4)
+      params: {}           # GSSParams; see `gsscli/strategies/gss.py`
+    # kicks: ../kick_tables/aibo_ers7.yaml   # a path (relative to this file) or an
+    #                                        # inline table; default: the AIBO ERS-7 table
+    # robot: {speed_m_s: 0.40, turn_rate_deg_s: 120, radius_m: 0.12}
+    colour: red
+  - name: Greedy
+    strategy: greedy       # shorthand for {name: greedy}
+    colour: blue
+
+# The field, the referee's rules and the model's constants: inline mappings or paths
+# to YAML files. Every referee rule can be switched off or tuned here.
+# field: {length_m: 5.40, width_m: 3.60}
+referee:
+  goals: true
+  ball_out: true
+  out_shift_m: 1.0           # side-line replacement: 1 m towards the last toucher's goal
+  step_back_m: 0.30          # robots this close to a replaced ball step back
+  holding: true
+  hold_limit_s: 3.0          # T_hold
+  hold_cooldown_s: 1.0       # a robot the ball was taken from may not retake it sooner
+  illegal_defender: true
+  illegal_defender_penalty_s: 30.0
+# model: {nu1_hz: 0.3, nu2_hz: 0.12, tau_s: 0.3, grid_radii: 24, grid_headings: 48}
+
+# The ball and contacts (illustrative values, not measurements).
+physics:
+  ball_deceleration_m_s2: 0.5   # a kick of distance r starts at sqrt(2 a r)
+  restitution_robot: 0.3
+  restitution_post: 0.5
+  take_speed_m_s: 0.8           # a faster ball bounces off a robot instead of being taken
+
+# The shared base behaviour.
+behaviour:
+  keeper_ball: strategy      # the goalkeeper with the ball uses its team's strategy
+                             # (or `clear`: turn away from the own goal, longest kick)
+
+half_length_s: 600
+halves: 2
+swap_at_half: true           # teams change ends at half time
+dt_s: 0.05                   # fixed time step
+seed: 1
+log:
+  frame_interval_s: 0.1      # replay frames in the --log file (0: events only)

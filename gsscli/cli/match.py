@@ -1,0 +1,107 @@
+"""``gss match``: play one simulated 4 vs 4 match and print the result."""
+
+from __future__ import annotations
+
+import json
+import time
+from pathlib import Path
+from typing import Annotated, Any
+
+import typer
+
+from gsscli.cli.app import app, fail, guarded
+
+_EXAMPLE = """
+Example:
+
+    gss match configs/match.yaml --seed 7 --log match.jsonl
+
+plays a full match (2 × 600 s) of the two teams in the config and writes every
+kick, goal, out, penalty and kick-off (plus replay frames) to match.jsonl.
+"""
+
+_ROWS: list[tuple[str, str]] = [
+    ("goals", "goals"),
+    ("shots_on_goal", "shots on goal"),
+    ("kicks", "kicks"),
+    ("passes_received", "passes received"),
+    ("self_passes", "self passes"),
+    ("possession_share", "possession"),
+    ("balls_out", "balls out"),
+    ("holding_calls", "holding calls"),
+    ("illegal_defender_calls", "illegal defender calls"),
+    ("own_goals_conceded", "own goals"),
+]
+
+
+@app.command("match", epilog=_EXAMPLE)
+@guarded
+def match(
+    config: Annotated[Path, typer.Argument(help="Match config (YAML), e.g. configs/match.yaml.")],
+    seed: Annotated[int | None, typer.Option(help="Seed (default: the config's).", min=0)] = None,
+    json_out: Annotated[bool, typer.Option("--json", help="Print the result as JSON.")] = False,
+    log: Annotated[Path | None, typer.Option(help="Write the event log (JSON Lines) here.")] = None,
+    decisions: Annotated[bool, typer.Option(
+        help="Put each kick's decision data (the GSS decision map) into the log.")] = False,
+    check: Annotated[bool, typer.Option(
+        help="Check the simulator's invariants after every step (slower).")] = False,
+    swap_ends: Annotated[bool | None, typer.Option(
+        "--swap-ends/--no-swap-ends",
+        help="The first team attacks −x in the first half (default: the config's).")] = None,
+) -> None:
+    """Play one match between the config's two teams and print the score and stats."""
+    from gsscli.sim import load_match_config, play_match
+    from gsscli.sim.log import JsonlWriter
+
+    cfg = load_match_config(config)
+    writer = None
+    if log is not None:
+        try:
+            writer = JsonlWriter(log)
+        except OSError as exc:
+            raise fail(f"{log}: cannot write the log ({exc.strerror or exc})") from None
+    start = time.perf_counter()
+    try:
+        result = play_match(cfg, seed, log=writer, record_decisions=decisions, debug=check,
+                            swap_ends=swap_ends)
+    finally:
+        if writer is not None:
+            writer.close()
+    wall = time.perf_counter() - start
+    if json_out:
+        typer.echo(json.dumps(result.to_dict()))
+        return
+    _render(result.to_dict(), wall, log)
+
+
+def _cell(key: str, value: Any) -> str:
+    if key == "possession_share":
+        return f"{100 * value:.0f}%"
+    return str(value)
+
+
+def _render(res: dict[str, Any], wall: float, log: Path | None) -> None:
+    from rich.console import Console
+    from rich.table import Table
+
+    a, b = res["teams"]
+    sa, sb = res["stats"][a], res["stats"][b]
+    title = f"{a} {res['score'][0]} – {res['score'][1]} {b}"
+    halves = ", ".join(f"{x}–{y}" for x, y in res["half_scores"])
+    table = Table(title=title, caption=f"halves: {halves}", title_style="bold")
+    table.add_column("")
+    table.add_column(f"{a} ({res['strategies'][0]})", justify="right")
+    table.add_column(f"{b} ({res['strategies'][1]})", justify="right")
+    for key, label in _ROWS:
+        table.add_row(label, _cell(key, sa[key]), _cell(key, sb[key]))
+    for kick in sorted(set(sa["kicks_by_type"]) | set(sb["kicks_by_type"])):
+        table.add_row(f"  kicks: {kick}", str(sa["kicks_by_type"].get(kick, 0)),
+                      str(sb["kicks_by_type"].get(kick, 0)))
+    console = Console()
+    console.print(table)
+    dur = res["duration_s"]
+    line = (f"{dur:.0f} s simulated in {wall:.2f} s ({dur / max(wall, 1e-9):.0f}× real time), "
+            f"seed {res['seed']}, {res['events_count']} events")
+    if log is not None:
+        line += f", log: {log}"
+    console.print(line)
