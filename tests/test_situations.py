@@ -79,3 +79,12 @@ def test_every_shipped_situation_has_a_feasible_choice() -> None:
         a = dm.action()
         assert a.feasible, path
         assert math.isfinite(a.score) and -1.0 <= a.score <= 1.0
+
+
+def test_near_goal_push_keeps_the_ball_instead_of_shooting() -> None:
+    """The documented quirk (docs/model.md): a free ball ahead beats a shot here."""
+    _, dm = _decide("near_goal_push")
+    a = dm.action()
+    assert not a.goal and not a.out_of_field
+    shot = dm.best_of(dm.code == 1)
+    assert shot is not None and shot.score < a.score
