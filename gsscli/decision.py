@@ -328,7 +328,8 @@ def _avoid_obstacles(
         return
     step = np.radians(params.avoid_step_deg)
     n_steps = int(np.floor(params.avoid_max_deg / params.avoid_step_deg + 1e-9))
-    k = _first_free_offset(base[pb], kb, pb, cos_hw, ux, uy, step, n_steps)
+    beta = np.arctan2(qy, qx)  # (O, P) direction from each point to each opponent
+    k = _first_free_offset(base[pb], kb, pb, cos_hw, beta, step, n_steps)
     ok = k != 0
     pf, kf = pb[ok], kb[ok]
     alpha = base[pf] + k[ok] * step
@@ -343,13 +344,13 @@ def _avoid_obstacles(
 
 def _first_free_offset(
     base: FloatArray, kb: NDArray[np.intp], pb: NDArray[np.intp], cos_hw: list[FloatArray],
-    ux: FloatArray, uy: FloatArray, step: float, n_steps: int,
+    beta: FloatArray, step: float, n_steps: int,
 ) -> NDArray[np.int64]:
     """First free axis offset k (axis = base + kδ) in the order +1, −1, +2, −2, …, ±n.
 
     Each opponent blocks the axes within its cone: an open interval of offsets
-    (c − w, c + w)/δ, c = wrap(β + π... ) its centre relative to the straight axis and
-    w its half-width, so the blocked offsets of one opponent are a run of integers.
+    (c − w, c + w)/δ, c = wrap(β + π − α₀) its centre relative to the straight axis α₀
+    and w its half-width, so the blocked offsets of one opponent are a run of integers.
     Walking up from +1 (down from −1) past every run that contains the current offset
     finds the first free one on each side; the nearer wins, + on a tie. Returns 0 where
     no offset within ±n is free. Loops run over opponents only.
@@ -361,16 +362,27 @@ def _first_free_offset(
         c = cos_hw[o][kb, pb]
         w = np.arccos(np.clip(c, -1.0, 1.0))
         # The cone's axis: α with α + π pointing at the opponent.
-        centre = wrap(np.arctan2(-uy[o, pb], -ux[o, pb]) - base)
+        centre = wrap(beta[o, pb] + np.pi - base)
         none = c >= 1.0  # this opponent blocks no axis of this pair
         lo[o] = np.where(none, 1, np.floor((centre - w) / step).astype(np.int64) + 1)
         hi[o] = np.where(none, 0, np.ceil((centre + w) / step).astype(np.int64) - 1)
     up = np.ones(n_b, dtype=np.int64)
     down = -np.ones(n_b, dtype=np.int64)
-    for _ in range(n_o):  # each pass clears at least one run, so n_o passes suffice
+    # Each pass over the runs moves past at least one of them, so n_o passes suffice;
+    # usually one or two do, and a pass that moves nothing ends the walk.
+    for _ in range(n_o):
+        moved = False
         for o in range(n_o):
-            up = np.where((up >= lo[o]) & (up <= hi[o]), hi[o] + 1, up)
-            down = np.where((down >= lo[o]) & (down <= hi[o]), lo[o] - 1, down)
+            hit_up = (up >= lo[o]) & (up <= hi[o])
+            hit_down = (down >= lo[o]) & (down <= hi[o])
+            if hit_up.any():
+                up = np.where(hit_up, hi[o] + 1, up)
+                moved = True
+            if hit_down.any():
+                down = np.where(hit_down, lo[o] - 1, down)
+                moved = True
+        if not moved:
+            break
     up_ok = up <= n_steps
     down_ok = -down <= n_steps
     return np.where(up_ok & (~down_ok | (up <= -down)), up, np.where(down_ok, down, 0))

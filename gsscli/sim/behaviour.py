@@ -27,8 +27,8 @@ import math
 
 from gsscli.config import KickTable
 from gsscli.sim.config import BehaviourConfig
-from gsscli.sim.dynamics import drive, keep_out_of_area
-from gsscli.sim.state import N_TEAM, Consts, Plan, World, is_keeper, team_robots, wrap
+from gsscli.sim.dynamics import drive
+from gsscli.sim.state import N_TEAM, TAU, Consts, Plan, World, is_keeper, wrap
 from gsscli.strategies.base import Action
 
 
@@ -38,7 +38,8 @@ def reach_time(w: World, c: Consts, i: int, px: float, py: float) -> float:
     d = math.hypot(dx, dy)
     if d < 1e-9:
         return 0.0
-    return d / c.speed[i] + abs(wrap(math.atan2(dy, dx) - w.th[i])) / c.omega[i]
+    turn = (math.atan2(dy, dx) - w.th[i] + math.pi) % TAU - math.pi
+    return d / c.speed[i] + abs(turn) / c.omega[i]
 
 
 def ball_ahead(w: World, c: Consts, t: float) -> tuple[float, float]:
@@ -47,8 +48,8 @@ def ball_ahead(w: World, c: Consts, t: float) -> tuple[float, float]:
     if s <= 0.0 or w.holder >= 0:
         return w.bx, w.by
     t = min(t, s / c.decel)
-    d = s * t - 0.5 * c.decel * t * t
-    return w.bx + w.bvx / s * d, w.by + w.bvy / s * d
+    d = (s * t - 0.5 * c.decel * t * t) / s
+    return w.bx + w.bvx * d, w.by + w.bvy * d
 
 
 def intercept(w: World, c: Consts, i: int) -> tuple[float, float, float]:
@@ -67,29 +68,32 @@ def intercept(w: World, c: Consts, i: int) -> tuple[float, float, float]:
     return px, py, t
 
 
-def choose_attacker(w: World, c: Consts, b: BehaviourConfig, team: int) -> int:
-    """The team's attacker (global index) or −1 when its goalkeeper holds the ball."""
-    if w.holder >= 0 and w.holder // N_TEAM == team:
-        return -1 if is_keeper(w.holder) else w.holder
-    best, best_t = -1, math.inf
+def choose_attacker(w: World, c: Consts, b: BehaviourConfig,
+                    team: int) -> tuple[int, float, float]:
+    """The team's attacker (global index; −1 when its goalkeeper holds the ball) and
+    where it will meet the ball."""
+    h = w.holder
+    if h >= 0 and h // N_TEAM == team:
+        return (-1 if is_keeper(h) else h), w.bx, w.by
+    best, best_t, best_p = -1, math.inf, (w.bx, w.by)
     cur = w.attacker[team]
-    cur_t = math.inf
-    for i in team_robots(team):
-        if is_keeper(i) or not w.active[i]:
+    cur_t, cur_p = math.inf, best_p
+    base = team * N_TEAM
+    for i in range(base + 1, base + N_TEAM):
+        if not w.active[i]:
             continue
-        t = intercept(w, c, i)[2]
+        px, py, t = intercept(w, c, i)
         if t < best_t:
-            best, best_t = i, t
+            best, best_t, best_p = i, t, (px, py)
         if i == cur:
-            cur_t = t
+            cur_t, cur_p = t, (px, py)
     if cur_t < math.inf and cur_t <= best_t + b.role_hysteresis_s:
-        return cur
-    return best
+        return cur, cur_p[0], cur_p[1]
+    return best, best_p[0], best_p[1]
 
 
-def chase(w: World, c: Consts, i: int) -> None:
-    """Walk to where the ball can be met so that it ends at the robot's front."""
-    px, py, _ = intercept(w, c, i)
+def chase(w: World, c: Consts, i: int, px: float, py: float) -> None:
+    """Walk to (px, py), where the ball can be met, so that it ends at the robot's front."""
     dx, dy = px - w.x[i], py - w.y[i]
     d = math.hypot(dx, dy)
     if d < 1e-9:
@@ -147,7 +151,8 @@ def keeper_wants_ball(w: World, c: Consts, b: BehaviourConfig, i: int) -> bool:
 def keeper(w: World, c: Consts, b: BehaviourConfig, i: int) -> None:
     """Guard the line from the own goal's centre to the ball; clear balls in the area."""
     if keeper_wants_ball(w, c, b, i):
-        chase(w, c, i)
+        px, py, _ = intercept(w, c, i)
+        chase(w, c, i, px, py)
         return
     s = w.sign[i // N_TEAM]
     bx, by = s * w.bx, s * w.by
@@ -162,33 +167,33 @@ def keeper(w: World, c: Consts, b: BehaviourConfig, i: int) -> None:
 
 def behave(w: World, c: Consts, b: BehaviourConfig, team: int) -> None:
     """One step of the base behaviour for every active robot of ``team`` except the
-    ball holder (whose plan :func:`execute_plan` runs)."""
-    att = choose_attacker(w, c, b, team)
+    ball holder (whose plan :func:`execute_plan` runs). Keeping field players out of
+    their own penalty area is done after contacts, by the match loop."""
+    att, px, py = choose_attacker(w, c, b, team)
     w.attacker[team] = att
     s = w.sign[team]
-    others = [i for i in team_robots(team)
-              if w.active[i] and not is_keeper(i) and i != att and i != w.holder]
+    base = team * N_TEAM
+    holder, active = w.holder, w.active
+    others = [i for i in range(base + 1, base + N_TEAM)
+              if active[i] and i != att and i != holder]
     if others:
         spots = support_spots(c, b, s * w.bx, s * w.by)
-        pos = [(s * w.x[i], s * w.y[i]) for i in others]
         if len(others) == 1:
             # One player left: defend when the ball is in the own half, else support.
             order = [1 if s * w.bx < 0 else 0]
         else:
-            d_keep = math.dist(pos[0], spots[0]) + math.dist(pos[1], spots[1])
-            d_swap = math.dist(pos[0], spots[1]) + math.dist(pos[1], spots[0])
+            p0 = (s * w.x[others[0]], s * w.y[others[0]])
+            p1 = (s * w.x[others[1]], s * w.y[others[1]])
+            d_keep = math.dist(p0, spots[0]) + math.dist(p1, spots[1])
+            d_swap = math.dist(p0, spots[1]) + math.dist(p1, spots[0])
             order = [0, 1] if d_keep <= d_swap else [1, 0]
         for i, k in zip(others, order, strict=False):
             tx, ty = spots[k]
             go_to(w, c, b, i, s * tx, s * ty)
-    for i in team_robots(team):
-        if not w.active[i] or i == w.holder:
-            continue
-        if is_keeper(i):
-            keeper(w, c, b, i)
-        elif i == att:
-            chase(w, c, i)
-        keep_out_of_area(w, c, i, b.area_margin_m)
+    if active[base] and base != holder:
+        keeper(w, c, b, base)
+    if att >= 0 and att != holder:
+        chase(w, c, att, px, py)
 
 
 def make_plan(w: World, i: int, action: Action, kicks: KickTable) -> Plan:

@@ -55,30 +55,29 @@ def separate(w: World, c: Consts, passes: int = 2) -> None:
     The held ball counts as part of its holder: other robots are pushed clear of it,
     so no robot walks through a dribbled ball.
     """
-    act = [i for i in range(N_ROBOTS) if w.active[i]]
     x, y, r = w.x, w.y, c.robot_r
-    n = len(act)
+    act = [i for i in range(N_ROBOTS) if w.active[i]]
+    pairs = [(i, j, r[i] + r[j]) for a, i in enumerate(act) for j in act[a + 1:]]
     for _ in range(passes):
         moved = False
-        for a in range(n):
-            i = act[a]
-            for b in range(a + 1, n):
-                j = act[b]
-                dx, dy = x[j] - x[i], y[j] - y[i]
-                dmin = r[i] + r[j]
-                d2 = dx * dx + dy * dy
-                if d2 >= dmin * dmin:
-                    continue
-                d = math.sqrt(d2)
-                if d < 1e-9:  # coincident: split along x, lower index to −x
-                    dx, dy, d = 1.0, 0.0, 1.0
-                    d2 = 0.0
-                push = 0.5 * (dmin - math.sqrt(d2)) / d
-                x[i] -= dx * push
-                y[i] -= dy * push
-                x[j] += dx * push
-                y[j] += dy * push
-                moved = True
+        for i, j, dmin in pairs:
+            dx = x[j] - x[i]
+            if dx >= dmin or dx <= -dmin:
+                continue  # cheap reject: most pairs are far apart along x
+            dy = y[j] - y[i]
+            d2 = dx * dx + dy * dy
+            if d2 >= dmin * dmin:
+                continue
+            d = math.sqrt(d2)
+            if d < 1e-9:  # coincident: split along x, lower index to −x
+                dx, dy, d = 1.0, 0.0, 1.0
+                d2 = 0.0
+            push = 0.5 * (dmin - math.sqrt(d2)) / d
+            x[i] -= dx * push
+            y[i] -= dy * push
+            x[j] += dx * push
+            y[j] += dy * push
+            moved = True
         if not moved:
             break
     h = w.holder
@@ -96,9 +95,23 @@ def separate(w: World, c: Consts, passes: int = 2) -> None:
                 y[j] = w.by + dy / d * dmin
 
 
+def constrain(w: World, c: Consts, margin: float) -> None:
+    """After contacts: every robot on the carpet and out of the goals, every field
+    player but the ball holder out of its own penalty area."""
+    for i in range(N_ROBOTS):
+        if not w.active[i]:
+            continue
+        confine(w, c, i)
+        if i & 3 and i != w.holder and abs(w.x[i]) >= c.area_x:
+            keep_out_of_area(w, c, i, margin)
+
+
 def confine(w: World, c: Consts, i: int) -> None:
     """Keep robot ``i`` on the carpet and out of the goals."""
     r = c.robot_r[i]
+    x, y = w.x[i], w.y[i]
+    if -c.half_length < x < c.half_length and -c.carpet_y + r < y < c.carpet_y - r:
+        return  # the common case: well inside
     lim_x, lim_y = c.carpet_x - r, c.carpet_y - r
     x = min(max(w.x[i], -lim_x), lim_x)
     y = min(max(w.y[i], -lim_y), lim_y)
@@ -145,10 +158,7 @@ def _obstacles(w: World, c: Consts) -> list[tuple[float, float, float, int]]:
     rb = c.ball_r
     obs = [(w.x[j], w.y[j], c.robot_r[j] + rb, j)
            for j in range(N_ROBOTS) if w.active[j] and j != w.immune]
-    if c.post_r > 0.0:
-        pr = c.post_r + rb
-        hl, hg = c.half_length, c.half_goal
-        obs += [(hl, hg, pr, -1), (hl, -hg, pr, -1), (-hl, hg, pr, -1), (-hl, -hg, pr, -1)]
+    obs += c.posts
     return obs
 
 

@@ -24,7 +24,7 @@ from gsscli.rules import GOAL_FOR, ball_path
 from gsscli.sim import behaviour as bh
 from gsscli.sim import referee as rf
 from gsscli.sim.config import MatchConfig
-from gsscli.sim.dynamics import confine, launch, roll_ball, separate
+from gsscli.sim.dynamics import constrain, launch, roll_ball, separate
 from gsscli.sim.invariants import check_world
 from gsscli.sim.log import SCHEMA_VERSION, EventSink, JsonlWriter
 from gsscli.sim.result import MatchResult, TeamTally
@@ -250,11 +250,7 @@ class _Match:
         bh.behave(w, c, b, 0)
         bh.behave(w, c, b, 1)
         separate(w, c)
-        for i in range(N_ROBOTS):
-            if w.active[i]:
-                confine(w, c, i)
-                if i != w.holder:
-                    bh.keep_out_of_area(w, c, i, b.area_margin_m)
+        constrain(w, c, b.area_margin_m)
         if w.holder >= 0:
             w.attach_ball(c)
         else:

@@ -146,7 +146,8 @@ def check_illegal_defenders(w: World, c: Consts, ref: RefereeConfig) -> list[Cal
         return []
     calls = []
     for i in range(N_ROBOTS):
-        if is_keeper(i) or not w.active[i] or not in_own_area(w, c, i):
+        if is_keeper(i) or abs(w.x[i]) < c.area_x or not w.active[i] \
+                or not in_own_area(w, c, i):
             continue
         if w.holder == i:
             _release(w)  # the ball drops where it is

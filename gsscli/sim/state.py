@@ -67,6 +67,7 @@ class Consts:
     take_speed: float
     kick_cooldown: float
     geo: Geometry  # world-frame geometry for rules.first_crossing / replacement
+    posts: tuple[tuple[float, float, float, int], ...]  # (x, y, contact radius, −1)
 
 
 def make_consts(cfg: MatchConfig) -> Consts:
@@ -95,6 +96,8 @@ def make_consts(cfg: MatchConfig) -> Consts:
         take_speed=ph.take_speed_m_s,
         kick_cooldown=ph.kick_cooldown_s,
         geo=make_geometry(f, cfg.referee),
+        posts=tuple((sx * f.half_length, sy * f.half_goal, ph.post_radius_m + f.ball_radius_m, -1)
+                    for sx in (1.0, -1.0) for sy in (1.0, -1.0)) if ph.post_radius_m > 0 else (),
     )
 
 

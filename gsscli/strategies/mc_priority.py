@@ -1,0 +1,224 @@
+r"""`mc-priority`: Monte Carlo kick selection over prioritised objectives.
+
+A *reconstruction* of the "probabilistic kick selection" of the paper's reference
+[1], which could not be found; the paper describes it in one sentence only (MonteCarlo
+sampling of each kick's outcome, probabilities of prioritised objectives — passing,
+self-passing, shooting and clearing). This module implements the reading written out
+in ``spec/baselines.md``; ``docs/baselines.md`` lists which choices are ours.
+
+For the robot holding the ball at :math:`b_0` with heading :math:`\theta_0`:
+
+1. **Candidates** c = (l, h): every kick l of the team's table after turning in place
+   to each of ``n_dir`` headings :math:`h_k = 2\pi k / n_{dir}` (own frame, k = 0
+   faces the opposite goal line); the kick's direction is :math:`h + \mu_{\theta,l}`.
+   A candidate whose turning time :math:`|wrap(h - \theta_0)| / \omega_R` exceeds
+   the remaining holding time :math:`T_{hold} - t_{held}` is dropped.
+2. **Samples**: N final positions per candidate,
+
+   .. math::
+
+       r \sim \mathcal N(\mu_{r,l}, \sigma_{r,l}^2),\quad
+       \theta \sim \mathcal N(\mu_{\theta,l}, \sigma_{\theta,l}^2),\quad
+       p = b_0 + \max(r, 0)\,(\cos(h + \theta), \sin(h + \theta)),
+
+   rolled from :math:`b_0` through the scorer's goal and rep() rules
+   (:func:`gsscli.rules.ball_path`), all C × N at once, from the match's Generator.
+3. **Objectives**, each the fraction of a candidate's samples achieving it (a
+   sample's *final* point is rep(p) for an out ball, p otherwise):
+
+   - shoot: the roll enters the opposite goal;
+   - pass: not a goal, and some teammate other than the kicker reaches the final
+     point (eq. 8 time) at least ``pass_margin_s`` before every opponent;
+   - self-pass: not a goal, the final point is ahead of :math:`b_0` (greater x) and
+     the kicker, from its post-kick pose, beats every opponent by ``pass_margin_s``;
+   - clear: the final point has x > −L/6 and the roll is not an own goal.
+4. **Priority**: shoot if the best shoot probability reaches ``shoot_threshold``;
+   else pass (``pass_threshold``); else self-pass (``self_pass_threshold``); else
+   clear with the candidate of highest clear probability. Within the chosen
+   objective the highest probability wins, ties to the shorter turn.
+
+References
+----------
+.. [1] Cited by the paper as the "decision making system proposed in [1]
+   (probabilistic kick selection)"; not found. See ``spec/baselines.md``.
+.. [2] P. Guerrero, J. Ruiz-del-Solar, G. Díaz. Probabilistic Decision Making in
+   Robot Soccer. RoboCup 2007, LNAI 5001, Springer, 2008.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from typing import Annotated, Any
+
+import numpy as np
+from numpy.typing import NDArray
+from pydantic import Field
+
+from gsscli.geometry import FloatArray, wrap
+from gsscli.rules import GOAL_AGAINST, GOAL_FOR, ball_path
+from gsscli.scoring import reach_times
+from gsscli.strategies.base import Action, Strategy, StrategyParams, WorldView
+
+#: Objectives in priority order; the column order of :attr:`Evaluation.prob`.
+OBJECTIVES = ("shoot", "pass", "self-pass", "clear")
+
+Unit = Annotated[float, Field(ge=0, le=1)]
+
+
+class MCPriorityParams(StrategyParams):
+    """Thresholds and counts of `mc-priority` (``configs/mc_priority.yaml``)."""
+
+    n_dir: Annotated[int, Field(ge=1, le=360, description="headings tried around the circle")] \
+        = 16
+    n_samples: Annotated[int, Field(ge=1, le=4096, description="Monte Carlo samples per "
+                                    "candidate (kick × heading)")] = 64
+    pass_margin_s: Annotated[float, Field(ge=0, le=10, description="a (self-)pass needs the "
+                                          "receiver this much earlier than every opponent")] = 0.5
+    shoot_threshold: Annotated[Unit, Field(description="shoot if P(goal) reaches this")] = 0.5
+    pass_threshold: Annotated[Unit, Field(description="else pass if P(pass) reaches this")] = 0.6
+    self_pass_threshold: Annotated[Unit, Field(description="else self-pass if P(self-pass) "
+                                               "reaches this; else clear")] = 0.6
+
+
+@dataclass(frozen=True)
+class Evaluation:
+    """All candidates of one decision and their objective probabilities.
+
+    Attributes
+    ----------
+    kick : (C,) index into the team's kick table.
+    heading : (C,) heading h the robot turns to (rad, own frame).
+    rotation : (C,) Δθ = wrap(h − θ0) (rad).
+    prob : (C, 4) fraction of samples achieving shoot, pass, self-pass, clear.
+    finals : (C, N, 2) final points of the samples (m), rep() applied.
+    """
+
+    kick: NDArray[np.intp]
+    heading: FloatArray
+    rotation: FloatArray
+    prob: FloatArray
+    finals: FloatArray
+
+
+@dataclass(frozen=True)
+class Choice:
+    """The chosen candidate: its index into the :class:`Evaluation` and objective."""
+
+    index: int
+    objective: str
+
+
+class MCPriorityStrategy(Strategy):
+    """Monte Carlo kick selection over prioritised objectives (reconstruction of [1])."""
+
+    name = "mc-priority"
+    description = ("Monte Carlo kick outcomes, prioritised objectives shoot > pass > "
+                   "self-pass > clear (a reconstruction of the paper's [1])")
+    Params = MCPriorityParams
+
+    @property
+    def p(self) -> MCPriorityParams:
+        assert isinstance(self.params, MCPriorityParams)
+        return self.params
+
+    def candidates(self, view: WorldView) -> tuple[NDArray[np.intp], FloatArray, FloatArray]:
+        """Feasible (kick, heading) pairs: kick (C,), heading (C,), rotation (C,).
+
+        If no heading can be reached in the remaining holding time, the nearest ones
+        are kept (a late kick beats a holding call).
+        """
+        n_dir, n_kicks = self.p.n_dir, len(self.team.kicks.kicks)
+        headings = 2.0 * np.pi * np.arange(n_dir) / n_dir
+        rot = wrap(headings - float(view.own[view.holder, 2]))
+        turn_t = np.abs(rot) / self.team.model.omega
+        ok = turn_t <= self.team.model.t_hold - view.held_s
+        if not np.any(ok):
+            ok = turn_t == turn_t.min()
+        h_idx = np.flatnonzero(ok)
+        kick = np.repeat(np.arange(n_kicks), len(h_idx))
+        h = np.tile(h_idx, n_kicks)
+        return kick.astype(np.intp), headings[h], rot[h]
+
+    def evaluate(self, view: WorldView, rng: np.random.Generator) -> Evaluation:
+        """Sample every candidate ``n_samples`` times and score the four objectives."""
+        ctx, ka = self.team.model, self.team.kick_arrays
+        b0 = np.asarray(view.ball, dtype=np.float64).reshape(2)
+        kick, heading, rotation = self.candidates(view)
+        c, n = len(kick), self.p.n_samples
+        z = rng.standard_normal((c, n, 2))
+        r = np.maximum(ka.mu_r[kick, None] + ka.sigma_r[kick, None] * z[..., 0], 0.0)
+        ang = (heading + ka.mu_theta[kick])[:, None] + ka.sigma_theta[kick, None] * z[..., 1]
+        ends = np.stack([b0[0] + r * np.cos(ang), b0[1] + r * np.sin(ang)], axis=-1)
+        path = ball_path(ctx.geo, b0, ends.reshape(-1, 2))
+        final, code = path.final, path.code
+        goal, own_goal = code == GOAL_FOR, code == GOAL_AGAINST
+        play = ~(goal | own_goal)
+
+        margin = self.p.pass_margin_s
+        t_opp = _fastest(ctx, final, view.opponents)
+        mates = np.delete(view.own, view.holder, axis=0)
+        passed = play & (_fastest(ctx, final, mates) + margin <= t_opp)
+        # The kicker pivots about the ball (``sim.behaviour.execute_plan``), so after
+        # the kick it stands behind b0 facing h; one pose per distinct heading.
+        reach = self.team.robot.radius_m + self.team.field.ball_radius_m
+        uh, h_row = np.unique(heading, return_inverse=True)
+        poses = np.stack([b0[0] - reach * np.cos(uh), b0[1] - reach * np.sin(uh), uh], axis=1)
+        t_self_all, _ = reach_times(ctx, final, poses)  # (H, C·N)
+        t_self = t_self_all[np.repeat(h_row, n), np.arange(c * n)]
+        selfp = play & (final[:, 0] > b0[0]) & (t_self + margin <= t_opp)
+        clear = ~own_goal & (final[:, 0] > -ctx.geo.half_length / 3.0)
+
+        hits = np.stack([goal, passed, selfp, clear], axis=-1).reshape(c, n, 4)
+        return Evaluation(kick=kick, heading=heading, rotation=rotation,
+                          prob=hits.mean(axis=1), finals=final.reshape(c, n, 2))
+
+    def choose(self, ev: Evaluation) -> Choice:
+        """Apply the priority rule with the thresholds (spec item 4)."""
+        thresholds = (self.p.shoot_threshold, self.p.pass_threshold, self.p.self_pass_threshold)
+        j = next((j for j, th in enumerate(thresholds) if ev.prob[:, j].max() >= th), 3)
+        # Highest probability first, then the shorter turn, then candidate order.
+        order = np.lexsort((np.abs(ev.rotation), -ev.prob[:, j]))
+        return Choice(index=int(order[0]), objective=OBJECTIVES[j])
+
+    def decide(
+        self, view: WorldView, rng: np.random.Generator, *, record: bool = False
+    ) -> Action:
+        ev = self.evaluate(view, rng)
+        ch = self.choose(ev)
+        i = ch.index
+        k = int(ev.kick[i])
+        ka = self.team.kick_arrays
+        aim = float(ev.heading[i] + ka.mu_theta[k])
+        bx, by = float(view.ball[0]), float(view.ball[1])
+        target = (bx + float(ka.mu_r[k]) * np.cos(aim), by + float(ka.mu_r[k]) * np.sin(aim))
+        info = compact(ev, ch, ka.names, view) if record else None
+        return Action(displacement=(0.0, 0.0), rotation=float(ev.rotation[i]), kick=ka.names[k],
+                      target=(float(target[0]), float(target[1])), info=info)
+
+
+def _fastest(ctx: Any, points: FloatArray, robots: FloatArray) -> FloatArray:
+    """Smallest eq. 8 time of ``robots`` (n, 3) to each point (P, 2); inf if n = 0."""
+    if len(robots) == 0:
+        return np.full(len(points), np.inf)
+    t, _ = reach_times(ctx, points, np.asarray(robots, dtype=np.float64).reshape(-1, 3))
+    fastest: FloatArray = t.min(axis=0)
+    return fastest
+
+
+def compact(ev: Evaluation, ch: Choice, kick_names: tuple[str, ...],
+            view: WorldView) -> dict[str, Any]:
+    """Decision data small enough to log per kick, enough for a replay to draw it.
+
+    ``candidates`` rows are ``[kick index, heading (rad), P(shoot), P(pass),
+    P(self-pass), P(clear)]`` (3 decimals); ``chosen`` indexes them.
+    """
+    rows = np.column_stack([ev.kick, np.round(ev.heading, 4), np.round(ev.prob, 3)])
+    return {
+        "type": "mc-priority",
+        "ball": [round(float(v), 4) for v in view.ball],
+        "objective": ch.objective,
+        "objectives": list(OBJECTIVES),
+        "kicks": list(kick_names),
+        "candidates": [[int(r[0]), *map(float, r[1:])] for r in rows],
+        "chosen": ch.index,
+    }
