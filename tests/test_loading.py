@@ -4,7 +4,6 @@ naming the file, the place and the problem."""
 from __future__ import annotations
 
 import pickle
-import time
 from pathlib import Path
 from typing import Annotated, Any, Literal
 
@@ -139,14 +138,13 @@ def test_more_than_one_document(tmp_path: Path) -> None:
     assert "situation.yaml:2:1: a second YAML document starts here" in err
 
 
-def test_billion_laughs_is_refused_quickly(tmp_path: Path) -> None:
+def test_billion_laughs_is_refused(tmp_path: Path) -> None:
     lines = ["lol1: &lol1 [lol, lol, lol, lol, lol, lol, lol, lol, lol]"]
     lines += [f"lol{i}: &lol{i} [" + ", ".join([f"*lol{i - 1}"] * 9) + "]" for i in range(2, 10)]
     path = write(tmp_path, "\n".join(lines) + "\n")
-    start = time.perf_counter()
+    # An unguarded loader would build 9**9 values and never return (or run out of
+    # memory); the guard refuses it while composing.
     err = str(load_error(path))
-    # Not a benchmark: an unguarded loader would build 9**9 values and never return.
-    assert time.perf_counter() - start < 5.0
     assert "situation.yaml:" in err and "aliases expand to more than" in err
 
 

@@ -20,6 +20,7 @@ plain floats (8 robots: cheaper than numpy per call).
 
 from __future__ import annotations
 
+import functools
 import math
 
 from gsscli.sim.state import N_ROBOTS, Consts, World, is_keeper, team_of, wrap
@@ -49,6 +50,15 @@ def drive(w: World, c: Consts, i: int, tx: float, ty: float, heading: float,
     w.vy[i] = (w.y[i] - y0) / c.dt
 
 
+@functools.lru_cache(maxsize=64)
+def _pairs(active: tuple[bool, ...], radius: tuple[float, ...]
+           ) -> tuple[list[int], list[tuple[int, int, float]]]:
+    """Active robots and their pairs with contact distances (cached: the set rarely
+    changes, and rebuilding it every step was a tenth of the step's cost)."""
+    act = [i for i in range(N_ROBOTS) if active[i]]
+    return act, [(i, j, radius[i] + radius[j]) for a, i in enumerate(act) for j in act[a + 1:]]
+
+
 def separate(w: World, c: Consts, passes: int = 2) -> None:
     """Push overlapping robots apart (half each) and robots off the held ball.
 
@@ -56,8 +66,7 @@ def separate(w: World, c: Consts, passes: int = 2) -> None:
     so no robot walks through a dribbled ball.
     """
     x, y, r = w.x, w.y, c.robot_r
-    act = [i for i in range(N_ROBOTS) if w.active[i]]
-    pairs = [(i, j, r[i] + r[j]) for a, i in enumerate(act) for j in act[a + 1:]]
+    act, pairs = _pairs(tuple(w.active), r)
     for _ in range(passes):
         moved = False
         for i, j, dmin in pairs:

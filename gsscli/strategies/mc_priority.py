@@ -56,7 +56,7 @@ from pydantic import Field
 
 from gsscli.geometry import FloatArray, wrap
 from gsscli.rules import GOAL_AGAINST, GOAL_FOR, ball_path
-from gsscli.scoring import reach_times
+from gsscli.scoring import ModelContext, reach_times
 from gsscli.strategies.base import Action, Strategy, StrategyParams, WorldView
 
 #: Objectives in priority order; the column order of :attr:`Evaluation.prob`.
@@ -196,7 +196,7 @@ class MCPriorityStrategy(Strategy):
                       target=(float(target[0]), float(target[1])), info=info)
 
 
-def _fastest(ctx: Any, points: FloatArray, robots: FloatArray) -> FloatArray:
+def _fastest(ctx: ModelContext, points: FloatArray, robots: FloatArray) -> FloatArray:
     """Smallest eq. 8 time of ``robots`` (n, 3) to each point (P, 2); inf if n = 0."""
     if len(robots) == 0:
         return np.full(len(points), np.inf)
