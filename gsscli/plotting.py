@@ -12,7 +12,7 @@ from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
-from gsscli.config import FieldConfig
+from gsscli.config import FieldConfig, KickTable
 from gsscli.geometry import FloatArray
 
 if TYPE_CHECKING:
@@ -178,5 +178,90 @@ def heatmap_figure(sit: Any, resolution_m: float = 0.04) -> Figure:
     ax.set_title(f"{sit.name}: Game Situation Score over the field (robots fixed)")
     ax.legend(loc="upper left", fontsize=7, framealpha=0.85, bbox_to_anchor=(0.0, -0.08),
               ncol=3)
+    fig.tight_layout()
+    return fig
+
+
+_SQRT_2PI = math.sqrt(2 * math.pi)
+
+
+def kicks_figure(table: KickTable, robot_radius: float = 0.12,
+                 resolution_m: float = 0.02) -> Figure:
+    """A kick table around a robot (paper Fig. 1a): each kick's polar rectangle
+    μ ± σ, its mean stop point, over the density of where the ball stops.
+
+    The robot sits at the origin facing +x; a kick stops the ball at polar
+    coordinates (r, θ) from the ball, r ~ N(μ_r, σ_r²), θ ~ N(μ_θ, σ_θ²)
+    independent (paper sec. 3.2). The background is, at each point, the largest
+    stopping-point density over the kicks,
+
+    .. math:: p_l(x, y) = \\frac{1}{r}\\, \\mathcal N(r; \\mu_{r,l}, \\sigma_{r,l}^2)\\,
+              \\mathcal N(\\theta; \\mu_{\\theta,l}, \\sigma_{\\theta,l}^2)
+
+    (1/m²; the 1/r is the polar area element), so the picture shows how far each
+    kick's outcome spreads as well as where it aims.
+    """
+    from matplotlib.colors import LogNorm
+    from matplotlib.patches import Circle, Wedge
+
+    plt = _plt()
+    fig, ax = plt.subplots(figsize=(9, 7.5), dpi=120)
+    # Frame the 2σ regions (and the robot), not a whole circle around it.
+    edge = np.array([((k.mu_r + s_r * 2 * k.sigma_r) * math.cos(k.mu_theta + s_t * k.sigma_theta),
+                      (k.mu_r + s_r * 2 * k.sigma_r) * math.sin(k.mu_theta + s_t * k.sigma_theta))
+                     for k in table.kicks for s_r in (-1, 0, 1) for s_t in (-2, -1, 0, 1, 2)]
+                    + [(-0.5, -0.5), (0.5, 0.5)])
+    (x0, y0), (x1, y1) = edge.min(axis=0) - 0.35, edge.max(axis=0) + 0.35
+    xs = np.arange(x0, x1 + 1e-9, resolution_m)
+    ys = np.arange(y0, y1 + 1e-9, resolution_m)
+    gx, gy = np.meshgrid(xs, ys)
+    r = np.hypot(gx, gy)
+    th = np.arctan2(gy, gx)
+    dens = np.zeros_like(r)
+    with np.errstate(divide="ignore", invalid="ignore"):
+        for k in table.kicks:
+            dth = np.angle(np.exp(1j * (th - k.mu_theta)))  # wrapped to (−π, π]
+            p_r = np.exp(-0.5 * ((r - k.mu_r) / k.sigma_r) ** 2) / (k.sigma_r * _SQRT_2PI)
+            p_th = np.exp(-0.5 * (dth / k.sigma_theta) ** 2) / (k.sigma_theta * _SQRT_2PI)
+            dens = np.maximum(dens, p_r * p_th / np.maximum(r, 1e-3))
+    top = float(dens.max())
+    im = ax.imshow(np.clip(dens, top * 1e-3, None), origin="lower",
+                   extent=(xs[0], xs[-1], ys[0], ys[-1]), cmap="Greys",
+                   norm=LogNorm(vmin=top * 1e-3, vmax=top), zorder=0, alpha=0.85)
+    colours = plt.get_cmap("tab10")
+    for n, k in enumerate(table.kicks):
+        c = colours(n % 10)
+        lo, hi = max(k.mu_r - k.sigma_r, 0.0), k.mu_r + k.sigma_r
+        a0 = math.degrees(k.mu_theta - k.sigma_theta)
+        a1 = math.degrees(k.mu_theta + k.sigma_theta)
+        ax.add_patch(Wedge((0, 0), hi, a0, a1, width=hi - lo, fc=(*c[:3], 0.25), ec=c, lw=2,
+                           zorder=3,
+                           label=f"{k.name}: μ_r {k.mu_r:.2f} ± {k.sigma_r:.2f} m, "
+                                 f"μ_θ {k.mu_theta_deg:+.0f} ± {k.sigma_theta_deg:.1f}°"
+                                 + (" (measured)" if k.status == "measured" else "")))
+        mx, my = k.mu_r * math.cos(k.mu_theta), k.mu_r * math.sin(k.mu_theta)
+        ax.plot(mx, my, marker="o", ms=5, color=c, mec="black", zorder=4)
+        cos, sin = math.cos(k.mu_theta), math.sin(k.mu_theta)
+        ha = "left" if cos > 0.3 else "right" if cos < -0.3 else "center"
+        va = "bottom" if sin > 0.3 else "top" if sin < -0.3 else "center"
+        ax.text((hi + 0.08) * cos, (hi + 0.08) * sin, k.name, ha=ha, va=va, fontsize=9, zorder=5,
+                fontweight="bold", color="black",
+                bbox={"boxstyle": "round,pad=0.2", "fc": "white", "ec": c, "alpha": 0.9})
+    ax.add_patch(Circle((0, 0), robot_radius, fc=OWN_COLOUR, ec="black", lw=0.8, zorder=6))
+    ax.plot([0, 1.6 * robot_radius], [0, 0], color="black", lw=2, zorder=7)
+    ax.set_xlim(x0, x1)
+    ax.set_ylim(y0, y1)
+    ax.set_aspect("equal")
+    ax.grid(True, color="#999999", lw=0.4, alpha=0.5)
+    ax.set_xlabel("x (m) — the robot's heading →")
+    ax.set_ylabel("y (m) — left of the robot")
+    title = f"Kick table {table.name}: where the ball stops, μ ± σ of each kick"
+    ax.set_title(title)
+    cb = fig.colorbar(im, ax=ax, shrink=0.7, pad=0.02)
+    cb.set_label("stopping-point density of the likeliest kick there (1/m², log scale)")
+    leg = ax.legend(loc="upper left", fontsize=8, framealpha=0.9, bbox_to_anchor=(0.0, -0.1),
+                    ncol=2, title=f"source: {table.source}" if table.source else None,
+                    title_fontsize=8)
+    leg.get_title().set_color("#555555")
     fig.tight_layout()
     return fig

@@ -1,4 +1,5 @@
-"""Tests for gsscli.stats: hand-computed values, scipy cross-checks, paper scenarios."""
+"""Tests for gsscli.stats and gsscli.ratings: hand-computed values, scipy cross-checks,
+paper scenarios."""
 
 from __future__ import annotations
 
@@ -11,10 +12,9 @@ from hypothesis import given
 from hypothesis import strategies as st
 from scipy import stats as sps
 
+from gsscli.ratings import bradley_terry, cross_table
 from gsscli.stats import (
     ELO_PER_NAT,
-    bradley_terry,
-    cross_table,
     elo_difference,
     mean_ci_bootstrap,
     mean_ci_t,

@@ -118,7 +118,8 @@ def go_to(w: World, c: Consts, b: BehaviourConfig, i: int, tx: float, ty: float)
     drive(w, c, i, tx, ty, heading, c.dt)
 
 
-def _outside_area(c: Consts, b: BehaviourConfig, x: float, y: float, r: float) -> tuple[float, float]:
+def _outside_area(c: Consts, b: BehaviourConfig, x: float, y: float,
+                  r: float) -> tuple[float, float]:
     """A team-frame target moved out of the own penalty area (with the robot's radius)."""
     if x < -c.area_x + r + b.area_margin_m and abs(y) < c.area_y + r:
         x = -c.area_x + r + b.area_margin_m

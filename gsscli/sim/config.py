@@ -51,7 +51,7 @@ from gsscli.config import (
     default_kick_table,
 )
 from gsscli.loading import ConfigError, NodeIndex, load_model, load_yaml, validate_model
-from gsscli.strategies import BUILTIN, StrategyParams, get_strategy
+from gsscli.strategies import BUILTIN, Strategy, StrategyParams, get_strategy
 
 __all__ = [
     "BehaviourConfig",
@@ -115,9 +115,13 @@ class StrategySpec(Strict):
             raise ValueError(f"bad params for strategy '{self.name}': " + "; ".join(msgs)) from None
         return self
 
+    def strategy_class(self) -> type[Strategy]:
+        """The registered strategy class."""
+        return get_strategy(self.name)
+
     def build_params(self) -> StrategyParams:
         """The validated parameter model of the strategy."""
-        return get_strategy(self.name).Params.model_validate(self.params)
+        return self.strategy_class().Params.model_validate(self.params)
 
 
 class TeamConfig(Strict):

@@ -59,36 +59,35 @@ def _pairs(active: tuple[bool, ...], radius: tuple[float, ...]
     return act, [(i, j, radius[i] + radius[j]) for a, i in enumerate(act) for j in act[a + 1:]]
 
 
-def separate(w: World, c: Consts, passes: int = 2) -> None:
-    """Push overlapping robots apart (half each) and robots off the held ball.
+def separate(w: World, c: Consts) -> bool:
+    """One pass of contact resolution; True if anything moved.
 
-    The held ball counts as part of its holder: other robots are pushed clear of it,
-    so no robot walks through a dribbled ball.
+    Overlapping robots are pushed apart (half each); then robots standing on the held
+    ball are pushed clear of it (the held ball counts as part of its holder, so no
+    robot walks through a dribbled ball). Call it with :func:`constrain` until
+    nothing moves (``match.settle``).
     """
     x, y, r = w.x, w.y, c.robot_r
     act, pairs = _pairs(tuple(w.active), r)
-    for _ in range(passes):
-        moved = False
-        for i, j, dmin in pairs:
-            dx = x[j] - x[i]
-            if dx >= dmin or dx <= -dmin:
-                continue  # cheap reject: most pairs are far apart along x
-            dy = y[j] - y[i]
-            d2 = dx * dx + dy * dy
-            if d2 >= dmin * dmin:
-                continue
-            d = math.sqrt(d2)
-            if d < 1e-9:  # coincident: split along x, lower index to −x
-                dx, dy, d = 1.0, 0.0, 1.0
-                d2 = 0.0
-            push = 0.5 * (dmin - math.sqrt(d2)) / d
-            x[i] -= dx * push
-            y[i] -= dy * push
-            x[j] += dx * push
-            y[j] += dy * push
-            moved = True
-        if not moved:
-            break
+    moved = False
+    for i, j, dmin in pairs:
+        dx = x[j] - x[i]
+        if dx >= dmin or dx <= -dmin:
+            continue  # cheap reject: most pairs are far apart along x
+        dy = y[j] - y[i]
+        d2 = dx * dx + dy * dy
+        if d2 >= dmin * dmin:
+            continue
+        d = math.sqrt(d2)
+        if d < 1e-9:  # coincident: split along x, lower index to −x
+            dx, dy, d = 1.0, 0.0, 1.0
+            d2 = 0.0
+        push = 0.5 * (dmin - math.sqrt(d2)) / d
+        x[i] -= dx * push
+        y[i] -= dy * push
+        x[j] += dx * push
+        y[j] += dy * push
+        moved = True
     h = w.holder
     if h >= 0:
         w.attach_ball(c)
@@ -98,21 +97,41 @@ def separate(w: World, c: Consts, passes: int = 2) -> None:
             dx, dy = x[j] - w.bx, y[j] - w.by
             dmin = r[j] + c.ball_r
             d2 = dx * dx + dy * dy
-            if d2 < dmin * dmin and d2 > 1e-18:
+            if d2 < dmin * dmin - 1e-12 and d2 > 1e-18:
                 d = math.sqrt(d2)
                 x[j] = w.bx + dx / d * dmin
                 y[j] = w.by + dy / d * dmin
+                moved = True
+    return moved
 
 
-def constrain(w: World, c: Consts, margin: float) -> None:
-    """After contacts: every robot on the carpet and out of the goals, every field
-    player but the ball holder out of its own penalty area."""
+def constrain(w: World, c: Consts, margin: float) -> bool:
+    """After contacts: every robot on the carpet and out of the goals, the held ball
+    on the carpet too, every field player but the ball holder out of its own penalty
+    area. True if a robot was moved."""
+    moved = False
     for i in range(N_ROBOTS):
         if not w.active[i]:
             continue
+        x, y = w.x[i], w.y[i]
         confine(w, c, i)
-        if i & 3 and i != w.holder and abs(w.x[i]) >= c.area_x:
+        if i == w.holder:
+            _ball_on_carpet(w, c, i)
+        elif i & 3 and abs(w.x[i]) >= c.area_x:
             keep_out_of_area(w, c, i, margin)
+        moved = moved or w.x[i] != x or w.y[i] != y
+    return moved
+
+
+def _ball_on_carpet(w: World, c: Consts, i: int) -> None:
+    """Shift holder ``i`` so that the ball at its front stays on the carpet (matters
+    only with the out rule off: otherwise the ball is out long before)."""
+    reach = c.robot_r[i] + c.ball_r
+    fx = w.x[i] + reach * math.cos(w.th[i])
+    fy = w.y[i] + reach * math.sin(w.th[i])
+    lx, ly = c.carpet_x - c.ball_r, c.carpet_y - c.ball_r
+    w.x[i] -= fx - min(max(fx, -lx), lx)
+    w.y[i] -= fy - min(max(fy, -ly), ly)
 
 
 def confine(w: World, c: Consts, i: int) -> None:

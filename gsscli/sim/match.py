@@ -38,7 +38,7 @@ from gsscli.sim.state import (
     team_of,
     view_for,
 )
-from gsscli.strategies import TeamContext, get_strategy
+from gsscli.strategies import TeamContext
 from gsscli.strategies.base import Strategy
 
 __all__ = ["MatchResult", "play_match"]
@@ -62,7 +62,7 @@ class _Match:
         for k, team in enumerate(cfg.teams):
             ctx = TeamContext(field=cfg.field, referee=cfg.referee, robot=team.robot,
                               params=cfg.model, kicks=team.kicks, kicks_opp=self.kicks[1 - k])
-            cls = get_strategy(team.strategy.name)
+            cls = team.strategy.strategy_class()
             self.strategies.append(cls(ctx, team.strategy.build_params()))
         self.tally = [TeamTally(), TeamTally()]
         self.names = (cfg.teams[0].name, cfg.teams[1].name)
@@ -192,6 +192,7 @@ class _Match:
         self.event("kickoff", team, reason=reason)
 
     def referee(self, x0: float, y0: float) -> None:
+        """Apply the rules: the step's ball move (x0, y0) → now, then the robots."""
         w, c, ref = self.w, self.c, self.cfg.referee
         call = rf.check_ball(w, c, ref, x0, y0)
         if call is not None and call.kind == "goal":
@@ -205,12 +206,18 @@ class _Match:
                        crossing=[_r(v) for v in call.data["crossing"]], score=list(w.score))
             self.kickoff(1 - scorer, "goal")
             return
+        placed = call is not None
         if call is not None:  # out
             self.tally[call.team].balls_out += 1
             self.pos_team, self.last_kick = -1, -1
             self.event("out", call.team, robot=call.robot, line=call.data["line"],
                        crossing=[_r(v) for v in call.data["crossing"]],
                        replaced=[_r(v) for v in call.data["replaced"]])
+        for back in rf.return_robots(w, c):
+            self.event("return", back.team, robot=back.robot)
+            placed = True
+        if placed:
+            self.settle()  # stepped-back and returning robots must not overlap anyone
         hold = rf.check_holding(w, ref)
         if hold is not None:
             self.tally[hold.team].holding_calls += 1
@@ -219,8 +226,6 @@ class _Match:
             self.tally[pen.team].illegal_defender_calls += 1
             self.event("penalty", pen.team, robot=pen.robot, reason="illegal_defender",
                        until=_r(pen.data["until"]))
-        for back in rf.return_robots(w, c):
-            self.event("return", back.team, robot=back.robot)
 
     # ---- the step ------------------------------------------------------------
     def try_take(self) -> None:
@@ -249,19 +254,29 @@ class _Match:
             self.kick()
         bh.behave(w, c, b, 0)
         bh.behave(w, c, b, 1)
-        separate(w, c)
-        constrain(w, c, b.area_margin_m)
-        if w.holder >= 0:
-            w.attach_ball(c)
-        else:
+        if w.holder < 0:
             roll_ball(w, c)
             if self.last_kick >= 0 and w.last_touch >= 0 and \
                     team_of(w.last_touch) != team_of(self.last_kick):
                 self.kick_touched = True
             self.try_take()
+        self.settle()
         self.referee(x0, y0)
         if self.pos_team >= 0:
             self.tally[self.pos_team].possession_s += c.dt
+
+    def settle(self) -> None:
+        """Contacts and the field's limits, alternately until nothing moves (a robot
+        held by a limit — the carpet, its own penalty area — pushes its neighbour);
+        the held ball follows its holder."""
+        w, c = self.w, self.c
+        for _ in range(8):
+            moved = separate(w, c)
+            moved = constrain(w, c, self.cfg.behaviour.area_margin_m) or moved
+            if not moved:
+                break
+        if w.holder >= 0:
+            w.attach_ball(c)
 
     def run(self, seed: int | None) -> MatchResult:
         cfg, w = self.cfg, self.w
@@ -329,10 +344,10 @@ def play_match(
         (:func:`gsscli.sim.invariants.check_world`; raises ``InvariantError``).
     swap_ends : team A attacks −x in the first half (default ``config.swap_ends``).
     """
-    if rng is None and isinstance(seed, np.random.Generator):
-        rng, seed = seed, None
     used_seed: int | None = None
-    if rng is None:
+    if isinstance(seed, np.random.Generator):
+        rng = rng if rng is not None else seed
+    elif rng is None:
         used_seed = config.seed if seed is None else int(seed)
         rng = np.random.default_rng(used_seed)
     swap = config.swap_ends if swap_ends is None else swap_ends

@@ -1,34 +1,46 @@
-"""Strategies by name. Built-ins register here; plug-ins come by ``module:attr``."""
+"""Strategies: what the robot holding the ball does with it.
+
+One module a strategy (``gss``, ``mc_priority``, ``greedy``, ``random``) and a
+registry (:mod:`gsscli.strategies.registry`) that finds them by name, loads plug-ins
+(``module:Class``, ``file.py:Class`` or an entry point of ``gsscli.strategies``) and
+validates a config's strategy block (:data:`StrategySpec`).
+"""
 
 from __future__ import annotations
 
 from gsscli.strategies.base import Action, Strategy, StrategyParams, TeamContext, WorldView
 from gsscli.strategies.greedy import GreedyStrategy
 from gsscli.strategies.gss import GSSStrategy
-
-BUILTIN: dict[str, type[Strategy]] = {
-    GSSStrategy.name: GSSStrategy,
-    GreedyStrategy.name: GreedyStrategy,
-}
-
-
-def get_strategy(name: str) -> type[Strategy]:
-    """The strategy class registered under ``name`` (KeyError lists the known ones)."""
-    try:
-        return BUILTIN[name]
-    except KeyError:
-        known = ", ".join(sorted(BUILTIN))
-        raise KeyError(f"unknown strategy '{name}' (known: {known})") from None
-
+from gsscli.strategies.mc_priority import MCPriorityParams, MCPriorityStrategy
+from gsscli.strategies.random import RandomStrategy
+from gsscli.strategies.registry import (
+    BUILTIN,
+    ENTRY_POINT_GROUP,
+    StrategyBlock,
+    StrategyError,
+    StrategySpec,
+    available_strategies,
+    get_strategy,
+    parse_strategy_spec,
+)
 
 __all__ = [
     "BUILTIN",
+    "ENTRY_POINT_GROUP",
     "Action",
     "GSSStrategy",
     "GreedyStrategy",
+    "MCPriorityParams",
+    "MCPriorityStrategy",
+    "RandomStrategy",
     "Strategy",
+    "StrategyBlock",
+    "StrategyError",
     "StrategyParams",
+    "StrategySpec",
     "TeamContext",
     "WorldView",
+    "available_strategies",
     "get_strategy",
+    "parse_strategy_spec",
 ]

@@ -2,17 +2,31 @@
 
 from __future__ import annotations
 
-from typing import Any
+from typing import Annotated, Any
 
 import numpy as np
+from pydantic import Field
 
 from gsscli.decision import DecisionMap, decide
+from gsscli.rules import GOAL_FOR
 from gsscli.strategies.base import Action, Strategy, StrategyParams, WorldView
 
 
 class GSSParams(StrategyParams):
     """Parameters of the GSS strategy; the model's constants come from the team's
-    ``ModelParams`` (``configs/model.yaml``)."""
+    ``ModelParams`` (``configs/model.yaml``).
+
+    ``shoot_margin`` is a remedy for a quirk of the model, off by default (0, the
+    paper's rule: always the point of largest π̂). Near the goal a free ball that the
+    own team reaches first scores almost as high as a goal (eq. 13 saturates), so the
+    map often prefers a short push to the robot itself over a shot, whose filtered
+    value loses the part of its spread that ends beside the posts. With a margin m > 0
+    the robot shoots whenever the best feasible shot (a target whose roll enters the
+    attacked goal) scores at least π̂_best − m. Measured in the simulator: see the
+    simulator's notes (``gsscli/sim``) and ``docs/model.md``.
+    """
+
+    shoot_margin: Annotated[float, Field(ge=0.0, le=2.0)] = 0.0
 
 
 class GSSStrategy(Strategy):
@@ -32,9 +46,15 @@ class GSSStrategy(Strategy):
     ) -> Action:
         dm = self.decision_map(view, rng)
         a = dm.action()
+        margin = self.params.shoot_margin if isinstance(self.params, GSSParams) else 0.0
+        if margin > 0.0 and not a.goal:
+            shot = dm.best_of(dm.code == GOAL_FOR)
+            if shot is not None and shot.score >= a.score - margin:
+                a = shot
         info: dict[str, Any] | None = None
         if record:
             info = compact_map(dm)
+            info["best"] = a.flat_index  # the choice, after any shoot_margin override
         return Action(
             displacement=a.displacement, rotation=a.rotation, kick=a.kick,
             target=a.target, info=info,

@@ -54,7 +54,7 @@ import numpy as np
 from numpy.typing import NDArray
 from pydantic import Field
 
-from gsscli.geometry import FloatArray, wrap
+from gsscli.geometry import FloatArray, norm2, wrap
 from gsscli.rules import GOAL_AGAINST, GOAL_FOR, ball_path
 from gsscli.scoring import ModelContext, reach_times
 from gsscli.strategies.base import Action, Strategy, StrategyParams, WorldView
@@ -78,6 +78,9 @@ class MCPriorityParams(StrategyParams):
     pass_threshold: Annotated[Unit, Field(description="else pass if P(pass) reaches this")] = 0.6
     self_pass_threshold: Annotated[Unit, Field(description="else self-pass if P(self-pass) "
                                                "reaches this; else clear")] = 0.6
+    pass_ahead: Annotated[bool, Field(description="count a pass only if the ball stops ahead "
+                                      "of b0 (greater x), as a self-pass must; not in the "
+                                      "spec, off by default")] = False
 
 
 @dataclass(frozen=True)
@@ -158,13 +161,14 @@ class MCPriorityStrategy(Strategy):
         t_opp = _fastest(ctx, final, view.opponents)
         mates = np.delete(view.own, view.holder, axis=0)
         passed = play & (_fastest(ctx, final, mates) + margin <= t_opp)
+        if self.p.pass_ahead:
+            passed &= final[:, 0] > b0[0]
         # The kicker pivots about the ball (``sim.behaviour.execute_plan``), so after
         # the kick it stands behind b0 facing h; one pose per distinct heading.
         reach = self.team.robot.radius_m + self.team.field.ball_radius_m
-        uh, h_row = np.unique(heading, return_inverse=True)
-        poses = np.stack([b0[0] - reach * np.cos(uh), b0[1] - reach * np.sin(uh), uh], axis=1)
-        t_self_all, _ = reach_times(ctx, final, poses)  # (H, C·N)
-        t_self = t_self_all[np.repeat(h_row, n), np.arange(c * n)]
+        h_s = np.repeat(heading, n)
+        kicker = np.stack([b0[0] - reach * np.cos(h_s), b0[1] - reach * np.sin(h_s), h_s], axis=1)
+        t_self = _pose_times(ctx, final, kicker)
         selfp = play & (final[:, 0] > b0[0]) & (t_self + margin <= t_opp)
         clear = ~own_goal & (final[:, 0] > -ctx.geo.half_length / 3.0)
 
@@ -203,6 +207,20 @@ def _fastest(ctx: ModelContext, points: FloatArray, robots: FloatArray) -> Float
     t, _ = reach_times(ctx, points, np.asarray(robots, dtype=np.float64).reshape(-1, 3))
     fastest: FloatArray = t.min(axis=0)
     return fastest
+
+
+def _pose_times(ctx: ModelContext, points: FloatArray, poses: FloatArray) -> FloatArray:
+    """Eq. 8 time from ``poses[i]`` (P, 3) to ``points[i]`` (P, 2), row by row.
+
+    The same formula as :func:`gsscli.scoring.reach_times`, which pairs every robot
+    with every point; here each sample has its own kicker pose (its candidate's
+    heading), and the pairwise form would cost n_dir times more.
+    """
+    dx, dy = points[:, 0] - poses[:, 0], points[:, 1] - poses[:, 1]
+    dist = norm2(dx, dy)
+    turn = np.abs(wrap(np.arctan2(dy, dx) - poses[:, 2]))
+    t: FloatArray = dist / ctx.v + np.where(dist < 1e-9, 0.0, turn) / ctx.omega
+    return t
 
 
 def compact(ev: Evaluation, ch: Choice, kick_names: tuple[str, ...],

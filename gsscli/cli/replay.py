@@ -1,0 +1,91 @@
+"""`gss replay` (a match log → one self-contained HTML replay) and `gss kicks show`
+(a kick table as a table and, with ``--plot``, its μ ± σ regions, paper Fig. 1a)."""
+
+from __future__ import annotations
+
+from pathlib import Path
+from typing import Annotated
+
+import typer
+
+from gsscli.cli.app import app, fail, guarded
+
+_REPLAY_EXAMPLE = """
+Examples:
+
+    gss match configs/match.yaml --log match.jsonl --decisions
+    gss replay match.jsonl -o match.html
+
+writes match.html: open it in any browser (it needs no network). Click a kick in
+the event list to see the decision map its robot evaluated. Without --decisions the
+log has no decision data and the replay shows each kick's target only.
+"""
+
+
+@app.command("replay", epilog=_REPLAY_EXAMPLE)
+@guarded
+def replay(
+    log: Annotated[Path, typer.Argument(help="Match event log (JSON Lines) from "
+                                        "`gss match --log`.", show_default=False)],
+    out: Annotated[Path, typer.Option("--out", "-o", help="The HTML file to write.",
+                                      show_default=False)],
+    title: Annotated[str | None, typer.Option(
+        help="Page title (default: teams, strategies and seed).")] = None,
+) -> None:
+    """Turn a match log into one self-contained HTML replay, with the decision behind every kick."""
+    from gsscli.replay import build_replay
+
+    try:
+        path = build_replay(log, out, title=title)
+    except ValueError as exc:  # not a readable match log (LogFormatError and JSON errors)
+        raise fail(str(exc) if str(exc).startswith(str(log)) else f"{log}: {exc}") from None
+    except OSError as exc:
+        raise fail(f"{out}: cannot write the replay ({exc.strerror or exc})") from None
+    size = path.stat().st_size
+    typer.echo(f"replay: {path} ({size / 1e6:.1f} MB) — open it in a browser")
+
+
+kicks_app = typer.Typer(
+    name="kicks", help="Kick tables: where a kick stops the ball (μ, σ in polar coordinates).",
+    no_args_is_help=True,
+)
+app.add_typer(kicks_app, name="kicks")
+
+
+@kicks_app.command(
+    "show",
+    epilog="Examples:\n\n  gss kicks show kick_tables/aibo_ers7.yaml\n\n"
+    "  gss kicks show kick_tables/aibo_ers7.yaml --plot kicks.png",
+)
+@guarded
+def show(
+    table: Annotated[Path, typer.Argument(help="Kick table YAML (see kick_tables/).",
+                                          show_default=False)],
+    plot: Annotated[Path | None, typer.Option(
+        "--plot", help="Draw each kick's μ ± σ region around a robot (Fig. 1a) to this PNG.")]
+        = None,
+) -> None:
+    """Show a kick table, and optionally draw where each kick stops the ball."""
+    from rich.console import Console
+    from rich.table import Table
+
+    from gsscli.config import KickTable
+    from gsscli.loading import load_model
+
+    kt = load_model(KickTable, table)
+    t = Table(title=f"Kick table {kt.name}", caption=kt.source, title_style="bold")
+    for col in ("kick", "μ_r (m)", "μ_θ (°)", "σ_r (m)", "σ_θ (°)", "status", "note"):
+        t.add_column(col, justify="left" if col in ("kick", "status", "note") else "right")
+    for k in kt.kicks:
+        t.add_row(k.name, f"{k.mu_r:.2f}", f"{k.mu_theta_deg:+.1f}", f"{k.sigma_r:.2f}",
+                  f"{k.sigma_theta_deg:.1f}", k.status, k.note or "")
+    con = Console()
+    con.print(t)
+    if plot is not None:
+        from gsscli.plotting import kicks_figure, save
+
+        try:
+            save(kicks_figure(kt), plot)
+        except OSError as exc:
+            raise fail(f"{plot}: cannot write the picture ({exc.strerror or exc})") from None
+        con.print(f"picture: {plot}")

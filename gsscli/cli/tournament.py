@@ -1,0 +1,256 @@
+"""``gss tournament`` (play a config-driven match series) and ``gss report`` (render it).
+
+Exit codes of ``gss tournament``: 0 every expectation met (or none given), 1 an
+expectation failed, 2 bad input, 3 the run did not finish (a worker died or a
+match raised; finished matches are kept, ``--resume`` plays the rest), 130
+interrupted (Ctrl-C or SIGTERM; likewise kept).
+"""
+
+from __future__ import annotations
+
+import json
+import signal
+from collections.abc import Iterator, Mapping
+from contextlib import contextmanager
+from enum import StrEnum
+from pathlib import Path
+from types import FrameType
+from typing import TYPE_CHECKING, Annotated, Any
+
+import typer
+
+from gsscli.cli.app import app, fail, guarded
+
+if TYPE_CHECKING:
+    from rich.console import Console, RenderableType
+
+    from gsscli.tournament.plan import TournamentPlan
+    from gsscli.tournament.runner import RunOutcome
+
+EXIT_EXPECTATION = 1
+EXIT_INCOMPLETE = 3
+EXIT_INTERRUPTED = 130
+
+_TOURNAMENT_HELP = """
+Examples:
+
+    gss tournament tournaments/paper-table1.yaml
+
+    gss tournament tournaments/ci-regression.yaml --out /tmp/ci --json
+
+Writes results.jsonl (a match a line, as it ends), manifest.json and summary.json
+into the output folder (default: the config's `out`, else results/<config name>).
+Exit codes: 0 expectations met (or none), 1 an expectation failed, 2 bad input,
+3 unfinished (a worker died or a match raised), 130 interrupted; after 3 or 130,
+`--resume` plays only the missing matches.
+"""
+
+
+class _Live:
+    """The progress bar and running score on a terminal (an Observer)."""
+
+    def __init__(self, console: Console) -> None:
+        self.console = console
+        self.rows: list[dict[str, Any]] = []
+        self._live: Any = None
+        self._progress: Any = None
+        self._task: Any = None
+
+    def start(self, plan: TournamentPlan, records: Mapping[tuple[int, int], dict[str, Any]],
+              todo: int) -> None:
+        from rich.console import Group
+        from rich.live import Live
+        from rich.progress import (
+            BarColumn,
+            MofNCompleteColumn,
+            Progress,
+            TextColumn,
+            TimeElapsedColumn,
+            TimeRemainingColumn,
+        )
+
+        self.rows = [{"title": f"{p.teams[0]} vs {p.teams[1]}", "done": 0,
+                      "planned": p.matches, "wins": 0, "draws": 0, "losses": 0,
+                      "goals_for": 0, "goals_against": 0} for p in plan.pairings]
+        for rec in records.values():
+            self._count(rec)
+        self._progress = Progress(TextColumn("matches"), BarColumn(), MofNCompleteColumn(),
+                                  TextColumn("elapsed"), TimeElapsedColumn(),
+                                  TextColumn("ETA"), TimeRemainingColumn(),
+                                  console=self.console)
+        self._task = self._progress.add_task("play", total=plan.total,
+                                             completed=plan.total - todo)
+        self._live = Live(Group(_Score(self), self._progress), console=self.console,
+                          refresh_per_second=4, transient=True)
+        self._live.start()
+
+    def _count(self, rec: dict[str, Any]) -> None:
+        row = self.rows[rec["pairing"]]
+        a, b = rec["score"]
+        row["done"] += 1
+        row["goals_for"] += a
+        row["goals_against"] += b
+        row["wins" if a > b else "losses" if a < b else "draws"] += 1
+
+    def match_done(self, record: dict[str, Any]) -> None:
+        self._count(record)
+        self._progress.advance(self._task)
+
+    def stop(self) -> None:
+        if self._live is not None:
+            self._live.stop()
+            self.console.print(_Score(self))
+
+
+class _Score:
+    """Renders the running score afresh at each refresh."""
+
+    def __init__(self, live: _Live) -> None:
+        self.live = live
+
+    def __rich__(self) -> RenderableType:
+        from gsscli.report import running_table
+
+        return running_table(self.live.rows)
+
+
+@contextmanager
+def _sigterm_interrupts() -> Iterator[None]:
+    """A SIGTERM (CI cancelling a job) stops the run like Ctrl-C."""
+    def handler(signum: int, frame: FrameType | None) -> None:
+        raise KeyboardInterrupt
+
+    try:
+        old = signal.signal(signal.SIGTERM, handler)
+    except ValueError:  # not the main thread: leave signals alone
+        yield
+        return
+    try:
+        yield
+    finally:
+        signal.signal(signal.SIGTERM, old)
+
+
+def _default_out(config: Path, configured: str | None) -> Path:
+    return Path(configured) if configured else Path("results") / config.stem
+
+
+def _finish(outcome: RunOutcome, json_out: bool, console: Console) -> int:
+    from gsscli.report import render
+
+    summary = outcome.summary
+    for problem in outcome.problems:
+        typer.echo(f"warning: {problem}", err=True)
+    if json_out:
+        typer.echo(json.dumps({"status": outcome.status, "folder": str(outcome.folder),
+                               **summary}, allow_nan=False))
+    else:
+        render(summary, console)
+        console.print(f"\n{outcome.played} matches played in {outcome.wall_s:.1f} s on "
+                      f"{outcome.workers} worker{'s' * (outcome.workers > 1)}; "
+                      f"results in {outcome.folder}/", highlight=False)
+    for err in outcome.errors:
+        typer.echo(f"error: {err}", err=True)
+    done, total = summary["matches_done"], summary["matches_total"]
+    if outcome.status == "interrupted":
+        typer.echo(f"interrupted: {done} of {total} matches are kept in {outcome.folder}/"
+                   "results.jsonl; run again with --resume to play the rest", err=True)
+        return EXIT_INTERRUPTED
+    if outcome.status != "complete" or not summary["complete"]:
+        why = "a worker process died" if outcome.status == "broken" else \
+            f"{len(outcome.errors)} match(es) failed" if outcome.errors else "matches are missing"
+        typer.echo(f"error: the tournament did not finish ({why}); {done} of {total} matches "
+                   f"are kept in {outcome.folder}/results.jsonl; run again with --resume "
+                   "to play the rest", err=True)
+        return EXIT_INCOMPLETE
+    failed = summary["expectations"]["failures"]
+    for msg in failed:
+        typer.echo(f"expectation failed: {msg}", err=True)
+    return EXIT_EXPECTATION if failed else 0
+
+
+@app.command("tournament", epilog=_TOURNAMENT_HELP)
+@guarded
+def tournament(
+    config: Annotated[Path, typer.Argument(help="Tournament config (YAML), e.g. "
+                                           "tournaments/paper-table1.yaml.")],
+    workers: Annotated[int | None, typer.Option(
+        help="Worker processes (default: the config's, else all cores); 1 plays in "
+             "this process.", min=1, max=1024)] = None,
+    out: Annotated[Path | None, typer.Option(
+        help="Output folder (default: the config's `out`, else results/<config name>).")
+    ] = None,
+    resume: Annotated[bool, typer.Option(
+        help="Play only the matches missing from the output folder (same config only).")
+    ] = False,
+    seed: Annotated[int | None, typer.Option(
+        help="Base seed (default: the config's); every match's seed derives from it.",
+        min=0, max=2**63 - 1)] = None,
+    json_out: Annotated[bool, typer.Option(
+        "--json", help="No progress; print the summary as one JSON object.")] = False,
+) -> None:
+    """Play every match of a tournament, in parallel, and report the statistics."""
+    from rich.console import Console
+
+    from gsscli.tournament import load_tournament_config, run_tournament
+
+    cfg = load_tournament_config(config, seed=seed)
+    console = Console(highlight=False)
+    observer = _Live(console) if console.is_terminal and not json_out else None
+    folder = out if out is not None else _default_out(config, cfg.out)
+    try:
+        with _sigterm_interrupts():
+            outcome = run_tournament(cfg, folder, workers=workers, resume=resume,
+                                     observer=observer, config_file=str(config))
+    except OSError as exc:
+        raise fail(f"{folder}: cannot write the results ({exc.strerror or exc})") from None
+    code = _finish(outcome, json_out, console)
+    if code:
+        raise typer.Exit(code)
+
+
+class Format(StrEnum):
+    table = "table"
+    json = "json"
+    md = "md"
+    csv = "csv"
+
+
+@app.command("report", epilog="Example:\n\n    gss report results/paper-table1 --plot gd.png")
+@guarded
+def report(
+    folder: Annotated[Path, typer.Argument(help="A tournament's output folder.")],
+    fmt: Annotated[Format, typer.Option("--format", help="Output format.")] = Format.table,
+    plot: Annotated[Path | None, typer.Option(
+        help="Also draw the goal differences per pairing to this image (PNG, SVG, PDF).")
+    ] = None,
+) -> None:
+    """Render a finished or partial tournament again from its output folder."""
+    from rich.console import Console
+
+    from gsscli import report as rp
+    from gsscli.tournament.folder import Folder
+    from gsscli.tournament.results import read_results
+    from gsscli.tournament.summary import summarize
+
+    f = Folder(folder)
+    plan, _ = f.plan()
+    loaded = read_results(f.results_path, plan)
+    for problem in loaded.problems:
+        typer.echo(f"warning: {problem}", err=True)
+    summary = summarize(plan, loaded.records)
+    if fmt is Format.table:
+        rp.render(summary, Console(highlight=False))
+    else:
+        writer = {Format.json: rp.to_json, Format.md: rp.to_markdown, Format.csv: rp.to_csv}[fmt]
+        typer.echo(writer(summary), nl=fmt is Format.json)
+    if plot is not None:
+        from gsscli.plot_tournament import plot_goal_differences
+
+        try:
+            plot_goal_differences(summary, plot)
+        except ValueError as exc:
+            raise fail(str(exc)) from None
+        except OSError as exc:
+            raise fail(f"{plot}: cannot write the plot ({exc.strerror or exc})") from None
+        typer.echo(f"plot: {plot}", err=True)

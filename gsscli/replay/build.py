@@ -1,0 +1,129 @@
+"""Write a replay: one self-contained HTML file (viewer script, style and data inline).
+
+The file loads nothing from anywhere: no network, no CDN, no other file. The data
+sit in a ``<script type="application/json" id="replay-data">`` block (the document
+of :mod:`gsscli.replay.encode`); the viewer (``assets/viewer.js``, ``viewer.css``,
+``template.html``, package data) reads it from there.
+"""
+
+from __future__ import annotations
+
+import json
+from collections.abc import Iterable, Mapping
+from importlib import resources
+from pathlib import Path
+from typing import Any
+
+from gsscli.config import KickTable
+from gsscli.replay.encode import LogFormatError, encode_replay
+from gsscli.sim.log import EventSink, read_log
+
+_MARKERS = ("/*__CSS__*/", "/*__JS__*/", "__DATA__")
+
+
+def _asset(name: str) -> str:
+    return (resources.files("gsscli.replay") / "assets" / name).read_text(encoding="utf-8")
+
+
+def _json_for_script(doc: Mapping[str, Any]) -> str:
+    """JSON that cannot end its ``<script>`` element early (``<`` → ``\\u003c``)."""
+    text = json.dumps(doc, separators=(",", ":"), allow_nan=False, ensure_ascii=False)
+    return text.replace("<", "\\u003c").replace("\u2028", "\\u2028").replace("\u2029", "\\u2029")
+
+
+def _html_text(s: str) -> str:
+    return s.replace("&", "&amp;").replace("<", "&lt;").replace(">", "&gt;")
+
+
+def render_html(doc: Mapping[str, Any]) -> str:
+    """The replay page for a replay document (:func:`~gsscli.replay.encode.encode_replay`)."""
+    page = _asset("template.html")
+    css, js = _asset("viewer.css"), _asset("viewer.js")
+    # A broken template or asset is a bug, not a user error.
+    if "</script" in js.lower() or "</style" in css.lower():
+        raise RuntimeError("replay assets must not close their own element")
+    page = page.replace("/*__CSS__*/", css).replace("/*__JS__*/", js)
+    for marker in _MARKERS:
+        if page.count(marker) != (1 if marker == "__DATA__" else 0):
+            raise RuntimeError(f"replay template: marker {marker} misplaced")
+    page = page.replace("__TITLE__", _html_text(str(doc.get("title", "match replay"))))
+    # The data go in last, so that nothing inside them is taken for a marker.
+    return page.replace("__DATA__", _json_for_script(doc))
+
+
+def _records(log: str | Path | Iterable[Mapping[str, Any]]
+             ) -> tuple[Mapping[str, Any], list[Mapping[str, Any]]]:
+    if isinstance(log, str | Path):
+        try:
+            header, rest = read_log(log)
+            return header, list(rest)
+        except FileNotFoundError:
+            raise LogFormatError(f"{log}: no such file") from None
+        except IsADirectoryError:
+            raise LogFormatError(f"{log}: is a directory, not a log file") from None
+        except UnicodeDecodeError:
+            raise LogFormatError(f"{log}: not a text log file (invalid UTF-8)") from None
+        except OSError as exc:
+            raise LogFormatError(f"{log}: cannot read the log ({exc.strerror or exc})") from None
+    records = list(log)
+    if not records:
+        raise LogFormatError("the log is empty")
+    return records[0], records[1:]
+
+
+def build_replay(log: str | Path | Iterable[Mapping[str, Any]], out: str | Path,
+                 title: str | None = None,
+                 kick_tables: Mapping[str, KickTable] | None = None) -> Path:
+    """Write the HTML replay of a match log.
+
+    Parameters
+    ----------
+    log : a JSON Lines log file (``gss match --log``; schema in :mod:`gsscli.sim.log`)
+        or its records in order, header first (e.g. ``MemoryLog().records``).
+    out : the HTML file to write.
+    title : the page's title (default: the teams, strategies and seed).
+    kick_tables : the teams' kick tables by team name, when the log's header lacks
+        them (see :func:`~gsscli.replay.encode.encode_replay`).
+
+    Returns
+    -------
+    Path
+        ``out``.
+
+    Raises
+    ------
+    ValueError
+        (:class:`~gsscli.replay.encode.LogFormatError`) if the log cannot be read as a
+        match log.
+    OSError
+        If ``out`` cannot be written.
+    """
+    header, records = _records(log)
+    if not isinstance(header, Mapping):
+        raise LogFormatError("not a match log: the first record is not an object")
+    doc = encode_replay(header, records, title=title, kick_tables=kick_tables)
+    path = Path(out)
+    path.write_text(render_html(doc), encoding="utf-8")
+    return path
+
+
+class ReplayRecorder:
+    """An event sink that keeps a match's records for a replay, passing each one on
+    to another sink (e.g. the ``--log`` file writer) if given.
+
+    ``play_match(cfg, log=rec, record_decisions=True)`` then ``rec.write(path)``.
+    """
+
+    def __init__(self, then: EventSink | None = None) -> None:
+        self.records: list[dict[str, Any]] = []
+        self._then = then
+
+    def emit(self, record: dict[str, Any]) -> None:
+        self.records.append(record)
+        if self._then is not None:
+            self._then.emit(record)
+
+    def write(self, out: str | Path, title: str | None = None,
+              kick_tables: Mapping[str, KickTable] | None = None) -> Path:
+        """Write the replay of the records so far (:func:`build_replay`)."""
+        return build_replay(self.records, out, title=title, kick_tables=kick_tables)

@@ -1,0 +1,311 @@
+"""Tournament configuration: teams, the format, matches, seeds and expectations.
+
+A tournament config is one YAML file (``tournaments/*.yaml`` are the shipped ones)::
+
+    name: GSS vs greedy
+    teams:                       # each a sim TeamConfig: name, strategy, kicks, robot
+      - {name: GSS, strategy: gss}
+      - {name: Greedy, strategy: greedy, kicks: ../kick_tables/aibo_ers7.yaml}
+    pairings:                    # either a list of pairings ...
+      - teams: [GSS, Greedy]     # the first team's score goes first
+        expect: {min_mean_goal_diff: 1.0, max_p_value: 0.05}
+    # round_robin: true          # ... or every team against every other, once
+    matches: 20                  # per pairing
+    paired: true                 # each seed twice, ends swapped (the default)
+    seed: 2007                   # the base seed every match's seed derives from
+    match: {half_length_s: 300, halves: 2}   # anything of a match config but teams
+    workers: 2                   # default: all cores
+    out: results/my-tournament   # default: results/<file name without .yaml>
+
+Teams are :class:`gsscli.sim.config.TeamConfig` — the same block as in a match
+config — so a team's strategy and its parameters are written exactly as there.
+Paths inside the file (kick tables, robots, field, referee, model) are resolved
+against the file's directory; ``out`` is resolved against the working directory,
+like any output path on a command line.
+"""
+
+from __future__ import annotations
+
+import copy
+import hashlib
+import json
+from pathlib import Path
+from typing import Annotated, Any, Literal
+
+from pydantic import (
+    BaseModel,
+    Field,
+    ValidationError,
+    ValidationInfo,
+    field_validator,
+    model_validator,
+)
+
+from gsscli.config import FieldConfig, KickTable, ModelParams, RefereeConfig, RobotConfig, Strict
+from gsscli.kinds import register_kind
+from gsscli.loading import ConfigError, NodeIndex, load_model, load_yaml, validate_model
+from gsscli.sim.config import BehaviourConfig, MatchConfig, PhysicsConfig, TeamConfig
+
+__all__ = [
+    "Expect",
+    "MatchSettings",
+    "Pairing",
+    "TournamentConfig",
+    "config_hash",
+    "load_tournament_config",
+]
+
+Prob = Annotated[float, Field(ge=0, le=1)]
+
+
+def _like_match(name: str) -> Any:
+    """The field ``name`` of :class:`MatchConfig` — type bounds, default, description —
+    so that match settings in a tournament cannot drift from a match config's."""
+    return copy.copy(MatchConfig.model_fields[name])
+
+
+def _maybe_file(model: type[BaseModel], value: Any, info: ValidationInfo) -> Any:
+    if not isinstance(value, str):
+        return value
+    p = Path(value).expanduser()
+    base = (info.context or {}).get("base_dir")
+    return load_model(model, p if p.is_absolute() or base is None else Path(base) / p)
+
+
+class MatchSettings(Strict):
+    """What every match of the tournament shares: a match config without its teams,
+    seed, ends and log. Field, referee and model may be paths to YAML files."""
+
+    field: FieldConfig = _like_match("field")
+    referee: RefereeConfig = _like_match("referee")
+    model: ModelParams = _like_match("model")
+    physics: PhysicsConfig = _like_match("physics")
+    behaviour: BehaviourConfig = _like_match("behaviour")
+    half_length_s: float = _like_match("half_length_s")
+    halves: int = _like_match("halves")
+    dt_s: float = _like_match("dt_s")
+    swap_at_half: bool = _like_match("swap_at_half")
+
+    @field_validator("field", mode="before")
+    @classmethod
+    def _field_file(cls, v: Any, info: ValidationInfo) -> Any:
+        return _maybe_file(FieldConfig, v, info)
+
+    @field_validator("referee", mode="before")
+    @classmethod
+    def _referee_file(cls, v: Any, info: ValidationInfo) -> Any:
+        return _maybe_file(RefereeConfig, v, info)
+
+    @field_validator("model", mode="before")
+    @classmethod
+    def _model_file(cls, v: Any, info: ValidationInfo) -> Any:
+        return _maybe_file(ModelParams, v, info)
+
+    def match_config(self, a: TeamConfig, b: TeamConfig, name: str | None = None) -> MatchConfig:
+        """The match of ``a`` (team A, listed first) against ``b`` under these settings."""
+        shared = {k: getattr(self, k) for k in type(self).model_fields}
+        return MatchConfig(name=name, teams=[a, b], **shared)
+
+
+class Expect(Strict):
+    """What a pairing must show for the tournament to pass (exit code 0), from the
+    first team's point of view; every bound is optional, at least one is required.
+
+    ``min_goal_diff_ci_low`` bounds the lower end of the 95% interval of the mean
+    goal difference (``interval``: Student t or percentile bootstrap). The p-value
+    is the pairing's two-sided paired test (Wilcoxon signed-rank, or the sign test
+    below 10 units); ``max_p_value`` also requires the difference to favour the
+    first team, so a significant loss never passes it.
+    """
+
+    min_mean_goal_diff: float | None = None
+    min_win_rate: Prob | None = None
+    min_goal_diff_ci_low: float | None = None
+    interval: Literal["t", "bootstrap"] = "t"
+    max_p_value: Annotated[float, Field(gt=0, le=1)] | None = None
+
+    @model_validator(mode="after")
+    def _some_bound(self) -> Expect:
+        if all(v is None for v in (self.min_mean_goal_diff, self.min_win_rate,
+                                   self.min_goal_diff_ci_low, self.max_p_value)):
+            raise ValueError("an expect block needs at least one bound: min_mean_goal_diff, "
+                             "min_win_rate, min_goal_diff_ci_low or max_p_value")
+        return self
+
+
+class Pairing(Strict):
+    """Team A against team B (names from ``teams``); A's score is listed first.
+    ``[A, B]`` is shorthand for ``{teams: [A, B]}``."""
+
+    teams: tuple[str, str]
+    matches: Annotated[int, Field(ge=1, le=100_000)] | None = Field(
+        None, description="overrides the tournament's `matches` for this pairing")
+    expect: Expect | None = None
+
+    @model_validator(mode="before")
+    @classmethod
+    def _shorthand(cls, data: Any) -> Any:
+        return {"teams": data} if isinstance(data, list) else data
+
+
+class TournamentConfig(Strict):
+    """A tournament: seeded matches between strategies, and what they must show."""
+
+    name: Annotated[str, Field(max_length=120)] | None = None
+    teams: Annotated[list[TeamConfig], Field(min_length=2, max_length=64)]
+    pairings: Annotated[list[Pairing], Field(min_length=1)] | None = None
+    round_robin: bool = False
+    matches: Annotated[int, Field(ge=1, le=100_000)] = 10
+    paired: bool = Field(True, description="play each seed twice, ends swapped")
+    seed: Annotated[int, Field(ge=0, lt=2**63)] = 0
+    match: MatchSettings = Field(default_factory=MatchSettings)
+    workers: Annotated[int, Field(ge=1, le=1024)] | None = None
+    out: Annotated[str, Field(min_length=1)] | None = None
+
+    @field_validator("teams")
+    @classmethod
+    def _unique_names(cls, teams: list[TeamConfig]) -> list[TeamConfig]:
+        seen: set[str] = set()
+        for t in teams:
+            if t.name in seen:
+                raise ValueError(f"two teams are named '{t.name}'; team names must differ")
+            seen.add(t.name)
+        return teams
+
+    @model_validator(mode="after")
+    def _format(self) -> TournamentConfig:
+        if (self.pairings is None) == (not self.round_robin):
+            raise ValueError("give either `pairings:` (a list of [team A, team B]) or "
+                             "`round_robin: true`, not both and not neither")
+        names = [t.name for t in self.teams]
+        seen: set[frozenset[str]] = set()
+        for i, p in enumerate(self.pairings or []):
+            for n in p.teams:
+                if n not in names:
+                    raise ValueError(f"pairings[{i}]: no team named '{n}' "
+                                     f"(teams: {', '.join(names)})")
+            if p.teams[0] == p.teams[1]:
+                raise ValueError(f"pairings[{i}]: a team cannot play itself ('{p.teams[0]}')")
+            if frozenset(p.teams) in seen:
+                raise ValueError(f"pairings[{i}]: {p.teams[0]} and {p.teams[1]} are paired "
+                                 "twice; list each pair of teams once")
+            seen.add(frozenset(p.teams))
+        for i, p in enumerate(self.pairings or []):
+            if self.paired and self.matches_of(p) % 2:
+                raise ValueError(f"pairings[{i}]: the paired design plays each seed twice, "
+                                 f"so matches must be even (got {self.matches_of(p)})")
+        if self.paired and self.round_robin and self.matches % 2:
+            raise ValueError("the paired design plays each seed twice, so matches must be "
+                             f"even (got {self.matches})")
+        self._check_matches()
+        return self
+
+    def _check_matches(self) -> None:
+        # Cross-field rules of a match (robot size against the field, ...) per pairing.
+        for a, b in self.team_pairs():
+            try:
+                self.match_config(a, b)
+            except ValidationError as exc:
+                msgs = "; ".join(e["msg"].removeprefix("Value error, ")
+                                 for e in exc.errors(include_url=False))
+                raise ValueError(f"{a.name} vs {b.name}: {msgs}") from None
+
+    def matches_of(self, pairing: Pairing) -> int:
+        """Matches to play in ``pairing`` (its own count, else the tournament's)."""
+        return self.matches if pairing.matches is None else pairing.matches
+
+    def resolved_pairings(self) -> list[Pairing]:
+        """The pairings in play order; a round robin pairs ``teams[i]`` with
+        ``teams[j]`` for every ``i < j``, the earlier-listed team first."""
+        if self.pairings is not None:
+            return list(self.pairings)
+        names = [t.name for t in self.teams]
+        return [Pairing(teams=(a, b)) for i, a in enumerate(names) for b in names[i + 1:]]
+
+    def team(self, name: str) -> TeamConfig:
+        """The team called ``name``."""
+        return next(t for t in self.teams if t.name == name)
+
+    def team_pairs(self) -> list[tuple[TeamConfig, TeamConfig]]:
+        """(team A, team B) of every pairing, in play order."""
+        return [(self.team(p.teams[0]), self.team(p.teams[1])) for p in self.resolved_pairings()]
+
+    def match_config(self, a: TeamConfig, b: TeamConfig) -> MatchConfig:
+        """The match config of ``a`` vs ``b`` in this tournament."""
+        return self.match.match_config(a, b, name=f"{self.name or 'tournament'}: "
+                                       f"{a.name} vs {b.name}")
+
+
+def config_hash(cfg: TournamentConfig) -> str:
+    """SHA-256 of the resolved config, over everything that can change a result.
+
+    ``workers`` and ``out`` are left out: they change where and how fast, not what.
+    Kick tables and other files are hashed by content (they are loaded by now).
+    """
+    data = cfg.model_dump(mode="json", exclude={"workers", "out"})
+    text = json.dumps(data, sort_keys=True, separators=(",", ":"), allow_nan=False)
+    return "sha256:" + hashlib.sha256(text.encode()).hexdigest()
+
+
+def _file_slots(data: dict[str, Any]) -> list[tuple[tuple[str | int, ...], type[BaseModel]]]:
+    slots: list[tuple[tuple[str | int, ...], type[BaseModel]]] = []
+    match = data.get("match")
+    if isinstance(match, dict):
+        slots += [(("match", k), m) for k, m in
+                  (("field", FieldConfig), ("referee", RefereeConfig), ("model", ModelParams))]
+    teams = data.get("teams")
+    if isinstance(teams, list):
+        for i, team in enumerate(teams):
+            if isinstance(team, dict):
+                slots += [(("teams", i, "kicks"), KickTable), (("teams", i, "robot"), RobotConfig)]
+    return slots
+
+
+def _preload(data: dict[str, Any], path: Path, index: NodeIndex) -> None:
+    """Replace sub-config paths by their loaded models; a missing file is reported at
+    the line that names it."""
+    for loc, model in _file_slots(data):
+        parent: Any = data
+        for key in loc[:-1]:
+            parent = parent[key]
+        value = parent.get(loc[-1])
+        if not isinstance(value, str):
+            continue
+        target = Path(value).expanduser()
+        target = target if target.is_absolute() else path.parent / target
+        if not target.is_file():
+            line, col = index.locate(loc) or (1, 1)
+            dotted = "".join(f"[{k}]" if isinstance(k, int) else f".{k}" for k in loc)[1:]
+            raise ConfigError(f"{path}:{line}:{col}: {dotted}: no such file '{value}' "
+                              f"(looked for {target})", path=path)
+        parent[loc[-1]] = load_model(model, target)
+
+
+def load_tournament_config(path: str | Path, *, seed: int | None = None) -> TournamentConfig:
+    """Load and validate a tournament config.
+
+    Parameters
+    ----------
+    path
+        The YAML file; relative paths inside it are resolved against its directory.
+    seed
+        Overrides the file's base ``seed`` (``gss tournament --seed``).
+
+    Raises
+    ------
+    ConfigError
+        For any problem in the file or the files it refers to, with file and line.
+    """
+    path = Path(path)
+    data, index = load_yaml(path)
+    if not isinstance(data, dict):
+        raise ConfigError(f"{path}:1:1: expected a mapping of keys at the top level", path=path)
+    _preload(data, path, index)
+    if seed is not None:
+        data["seed"] = seed
+    return validate_model(TournamentConfig, data, path=path, index=index,
+                          context={"base_dir": str(path.parent)})
+
+
+register_kind("tournament", TournamentConfig, load_tournament_config,
+              "A tournament: seeded matches between strategies")

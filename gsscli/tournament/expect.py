@@ -1,0 +1,97 @@
+"""Check a pairing's measured figures against the bounds of its ``expect:`` block."""
+
+from __future__ import annotations
+
+import math
+from dataclasses import asdict, dataclass
+from typing import Any
+
+from gsscli.stats import PairingSummary
+from gsscli.tournament.config import Expect
+
+__all__ = ["Check", "check_expect"]
+
+_LABELS = {
+    "min_mean_goal_diff": "mean goal difference",
+    "min_win_rate": "win rate",
+    "min_goal_diff_ci_low": "lower end of the 95% interval of the goal difference",
+    "max_p_value": "p-value",
+}
+
+
+@dataclass(frozen=True)
+class Check:
+    """One bound of one pairing: ``measured`` (None when undefined) against ``limit``."""
+
+    pairing: int
+    teams: tuple[str, str]
+    bound: str
+    limit: float
+    measured: float | None
+    ok: bool
+    note: str = ""
+
+    def message(self) -> str:
+        """E.g. ``GSS vs Greedy: mean goal difference 0.40 < 1.00 (min_mean_goal_diff)``."""
+        def fmt(v: float) -> str:
+            return f"{v:.3g}" if self.bound == "max_p_value" else f"{v:.2f}"
+
+        what = _LABELS[self.bound]
+        if self.measured is None:
+            head = f"{what} undefined (bound {fmt(self.limit)})"
+        else:
+            if self.bound.startswith("min"):
+                rel = "≥" if self.measured >= self.limit else "<"
+            else:
+                rel = "≤" if self.measured <= self.limit else ">"
+            head = f"{what} {fmt(self.measured)} {rel} {fmt(self.limit)}"
+        tail = f"; {self.note}" if self.note else ""
+        return f"{self.teams[0]} vs {self.teams[1]}: {head} ({self.bound}{tail})"
+
+    def to_dict(self) -> dict[str, Any]:
+        d = asdict(self)
+        d["teams"] = list(self.teams)
+        d["message"] = self.message()
+        return d
+
+
+def _finite(v: float) -> float | None:
+    return v if math.isfinite(v) else None
+
+
+def check_expect(expect: Expect, summary: PairingSummary | None, pairing: int,
+                 teams: tuple[str, str]) -> list[Check]:
+    """Every bound ``expect`` sets, checked against ``summary`` (None: no match played,
+    so every bound fails as undefined)."""
+    checks: list[Check] = []
+
+    def add(bound: str, limit: float | None, measured: float | None, ok: bool,
+            note: str = "") -> None:
+        if limit is not None:
+            checks.append(Check(pairing, teams, bound, limit, measured, ok, note))
+
+    if summary is None:
+        for bound in _LABELS:
+            add(bound, getattr(expect, bound), None, False, "no match was played")
+        return checks
+    lo = summary.ci_t[0] if expect.interval == "t" else summary.ci_bootstrap[0]
+    lo_m = _finite(lo)
+    p = summary.p_value
+    favours_a = summary.mean_diff > 0
+    if expect.min_mean_goal_diff is not None:
+        add("min_mean_goal_diff", expect.min_mean_goal_diff, summary.mean_diff,
+            summary.mean_diff >= expect.min_mean_goal_diff)
+    if expect.min_win_rate is not None:
+        add("min_win_rate", expect.min_win_rate, summary.win_rate,
+            summary.win_rate >= expect.min_win_rate)
+    if expect.min_goal_diff_ci_low is not None:
+        add("min_goal_diff_ci_low", expect.min_goal_diff_ci_low, lo_m,
+            lo_m is not None and lo_m >= expect.min_goal_diff_ci_low,
+            f"{expect.interval} interval" + ("" if lo_m is not None
+                                              else ", which needs at least 2 units"))
+    if expect.max_p_value is not None:
+        note = f"{summary.test_name} test"
+        if not favours_a:
+            note += f", but the difference does not favour {teams[0]}"
+        add("max_p_value", expect.max_p_value, p, p <= expect.max_p_value and favours_a, note)
+    return checks

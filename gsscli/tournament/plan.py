@@ -1,0 +1,156 @@
+"""From a tournament config to the list of matches to play, each with its own seed.
+
+Seed derivation
+---------------
+Every match's seed is a pure function of the base seed, the *names* of the two
+teams of its pairing (in order) and the match's *unit* — its seed index::
+
+    key(name) = first 8 bytes of SHA-256(name), as an unsigned integer
+    ss        = SeedSequence(base_seed, spawn_key=(0, key(A), key(B), unit))
+    seed      = ss.generate_state(1, uint64)[0] >> 11        # 53 bits, exact in JSON
+
+and the match is played with ``play_match(config, seed)``, i.e. with
+``default_rng(seed)``; so any single match can be replayed from the ``seed`` in
+``results.jsonl``. In the paired design (``paired: true``) match ``m`` has unit
+``m // 2`` and the two matches of a unit share the seed, team A attacking +x first
+in the even one and −x first in the odd one. Otherwise every match is its own unit
+with its own seed and ends alternate (``swap_ends = m % 2 == 1``).
+
+Because nothing else enters — not the pairing's position in the file, nor which
+other pairings exist, nor the number of workers or the order matches finish in —
+adding a pairing, reordering the file or running on another machine leaves every
+other match's seed, and so its result, unchanged. The pairing's bootstrap uses
+``spawn_key=(1, key(A), key(B))`` in the same way.
+"""
+
+from __future__ import annotations
+
+import hashlib
+from dataclasses import asdict, dataclass
+from typing import Any
+
+import numpy as np
+
+from gsscli.tournament.config import Expect, TournamentConfig
+
+__all__ = [
+    "MatchSpec",
+    "PairingPlan",
+    "TournamentPlan",
+    "bootstrap_rng",
+    "make_plan",
+    "match_seed",
+]
+
+_MATCH_DOMAIN = 0
+_BOOTSTRAP_DOMAIN = 1
+
+
+def _name_key(name: str) -> int:
+    return int.from_bytes(hashlib.sha256(name.encode("utf-8")).digest()[:8], "big")
+
+
+def match_seed(base_seed: int, team_a: str, team_b: str, unit: int) -> int:
+    """The seed of unit ``unit`` of the pairing ``team_a`` vs ``team_b`` (see module doc)."""
+    ss = np.random.SeedSequence(
+        base_seed, spawn_key=(_MATCH_DOMAIN, _name_key(team_a), _name_key(team_b), unit))
+    return int(ss.generate_state(1, np.uint64)[0]) >> 11
+
+
+def bootstrap_rng(base_seed: int, team_a: str, team_b: str) -> np.random.Generator:
+    """The Generator for the bootstrap interval of the pairing ``team_a`` vs ``team_b``."""
+    ss = np.random.SeedSequence(
+        base_seed, spawn_key=(_BOOTSTRAP_DOMAIN, _name_key(team_a), _name_key(team_b)))
+    return np.random.default_rng(ss)
+
+
+@dataclass(frozen=True)
+class MatchSpec:
+    """One match to play: ``match`` is its index within pairing ``pairing``."""
+
+    pairing: int
+    match: int
+    unit: int
+    seed: int
+    swap_ends: bool
+
+
+@dataclass(frozen=True)
+class PairingPlan:
+    """A pairing as the results need it: names, strategies, count, expectations."""
+
+    index: int
+    teams: tuple[str, str]
+    strategies: tuple[str, str]
+    matches: int
+    expect: Expect | None
+
+    def to_dict(self) -> dict[str, Any]:
+        return {"index": self.index, "teams": list(self.teams),
+                "strategies": list(self.strategies), "matches": self.matches,
+                "expect": None if self.expect is None else self.expect.model_dump(mode="json")}
+
+    @classmethod
+    def from_dict(cls, d: dict[str, Any]) -> PairingPlan:
+        exp = d.get("expect")
+        return cls(int(d["index"]), (str(d["teams"][0]), str(d["teams"][1])),
+                   (str(d["strategies"][0]), str(d["strategies"][1])), int(d["matches"]),
+                   None if exp is None else Expect.model_validate(exp))
+
+
+@dataclass(frozen=True)
+class TournamentPlan:
+    """Everything needed to derive, check and summarise the matches, without the
+    simulator: what ``manifest.json`` keeps, so ``gss report`` needs no strategy code."""
+
+    name: str | None
+    seed: int
+    paired: bool
+    round_robin: bool
+    teams: tuple[str, ...]
+    pairings: tuple[PairingPlan, ...]
+
+    def specs(self) -> list[MatchSpec]:
+        """Every match, pairing by pairing, in index order."""
+        return [self.spec(p.index, m) for p in self.pairings for m in range(p.matches)]
+
+    def spec(self, pairing: int, match: int) -> MatchSpec:
+        """Match ``match`` of pairing ``pairing`` (its seed and ends)."""
+        p = self.pairings[pairing]
+        unit = match // 2 if self.paired else match
+        return MatchSpec(pairing, match, unit, match_seed(self.seed, *p.teams, unit),
+                         match % 2 == 1)
+
+    @property
+    def total(self) -> int:
+        return sum(p.matches for p in self.pairings)
+
+    def to_dict(self) -> dict[str, Any]:
+        d = asdict(self)
+        d["teams"] = list(self.teams)
+        d["pairings"] = [p.to_dict() for p in self.pairings]
+        return d
+
+    @classmethod
+    def from_dict(cls, d: dict[str, Any]) -> TournamentPlan:
+        return cls(d.get("name"), int(d["seed"]), bool(d["paired"]), bool(d["round_robin"]),
+                   tuple(str(t) for t in d["teams"]),
+                   tuple(PairingPlan.from_dict(p) for p in d["pairings"]))
+
+
+def _strategy_name(cfg: TournamentConfig, team: str) -> str:
+    # For display only. The strategy block is becoming a union tagged by `strategy`
+    # (it was {name, params}); accept either tag.
+    strategy = cfg.team(team).strategy
+    name = getattr(strategy, "name", None) or getattr(strategy, "strategy", None)
+    return str(name) if name is not None else type(strategy).__name__
+
+
+def make_plan(cfg: TournamentConfig) -> TournamentPlan:
+    """The plan of ``cfg``: its pairings in play order with their match counts."""
+    pairings = tuple(
+        PairingPlan(i, p.teams, (_strategy_name(cfg, p.teams[0]), _strategy_name(cfg, p.teams[1])),
+                    cfg.matches_of(p), p.expect)
+        for i, p in enumerate(cfg.resolved_pairings()))
+    return TournamentPlan(cfg.name, cfg.seed, cfg.paired, cfg.round_robin,
+                          tuple(t.name for t in cfg.teams), pairings)
