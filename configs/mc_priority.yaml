@@ -30,3 +30,8 @@ pass_margin_s: 0.5
 shoot_threshold: 0.5
 pass_threshold: 0.6
 self_pass_threshold: 0.6
+
+# Not in the spec, off by default: count a pass only when the ball stops ahead of
+# b0 (greater x), as a self-pass must. See docs/baselines.md ("What the ladder
+# showed") for why it exists and what it changes.
+pass_ahead: false

@@ -150,7 +150,7 @@ def render(summary: Summary, console: Console, *, max_match_rows: int = MAX_MATC
                                  _match_header(p), match_rows(p), right_from=3))
         else:
             console.print(f"{_title(p)}: {len(p['matches'])} matches (one a line in "
-                          "results.jsonl)")
+                          "results.jsonl)", soft_wrap=True)
         console.print(_table(f"{p['teams'][0]} vs {p['teams'][1]}: summary", ["", ""],
                              summary_rows(p), show_header=False))
     if summary.get("cross_table") is not None:
@@ -168,7 +168,7 @@ def render(summary: Summary, console: Console, *, max_match_rows: int = MAX_MATC
         console.print("[bold]Expectations[/bold]")
         for ok, msg in checks:
             console.print(("[green]pass[/green] " if ok else "[red]FAIL[/red] ") + msg,
-                          highlight=False)
+                          highlight=False, soft_wrap=True)
 
 
 def running_table(rows: Sequence[dict[str, Any]]) -> Table:

@@ -6,13 +6,15 @@ The test plays a replay of a real (short) simulated match, clicks the controls w
 real mouse events, checks that the page raised no script error and loaded nothing
 but itself, and saves screenshots to ``$GSS_ARTEFACT_DIR`` (default: pytest's tmp
 dir) — look at them. Skipped, with the reason, when no Chromium is installed
-(``apt-get install chromium``; ``.ci/run`` installs it).
+(``apt-get install chromium``), except under CI (``CI=true``), where ``.ci/run``
+installs it and its absence fails the test.
 """
 
 from __future__ import annotations
 
 import base64
 import json
+import math
 import os
 import select
 import shutil
@@ -203,7 +205,10 @@ class Browser:
 def browser() -> Iterator[Browser]:
     exe = _chromium()
     if exe is None:
-        pytest.skip("no Chromium found (install Debian's `chromium`, or set GSS_CHROMIUM)")
+        reason = "no Chromium found (install Debian's `chromium`, or set GSS_CHROMIUM)"
+        if os.environ.get("CI") == "true":  # CI installs it: a skip there would hide a gap
+            pytest.fail(reason)
+        pytest.skip(reason)
     with tempfile.TemporaryDirectory(prefix="gss-chromium-") as profile:
         b = Browser(exe, Path(profile))
         try:
@@ -307,16 +312,14 @@ def test_replay_plays_scrubs_and_explains_kicks(browser: Browser, replay: Path,
     # Hovering the map reads π̂ of the point under the mouse.
     ev = b.js(f"window.gssReplay.events[{k}]")
     box = b.js("(() => { const r = document.getElementById('field').getBoundingClientRect();"
-               " return [r.left, r.top, r.width, r.height]; })()")
-    hl = b.js("JSON.parse(document.getElementById('replay-data').textContent)"
-              ".header.field.length_m") / 2
-    scale = box[2] / (2 * (hl + 0.3 + 0.08))
+               " return [r.left, r.top]; })()")
+    view = b.js("window.gssReplay.view()")
     d = ev["decision"]
     r0, h0 = d["radii_mm"][3] / 1000, d["headings_mrad"][5] / 1000
-    import math
     wx, wy = d["ball"][0] + r0 * math.cos(h0), d["ball"][1] + r0 * math.sin(h0)
-    b.call("Input.dispatchMouseEvent", {"type": "mouseMoved", "x": box[0] + box[2] / 2 + wx * scale,
-                                        "y": box[1] + box[3] / 2 - wy * scale})
+    b.call("Input.dispatchMouseEvent", {"type": "mouseMoved",
+                                        "x": box[0] + view["ox"] + wx * view["scale"],
+                                        "y": box[1] + view["oy"] - wy * view["scale"]})
     tip = b.js("document.getElementById('hover').hidden ? '' : "
                "document.getElementById('hover').textContent")
     assert "π̂ =" in tip or "infeasible" in tip, tip
@@ -352,6 +355,32 @@ def test_replay_plays_scrubs_and_explains_kicks(browser: Browser, replay: Path,
     assert b.script_errors() == [] and s["errors"] == []
     assert all(u.startswith(("file://", "data:", "about:")) for u in b.requested()), \
         b.requested()
+
+
+def test_a_bare_log_replays_too(browser: Browser, artefacts: Path, tmp_path: Path) -> None:
+    """No frames (events only), no decision data, one kick's data unreadable."""
+    data = yaml.safe_load((ROOT / "configs" / "match.yaml").read_text(encoding="utf-8"))
+    data.update(half_length_s=30.0, log={"frame_interval_s": 0})
+    path = tmp_path / "match.yaml"
+    path.write_text(yaml.safe_dump(data), encoding="utf-8")
+    log = MemoryLog()
+    play_match(load_match_config(path), 2, log=log)
+    kicks = [r for r in log.records if r["type"] == "kick"]
+    assert kicks and all("decision" not in r for r in kicks)
+    assert not any(r["type"] == "frame" for r in log.records)
+    kicks[0]["decision"] = {"type": "gss", "radii": "garbled"}
+    out = build_replay(log.records, tmp_path / "bare.html")
+    browser.open(out.as_uri())
+    for k, expect in ((_kick_index(browser, "gss"), "could not be read"),
+                      (browser.js("window.gssReplay.events.findIndex((e, i) => i > 3 && "
+                                  "e.type === 'kick' && !e.decision)"), "No decision data")):
+        browser.click(f"#events li[data-k='{k}']")
+        assert expect in browser.js("document.getElementById('decision').innerText")
+    browser.click("#play")
+    browser.pump(0.5)
+    assert browser.state()["playing"]
+    browser.screenshot(artefacts / "replay_bare_log.png")
+    assert browser.script_errors() == [] and browser.state()["errors"] == []
 
 
 def test_full_match_replay_opens(browser: Browser, artefacts: Path,

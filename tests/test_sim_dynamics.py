@@ -169,7 +169,7 @@ def test_field_players_are_kept_out_of_their_own_penalty_area_but_not_the_holder
 
 
 def test_views_are_in_each_teams_own_frame():
-    w, c, _ = parked_world()
+    w, _c, _ = parked_world()
     w.bx, w.by = 0.7, -0.3
     w.x[5], w.y[5], w.th[5] = 1.0, 0.5, 0.25
     w.holder = 5

@@ -130,7 +130,7 @@ def test_out_drops_the_ball_from_a_robot_that_dribbled_it_over_the_line():
 
 
 def test_holding_past_the_limit_takes_the_ball_and_bars_the_robot():
-    w, c, _ = parked_world()
+    w, _c, _ = parked_world()
     w.t, w.holder, w.hold_start = 10.0, 2, 6.9
     w.plan = Plan(2, 0, 0, 0, 0, Action((0.0, 0.0), 0.0, "forward"))
     call = rf.check_holding(w, REF)
@@ -141,7 +141,7 @@ def test_holding_past_the_limit_takes_the_ball_and_bars_the_robot():
 
 
 def test_holding_up_to_the_limit_is_allowed_and_the_rule_can_be_off():
-    w, c, _ = parked_world()
+    w, _c, _ = parked_world()
     w.t, w.holder, w.hold_start = 10.0, 2, 7.0
     assert rf.check_holding(w, REF) is None
     w.hold_start = 5.0

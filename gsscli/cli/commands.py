@@ -6,7 +6,7 @@ import importlib
 import importlib.util
 
 # Command modules, in the order `gss --help` lists them.
-_MODULES = ["core", "match", "tournament", "replay", "bench"]
+_MODULES = ["core", "match", "tournament", "replay", "strategies", "bench"]
 
 for _name in _MODULES:
     # Skip a module that is not there (yet); a module that is there but fails to

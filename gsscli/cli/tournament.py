@@ -148,7 +148,7 @@ def _finish(outcome: RunOutcome, json_out: bool, console: Console) -> int:
         render(summary, console)
         console.print(f"\n{outcome.played} matches played in {outcome.wall_s:.1f} s on "
                       f"{outcome.workers} worker{'s' * (outcome.workers > 1)}; "
-                      f"results in {outcome.folder}/", highlight=False)
+                      f"results in {outcome.folder}/", highlight=False, soft_wrap=True)
     for err in outcome.errors:
         typer.echo(f"error: {err}", err=True)
     done, total = summary["matches_done"], summary["matches_total"]

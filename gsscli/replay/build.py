@@ -40,12 +40,13 @@ def render_html(doc: Mapping[str, Any]) -> str:
     page = _asset("template.html")
     css, js = _asset("viewer.css"), _asset("viewer.js")
     # A broken template or asset is a bug, not a user error.
+    if any(page.count(m) != 1 for m in _MARKERS):
+        raise RuntimeError(f"replay template: each of {_MARKERS} must occur once")
+    if any(m in css or m in js for m in (*_MARKERS, "__TITLE__")):
+        raise RuntimeError("replay assets must not contain the template's markers")
     if "</script" in js.lower() or "</style" in css.lower():
         raise RuntimeError("replay assets must not close their own element")
     page = page.replace("/*__CSS__*/", css).replace("/*__JS__*/", js)
-    for marker in _MARKERS:
-        if page.count(marker) != (1 if marker == "__DATA__" else 0):
-            raise RuntimeError(f"replay template: marker {marker} misplaced")
     page = page.replace("__TITLE__", _html_text(str(doc.get("title", "match replay"))))
     # The data go in last, so that nothing inside them is taken for a marker.
     return page.replace("__DATA__", _json_for_script(doc))

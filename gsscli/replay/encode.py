@@ -304,10 +304,14 @@ def world_decision(info: Mapping[str, Any], s: float,
     ``mu_theta_deg``), when known.
     """
     kind = str(info.get("type", "?"))
-    if kind == "gss":
-        return _gss(info, s)
-    if kind == "mc-priority":
-        return _mc_priority(info, s, kicks)
+    try:
+        if kind == "gss":
+            return _gss(info, s)
+        if kind == "mc-priority":
+            return _mc_priority(info, s, kicks)
+    except (KeyError, IndexError, TypeError, ValueError):
+        # Decision data of another version: the replay still shows the kick's target.
+        return {"type": kind, "unreadable": True}
     return {"type": kind}
 
 
@@ -357,7 +361,7 @@ def _mc_priority(info: Mapping[str, Any], s: float, kicks: Sequence[Mapping[str,
     μ_r and μ_θ, so ``cx``/``cy`` are there only when the table is known.
     """
     turn = 0.0 if s > 0 else math.pi
-    ball = [s * float(v) for v in info.get("ball", (math.nan, math.nan))]
+    ball = [s * float(v) for v in info["ball"]] if "ball" in info else None
     objectives = [str(o) for o in info.get("objectives", [])]
     rows = np.asarray(info.get("candidates") or [], dtype=np.float64).reshape(
         -1, 2 + len(objectives))
@@ -365,7 +369,7 @@ def _mc_priority(info: Mapping[str, Any], s: float, kicks: Sequence[Mapping[str,
     heading = rows[:, 1] + turn
     out: dict[str, Any] = {
         "type": "mc-priority",
-        "ball": [round(v, 4) for v in ball],
+        "ball": None if ball is None else [round(v, 4) for v in ball],
         "objectives": objectives,
         "objective": info.get("objective"),
         "kicks": list(info.get("kicks", [])),
@@ -376,7 +380,7 @@ def _mc_priority(info: Mapping[str, Any], s: float, kicks: Sequence[Mapping[str,
     }
     by_name = {k["name"]: k for k in kicks or []}
     names = out["kicks"]
-    if names and all(n in by_name for n in names) and all(math.isfinite(v) for v in ball):
+    if names and ball is not None and all(n in by_name for n in names):
         mu_r = np.array([float(by_name[n]["mu_r"]) for n in names])[kick]
         mu_th = np.radians([float(by_name[n]["mu_theta_deg"]) for n in names])[kick]
         aim = heading + mu_th

@@ -107,12 +107,16 @@ class StrategySpec(Strict):
 
     @model_validator(mode="after")
     def _params_valid(self) -> StrategySpec:
+        params_model = get_strategy(self.name).Params
         try:
-            get_strategy(self.name).Params.model_validate(self.params)
+            params_model.model_validate(self.params)
         except ValidationError as exc:
-            msgs = [f"{'.'.join(map(str, e['loc'])) or '(params)'}: {e['msg']}"
+            allowed = ", ".join(params_model.model_fields) or "none"
+            msgs = [f"unknown parameter '{e['loc'][-1]}' (allowed: {allowed})"
+                    if e["type"] == "extra_forbidden" else
+                    f"{'.'.join(map(str, e['loc'])) or '(params)'}: {e['msg']}"
                     for e in exc.errors(include_url=False)]
-            raise ValueError(f"bad params for strategy '{self.name}': " + "; ".join(msgs)) from None
+            raise ValueError(f"params of strategy '{self.name}': " + "; ".join(msgs)) from None
         return self
 
     def strategy_class(self) -> type[Strategy]:

@@ -110,16 +110,20 @@ def constrain(w: World, c: Consts, margin: float) -> bool:
     on the carpet too, every field player but the ball holder out of its own penalty
     area. True if a robot was moved."""
     moved = False
+    xs, ys, hl, holder = w.x, w.y, c.half_length, w.holder
     for i in range(N_ROBOTS):
         if not w.active[i]:
             continue
-        x, y = w.x[i], w.y[i]
-        confine(w, c, i)
-        if i == w.holder:
+        x, y = xs[i], ys[i]
+        lim_y = c.carpet_y - c.robot_r[i]
+        if not (-hl < x < hl and -lim_y < y < lim_y):  # near an edge: the full test
+            confine(w, c, i)
+        if i == holder:
             _ball_on_carpet(w, c, i)
-        elif i & 3 and abs(w.x[i]) >= c.area_x:
+        elif i & 3 and abs(xs[i]) >= c.area_x:
             keep_out_of_area(w, c, i, margin)
-        moved = moved or w.x[i] != x or w.y[i] != y
+        if xs[i] != x or ys[i] != y:
+            moved = True
     return moved
 
 

@@ -77,8 +77,9 @@ class _Match:
     # ---- logging -------------------------------------------------------------
     def snapshot(self) -> dict[str, Any]:
         w = self.w
-        return {"ball": [_r(w.bx), _r(w.by)],
-                "robots": [[_r(w.x[i]), _r(w.y[i]), _r(w.th[i])] for i in range(N_ROBOTS)]}
+        return {"ball": [round(w.bx, 3), round(w.by, 3)],
+                "robots": [[round(x, 3), round(y, 3), round(th, 3)]
+                           for x, y, th in zip(w.x, w.y, w.th, strict=True)]}
 
     def event(self, kind: str, team: int | None = None, **data: Any) -> None:
         self.events += 1

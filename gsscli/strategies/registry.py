@@ -158,7 +158,7 @@ def _import_module(name: str, ref: str, base_dir: Path | None) -> types.ModuleTy
         with _extra_path(dirs):
             return importlib.import_module(name)
     except ModuleNotFoundError as exc:
-        if exc.name is not None and name.startswith(exc.name):
+        if exc.name is not None and (name == exc.name or name.startswith(exc.name + ".")):
             raise StrategyError(f"strategy '{ref}': no module named '{name}' (not installed, "
                                 "and not in the config's folder or the working "
                                 "directory)") from exc
@@ -534,6 +534,7 @@ class ParamInfo:
 
     name: str
     type: str
+    required: bool
     default: Any
     bounds: str
     description: str
@@ -567,7 +568,7 @@ def describe_params(params: type[BaseModel]) -> tuple[ParamInfo, ...]:
                   if getattr(m, op, None) is not None]
         default = None if f.is_required() else f.get_default(call_default_factory=True)
         rows.append(ParamInfo(name=f.alias or name, type=_type_name(f.annotation),
-                              default=default, bounds=", ".join(bounds),
+                              required=f.is_required(), default=default, bounds=", ".join(bounds),
                               description=f.description or ""))
     return tuple(rows)
 

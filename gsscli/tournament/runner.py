@@ -17,9 +17,10 @@ import os
 import signal
 import time
 import traceback
-from collections.abc import Callable, Mapping
+from collections.abc import Callable, Iterator, Mapping
 from concurrent.futures import FIRST_COMPLETED, Future, ProcessPoolExecutor, wait
 from concurrent.futures.process import BrokenProcessPool
+from contextlib import contextmanager
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any, Protocol
@@ -97,25 +98,43 @@ class SerialEngine:
         pass
 
 
-def _ignore_sigint() -> None:
-    # Ctrl-C reaches the whole process group; only the parent decides what to do.
-    signal.signal(signal.SIGINT, signal.SIG_IGN)
+@contextmanager
+def _sigint_ignored() -> Iterator[None]:
+    try:
+        old = signal.signal(signal.SIGINT, signal.SIG_IGN)
+    except ValueError:  # not the main thread
+        yield
+        return
+    try:
+        yield
+    finally:
+        signal.signal(signal.SIGINT, old)
 
 
 class ProcessEngine:
     """A pool of ``workers`` processes (forkserver where available, else spawn).
 
     Not fork: the parent runs a progress thread, and forking a threaded process can
-    deadlock a child on a lock held by another thread.
+    deadlock a child on a lock held by another thread. Ctrl-C reaches the whole
+    process group, but only the parent decides what to do about it, so workers
+    ignore SIGINT: from birth under forkserver (children inherit the server's
+    dispositions, and the server is started with SIGINT ignored, before it imports
+    anything a keypress could interrupt), from their initializer under spawn.
     """
 
     def __init__(self, workers: int) -> None:
         method = "forkserver" if "forkserver" in mp.get_all_start_methods() else "spawn"
         ctx = mp.get_context(method)
         if method == "forkserver":
-            ctx.set_forkserver_preload(["gsscli.tournament.runner"])
+            from multiprocessing import forkserver, resource_tracker
+
+            ctx.set_forkserver_preload(["gsscli.tournament.runner"])  # imported once
+            with _sigint_ignored():
+                resource_tracker.ensure_running()
+                forkserver.ensure_running()
         self.slots = 2 * workers  # a queued task per worker keeps every core busy
-        self._pool = ProcessPoolExecutor(workers, mp_context=ctx, initializer=_ignore_sigint)
+        self._pool = ProcessPoolExecutor(workers, mp_context=ctx, initializer=signal.signal,
+                                         initargs=(signal.SIGINT, signal.SIG_IGN))
 
     def submit(self, fn: TaskFn, task: MatchTask, /) -> Future[Record]:
         return self._pool.submit(fn, task)

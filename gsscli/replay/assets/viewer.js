@@ -112,6 +112,15 @@
   var HL = F.length_m / 2, HW = F.width_m / 2;
   var XMAX = HL + Math.max(F.border_end_m, F.goal_depth_m) + 0.08;
   var YMAX = HW + F.border_side_m + 0.08;
+  (function () {  // also show whatever the match put beside the carpet (removed robots)
+    var rmax = Math.max.apply(null, H.robot_radius_m) + 0.05;
+    for (var r = 0; r < N_ROBOTS; r++) {
+      for (var i = 0; i < N; i++) {
+        XMAX = Math.max(XMAX, Math.min(Math.abs(RX[r][i]) / 1000 + rmax, 2 * HL));
+        YMAX = Math.max(YMAX, Math.min(Math.abs(RY[r][i]) / 1000 + rmax, 2 * HW));
+      }
+    }
+  })();
   var view = { scale: 100, ox: 0, oy: 0, dpr: 1 };
 
   function resize() {
@@ -257,7 +266,7 @@
       ctx.restore();
       text(String(r - k * PER_TEAM), x, y, { bold: true, size: Math.max(9, Math.min(13,
         rad * view.scale * 0.8)), colour: '#fff', halo: off ? null : 'rgba(0,0,0,0.35)' });
-      if (off) text('off', x, y - rad, { size: 10, dy: 8, colour: '#fff', halo: '#333' });
+      if (off) text('off', x, y + rad, { size: 10, dy: -8, colour: '#fff', halo: '#333' });
     }
   }
   function drawBall(xy) {
@@ -391,8 +400,9 @@
   function drawKick(ev, full) {  // the map (or, while playing, a faint target line)
     var d = ev.decision, res = null;
     world();
-    if (full && d && d.type === 'gss') res = drawGSS(d);
-    else if (full && d && d.type === 'mc-priority') res = drawMC(d, ev);
+    var known = d && !d.unreadable;
+    if (full && known && d.type === 'gss') res = drawGSS(d);
+    else if (full && known && d.type === 'mc-priority') res = drawMC(d, ev);
     if (!full && ev.target) {
       arrow(ev.from, ev.target, 'rgba(255,255,255,0.6)', 1.2, [4, 4]);
       ring(ev.target, 6, 'rgba(255,255,255,0.8)', 1.5);
@@ -563,9 +573,11 @@
       el('legend-mark').style.left = typeof res.value === 'number' ?
         (100 * res.value) + '%' : '-10px';
     } else {
-      html += '<p class="muted">' + (d ? 'This strategy (' + esc(d.type) + ') logs no decision ' +
-        'map: shown is its target.' : 'No decision data for this kick (play the match with ' +
-        'decisions recorded to see them). Shown is its target.') + '</p>';
+      html += '<p class="muted">' + (d ? (d.unreadable ? 'The decision data of this kick (' +
+        esc(d.type) + ') could not be read: shown is its target.' : 'This strategy (' +
+        esc(d.type) + ') logs no decision map: shown is its target.') :
+        'No decision data for this kick (play the match with decisions recorded to see ' +
+        'them). Shown is its target.') + '</p>';
     }
     body.innerHTML = '<div class="kv">' + rows.map(function (r) {
       return '<b>' + r[0] + '</b><span>' + r[1] + '</span>';
@@ -632,7 +644,7 @@
       if (currentItem) currentItem.classList.remove('current');
       if (item) item.classList.add('current');
       currentItem = item;
-      if (item && st.playing) keepInView(item);
+      if (item) keepInView(item);
     }
     var sel = st.event === null ? null : items[st.event];
     if (sel !== selectedItem) {
@@ -749,6 +761,7 @@
       var tag = (e.target && e.target.tagName) || '';
       if (tag === 'INPUT' && e.target.type !== 'range' && e.target.type !== 'checkbox') return;
       if (tag === 'SELECT') return;
+      if (tag === 'INPUT' && e.target.type === 'range' && e.key.indexOf('Arrow') === 0) return;
       if (e.key === ' ') { if (st.playing) pause(); else play(); e.preventDefault(); }
       else if (e.key === 'ArrowRight') { step(1); e.preventDefault(); }
       else if (e.key === 'ArrowLeft') { step(-1); e.preventDefault(); }
@@ -766,7 +779,7 @@
   function hover(e) {
     var tip = el('hover');
     var o = lastOverlay, d = o && EVENTS[o.k].decision;
-    if (!d || d.type !== 'gss') { tip.hidden = true; return; }
+    if (!d || d.type !== 'gss' || d.unreadable) { tip.hidden = true; return; }
     var rect = canvas.getBoundingClientRect();
     var w = toWorld(e.clientX - rect.left, e.clientY - rect.top);
     var dx = w[0] - d.ball[0], dy = w[1] - d.ball[1], r = Math.hypot(dx, dy) * 1000;
@@ -807,6 +820,7 @@
         overlayType: o ? ((EVENTS[o.k].decision || {}).type || 'none') : null,
         score: scoreAt(st.idx), errors: errors.slice() };
     },
+    view: function () { return { scale: view.scale, ox: view.ox, oy: view.oy }; },
     jump: jump, play: play, pause: pause,
     seek: function (t) { st.event = null; setTime(t); draw(); },
     events: EVENTS
