@@ -14,14 +14,17 @@ teams:
   # Team A (listed first in every result). It attacks +x in the first half.
   - name: GSS
     strategy:
-      name: gss            # the decision map of the paper (sec. 3.4)
-      params: {}           # GSSParams; see `gsscli/strategies/gss.py`
+      strategy: gss        # the decision map of the paper (sec. 3.4), faithful
+      # shoot_margin: 0.4  # GSSParams (`gss strategies`): the faithful model rarely
+      #                    # shoots from 1.5–2 m (a free ball there scores almost as
+      #                    # high as a goal); with a margin it shoots whenever a shot
+      #                    # scores within 0.4 of the best point
     # kicks: ../kick_tables/aibo_ers7.yaml   # a path (relative to this file) or an
     #                                        # inline table; default: the AIBO ERS-7 table
     # robot: {speed_m_s: 0.40, turn_rate_deg_s: 120, radius_m: 0.12}
     colour: red
   - name: Greedy
-    strategy: greedy       # shorthand for {name: greedy}
+    strategy: greedy       # shorthand for {strategy: greedy}
     colour: blue
 
 # The field, the referee's rules and the model's constants: inline mappings or paths

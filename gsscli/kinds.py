@@ -57,6 +57,10 @@ def _builtin() -> None:
     register_kind("model", ModelParams)
     register_kind("kicks", KickTable, description="A kick table")
     register_kind("situation", SituationFile, _check_situation, "A game situation")
+    from gsscli.sim.config import MatchConfig, load_match_config
+
+    register_kind("match", MatchConfig, load_match_config, "A match between two teams")
+    import gsscli.tournament.config  # noqa: F401  (registers the "tournament" kind)
 
 
 _builtin()

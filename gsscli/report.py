@@ -33,6 +33,8 @@ Summary = dict[str, Any]
 def _num(v: float | None, digits: int = 2, sign: bool = False) -> str:
     if v is None or not math.isfinite(v):
         return "–"
+    if round(v, digits) == 0:
+        v = 0.0  # no "-0.00"
     return f"{v:+.{digits}f}" if sign else f"{v:.{digits}f}"
 
 
@@ -124,11 +126,11 @@ def _status(summary: Summary) -> str:
 # ---- rich -----------------------------------------------------------------------------
 
 def _table(title: str | None, header: Sequence[str], rows: Sequence[Sequence[str]],
-           right_from: int = 1, show_header: bool = True) -> Table:
+           right_from: int = 1, show_header: bool = True, caption: str | None = None) -> Table:
     from rich.table import Table
 
     table = Table(title=title, title_style="bold", title_justify="left",
-                  show_header=show_header)
+                  show_header=show_header, caption=caption, caption_justify="left")
     for k, h in enumerate(header):
         table.add_column(h, justify="right" if k >= right_from else "left")
     for row in rows:
@@ -159,9 +161,9 @@ def render(summary: Summary, console: Console, *, max_match_rows: int = MAX_MATC
         console.print(_table("Cross table: row vs column, W-D-L (goal difference)", header, rows))
     if summary.get("bradley_terry") is not None:
         conf = f"{100 * summary['bradley_terry']['confidence']:.0f}%"
-        console.print(_table("Bradley–Terry ratings (Elo scale, sum zero; one game a match)",
-                             ["team", "rating", f"{conf} interval", "s.e."],
-                             _rating_rows(summary)))
+        console.print(_table("Bradley–Terry ratings", ["team", "rating", f"{conf} interval",
+                                                        "s.e."], _rating_rows(summary),
+                             caption="Elo scale, sum 0; a match = a game"))
     checks = _check_rows(summary)
     if checks:
         console.print()

@@ -7,17 +7,18 @@ from __future__ import annotations
 import pickle
 import textwrap
 from pathlib import Path
-from typing import Annotated, Any
+from typing import Any
 
 import numpy as np
 import pytest
-from pydantic import BaseModel, Field
+from pydantic import BaseModel
 from typer.testing import CliRunner
 
 import gsscli.cli.commands  # noqa: F401 — registers the commands on `app`
 from gsscli.cli.app import app
 from gsscli.loading import ConfigError, validate_model
 from gsscli.sim import config as sim_config
+from gsscli.sim.config import MatchConfig
 from gsscli.sim.match import play_match
 from gsscli.strategies import (
     BUILTIN,
@@ -34,30 +35,20 @@ from gsscli.strategies import (
     available_strategies,
     get_strategy,
     parse_strategy_spec,
+    registry,
 )
-from gsscli.strategies import registry
 
 ROOT = Path(__file__).resolve().parents[1]
 EXAMPLES = ROOT / "examples"
 runner = CliRunner()
 
-# The registry's StrategySpec is swapped into gsscli/sim/config.py by the lead; until
-# then the match-level tests below use a MatchConfig whose teams take it.
-SWAPPED = sim_config.StrategySpec is StrategySpec
-
-
-class _Team(sim_config.TeamConfig):
-    strategy: StrategySpec  # type: ignore[assignment]
-
-
-class _Match(sim_config.MatchConfig):
-    teams: Annotated[list[_Team], Field(min_length=2, max_length=2)]  # type: ignore[assignment]
-
-
-def match_config(data: dict[str, Any], base_dir: Path | None = None) -> sim_config.MatchConfig:
-    model = sim_config.MatchConfig if SWAPPED else _Match
+def match_config(data: dict[str, Any], base_dir: Path | None = None) -> MatchConfig:
     ctx = None if base_dir is None else {"base_dir": str(base_dir)}
-    return model.model_validate(data, context=ctx)
+    return MatchConfig.model_validate(data, context=ctx)
+
+
+def test_the_simulator_uses_this_strategy_block() -> None:
+    assert sim_config.StrategySpec is StrategySpec
 
 
 @pytest.fixture(autouse=True)
@@ -90,7 +81,7 @@ def test_the_four_builtins_are_registered_by_name() -> None:
 
 
 def test_unknown_name_lists_what_is_known() -> None:
-    with pytest.raises(StrategyError, match="unknown strategy 'gsss'.*gss, mc-priority, "
+    with pytest.raises(StrategyError, match=r"unknown strategy 'gsss'.*gss, mc-priority, "
                                             "greedy, random"):
         get_strategy("gsss")
     assert isinstance(StrategyError("x"), ConfigError)  # the CLI's edge catches it
@@ -306,15 +297,11 @@ def test_readme_plugin_example_plays_a_match() -> None:
     assert result.stats["Plug"]["kicks"] > 0
 
 
-@pytest.mark.skipif(not SWAPPED, reason="gsscli/sim/config.py does not use the registry's "
-                                        "StrategySpec yet")
 def test_gss_match_plays_the_readme_plugin_config() -> None:
     result = runner.invoke(app, ["match", str(EXAMPLES / "plugin_match.yaml"), "--json"])
     assert result.exit_code == 0, result.output
 
 
-@pytest.mark.skipif(not SWAPPED, reason="gsscli/sim/config.py does not use the registry's "
-                                        "StrategySpec yet")
 @pytest.mark.parametrize("name", list(BUILTIN))
 def test_gss_match_plays_every_builtin(tmp_path: Path, name: str) -> None:
     cfg = tmp_path / "m.yaml"
@@ -328,8 +315,6 @@ def test_gss_match_plays_every_builtin(tmp_path: Path, name: str) -> None:
     assert result.exit_code == 0, result.output
 
 
-@pytest.mark.skipif(not SWAPPED, reason="gsscli/sim/config.py does not use the registry's "
-                                        "StrategySpec yet")
 def test_gss_match_with_a_broken_plugin_is_a_clean_error(tmp_path: Path) -> None:
     (tmp_path / "broken_mod_cli.py").write_text("import nonexistent_dependency_zz\n")
     cfg = tmp_path / "m.yaml"

@@ -9,7 +9,7 @@ import pytest
 
 from gsscli.config import default_kick_table
 from gsscli.loading import ConfigError
-from gsscli.sim.config import MatchConfig, StrategySpec, load_match_config
+from gsscli.sim.config import MatchConfig, load_match_config
 from gsscli.strategies.gss import GSSParams
 
 ROOT = Path(__file__).resolve().parents[1]
@@ -19,7 +19,7 @@ teams:
   - name: GSS
     strategy: gss
   - name: Greedy
-    strategy: {name: greedy}
+    strategy: {strategy: greedy}
 half_length_s: 30
 """
 
@@ -41,7 +41,8 @@ def test_shipped_config_is_a_full_match_of_gss_against_greedy():
 
 def test_defaults_and_the_strategy_shorthand(tmp_path):
     cfg = load_match_config(write(tmp_path, BASE))
-    assert cfg.teams[0].strategy == StrategySpec(name="gss")
+    assert cfg.teams[0].strategy.name == "gss" and cfg.teams[0].strategy.params_dict() == {
+        "shoot_margin": 0.0}
     assert cfg.dt_s == 0.05 and cfg.halves == 2 and not cfg.swap_ends
     assert cfg.teams[1].robot.speed_m_s == 0.40
 
@@ -71,8 +72,10 @@ def test_sub_configs_are_loaded_relative_to_the_config_file(tmp_path):
     (lambda t: t + "halves: 0\n", ["halves", "greater than or equal to 1"]),
     (lambda t: t + "dt_seconds: 0.1\n", ["dt_seconds", "unknown key"]),
     (lambda t: t.replace("Greedy", "GSS"), ["different names"]),
-    (lambda t: t.replace("strategy: gss", "strategy: {name: gss, params: {shoot: 1}}"),
-     ["teams[0].strategy", "shoot"]),
+    (lambda t: t.replace("strategy: gss", "strategy: {strategy: gss, shoot: 1}"),
+     ["teams[0].strategy.shoot", "unknown key"]),
+    (lambda t: t.replace("strategy: gss", "strategy: {name: gss, params: {shoot_margin: -1}}"),
+     ["teams[0].strategy.params.shoot_margin"]),
     (lambda t: t.replace("strategy: gss", "strategy: gss\n    kicks: nope.yaml"),
      ["teams[0].kicks", "no such file", "nope.yaml"]),
     (lambda t: t + "model: missing/model.yaml\n", ["model", "no such file"]),

@@ -209,3 +209,14 @@ def test_kick_outcomes_follow_the_kick_gaussians():
     assert rs_a.std() == pytest.approx(kick.sigma_r, rel=0.08)
     assert ang.std() == pytest.approx(kick.sigma_theta, rel=0.08)
     assert m.tally[0].kicks_by_type == {"head-left": n}
+
+
+def test_ball_inside_a_goal_stays_between_its_side_walls():
+    w, c, _ = parked_world()
+    w.bx, w.by = c.half_length + 0.15, 0.0
+    launch(w, c, 1, 2.0, math.pi / 2)  # along the goal line, at its side wall
+    w.immune = -1
+    for _ in range(200):
+        roll_ball(w, c)
+        assert abs(w.by) <= c.half_goal - c.ball_r + 1e-9
+        assert c.half_length < w.bx <= c.carpet_x - c.ball_r + 1e-9

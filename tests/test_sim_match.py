@@ -15,6 +15,7 @@ from gsscli.sim.invariants import InvariantError, check_world
 from gsscli.sim.log import MemoryLog, read_log
 from gsscli.sim.state import Plan
 from gsscli.strategies.base import Action
+from gsscli.strategies.registry import parse_strategy_spec
 from tests.sim_helpers import config, parked_world
 
 ROOT = Path(__file__).resolve().parents[1]
@@ -155,25 +156,39 @@ def test_ends_swap_at_half_time_and_swap_ends_flips_the_first_half():
 
 @pytest.mark.slow
 def test_no_side_bias_one_strategy_against_itself():
-    """GSS against GSS over 100 short matches (alternating ends): the mean goal
-    difference A − B has a 95% interval that contains 0."""
+    """GSS against GSS over 100 short matches, team A always starting at the −x end:
+    the mean goal difference A − B has a 95% interval that contains 0 (kick-off
+    order, robot indices and the frame rotation favour nobody)."""
     cfg = short("gss", "gss", half=60.0)
-    gd = np.array([play_match(cfg, seed, swap_ends=bool(seed % 2)).goal_difference
-                   for seed in range(100)])
+    gd = np.array([play_match(cfg, seed).goal_difference for seed in range(100)])
     half = 1.96 * gd.std(ddof=1) / math.sqrt(len(gd))
-    assert np.any(gd != 0), "no goals at all: the test would say nothing"
+    assert np.count_nonzero(gd) >= 20, "too few decided matches: the test would say nothing"
     assert abs(gd.mean()) <= half, f"mean {gd.mean():.3f} ± {half:.3f}"
+
+
+def _with_gss_params(cfg, **params):
+    team = cfg.teams[0]
+    spec = parse_strategy_spec({"strategy": "gss", **params})
+    return cfg.model_copy(update={"teams": [team.model_copy(update={"strategy": spec}),
+                                            cfg.teams[1]]})
 
 
 @pytest.mark.slow
 def test_full_length_default_matches_are_plausible():
-    """The shipped config, full length: a realistic number of goals (not 0–0 every
-    time, not dozens), balls do go out, and GSS beats greedy clearly."""
+    """The shipped config, full length (8 seeds): a realistic number of goals (not 0–0
+    every time, not dozens), balls do go out, and GSS beats greedy — the faithful
+    model modestly (its pathology, see gsscli.sim), with the documented remedy
+    ``shoot_margin`` clearly."""
     cfg = load_match_config(SHIPPED)
     assert cfg.duration_s == 1200.0
-    results = [play_match(cfg, seed) for seed in range(1, 5)]
+    results = [play_match(cfg, seed) for seed in range(1, 9)]
     totals = [sum(r.score) for r in results]
     assert all(1 <= t <= 30 for t in totals), totals
     assert all(r.stats[n]["balls_out"] > 0 for r in results for n in r.teams)
     gd = [r.goal_difference for r in results]
-    assert sum(g > 0 for g in gd) >= 3 and sum(gd) / len(gd) >= 1.5, gd
+    wins, losses = sum(g > 0 for g in gd), sum(g < 0 for g in gd)
+    assert wins >= 2 * losses + 1 and np.mean(gd) >= 1.0, gd
+
+    remedied = _with_gss_params(cfg, shoot_margin=0.4)
+    gd_r = [play_match(remedied, seed).goal_difference for seed in range(1, 5)]
+    assert min(gd_r) > 0 and np.mean(gd_r) >= 3.0, gd_r

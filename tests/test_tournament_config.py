@@ -176,6 +176,19 @@ def test_relative_files_resolve_against_the_config(tmp_path: Path) -> None:
     assert cfg.team("B").robot.speed_m_s == 0.3
 
 
+def test_team_from_a_file(tmp_path: Path) -> None:
+    (tmp_path / "teams").mkdir()
+    (tmp_path / "robot.yaml").write_text("radius_m: 0.1\n", encoding="utf-8")
+    (tmp_path / "teams" / "c.yaml").write_text(
+        "name: C\nstrategy: greedy\nrobot: ../robot.yaml\n", encoding="utf-8")
+    text = BASE.replace("  - {name: C, strategy: greedy}\n", "  - teams/c.yaml\n")
+    cfg = load_tournament_config(write(tmp_path, text))
+    assert cfg.team("C").robot.radius_m == 0.1  # resolved against the team file
+    msg = errors(tmp_path, BASE.replace("  - {name: C, strategy: greedy}\n",
+                                        "  - teams/none.yaml\n"))
+    assert ":5:" in msg and "teams[2]: no such file 'teams/none.yaml'" in msg
+
+
 def test_hash_ignores_workers_and_out_but_not_seed(tmp_path: Path) -> None:
     base = load_tournament_config(write(tmp_path, BASE))
     other = load_tournament_config(write(tmp_path, BASE + "workers: 3\nout: elsewhere\n",
@@ -243,3 +256,17 @@ def test_plan_round_trips_through_json() -> None:
     assert again == plan
     assert [p.matches for p in plan.pairings] == [2, 4]
     assert plan.total == 6
+
+
+def test_config_module_imports_no_runner() -> None:
+    # `gss validate` imports the config module (to register the kind): it must not
+    # drag the process pool and the statistics in with it.
+    import subprocess
+    import sys
+
+    code = ("import sys, gsscli.tournament.config; "
+            "print(sorted(m for m in ('gsscli.tournament.runner', 'gsscli.tournament.summary',"
+            " 'concurrent.futures.process') if m in sys.modules))")
+    out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True,
+                         check=True).stdout
+    assert out.strip() == "[]"

@@ -264,3 +264,26 @@ def test_bad_input_exits_2_without_traceback(tmp_path: Path) -> None:
     result = runner.invoke(app, ["tournament", str(bad)])
     assert result.exit_code == 2 and ":7:" in result.stderr and "matches" in result.stderr
     assert result.exception is None or isinstance(result.exception, SystemExit)
+
+
+def test_progress_display_counts_matches_and_score() -> None:
+    import io
+
+    from rich.console import Console
+
+    from gsscli.cli.tournament import _Live
+    from gsscli.tournament.config import TournamentConfig
+    from gsscli.tournament.plan import make_plan
+
+    plan = make_plan(TournamentConfig.model_validate(
+        {"teams": [{"name": "GSS", "strategy": "gss"}, {"name": "Greedy", "strategy": "greedy"}],
+         "pairings": [["GSS", "Greedy"]], "matches": 4}))
+    console = Console(file=io.StringIO(), force_terminal=True, width=120)
+    live = _Live(console)
+    earlier = {(0, 0): {"pairing": 0, "match": 0, "score": [3, 1]}}  # a resumed run
+    live.start(plan, earlier, todo=3)
+    live.match_done({"pairing": 0, "match": 1, "score": [0, 2]})
+    live.stop()
+    text = console.file.getvalue()  # type: ignore[attr-defined]
+    assert "2/4" in text and "1-0-1" in text and "3-3" in text  # the final score table
+    assert "ETA" in text and "elapsed" in text

@@ -4,10 +4,10 @@
 #
 #     gss tournament tournaments/ci-regression.yaml --out "$tmp" --json
 #
-# About two minutes on two cores. The bounds sit at roughly half of what was measured
-# (see the numbers beside them), so noise alone does not fail the build but a real
-# regression does. Re-measure and move them when the simulator or a strategy changes
-# on purpose.
+# About two minutes on two cores (measured: 102 s wall, 2 workers on a busy machine).
+# The bounds sit at roughly half of what was measured (the numbers beside them), so
+# noise alone does not fail the build but a real regression does. Re-measure and move
+# them when the simulator or a strategy changes on purpose.
 
 name: CI regression
 
@@ -22,15 +22,15 @@ teams:
 pairings:
   - teams: [GSS, Greedy]
     expect:
-      min_mean_goal_diff: 0.5      # measured: see the lead's note / README
-      min_goal_diff_ci_low: 0.0    # the 95% interval (t) must lie above zero
-      max_p_value: 0.05            # Wilcoxon signed-rank on the per-seed differences
+      min_mean_goal_diff: 0.5      # measured +0.97 (38-13-13)
+      min_goal_diff_ci_low: 0.0    # the 95% interval (t) must lie above zero: [+0.53, +1.41]
+      max_p_value: 0.05            # Wilcoxon signed-rank over the 32 seeds: 0.0003
   - teams: [GSS, MC-priority]
     matches: 20                    # 10 seeds × 2 ends: the margin is wide
     expect:
-      min_mean_goal_diff: 3.0
-      min_win_rate: 0.8
-      max_p_value: 0.05
+      min_mean_goal_diff: 3.5      # measured +7.30, 95% interval [+6.31, +8.29]
+      min_win_rate: 0.8            # measured 1.00 (20-0-0)
+      max_p_value: 0.05            # measured 0.002 (Wilcoxon, 10 seeds)
 
 matches: 64                        # per pairing unless it says otherwise: 32 seeds × 2 ends
 paired: true

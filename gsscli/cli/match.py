@@ -17,7 +17,11 @@ Example:
     gss match configs/match.yaml --seed 7 --log match.jsonl
 
 plays a full match (2 × 600 s) of the two teams in the config and writes every
-kick, goal, out, penalty and kick-off (plus replay frames) to match.jsonl.
+kick, goal, out, penalty and kick-off (plus replay frames) to match.jsonl;
+
+    gss match configs/match.yaml --replay match.html
+
+writes a self-contained HTML replay with the decision behind every kick.
 """
 
 _ROWS: list[tuple[str, str]] = [
@@ -43,6 +47,8 @@ def match(
     log: Annotated[Path | None, typer.Option(help="Write the event log (JSON Lines) here.")] = None,
     decisions: Annotated[bool, typer.Option(
         help="Put each kick's decision data (the GSS decision map) into the log.")] = False,
+    replay: Annotated[Path | None, typer.Option(
+        help="Write an HTML replay of the match here (records the decisions).")] = None,
     check: Annotated[bool, typer.Option(
         help="Check the simulator's invariants after every step (slower).")] = False,
     swap_ends: Annotated[bool | None, typer.Option(
@@ -60,18 +66,30 @@ def match(
             writer = JsonlWriter(log)
         except OSError as exc:
             raise fail(f"{log}: cannot write the log ({exc.strerror or exc})") from None
+    sink: Any = writer
+    if replay is not None:
+        from gsscli.replay import ReplayRecorder
+
+        sink = ReplayRecorder(then=writer)
     start = time.perf_counter()
     try:
-        result = play_match(cfg, seed, log=writer, record_decisions=decisions, debug=check,
-                            swap_ends=swap_ends)
+        result = play_match(cfg, seed, log=sink, record_decisions=decisions or replay is not None,
+                            debug=check, swap_ends=swap_ends)
     finally:
         if writer is not None:
             writer.close()
     wall = time.perf_counter() - start
+    if replay is not None:
+        try:
+            sink.write(replay)
+        except OSError as exc:
+            raise fail(f"{replay}: cannot write the replay ({exc.strerror or exc})") from None
     if json_out:
         typer.echo(json.dumps(result.to_dict()))
         return
     _render(result.to_dict(), wall, log)
+    if replay is not None:
+        typer.echo(f"replay: {replay} — open it in a browser")
 
 
 def _cell(key: str, value: Any) -> str:

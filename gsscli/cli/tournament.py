@@ -181,8 +181,8 @@ def tournament(
         help="Output folder (default: the config's `out`, else results/<config name>).")
     ] = None,
     resume: Annotated[bool, typer.Option(
-        help="Play only the matches missing from the output folder (same config only).")
-    ] = False,
+        "--resume", help="Play only the matches missing from the output folder (same "
+        "config only).")] = False,
     seed: Annotated[int | None, typer.Option(
         help="Base seed (default: the config's); every match's seed derives from it.",
         min=0, max=2**63 - 1)] = None,
@@ -204,6 +204,9 @@ def tournament(
                                      observer=observer, config_file=str(config))
     except OSError as exc:
         raise fail(f"{folder}: cannot write the results ({exc.strerror or exc})") from None
+    except KeyboardInterrupt:  # before play started or while summarising
+        raise fail(f"interrupted; finished matches are in {folder}/results.jsonl, "
+                   "--resume plays the rest", EXIT_INTERRUPTED) from None
     code = _finish(outcome, json_out, console)
     if code:
         raise typer.Exit(code)

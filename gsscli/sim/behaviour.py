@@ -56,15 +56,28 @@ def intercept(w: World, c: Consts, i: int) -> tuple[float, float, float]:
     """Where robot ``i`` can meet the ball and how long it takes (eq. 8 time).
 
     For a rolling ball two fixed-point rounds of "where will the ball be when I get
-    there" — enough for a decelerating ball, and it makes the robot that a pass is
-    meant for the one that goes for it.
+    there" (:func:`ball_ahead`) — enough for a decelerating ball, and it makes the
+    robot that a pass is meant for the one that goes for it. Inlined (this is the
+    hottest function of the simulator); same arithmetic as :func:`reach_time`.
     """
-    px, py = w.bx, w.by
-    t = reach_time(w, c, i, px, py)
-    if w.holder < 0 and (w.bvx != 0.0 or w.bvy != 0.0):
-        for _ in range(2):
-            px, py = ball_ahead(w, c, t)
-            t = reach_time(w, c, i, px, py)
+    x, y, th = w.x[i], w.y[i], w.th[i]
+    v, om = c.speed[i], c.omega[i]
+    bx, by, bvx, bvy = w.bx, w.by, w.bvx, w.bvy
+    moving = w.holder < 0 and (bvx != 0.0 or bvy != 0.0)
+    s = math.hypot(bvx, bvy) if moving else 0.0
+    px, py, t = bx, by, 0.0
+    for k in range(3 if moving else 1):
+        if k:
+            tt = min(t, s / c.decel)
+            dd = (s * tt - 0.5 * c.decel * tt * tt) / s
+            px, py = bx + bvx * dd, by + bvy * dd
+        dx, dy = px - x, py - y
+        d = math.hypot(dx, dy)
+        if d < 1e-9:
+            t = 0.0
+        else:
+            turn = (math.atan2(dy, dx) - th + math.pi) % TAU - math.pi
+            t = d / v + abs(turn) / om
     return px, py, t
 
 

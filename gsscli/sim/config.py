@@ -4,7 +4,7 @@ A match config is one YAML file (``configs/match.yaml`` is the shipped example):
 
     teams:
       - name: GSS
-        strategy: gss                 # or {name: gss, params: {...}}
+        strategy: gss                 # or {strategy: gss, shoot_margin: 0.4}
         kicks: ../kick_tables/aibo_ers7.yaml   # optional: path or inline table
         robot: {speed_m_s: 0.40}      # optional: path or inline RobotConfig
       - name: Greedy
@@ -23,8 +23,11 @@ directory of the config file when it is loaded by :func:`load_match_config` (or
 against ``context={"base_dir": ...}`` / the working directory when validated in
 code); after validation they are always model instances, never strings.
 
-The team's strategy block is one model, :class:`StrategySpec`, so that a later
-change (a discriminated union of strategy variants) replaces it in one place.
+The team's strategy block is :data:`gsscli.strategies.registry.StrategySpec` (a
+discriminated union on ``strategy``: a built-in with its parameters beside the name,
+``{strategy: gss, shoot_margin: 0.4}``, or a plug-in ``module:Class`` /
+``file.py:Class``); the bare name ``strategy: gss`` and the older
+``{name: gss, params: {...}}`` are accepted too. It is re-exported here.
 """
 
 from __future__ import annotations
@@ -32,14 +35,7 @@ from __future__ import annotations
 from pathlib import Path
 from typing import Annotated, Any, Literal, TypeVar
 
-from pydantic import (
-    BaseModel,
-    Field,
-    ValidationError,
-    ValidationInfo,
-    field_validator,
-    model_validator,
-)
+from pydantic import BaseModel, Field, ValidationInfo, field_validator, model_validator
 
 from gsscli.config import (
     FieldConfig,
@@ -51,7 +47,7 @@ from gsscli.config import (
     default_kick_table,
 )
 from gsscli.loading import ConfigError, NodeIndex, load_model, load_yaml, validate_model
-from gsscli.strategies import BUILTIN, Strategy, StrategyParams, get_strategy
+from gsscli.strategies.registry import StrategySpec
 
 __all__ = [
     "BehaviourConfig",
@@ -80,52 +76,6 @@ def _maybe_file(model: type[M], value: Any, info: ValidationInfo) -> Any:
     if isinstance(value, str):
         return load_model(model, _resolve(value, info))
     return value
-
-
-class StrategySpec(Strict):
-    """Which strategy a team runs and its parameters.
-
-    ``name`` must be registered (:func:`gsscli.strategies.get_strategy`); ``params``
-    is validated against that strategy's ``Params`` model. A bare string is accepted
-    as shorthand for ``{name: <string>}``.
-    """
-
-    name: str
-    params: dict[str, Any] = Field(default_factory=dict)
-
-    @model_validator(mode="before")
-    @classmethod
-    def _shorthand(cls, data: Any) -> Any:
-        return {"name": data} if isinstance(data, str) else data
-
-    @field_validator("name")
-    @classmethod
-    def _known(cls, name: str) -> str:
-        if name not in BUILTIN:
-            raise ValueError(f"unknown strategy '{name}' (known: {', '.join(sorted(BUILTIN))})")
-        return name
-
-    @model_validator(mode="after")
-    def _params_valid(self) -> StrategySpec:
-        params_model = get_strategy(self.name).Params
-        try:
-            params_model.model_validate(self.params)
-        except ValidationError as exc:
-            allowed = ", ".join(params_model.model_fields) or "none"
-            msgs = [f"unknown parameter '{e['loc'][-1]}' (allowed: {allowed})"
-                    if e["type"] == "extra_forbidden" else
-                    f"{'.'.join(map(str, e['loc'])) or '(params)'}: {e['msg']}"
-                    for e in exc.errors(include_url=False)]
-            raise ValueError(f"params of strategy '{self.name}': " + "; ".join(msgs)) from None
-        return self
-
-    def strategy_class(self) -> type[Strategy]:
-        """The registered strategy class."""
-        return get_strategy(self.name)
-
-    def build_params(self) -> StrategyParams:
-        """The validated parameter model of the strategy."""
-        return self.strategy_class().Params.model_validate(self.params)
 
 
 class TeamConfig(Strict):

@@ -225,6 +225,7 @@ def roll_ball(w: World, c: Consts) -> None:
     s = math.hypot(w.bvx, w.bvy)
     if s <= 0.0:
         return
+    y_start = w.by
     a, tau = c.decel, c.dt
     obs = _obstacles(w, c)
     for _ in range(4):  # at most a few bounces in one step
@@ -270,7 +271,25 @@ def roll_ball(w: World, c: Consts) -> None:
         s = math.hypot(w.bvx, w.bvy)
         if s <= 1e-9 or tau <= 1e-9:
             break
+    if abs(w.bx) > c.half_length:
+        _goal_walls(w, c, y_start)
     _carpet_walls(w, c)
+
+
+def _goal_walls(w: World, c: Consts, y_start: float) -> None:
+    """Behind a goal line, the goal's side walls (y = ±w/2) reflect the ball, from
+    inside and outside (reached only with goal/out rules off: otherwise play stops
+    when the ball crosses the line)."""
+    inside = c.half_goal - c.ball_r
+    outside = c.half_goal + c.ball_r
+    was_in = abs(y_start) < c.half_goal
+    ay = abs(w.by)
+    if was_in and ay > inside:
+        w.by = math.copysign(2 * inside - ay, w.by)
+        w.bvy = -w.bvy * c.e_post
+    elif not was_in and ay < outside:
+        w.by = math.copysign(2 * outside - ay, w.by if w.by != 0.0 else y_start)
+        w.bvy = -w.bvy * c.e_post
 
 
 def _carpet_walls(w: World, c: Consts) -> None:

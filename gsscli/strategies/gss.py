@@ -22,8 +22,9 @@ class GSSParams(StrategyParams):
     map often prefers a short push to the robot itself over a shot, whose filtered
     value loses the part of its spread that ends beside the posts. With a margin m > 0
     the robot shoots whenever the best feasible shot (a target whose roll enters the
-    attacked goal) scores at least π̂_best − m. Measured in the simulator: see the
-    simulator's notes (``gsscli/sim``) and ``docs/model.md``.
+    attacked goal) scores at least π̂_best − m. Measured in the simulator (full
+    matches against ``greedy``): faithful +1.75 goals a match, ``shoot_margin: 0.4``
+    +6.0; details in the notes of :mod:`gsscli.sim` and ``docs/model.md``.
     """
 
     shoot_margin: Annotated[float, Field(ge=0.0, le=2.0)] = 0.0

@@ -29,6 +29,7 @@ traceback.
 
 from __future__ import annotations
 
+import difflib
 import hashlib
 import importlib
 import importlib.util
@@ -58,7 +59,7 @@ from pydantic import (
 from pydantic_core import InitErrorDetails, PydanticCustomError
 
 from gsscli.loading import ConfigError, NodeIndex, Position, load_yaml, validate_model
-from gsscli.strategies.base import Strategy, StrategyParams
+from gsscli.strategies.base import Strategy, StrategyParams, TeamContext
 from gsscli.strategies.greedy import GreedyParams, GreedyStrategy
 from gsscli.strategies.gss import GSSParams, GSSStrategy
 from gsscli.strategies.mc_priority import MCPriorityParams, MCPriorityStrategy
@@ -74,8 +75,10 @@ __all__ = [
     "StrategyInfo",
     "StrategySpec",
     "available_strategies",
+    "check_strategy_class",
     "describe_params",
     "get_strategy",
+    "load_strategy_file",
     "parse_strategy_spec",
 ]
 
@@ -294,7 +297,7 @@ class StrategyBlock(BaseModel):
         """The validated parameter model to construct the strategy with."""
         return self.strategy_class().Params.model_validate(self.params_dict())
 
-    def build(self, team: Any) -> Strategy:
+    def build(self, team: TeamContext) -> Strategy:
         """The strategy instance for a :class:`~gsscli.strategies.base.TeamContext`."""
         return self.strategy_class()(team, self.build_params())
 
@@ -329,19 +332,17 @@ _BUILTIN_SPECS: dict[str, type[StrategyBlock]] = {
 assert set(_BUILTIN_SPECS) == set(BUILTIN), "every built-in needs its spec variant"
 
 
-def _nested_errors(exc: ValidationError, prefix: tuple[str | int, ...] = (),
-                   fields: list[str] | None = None) -> ValidationError:
-    """Re-raise ``exc``'s errors below ``prefix`` so that pydantic nests their locations.
+def _nested_errors(exc: ValidationError, fields: list[str]) -> ValidationError:
+    """A plug-in's parameter errors as a ValidationError that pydantic nests under the
+    strategy block's location (a ValueError would lose the parameter's name).
 
-    ``fields``: the parameter names a plug-in accepts, to word its unknown keys (the
+    ``fields``: the parameter names the plug-in accepts, to word its unknown keys (the
     config loader only knows the fields of the spec models).
     """
     details: list[InitErrorDetails] = []
     for err in exc.errors(include_url=False):
         kind, msg = err["type"], err["msg"]
-        if kind == "extra_forbidden" and fields is not None:
-            import difflib
-
+        if kind == "extra_forbidden":
             close = difflib.get_close_matches(str(err["loc"][-1]), fields, n=1)
             kind = "unknown_parameter"
             msg = (f"unknown key, did you mean '{close[0]}'?" if close else
@@ -349,7 +350,7 @@ def _nested_errors(exc: ValidationError, prefix: tuple[str | int, ...] = (),
                                     " (this strategy takes no parameters)"))
         details.append(InitErrorDetails(
             type=PydanticCustomError(kind, "{msg}", {"msg": msg}),
-            loc=(*prefix, *err["loc"]), input=err.get("input")))
+            loc=tuple(err["loc"]), input=err.get("input")))
     return ValidationError.from_exception_data(exc.title, details)
 
 
@@ -444,22 +445,38 @@ def _legacy_errors(exc: ValidationError) -> ValidationError:
     return ValidationError.from_exception_data(exc.title, details)
 
 
+def load_strategy_file(path: str | Path) -> StrategyBlock:
+    """Load a YAML file holding one strategy block (``configs/mc_priority.yaml``).
+
+    Relative plug-in references in it are resolved against the file's directory.
+
+    Raises
+    ------
+    ConfigError
+        ``file:line:col: field: message`` lines, as for every config.
+    """
+    path = Path(path)
+    data, index = load_yaml(path)
+    try:
+        return validate_model(_FileBlock, {"spec": data}, path=path, index=_Shifted(index),
+                              context={"base_dir": str(path.parent)}).spec
+    except ConfigError as err:
+        # The wrapper's level is not in the file: "f:3:1: spec.x: ..." → "f:3:1: x: ...".
+        lines = [ln.replace(": spec.", ": ", 1).replace(": spec: ", ": ", 1)
+                 for ln in err.lines]
+        raise ConfigError(lines, path=path) from None
+
+
 def _from_file(value: str, info: ValidationInfo) -> StrategyBlock:
     base = _context_dir(info)
     path = Path(value).expanduser()
     if not path.is_absolute() and base is not None:
         path = base / path
     try:
-        data, index = load_yaml(path)
-        block: StrategyBlock = validate_model(_FileBlock, {"spec": data}, path=path,
-                                              index=_Shifted(index),
-                                              context={"base_dir": str(path.parent)}).spec
+        return load_strategy_file(path)
     except ConfigError as err:
-        # The wrapper's level is not in the file: "f:3:1: spec.x: ..." → "f:3:1: x: ...".
-        lines = [ln.replace(": spec.", ": ", 1).replace(": spec: ", ": ", 1)
-                 for ln in err.lines]
-        raise PydanticCustomError("strategy_file", "{msg}", {"msg": "; ".join(lines)}) from None
-    return block
+        raise PydanticCustomError("strategy_file", "{msg}",
+                                  {"msg": "; ".join(err.lines)}) from None
 
 
 if TYPE_CHECKING:

@@ -6,13 +6,29 @@ play, resume), :mod:`~gsscli.tournament.results` (``results.jsonl``),
 :mod:`~gsscli.tournament.folder` (the output folder and its manifest),
 :mod:`~gsscli.tournament.summary` (statistics) and
 :mod:`~gsscli.tournament.expect` (CI bounds). Rendering is in :mod:`gsscli.report`.
+
+The names below are loaded on first use, so that importing the config module (as
+``gss validate`` does) does not import the runner and scipy with it.
 """
 
 from __future__ import annotations
 
-from gsscli.tournament.config import TournamentConfig, load_tournament_config
-from gsscli.tournament.plan import TournamentPlan, make_plan
-from gsscli.tournament.runner import RunOutcome, run_tournament
+import importlib
+from typing import TYPE_CHECKING, Any
+
+if TYPE_CHECKING:
+    from gsscli.tournament.config import TournamentConfig, load_tournament_config
+    from gsscli.tournament.plan import TournamentPlan, make_plan
+    from gsscli.tournament.runner import RunOutcome, run_tournament
+
+_WHERE = {
+    "TournamentConfig": "config",
+    "load_tournament_config": "config",
+    "TournamentPlan": "plan",
+    "make_plan": "plan",
+    "RunOutcome": "runner",
+    "run_tournament": "runner",
+}
 
 __all__ = [
     "RunOutcome",
@@ -22,3 +38,9 @@ __all__ = [
     "make_plan",
     "run_tournament",
 ]
+
+
+def __getattr__(name: str) -> Any:
+    if name not in _WHERE:
+        raise AttributeError(f"module 'gsscli.tournament' has no attribute {name!r}")
+    return getattr(importlib.import_module(f"gsscli.tournament.{_WHERE[name]}"), name)

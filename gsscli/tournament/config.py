@@ -18,7 +18,8 @@ A tournament config is one YAML file (``tournaments/*.yaml`` are the shipped one
     out: results/my-tournament   # default: results/<file name without .yaml>
 
 Teams are :class:`gsscli.sim.config.TeamConfig` — the same block as in a match
-config — so a team's strategy and its parameters are written exactly as there.
+config — so a team's strategy and its parameters are written exactly as there; a
+team may also be a path to a YAML file holding such a block (``- teams/gss.yaml``).
 Paths inside the file (kick tables, robots, field, referee, model) are resolved
 against the file's directory; ``out`` is resolved against the working directory,
 like any output path on a command line.
@@ -261,9 +262,33 @@ def _file_slots(data: dict[str, Any]) -> list[tuple[tuple[str | int, ...], type[
     return slots
 
 
+def _missing(path: Path, index: NodeIndex, loc: tuple[str | int, ...], value: str,
+             target: Path) -> ConfigError:
+    line, col = index.locate(loc) or (1, 1)
+    dotted = "".join(f"[{k}]" if isinstance(k, int) else f".{k}" for k in loc)[1:]
+    return ConfigError(f"{path}:{line}:{col}: {dotted}: no such file '{value}' "
+                       f"(looked for {target})", path=path)
+
+
+def _load_teams(data: dict[str, Any], path: Path, index: NodeIndex) -> None:
+    """A team given as a string is a team file (a TeamConfig); paths inside it are
+    resolved against that file's directory."""
+    teams = data.get("teams")
+    if not isinstance(teams, list):
+        return
+    for i, team in enumerate(teams):
+        if isinstance(team, str):
+            target = Path(team).expanduser()
+            target = target if target.is_absolute() else path.parent / target
+            if not target.is_file():
+                raise _missing(path, index, ("teams", i), team, target)
+            teams[i] = load_model(TeamConfig, target, context={"base_dir": str(target.parent)})
+
+
 def _preload(data: dict[str, Any], path: Path, index: NodeIndex) -> None:
     """Replace sub-config paths by their loaded models; a missing file is reported at
     the line that names it."""
+    _load_teams(data, path, index)
     for loc, model in _file_slots(data):
         parent: Any = data
         for key in loc[:-1]:
@@ -274,10 +299,7 @@ def _preload(data: dict[str, Any], path: Path, index: NodeIndex) -> None:
         target = Path(value).expanduser()
         target = target if target.is_absolute() else path.parent / target
         if not target.is_file():
-            line, col = index.locate(loc) or (1, 1)
-            dotted = "".join(f"[{k}]" if isinstance(k, int) else f".{k}" for k in loc)[1:]
-            raise ConfigError(f"{path}:{line}:{col}: {dotted}: no such file '{value}' "
-                              f"(looked for {target})", path=path)
+            raise _missing(path, index, loc, value, target)
         parent[loc[-1]] = load_model(model, target)
 
 

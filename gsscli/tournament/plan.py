@@ -9,12 +9,13 @@ teams of its pairing (in order) and the match's *unit* — its seed index::
     ss        = SeedSequence(base_seed, spawn_key=(0, key(A), key(B), unit))
     seed      = ss.generate_state(1, uint64)[0] >> 11        # 53 bits, exact in JSON
 
-and the match is played with ``play_match(config, seed)``, i.e. with
-``default_rng(seed)``; so any single match can be replayed from the ``seed`` in
-``results.jsonl``. In the paired design (``paired: true``) match ``m`` has unit
-``m // 2`` and the two matches of a unit share the seed, team A attacking +x first
-in the even one and −x first in the odd one. Otherwise every match is its own unit
-with its own seed and ends alternate (``swap_ends = m % 2 == 1``).
+and the match is played with ``play_match(config, seed, swap_ends=...)``, i.e. with
+``default_rng(seed)``; so any single match can be replayed from the ``seed`` and
+``swap_ends`` in ``results.jsonl`` and the pairing's match config. In the paired
+design (``paired: true``) match ``m`` has unit ``m // 2`` and the two matches of a
+unit share the seed, team A attacking +x first in the even one and −x first in the
+odd one. Otherwise every match is its own unit with its own seed and ends alternate
+(``swap_ends = m % 2 == 1``).
 
 Because nothing else enters — not the pairing's position in the file, nor which
 other pairings exist, nor the number of workers or the order matches finish in —

@@ -290,15 +290,16 @@ def run_tournament(cfg: TournamentConfig, out: str | Path, *, workers: int | Non
     try:
         if todo:
             n_workers = min(n_workers, len(todo))
-            if engine is None:
-                engine = SerialEngine() if n_workers == 1 else ProcessEngine(n_workers)
             with ResultsWriter(folder.results_path) as writer:
                 try:
+                    if engine is None:
+                        engine = SerialEngine() if n_workers == 1 else ProcessEngine(n_workers)
                     status = _play(todo, configs, engine, writer, observer, errors, task_fn)
                     engine.close()
                 except KeyboardInterrupt:
                     status = "interrupted"
-                    engine.abort()
+                    if engine is not None:
+                        engine.abort()
     finally:
         observer.stop()
     final = read_results(folder.results_path, plan)
