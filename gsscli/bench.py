@@ -84,3 +84,11 @@ def bench_cli(path: Path, repeats: int = 7) -> dict[str, Any]:
         times.append(time.perf_counter() - t0)
     return {"command": " ".join(["gss", "decide", str(path)]),
             "median_s": statistics.median(times), "min_s": min(times)}
+
+
+def bench_match() -> dict[str, Any]:
+    """Wall time and real-time factor of one full-length GSS-vs-greedy match
+    (the shipped ``configs/match.yaml``), from :mod:`gsscli.sim.bench`."""
+    from gsscli.sim.bench import bench_match as run
+
+    return run()
