@@ -52,10 +52,11 @@ MC_GREEDY_XFAIL = pytest.mark.xfail(strict=True, reason=(
     "mc-priority, implemented as spec/baselines.md says, loses to greedy: measured "
     "(20 seeds × 2 ends, 2 × 120 s) 40 matches W0 D1 L39, goals 0–172, mean difference "
     "−4.30 a match (95% t-interval −5.04 to −3.56), Wilcoxon p = 9e-5. The spec's pass "
-    "objective has no direction, so 55% of its passes go backwards (to the keeper and "
-    "defenders: the safest receivers), 30% of its decisions are its keeper's, and it "
-    "never reaches the ~1.5 m from goal where P(shoot) ≥ 0.5; greedy's long kicks at goal "
-    "win the territory. See docs/baselines.md, 'What the ladder showed'."))
+    "objective has no direction, so 58% of its passes go backwards (to the keeper and "
+    "defenders: the safest receivers), 28% of its decisions are its keeper's, 93% are in "
+    "its own half, and only 0.1% offer P(shoot) ≥ 0.5 (it shot 3 times); greedy's long "
+    "kicks at goal (706 on target) win the territory. See docs/baselines.md, 'What the "
+    "ladder showed'."))
 
 
 @pytest.mark.slow
