@@ -48,6 +48,12 @@ def _check_situation(p: Path) -> Any:
     return load_situation(p)
 
 
+def _check_strategy(p: Path) -> Any:
+    from gsscli.strategies.registry import load_strategy_file
+
+    return load_strategy_file(p)
+
+
 def _builtin() -> None:
     from gsscli.situation import SituationFile
 
@@ -61,6 +67,10 @@ def _builtin() -> None:
 
     register_kind("match", MatchConfig, load_match_config, "A match between two teams")
     import gsscli.tournament.config  # noqa: F401  (registers the "tournament" kind)
+    from gsscli.strategies.registry import StrategyBlock
+
+    register_kind("strategy", StrategyBlock, _check_strategy,
+                  "A strategy block (strategy name and its parameters)")
 
 
 _builtin()
