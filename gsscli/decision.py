@@ -216,27 +216,24 @@ def _block_cosines(rho: FloatArray, mu: FloatArray, radius: float) -> FloatArray
 
     Parameters
     ----------
-    rho : (…,) distances from opponents to points; mu : (K,) kick distances.
+    rho : distances from opponents to points; mu : kick distances, broadcast with rho.
 
     Returns
     -------
-    (K, …) cosines.
+    cosines, of the broadcast shape.
     """
     r2 = radius * radius
-    shape = rho.shape
-    rho = rho.ravel()
     with np.errstate(invalid="ignore", divide="ignore"):
         inv = 1.0 / rho
         rr = rho * rho - r2
         tangent = np.sqrt(np.maximum(rr, 0.0))
         # c_end(μ) = (ρ² − R² + μ²) / (2ρμ) falls to c_tan at μ = tangent and rises
         # after it, so cos w = c_end(min(μ, tangent)) covers both cases at once.
-        mp = np.minimum(mu[:, None], tangent)  # (K, P)
-        c = (0.5 * rr * inv) / mp
-        c += mp * (0.5 * inv)
-    np.minimum(c, 2.0, out=c)
-    c[:, rho <= radius] = -2.0
-    return c.reshape(len(mu), *shape)
+        mp = np.minimum(mu, tangent)
+        c = (0.5 * rr * inv) / mp + mp * (0.5 * inv)
+    c = np.minimum(c, 2.0)
+    c[np.broadcast_to(rho <= radius, c.shape)] = -2.0
+    return c
 
 
 def kick_per_point(
@@ -299,18 +296,19 @@ def _avoid_obstacles(
     qx = opp[:, 0:1] - points[None, :, 0]  # (O, P) opponent relative to p
     qy = opp[:, 1:2] - points[None, :, 1]
     rho = norm2(qx, qy)
-    # Unit vector from p towards each opponent; the kick path leaves p in direction
-    # α + π, so cos(α + π − β) = −(u(α) · û_opp).
-    with np.errstate(invalid="ignore", divide="ignore"):
-        ux = np.where(rho > 0, qx / rho, 1.0)
-        uy = np.where(rho > 0, qy / rho, 0.0)
-    cos_all = _block_cosines(rho, kicks.mu_r, params.block_radius_m)  # (K, O, P)
-    cos_hw = [cos_all[:, o, :] for o in range(len(opp))]  # O × (K, P)
-    cb, sb = np.cos(base), np.sin(base)
-    blocked_kp = np.zeros(t_d.shape[::-1], dtype=bool)  # (K, P)
-    for o, ch in enumerate(cos_hw):
-        blocked_kp |= -(cb * ux[o] + sb * uy[o]) > ch
-    blocked = blocked_kp.T  # (P, K)
+    radius = params.block_radius_m
+    # The straight kick path runs from p back towards b0 for μ_r,l. In that direction
+    # an opponent sits at `along` metres, `h` to the side; the path comes within R of
+    # it once it is longer than along − √(R² − h²) (and only if h < R and the near
+    # end of that stretch lies ahead of p). So a kick is blocked iff its μ_r exceeds
+    # the shortest such length over the opponents: one (O, P) computation, not
+    # (K, O, P).
+    along = -(qx * np.cos(base) + qy * np.sin(base))
+    h2 = rho * rho - along * along
+    reach = np.sqrt(np.maximum(radius * radius - h2, 0.0))
+    first_contact = np.where((h2 < radius * radius) & (along + reach > 0), along - reach,
+                             np.inf).min(axis=0)  # (P,)
+    blocked = kicks.mu_r[None, :] > first_contact[:, None]  # (P, K)
     if not np.any(blocked):
         return
     t_straight = np.where(blocked, np.inf, t_d)
@@ -320,7 +318,7 @@ def _avoid_obstacles(
     # cannot beat a free kick of the same point that is already quicker: on any axis
     # the walk is at least |d_m − μ_r,l| (the spot lies on the circle of radius μ_r,l
     # around p), so those searches could not change l(p_m) or its t_d (eq. 19).
-    hopeless = np.any(rho <= params.block_radius_m, axis=0)  # (P,)
+    hopeless = np.any(rho <= radius, axis=0)  # (P,)
     lower = np.abs(d_m[:, None] - kicks.mu_r[None, :]) / ctx.v
     best_free = np.min(t_straight, axis=1)
     pb, kb = np.nonzero(blocked & ~hopeless[:, None] & (lower < best_free[:, None]))
@@ -328,8 +326,9 @@ def _avoid_obstacles(
         return
     step = np.radians(params.avoid_step_deg)
     n_steps = int(np.floor(params.avoid_max_deg / params.avoid_step_deg + 1e-9))
-    beta = np.arctan2(qy, qx)  # (O, P) direction from each point to each opponent
-    k = _first_free_offset(base[pb], kb, pb, cos_hw, beta, step, n_steps)
+    beta = np.arctan2(qy[:, pb], qx[:, pb])  # (O, B) direction from p to each opponent
+    cos_hw = _block_cosines(rho[:, pb], kicks.mu_r[kb], radius)  # (O, B)
+    k = _first_free_offset(base[pb], cos_hw, beta, step, n_steps)
     ok = k != 0
     pf, kf = pb[ok], kb[ok]
     alpha = base[pf] + k[ok] * step
@@ -343,8 +342,7 @@ def _avoid_obstacles(
 
 
 def _first_free_offset(
-    base: FloatArray, kb: NDArray[np.intp], pb: NDArray[np.intp], cos_hw: list[FloatArray],
-    beta: FloatArray, step: float, n_steps: int,
+    base: FloatArray, cos_hw: FloatArray, beta: FloatArray, step: float, n_steps: int,
 ) -> NDArray[np.int64]:
     """First free axis offset k (axis = base + kδ) in the order +1, −1, +2, −2, …, ±n.
 
@@ -355,14 +353,14 @@ def _first_free_offset(
     finds the first free one on each side; the nearer wins, + on a tie. Returns 0 where
     no offset within ±n is free. Loops run over opponents only.
     """
-    n_b, n_o = len(pb), len(cos_hw)
+    n_o, n_b = cos_hw.shape
     lo = np.empty((n_o, n_b), dtype=np.int64)
     hi = np.empty((n_o, n_b), dtype=np.int64)
     for o in range(n_o):
-        c = cos_hw[o][kb, pb]
+        c = cos_hw[o]
         w = np.arccos(np.clip(c, -1.0, 1.0))
         # The cone's axis: α with α + π pointing at the opponent.
-        centre = wrap(beta[o, pb] + np.pi - base)
+        centre = wrap(beta[o] + np.pi - base)
         none = c >= 1.0  # this opponent blocks no axis of this pair
         lo[o] = np.where(none, 1, np.floor((centre - w) / step).astype(np.int64) + 1)
         hi[o] = np.where(none, 0, np.ceil((centre + w) / step).astype(np.int64) - 1)

@@ -85,10 +85,26 @@ def test_obstacle_avoiding_axis_agrees_with_brute_force(
     b0 = np.array([0.0, 0.0])
     rng = np.random.default_rng(len(opps))
     pts = rng.uniform(-2.0, 2.0, (40, 2))
-    kick, _t_d, axis, spot, _ = kick_per_point(ctx, PARAMS, KICKS, b0, theta0, pts, opp)
+    kick, t_d, axis, spot, _ = kick_per_point(ctx, PARAMS, KICKS, b0, theta0, pts, opp)
     radius = PARAMS.block_radius_m
     step = math.radians(PARAMS.avoid_step_deg)
+    order = [0] + [s * j for j in range(1, 19) for s in (1, -1)]
+    v, omega = ctx.v, ctx.omega
     for i, p in enumerate(pts):
+        # Eqs. 19–20 by brute force: every kick's first free axis in the search order,
+        # its dribbling time, and the least of them.
+        base = math.atan2(p[1], p[0])
+        brute = math.inf
+        for mu, mu_th in zip(KICKS.mu_r, KICKS.mu_theta, strict=True):
+            for j in order:
+                a = base + j * step
+                s = p - mu * np.array([math.cos(a), math.sin(a)])
+                if not _blocked(s, p, opp, radius):
+                    turn = abs(float(np.angle(np.exp(1j * (a - mu_th - theta0)))))
+                    brute = min(brute, float(np.hypot(*s)) / v + turn / omega)
+                    break
+        assert t_d[i] == pytest.approx(brute, abs=1e-9) or (np.isinf(t_d[i]) and
+                                                            np.isinf(brute))
         if kick[i] < 0:
             # No kick has a free axis: check it for the straight axis of each kick.
             base = math.atan2(p[1], p[0])
@@ -98,9 +114,7 @@ def test_obstacle_avoiding_axis_agrees_with_brute_force(
             continue
         mu = KICKS.mu_r[kick[i]]
         assert not _blocked(spot[i], p, opp, radius - 1e-9)
-        base = math.atan2(p[1], p[0])
         k = round(float(np.angle(np.exp(1j * (axis[i] - base)))) / step)
-        order = [0] + [s * j for j in range(1, 19) for s in (1, -1)]
         for earlier in order[: order.index(k)]:
             a = base + earlier * step
             s = p - mu * np.array([math.cos(a), math.sin(a)])
