@@ -55,6 +55,7 @@ __all__ = [
     "MatchConfig",
     "PhysicsConfig",
     "StrategySpec",
+    "SubConfigFiles",
     "TeamConfig",
     "load_match_config",
 ]
@@ -149,7 +150,28 @@ class LogConfig(Strict):
     frame_interval_s: NonNeg = 0.1
 
 
-class MatchConfig(Strict):
+class SubConfigFiles(Strict):
+    """Mixin: the ``field``, ``referee`` and ``model`` of a config may be paths to YAML
+    files (relative to the config, via the ``base_dir`` validation context) as well as
+    inline mappings. Shared by match and tournament configs."""
+
+    @field_validator("field", mode="before", check_fields=False)
+    @classmethod
+    def _field_file(cls, v: Any, info: ValidationInfo) -> Any:
+        return _maybe_file(FieldConfig, v, info)
+
+    @field_validator("referee", mode="before", check_fields=False)
+    @classmethod
+    def _referee_file(cls, v: Any, info: ValidationInfo) -> Any:
+        return _maybe_file(RefereeConfig, v, info)
+
+    @field_validator("model", mode="before", check_fields=False)
+    @classmethod
+    def _model_file(cls, v: Any, info: ValidationInfo) -> Any:
+        return _maybe_file(ModelParams, v, info)
+
+
+class MatchConfig(SubConfigFiles):
     """A whole match. Team A is ``teams[0]``; it attacks +x in the first half unless
     ``swap_ends``. Ends swap at half time when ``swap_at_half``."""
 
@@ -168,20 +190,6 @@ class MatchConfig(Strict):
     swap_ends: bool = False
     swap_at_half: bool = True
 
-    @field_validator("field", mode="before")
-    @classmethod
-    def _field_file(cls, v: Any, info: ValidationInfo) -> Any:
-        return _maybe_file(FieldConfig, v, info)
-
-    @field_validator("referee", mode="before")
-    @classmethod
-    def _referee_file(cls, v: Any, info: ValidationInfo) -> Any:
-        return _maybe_file(RefereeConfig, v, info)
-
-    @field_validator("model", mode="before")
-    @classmethod
-    def _model_file(cls, v: Any, info: ValidationInfo) -> Any:
-        return _maybe_file(ModelParams, v, info)
 
     @model_validator(mode="after")
     def _consistent(self) -> MatchConfig:

@@ -37,7 +37,6 @@ from pydantic import (
     BaseModel,
     Field,
     ValidationError,
-    ValidationInfo,
     field_validator,
     model_validator,
 )
@@ -45,7 +44,13 @@ from pydantic import (
 from gsscli.config import FieldConfig, KickTable, ModelParams, RefereeConfig, RobotConfig, Strict
 from gsscli.kinds import register_kind
 from gsscli.loading import ConfigError, NodeIndex, load_model, load_yaml, validate_model
-from gsscli.sim.config import BehaviourConfig, MatchConfig, PhysicsConfig, TeamConfig
+from gsscli.sim.config import (
+    BehaviourConfig,
+    MatchConfig,
+    PhysicsConfig,
+    SubConfigFiles,
+    TeamConfig,
+)
 
 __all__ = [
     "Expect",
@@ -65,15 +70,7 @@ def _like_match(name: str) -> Any:
     return copy.copy(MatchConfig.model_fields[name])
 
 
-def _maybe_file(model: type[BaseModel], value: Any, info: ValidationInfo) -> Any:
-    if not isinstance(value, str):
-        return value
-    p = Path(value).expanduser()
-    base = (info.context or {}).get("base_dir")
-    return load_model(model, p if p.is_absolute() or base is None else Path(base) / p)
-
-
-class MatchSettings(Strict):
+class MatchSettings(SubConfigFiles):
     """What every match of the tournament shares: a match config without its teams,
     seed, ends and log. Field, referee and model may be paths to YAML files."""
 
@@ -87,20 +84,6 @@ class MatchSettings(Strict):
     dt_s: float = _like_match("dt_s")
     swap_at_half: bool = _like_match("swap_at_half")
 
-    @field_validator("field", mode="before")
-    @classmethod
-    def _field_file(cls, v: Any, info: ValidationInfo) -> Any:
-        return _maybe_file(FieldConfig, v, info)
-
-    @field_validator("referee", mode="before")
-    @classmethod
-    def _referee_file(cls, v: Any, info: ValidationInfo) -> Any:
-        return _maybe_file(RefereeConfig, v, info)
-
-    @field_validator("model", mode="before")
-    @classmethod
-    def _model_file(cls, v: Any, info: ValidationInfo) -> Any:
-        return _maybe_file(ModelParams, v, info)
 
     def match_config(self, a: TeamConfig, b: TeamConfig, name: str | None = None) -> MatchConfig:
         """The match of ``a`` (team A, listed first) against ``b`` under these settings."""
