@@ -287,3 +287,18 @@ def test_progress_display_counts_matches_and_score() -> None:
     text = console.file.getvalue()  # type: ignore[attr-defined]
     assert "2/4" in text and "1-0-1" in text and "3-3" in text  # the final score table
     assert "ETA" in text and "elapsed" in text
+
+
+def test_a_second_run_on_the_same_folder_is_refused(tmp_path: Path) -> None:
+    """Two runs appending to one results.jsonl would interleave; the folder lock
+    refuses the second with a clear message (the first holds it here)."""
+    from gsscli.loading import ConfigError
+    from gsscli.tournament.folder import Folder
+
+    out = tmp_path / "t"
+    with Folder(out).lock():
+        with pytest.raises(ConfigError, match="another gss tournament"):
+            with Folder(out).lock():
+                pass
+    with Folder(out).lock():  # released: usable again
+        pass

@@ -9,10 +9,13 @@ compares against and what ``gss report`` reads the plan from.
 
 from __future__ import annotations
 
+import contextlib
+import fcntl
 import json
 import os
 import platform
 import sys
+from collections.abc import Iterator
 from datetime import UTC, datetime
 from pathlib import Path
 from typing import Any
@@ -27,6 +30,7 @@ from gsscli.tournament.plan import TournamentPlan
 __all__ = ["MANIFEST", "RESULTS", "SUMMARY", "Folder", "now_iso"]
 
 MANIFEST, RESULTS, SUMMARY = "manifest.json", "results.jsonl", "summary.json"
+LOCK = ".lock"
 MANIFEST_FORMAT = "gsscli-tournament/1"
 
 
@@ -63,6 +67,30 @@ class Folder:
         self.manifest_path = self.path / MANIFEST
         self.results_path = self.path / RESULTS
         self.summary_path = self.path / SUMMARY
+
+    @contextlib.contextmanager
+    def lock(self) -> Iterator[None]:
+        """Hold the folder for one run: a second `gss tournament` on the same folder
+        would interleave its lines with ours, so it is refused (ConfigError)."""
+        try:
+            self.path.mkdir(parents=True, exist_ok=True)
+            fd = os.open(self.path / LOCK, os.O_RDWR | os.O_CREAT, 0o644)
+        except OSError as exc:
+            raise ConfigError(f"{self.path}: cannot use this folder ({exc.strerror or exc})",
+                              path=self.path) from None
+        try:
+            try:
+                fcntl.flock(fd, fcntl.LOCK_EX | fcntl.LOCK_NB)
+            except BlockingIOError:
+                other = os.pread(fd, 32, 0).decode(errors="replace").strip() or "?"
+                raise ConfigError(f"{self.path}: another gss tournament (pid {other}) is "
+                                  "writing to this folder; wait for it or choose another "
+                                  "--out", path=self.path) from None
+            os.ftruncate(fd, 0)
+            os.pwrite(fd, str(os.getpid()).encode(), 0)
+            yield
+        finally:
+            os.close(fd)  # closing releases the lock
 
     def read_manifest(self) -> dict[str, Any] | None:
         """The manifest, None if there is none; ConfigError if it is unreadable."""

@@ -279,36 +279,38 @@ def run_tournament(cfg: TournamentConfig, out: str | Path, *, workers: int | Non
     plan = make_plan(cfg)
     folder = Folder(out)
     n_workers = workers or cfg.workers or default_workers()
-    manifest = folder.prepare(cfg, plan, resume=resume, workers=n_workers,
-                              config_file=config_file)
-    loaded = read_results(folder.results_path, plan)
-    todo = [s for s in plan.specs() if (s.pairing, s.match) not in loaded.records]
-    configs = {i: cfg.match_config(a, b) for i, (a, b) in enumerate(cfg.team_pairs())}
-    errors: list[str] = []
-    status = "complete"
-    observer.start(plan, loaded.records, len(todo))
-    try:
-        if todo:
-            n_workers = min(n_workers, len(todo))
-            with ResultsWriter(folder.results_path) as writer:
-                try:
-                    if engine is None:
-                        engine = SerialEngine() if n_workers == 1 else ProcessEngine(n_workers)
-                    status = _play(todo, configs, engine, writer, observer, errors, task_fn)
-                    engine.close()
-                except KeyboardInterrupt:
-                    status = "interrupted"
-                    if engine is not None:
-                        engine.abort()
-    finally:
-        observer.stop()
-    final = read_results(folder.results_path, plan)
-    summary = summarize(plan, final.records)
-    played = len(final.records) - len(loaded.records)
-    if status == "complete" and summary["complete"]:
-        rewrite_results(folder.results_path, final)
-    folder.write_summary(summary)
-    folder.finish(manifest, status if summary["complete"] or status != "complete"
-                  else "incomplete", played)
-    return RunOutcome(status, summary, folder.path, played, time.perf_counter() - start,
-                      n_workers, loaded.problems, errors)
+    with folder.lock():
+        manifest = folder.prepare(cfg, plan, resume=resume, workers=n_workers,
+                                  config_file=config_file)
+        loaded = read_results(folder.results_path, plan)
+        todo = [s for s in plan.specs() if (s.pairing, s.match) not in loaded.records]
+        configs = {i: cfg.match_config(a, b) for i, (a, b) in enumerate(cfg.team_pairs())}
+        errors: list[str] = []
+        status = "complete"
+        observer.start(plan, loaded.records, len(todo))
+        try:
+            if todo:
+                n_workers = min(n_workers, len(todo))
+                with ResultsWriter(folder.results_path) as writer:
+                    try:
+                        if engine is None:
+                            engine = (SerialEngine() if n_workers == 1
+                                      else ProcessEngine(n_workers))
+                        status = _play(todo, configs, engine, writer, observer, errors, task_fn)
+                        engine.close()
+                    except KeyboardInterrupt:
+                        status = "interrupted"
+                        if engine is not None:
+                            engine.abort()
+        finally:
+            observer.stop()
+        final = read_results(folder.results_path, plan)
+        summary = summarize(plan, final.records)
+        played = len(final.records) - len(loaded.records)
+        if status == "complete" and summary["complete"]:
+            rewrite_results(folder.results_path, final)
+        folder.write_summary(summary)
+        folder.finish(manifest, status if summary["complete"] or status != "complete"
+                      else "incomplete", played)
+        return RunOutcome(status, summary, folder.path, played, time.perf_counter() - start,
+                          n_workers, loaded.problems, errors)
