@@ -418,7 +418,8 @@ def gaussian_filter(
     """
     n_r, n_t = ideal.shape
     out = np.array(ideal, copy=True)
-    for k in np.unique(kick[kick >= 0]):
+    used = np.flatnonzero(np.bincount(kick[kick >= 0], minlength=len(kicks.names)))
+    for k in used:  # the distinct kicks chosen (bincount: cheaper than np.unique here)
         kr = _radial_kernel(float(r_max), n_r, float(kicks.sigma_r[k]))
         kt = _angular_kernel(n_t, float(kicks.sigma_theta[k]))
         filt = kr @ ideal @ kt.T
