@@ -539,3 +539,12 @@ def test_placement_error_without_a_file_has_no_empty_prefix() -> None:
     with pytest.raises(ConfigError) as info:
         situation_from_data(data)
     assert all(not ln.startswith(":") for ln in info.value.lines), info.value.lines
+
+
+def test_a_file_of_another_kind_gets_a_hint_naming_its_kind() -> None:
+    result = invoke("decide", ROOT / "configs" / "match.yaml")
+    assert result.exit_code == 2
+    assert "looks like a match config, not a situation config" in result.stderr
+    assert "gss match" in result.stderr
+    ok = invoke("decide", ROOT / "configs" / "situations" / "open_goal.yaml")
+    assert "hint:" not in ok.stderr

@@ -48,12 +48,49 @@ def guarded(fn: F) -> F:
         try:
             return fn(*args, **kwargs)
         except ConfigError as err:
-            raise fail(err.lines or [str(err)]) from None
+            lines = err.lines or [str(err)]
+            hint = _kind_hint(err, fn.__name__)
+            if hint:
+                typer.echo(hint, err=True)
+            raise fail(lines) from None
         except BrokenPipeError:  # `gss ... | head`
             sys.stderr.close()
             raise typer.Exit(0) from None
 
     return wrapper  # type: ignore[return-value]
+
+
+# Which kind of file each command reads, and which command reads each kind.
+_COMMAND_KIND = {"score": "situation", "decide": "situation", "match": "match",
+                 "tournament": "tournament", "show": "kicks"}
+_KIND_COMMAND = {"situation": "gss score / gss decide", "match": "gss match",
+                 "tournament": "gss tournament", "kicks": "gss kicks show"}
+
+
+def _kind_hint(err: Exception, command: str) -> str | None:
+    """When a file fails because it is another kind of config altogether, say so."""
+    from pathlib import Path
+
+    from gsscli.loading import ConfigError, load_yaml
+
+    path = getattr(err, "path", None)
+    expected = _COMMAND_KIND.get(command)
+    text = str(err)
+    if path is None or expected is None or not ("unknown key" in text or "required" in text):
+        return None
+    try:
+        from gsscli.kinds import detect_kind
+
+        data, _ = load_yaml(Path(path))
+        kind = detect_kind(Path(path), data)
+    except (ConfigError, OSError):
+        return None
+    if kind.name == expected:
+        return None
+    where = _KIND_COMMAND.get(kind.name, "gss validate")
+    name = {"kicks": "kick table"}
+    return (f"hint: {path} looks like a {name.get(kind.name, kind.name + ' config')}, not a "
+            f"{name.get(expected, expected + ' config')} ({where} reads it)")
 
 
 def _version(value: bool) -> None:
