@@ -10,14 +10,9 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 
 from gsscli.config import FieldConfig, ModelParams, RobotConfig, default_kick_table
-from gsscli.decision import (
-    KickArrays,
-    _angular_kernel,
-    _radial_kernel,
-    decide,
-    gaussian_filter,
-    kick_per_point,
-)
+from gsscli.decision import decide
+from gsscli.dribble import KickArrays, kick_per_point
+from gsscli.filters import _angular_kernel, _radial_kernel, gaussian_filter
 from gsscli.geometry import point_segment_distance
 from gsscli.scoring import ModelContext, make_context
 

@@ -17,7 +17,7 @@ import numpy as np
 from pydantic import BaseModel, ConfigDict
 
 from gsscli.config import FieldConfig, KickTable, ModelParams, RefereeConfig, RobotConfig
-from gsscli.decision import KickArrays
+from gsscli.dribble import KickArrays
 from gsscli.geometry import FloatArray
 from gsscli.scoring import ModelContext, make_context
 

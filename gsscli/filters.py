@@ -1,0 +1,111 @@
+r"""The filtered score (eq. 18): the expected ideal score where the ball really stops.
+
+.. math:: \tilde\pi_m = E\left[GSS(rep(b))\right], \quad b \sim \text{kick } l(p_m)
+
+Two estimators: a separable Gaussian low-pass filter over the polar grid (the
+paper's, the default) and Monte Carlo sampling of the kick's PDF (seeded).
+"""
+
+from __future__ import annotations
+
+from functools import lru_cache
+
+import numpy as np
+from numpy.typing import NDArray
+
+from gsscli.dribble import KickArrays
+from gsscli.geometry import FloatArray, wrap
+from gsscli.rules import GOAL_AGAINST, GOAL_FOR, ball_path
+from gsscli.scoring import ModelContext, gss
+
+
+@lru_cache(maxsize=256)
+def _radial_kernel(r_max: float, n_r: int, sigma: float) -> FloatArray:
+    r = r_max * np.arange(1, n_r + 1) / n_r
+    k = np.exp(-0.5 * ((r[:, None] - r[None, :]) / sigma) ** 2)
+    k /= k.sum(axis=1, keepdims=True)  # truncated at the grid's ends, renormalised
+    k.setflags(write=False)
+    return k
+
+
+@lru_cache(maxsize=256)
+def _angular_kernel(n_theta: int, sigma: float) -> FloatArray:
+    h = 2.0 * np.pi * np.arange(n_theta) / n_theta
+    d = wrap(h[:, None] - h[None, :])  # wraps around the circle
+    k = np.exp(-0.5 * (d / sigma) ** 2)
+    k /= k.sum(axis=1, keepdims=True)
+    k.setflags(write=False)
+    return k
+
+
+def gaussian_filter(
+    ideal: FloatArray, kick: NDArray[np.intp], kicks: KickArrays, r_max: float
+) -> FloatArray:
+    r"""Eq. 18 by a Gaussian low-pass filter on the polar grid (the default).
+
+    Each point takes the map filtered with the σ_r (along the radius) and σ_θ (along
+    the heading, wrapping) of its own kick l(p_m); one filtered map per distinct kick,
+    each as two small matrix products :math:`K_r \, \pi \, K_\theta^T`. The radial
+    kernel is cut at the grid's ends and renormalised (an interpretation: the paper
+    does not say how the filter treats the edges).
+    """
+    n_r, n_t = ideal.shape
+    out = np.array(ideal, copy=True)
+    used = np.flatnonzero(np.bincount(kick[kick >= 0], minlength=len(kicks.names)))
+    for k in used:  # the distinct kicks chosen (bincount: cheaper than np.unique here)
+        kr = _radial_kernel(float(r_max), n_r, float(kicks.sigma_r[k]))
+        kt = _angular_kernel(n_t, float(kicks.sigma_theta[k]))
+        filt = kr @ ideal @ kt.T
+        sel = kick == k
+        out[sel] = filt[sel]
+    return out
+
+
+def montecarlo_filter(
+    ctx: ModelContext,
+    kicks: KickArrays,
+    kick: NDArray[np.intp],
+    axis: FloatArray,
+    spot: FloatArray,
+    own: FloatArray,
+    opp: FloatArray,
+    n_samples: int,
+    rng: np.random.Generator,
+) -> FloatArray:
+    """Eq. 18 by Monte Carlo: mean GSS(rep(·)) over ``n_samples`` kick outcomes per point.
+
+    Each sample draws r ~ N(μ_r, σ_r²), θ ~ N(μ_θ, σ_θ²) relative to the robot's kick
+    pose (at ``spot``, heading ``axis − μ_θ``) and rolls the ball from the spot.
+    Points without a kick keep NaN (they are infeasible).
+    """
+    flat_k = kick.ravel()
+    ok = flat_k >= 0
+    out = np.full(flat_k.shape, np.nan)
+    if not np.any(ok):
+        return out.reshape(kick.shape)
+    k = flat_k[ok]
+    sp = spot.reshape(-1, 2)[ok]
+    kick_heading = axis.ravel()[ok] - kicks.mu_theta[k]
+    n = len(k)
+    r = kicks.mu_r[k][:, None] + kicks.sigma_r[k][:, None] * rng.standard_normal((n, n_samples))
+    th = kicks.mu_theta[k][:, None] + kicks.sigma_theta[k][:, None] * rng.standard_normal(
+        (n, n_samples)
+    )
+    ang = kick_heading[:, None] + th
+    finals = np.stack([sp[:, 0:1] + r * np.cos(ang), sp[:, 1:2] + r * np.sin(ang)], axis=-1)
+    starts = np.broadcast_to(sp[:, None, :], finals.shape).reshape(-1, 2)
+    vals = _path_values(ctx, starts, finals.reshape(-1, 2), own, opp)
+    out[ok] = vals.reshape(n, n_samples).mean(axis=1)
+    return out.reshape(kick.shape)
+
+
+def _path_values(
+    ctx: ModelContext, starts: FloatArray, ends: FloatArray, own: FloatArray, opp: FloatArray
+) -> FloatArray:
+    """π of rolls starts[i] → ends[i] (goal ±1, else GSS at rep(end))."""
+    path = ball_path(ctx.geo, starts, ends)
+    val = np.where(path.code == GOAL_FOR, 1.0, np.where(path.code == GOAL_AGAINST, -1.0, 0.0))
+    play = (path.code != GOAL_FOR) & (path.code != GOAL_AGAINST)
+    if np.any(play):
+        val[play] = gss(ctx, path.final[play], own, opp).gss
+    return val
