@@ -78,15 +78,6 @@ class FieldConfig(Strict):
     def half_goal(self) -> float:
         return self.goal_width_m / 2
 
-    def on_carpet(self, x: float, y: float) -> bool:
-        """True when (x, y) lies on the carpet (field plus its borders) or in a goal."""
-        in_carpet = (
-            abs(x) <= self.half_length + self.border_end_m
-            and abs(y) <= self.half_width + self.border_side_m
-        )
-        return in_carpet
-
-
 class RefereeConfig(Strict):
     """Referee rules; each can be switched off or tuned (``spec/rules.md``)."""
 

@@ -77,14 +77,6 @@ class Geometry:
     border_end: float
     goal_depth: float
 
-    @property
-    def opp_goal(self) -> FloatArray:
-        return np.array([self.half_length, 0.0])
-
-    @property
-    def own_goal(self) -> FloatArray:
-        return np.array([-self.half_length, 0.0])
-
     def in_opp_goal(self, xy: FloatArray) -> NDArray[np.bool_]:
         """Ball beyond the attacked goal line between the posts (eq. 4)."""
         return (xy[..., 0] > self.half_length) & (np.abs(xy[..., 1]) < self.half_goal)

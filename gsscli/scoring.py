@@ -296,8 +296,3 @@ def gss(
         opp_after_own=opp_after_own,
         in_goal=in_goal,
     )
-
-
-def gss_values(ctx: ModelContext, ball: FloatArray, own: FloatArray, opp: FloatArray) -> FloatArray:
-    """Only the GSS values, (N,)."""
-    return gss(ctx, ball, own, opp).gss

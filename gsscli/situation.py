@@ -107,11 +107,6 @@ class Situation:
     description: str | None = None
     path: str | None = None
 
-    def with_ball(self, x: float, y: float) -> Situation:
-        from dataclasses import replace
-
-        return replace(self, ball=np.array([x, y], dtype=np.float64))
-
 
 def _poses(items: list[Pose]) -> FloatArray:
     return np.array([[p.x, p.y, math.radians(p.theta_deg)] for p in items], dtype=np.float64)

@@ -118,7 +118,3 @@ def turn_in_place(view: WorldView, heading: float) -> float:
     from gsscli.geometry import wrap_scalar
 
     return wrap_scalar(heading - float(view.own[view.holder, 2]))
-
-
-def as_array(x: Any) -> FloatArray:
-    return np.asarray(x, dtype=np.float64)
