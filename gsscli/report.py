@@ -163,7 +163,8 @@ def render(summary: Summary, console: Console, *, max_match_rows: int = MAX_MATC
         conf = f"{100 * summary['bradley_terry']['confidence']:.0f}%"
         console.print(_table("Bradley–Terry ratings", ["team", "rating", f"{conf} interval",
                                                         "s.e."], _rating_rows(summary),
-                             caption="Elo scale, sum 0; a match = a game"))
+                             caption="Elo scale, sum 0; one game = "
+                             f"{'a seed (both ends)' if summary.get('paired') else 'a match'}"))
     checks = _check_rows(summary)
     if checks:
         console.print()

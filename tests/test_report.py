@@ -191,3 +191,24 @@ def test_running_table_counts() -> None:
                                   "goals_against": 3}]))
     text = console.file.getvalue()  # type: ignore[attr-defined]
     assert "4/10" in text and "3-0-1" in text and "+1.50" in text
+
+
+def test_paired_round_robin_rates_each_seed_as_one_game(tmp_path: Path) -> None:
+    """The two ends-swapped matches of a seed are not independent games: Bradley–Terry
+    takes their summed score as one game, while the cross table stays per match."""
+    import numpy as np
+
+    from gsscli.ratings import bradley_terry
+
+    folder = tmp_path / "rr2"
+    teams = [{"name": n, "strategy": "greedy"} for n in ("A", "B", "C")]
+    # Per seed (two matches): A-B 1-0 + 0-3 = 1-3 → B; A-C 2-0 + 1-1 = 3-1 → A;
+    # B-C 0-1 + 0-1 = 0-2 → C. One game each: B beat A, A beat C, C beat B.
+    build(folder, {"teams": teams, "round_robin": True, "matches": 2, "seed": 5},
+          {0: [(1, 0), (0, 3)], 1: [(2, 0), (1, 1)], 2: [(0, 1), (0, 1)]})
+    data = json.loads(report(folder, "--format", "json").stdout)
+    assert data["cross_table"]["wins"][0] == [0, 1, 1]  # per match, A beat B once
+    unit_wins = np.array([[0, 0, 1], [1, 0, 0], [0, 1, 0]], dtype=float)
+    expected = bradley_terry(["A", "B", "C"], unit_wins)
+    assert data["bradley_terry"]["rating"] == pytest.approx(list(expected.rating))
+    assert data["bradley_terry_unit"] == "seed (both ends)"

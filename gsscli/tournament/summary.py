@@ -56,15 +56,27 @@ def _ratings(plan: TournamentPlan, records: Mapping[Key, dict[str, Any]]) -> dic
                for _, r in sorted(records.items())]
     ct = cross_table(plan.teams, results)
     played = (ct.wins + ct.draws + ct.losses).sum() > 0
-    bt = bradley_terry(plan.teams, ct.bt_wins) if played else None
-    return {"cross_table": ct.to_dict(), "bradley_terry": None if bt is None else bt.to_dict()}
+    # Bradley–Terry wants independent games. In the paired design the two
+    # ends-swapped matches of a seed are not independent, so each seed is one game,
+    # decided by the goals of both matches together (the cross table stays per match).
+    units: dict[tuple[int, int], list[int]] = {}
+    for (pairing, match), r in sorted(records.items()):
+        unit = plan.spec(pairing, match).unit
+        g = units.setdefault((pairing, unit), [0, 0])
+        g[0] += int(r["score"][0])
+        g[1] += int(r["score"][1])
+    games = [(*plan.pairings[p].teams, a, b) for (p, _), (a, b) in sorted(units.items())]
+    bt = bradley_terry(plan.teams, cross_table(plan.teams, games).bt_wins) if played else None
+    return {"cross_table": ct.to_dict(), "bradley_terry": None if bt is None else bt.to_dict(),
+            "bradley_terry_unit": "seed (both ends)" if plan.paired else "match"}
 
 
 def summarize(plan: TournamentPlan, records: Mapping[Key, dict[str, Any]]) -> dict[str, Any]:
     """The tournament's summary: per pairing W/D/L, goals, the mean goal difference
     with t and bootstrap intervals, the win rate with its Wilson interval, the paired
     test, the Elo difference, and each expectation's check; for a round robin also
-    the cross table and Bradley–Terry ratings (one game per match).
+    the cross table and Bradley–Terry ratings (one game per independent unit: a
+    match, or in the paired design a seed's two matches together).
 
     ``records`` are valid records keyed by (pairing, match) (see
     :func:`gsscli.tournament.results.read_results`); missing matches are simply not
