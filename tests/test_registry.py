@@ -35,7 +35,7 @@ from gsscli.strategies import (
     available_strategies,
     get_strategy,
     parse_strategy_spec,
-    registry,
+    plugins,
 )
 
 ROOT = Path(__file__).resolve().parents[1]
@@ -53,7 +53,7 @@ def test_the_simulator_uses_this_strategy_block() -> None:
 
 @pytest.fixture(autouse=True)
 def _fresh_registry(monkeypatch: pytest.MonkeyPatch) -> None:
-    monkeypatch.setattr(registry, "_CACHE", {})
+    monkeypatch.setattr(plugins, "_CACHE", {})
 
 
 class _Teams(BaseModel):
