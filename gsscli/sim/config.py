@@ -47,6 +47,7 @@ from gsscli.config import (
     default_kick_table,
 )
 from gsscli.loading import ConfigError, NodeIndex, load_model, load_yaml, validate_model
+from gsscli.references import preload, team_slots
 from gsscli.strategies.registry import StrategySpec
 
 __all__ = [
@@ -216,27 +217,7 @@ _FILE_FIELDS: list[tuple[tuple[str | int, ...], type[BaseModel]]] = [
 
 def _preload(data: dict[str, Any], path: Path, index: NodeIndex) -> None:
     """Replace path strings by loaded models, reporting a bad path at its line."""
-    slots = list(_FILE_FIELDS)
-    teams = data.get("teams")
-    if isinstance(teams, list):
-        for i, team in enumerate(teams):
-            if isinstance(team, dict):
-                slots += [(("teams", i, "kicks"), KickTable), (("teams", i, "robot"), RobotConfig)]
-    for loc, model in slots:
-        parent: Any = data
-        for key in loc[:-1]:
-            parent = parent[key]
-        value = parent.get(loc[-1])
-        if not isinstance(value, str):
-            continue
-        target = Path(value).expanduser()
-        target = target if target.is_absolute() else path.parent / target
-        if not target.is_file():
-            line, col = index.locate(loc) or (1, 1)
-            dotted = ".".join(f"[{k}]" if isinstance(k, int) else k for k in loc).replace(".[", "[")
-            raise ConfigError(f"{path}:{line}:{col}: {dotted}: no such file '{value}' "
-                              f"(looked for {target})", path=path)
-        parent[loc[-1]] = load_model(model, target)
+    preload(data, path, index, [*_FILE_FIELDS, *team_slots(data)])
 
 
 def load_match_config(path: str | Path) -> MatchConfig:

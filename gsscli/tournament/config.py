@@ -34,16 +34,16 @@ from pathlib import Path
 from typing import Annotated, Any, Literal
 
 from pydantic import (
-    BaseModel,
     Field,
     ValidationError,
     field_validator,
     model_validator,
 )
 
-from gsscli.config import FieldConfig, KickTable, ModelParams, RefereeConfig, RobotConfig, Strict
+from gsscli.config import FieldConfig, ModelParams, RefereeConfig, Strict
 from gsscli.kinds import register_kind
 from gsscli.loading import ConfigError, NodeIndex, load_model, load_yaml, validate_model
+from gsscli.references import Slot, preload, referenced_file, team_slots
 from gsscli.sim.config import (
     BehaviourConfig,
     MatchConfig,
@@ -231,26 +231,13 @@ def config_hash(cfg: TournamentConfig) -> str:
     return "sha256:" + hashlib.sha256(text.encode()).hexdigest()
 
 
-def _file_slots(data: dict[str, Any]) -> list[tuple[tuple[str | int, ...], type[BaseModel]]]:
-    slots: list[tuple[tuple[str | int, ...], type[BaseModel]]] = []
+def _file_slots(data: dict[str, Any]) -> list[Slot]:
+    slots: list[Slot] = []
     match = data.get("match")
     if isinstance(match, dict):
         slots += [(("match", k), m) for k, m in
                   (("field", FieldConfig), ("referee", RefereeConfig), ("model", ModelParams))]
-    teams = data.get("teams")
-    if isinstance(teams, list):
-        for i, team in enumerate(teams):
-            if isinstance(team, dict):
-                slots += [(("teams", i, "kicks"), KickTable), (("teams", i, "robot"), RobotConfig)]
-    return slots
-
-
-def _missing(path: Path, index: NodeIndex, loc: tuple[str | int, ...], value: str,
-             target: Path) -> ConfigError:
-    line, col = index.locate(loc) or (1, 1)
-    dotted = "".join(f"[{k}]" if isinstance(k, int) else f".{k}" for k in loc)[1:]
-    return ConfigError(f"{path}:{line}:{col}: {dotted}: no such file '{value}' "
-                       f"(looked for {target})", path=path)
+    return slots + team_slots(data)
 
 
 def _load_teams(data: dict[str, Any], path: Path, index: NodeIndex) -> None:
@@ -261,10 +248,7 @@ def _load_teams(data: dict[str, Any], path: Path, index: NodeIndex) -> None:
         return
     for i, team in enumerate(teams):
         if isinstance(team, str):
-            target = Path(team).expanduser()
-            target = target if target.is_absolute() else path.parent / target
-            if not target.is_file():
-                raise _missing(path, index, ("teams", i), team, target)
+            target = referenced_file(path, index, ("teams", i), team)
             teams[i] = load_model(TeamConfig, target, context={"base_dir": str(target.parent)})
 
 
@@ -272,18 +256,7 @@ def _preload(data: dict[str, Any], path: Path, index: NodeIndex) -> None:
     """Replace sub-config paths by their loaded models; a missing file is reported at
     the line that names it."""
     _load_teams(data, path, index)
-    for loc, model in _file_slots(data):
-        parent: Any = data
-        for key in loc[:-1]:
-            parent = parent[key]
-        value = parent.get(loc[-1])
-        if not isinstance(value, str):
-            continue
-        target = Path(value).expanduser()
-        target = target if target.is_absolute() else path.parent / target
-        if not target.is_file():
-            raise _missing(path, index, loc, value, target)
-        parent[loc[-1]] = load_model(model, target)
+    preload(data, path, index, _file_slots(data))
 
 
 def load_tournament_config(path: str | Path, *, seed: int | None = None) -> TournamentConfig:
