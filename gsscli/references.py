@@ -15,7 +15,7 @@ from typing import Any, TypeAlias
 from pydantic import BaseModel
 
 from gsscli.config import KickTable, RobotConfig
-from gsscli.loading import ConfigError, NodeIndex, load_model
+from gsscli.loading import ConfigError, NodeIndex, load_model, load_yaml
 
 Loc: TypeAlias = tuple[str | int, ...]
 Slot: TypeAlias = tuple[Loc, type[BaseModel]]
@@ -63,3 +63,11 @@ def preload(data: dict[str, Any], path: Path, index: NodeIndex, slots: list[Slot
         value = parent.get(loc[-1])
         if isinstance(value, str):
             parent[loc[-1]] = load_model(model, referenced_file(path, index, loc, value))
+
+
+def load_mapping(path: Path) -> tuple[dict[str, Any], NodeIndex]:
+    """A YAML file whose top level must be a mapping, with its node index."""
+    data, index = load_yaml(path)
+    if not isinstance(data, dict):
+        raise ConfigError(f"{path}:1:1: expected a mapping of keys at the top level", path=path)
+    return data, index

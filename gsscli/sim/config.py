@@ -46,8 +46,8 @@ from gsscli.config import (
     Strict,
     default_kick_table,
 )
-from gsscli.loading import ConfigError, NodeIndex, load_model, load_yaml, validate_model
-from gsscli.references import preload, team_slots
+from gsscli.loading import NodeIndex, load_model, validate_model
+from gsscli.references import load_mapping, preload, team_slots
 from gsscli.strategies.registry import StrategySpec
 
 __all__ = [
@@ -230,9 +230,7 @@ def load_match_config(path: str | Path) -> MatchConfig:
         For any problem in the file or the files it refers to, with file and line.
     """
     path = Path(path)
-    data, index = load_yaml(path)
-    if not isinstance(data, dict):
-        raise ConfigError(f"{path}:1:1: expected a mapping of keys at the top level", path=path)
+    data, index = load_mapping(path)
     _preload(data, path, index)
     return validate_model(MatchConfig, data, path=path, index=index,
                           context={"base_dir": str(path.parent)})

@@ -42,8 +42,8 @@ from pydantic import (
 
 from gsscli.config import FieldConfig, ModelParams, RefereeConfig, Strict
 from gsscli.kinds import register_kind
-from gsscli.loading import ConfigError, NodeIndex, load_model, load_yaml, validate_model
-from gsscli.references import Slot, preload, referenced_file, team_slots
+from gsscli.loading import NodeIndex, load_model, validate_model
+from gsscli.references import Slot, load_mapping, preload, referenced_file, team_slots
 from gsscli.sim.config import (
     BehaviourConfig,
     MatchConfig,
@@ -275,9 +275,7 @@ def load_tournament_config(path: str | Path, *, seed: int | None = None) -> Tour
         For any problem in the file or the files it refers to, with file and line.
     """
     path = Path(path)
-    data, index = load_yaml(path)
-    if not isinstance(data, dict):
-        raise ConfigError(f"{path}:1:1: expected a mapping of keys at the top level", path=path)
+    data, index = load_mapping(path)
     _preload(data, path, index)
     if seed is not None:
         data["seed"] = seed
