@@ -104,8 +104,11 @@ def decision_figure(
     score = dm.score.ravel()
     feas = dm.feasible.ravel()
     sc = ax.scatter(pts[feas, 0], pts[feas, 1], c=score[feas], cmap="viridis", s=18, linewidths=0.2,
-                    vmin=max(-1.0, float(np.min(score[feas])) if feas.any() else -1.0),
-                    vmax=1.0, zorder=3, edgecolors="black")
+                    # The colour range is the map's own, so that its shape shows even
+                    # when every score is far from 1.
+                    vmin=float(np.min(score[feas])) if feas.any() else -1.0,
+                    vmax=float(np.max(score[feas])) if feas.any() else 1.0,
+                    zorder=3, edgecolors="black")
     if (~feas).any():
         ax.scatter(pts[~feas, 0], pts[~feas, 1], c="#555555", s=4, zorder=2, alpha=0.5,
                    label="infeasible (π̂ = −1)")
