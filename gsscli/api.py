@@ -16,12 +16,12 @@ from typing import Any
 
 import numpy as np
 
-from gsscli.decision import BallControlAction, DecisionMap
-from gsscli.decision import decide as _decide
-from gsscli.loading import ConfigError
-from gsscli.rules import GOAL_FOR
-from gsscli.scoring import GSSBreakdown, gss
-from gsscli.situation import Situation, load_situation
+from gsscli.configs.situation import Situation, load_situation
+from gsscli.errors import ConfigError
+from gsscli.model.decision import BallControlAction, DecisionMap
+from gsscli.model.decision import decide as _decide
+from gsscli.model.rules import GOAL_FOR
+from gsscli.model.scoring import GSSBreakdown, gss
 
 __all__ = [
     "DecisionMap",

@@ -19,8 +19,8 @@ from typing import Any
 import numpy as np
 
 from gsscli import api
-from gsscli.decision import polar_grid
-from gsscli.scoring import gss
+from gsscli.model.decision import polar_grid
+from gsscli.model.scoring import gss
 
 
 def pin_one_core() -> int | None:

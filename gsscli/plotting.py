@@ -12,14 +12,14 @@ from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
-from gsscli.config import FieldConfig, KickTable
-from gsscli.geometry import FloatArray
+from gsscli.configs.models import FieldConfig, KickTable
+from gsscli.model.geometry import FloatArray
 
 if TYPE_CHECKING:
     from matplotlib.axes import Axes
     from matplotlib.figure import Figure
 
-    from gsscli.decision import DecisionMap
+    from gsscli.model.decision import DecisionMap
 
 OWN_COLOUR = "#d62728"  # the paper draws the deciding team red
 OPP_COLOUR = "#1f5fbf"  # and the opponents blue
@@ -157,7 +157,7 @@ def heatmap_figure(sit: Any, resolution_m: float = 0.04) -> Figure:
     A value surface like the expected-threat maps of soccer analytics: where would
     we like the ball to be, given where everybody stands?
     """
-    from gsscli.scoring import gss
+    from gsscli.model.scoring import gss
 
     plt = _plt()
     fld = sit.team.field

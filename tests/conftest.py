@@ -6,8 +6,14 @@ from pathlib import Path
 
 import pytest
 
-from gsscli.config import FieldConfig, ModelParams, RefereeConfig, RobotConfig, default_kick_table
-from gsscli.scoring import ModelContext, make_context
+from gsscli.configs.models import (
+    FieldConfig,
+    ModelParams,
+    RefereeConfig,
+    RobotConfig,
+    default_kick_table,
+)
+from gsscli.model.scoring import ModelContext, make_context
 
 ROOT = Path(__file__).resolve().parents[1]
 SITUATIONS = ROOT / "configs" / "situations"

@@ -531,8 +531,8 @@ def test_validate_missing_file_and_unknown_kind(tmp_path: Path) -> None:
 # ------------------------------------------------- the same checks through the Python API
 
 def test_placement_error_without_a_file_has_no_empty_prefix() -> None:
-    from gsscli.loading import ConfigError
-    from gsscli.situation import situation_from_data
+    from gsscli.configs.situation import situation_from_data
+    from gsscli.errors import ConfigError
 
     data = {"ball": {"x": 0.0, "y": 0.0}, "own": [{"x": 0.0, "y": 0.0}],
             "opponents": [{"x": 1.0, "y": 1.0}], "holder": 3}

@@ -9,7 +9,8 @@ from pathlib import Path
 import pytest
 from pydantic import BaseModel
 
-from gsscli.config import (
+from gsscli.configs.kinds import KINDS, detect_kind, validate_file
+from gsscli.configs.models import (
     FieldConfig,
     KickTable,
     ModelParams,
@@ -17,9 +18,10 @@ from gsscli.config import (
     RobotConfig,
     default_kick_table,
 )
-from gsscli.kinds import KINDS, detect_kind, validate_file
-from gsscli.loading import ConfigError, load_model, load_yaml
-from gsscli.situation import load_situation
+from gsscli.configs.reader import load_yaml
+from gsscli.configs.situation import load_situation
+from gsscli.configs.validation import load_model
+from gsscli.errors import ConfigError
 
 ROOT = Path(__file__).resolve().parents[1]
 CONFIGS = ROOT / "configs"
@@ -70,7 +72,7 @@ def test_there_are_shipped_configs_to_check() -> None:
 def test_shipped_file_validates_as_its_kind(path: Path) -> None:
     kind = expected_kind(path)
     if kind is None or kind not in KINDS:
-        pytest.skip(f"{_rel(path)}: kind {kind or '?'} is not registered in gsscli.kinds yet")
+        pytest.skip(f"{_rel(path)}: kind {kind or '?'} is not registered yet")
     detected = validate_file(path)  # raises ConfigError, with file:line, if the file is bad
     assert detected.name == kind, f"{_rel(path)} detected as {detected.name}, meant {kind}"
     # The explicit --kind path must agree.

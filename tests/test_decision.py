@@ -9,12 +9,12 @@ import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
-from gsscli.config import FieldConfig, ModelParams, RobotConfig, default_kick_table
-from gsscli.decision import decide
-from gsscli.dribble import KickArrays, kick_per_point
-from gsscli.filters import _angular_kernel, _radial_kernel, gaussian_filter
-from gsscli.geometry import point_segment_distance
-from gsscli.scoring import ModelContext, make_context
+from gsscli.configs.models import FieldConfig, ModelParams, RobotConfig, default_kick_table
+from gsscli.model.decision import decide
+from gsscli.model.dribble import KickArrays, kick_per_point
+from gsscli.model.filters import _angular_kernel, _radial_kernel, gaussian_filter
+from gsscli.model.geometry import point_segment_distance
+from gsscli.model.scoring import ModelContext, make_context
 
 KICKS = KickArrays.from_table(default_kick_table())
 PARAMS = ModelParams()

@@ -1,6 +1,6 @@
 """The strength ladder of ``spec/baselines.md``: GSS beats `mc-priority`, which beats
 `greedy`, which beats `random` — each step over many short seeded matches, every seed
-played twice with ends swapped (the pair is the unit of the tests, ``gsscli.stats``).
+played twice with ends swapped (the pair is the unit of the tests, ``tournament.analysis.stats``).
 
 Slow (about a minute of one core) and run in CI. A step that does not hold is not
 loosened and its baseline is not weakened: it stays here, ``xfail(strict=True)``, with
@@ -14,7 +14,7 @@ import pytest
 
 from gsscli.sim.config import MatchConfig
 from gsscli.sim.match import play_match
-from gsscli.stats import PairingSummary, summarize_pairing
+from gsscli.tournament.analysis.stats import PairingSummary, summarize_pairing
 
 SEEDS = range(20)  # 20 seeds × 2 ends = 40 matches a step
 HALF_S = 120.0  # 2 × 120 s a match

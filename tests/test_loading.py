@@ -1,4 +1,4 @@
-"""Tests for gsscli.loading: every way a user file can be wrong gives a ConfigError
+"""Tests for gsscli.configs.reader: every way a user file can be wrong gives a ConfigError
 naming the file, the place and the problem."""
 
 from __future__ import annotations
@@ -10,7 +10,9 @@ from typing import Annotated, Any, Literal
 import pytest
 from pydantic import BaseModel, ConfigDict, Field, ValidationInfo, field_validator
 
-from gsscli.loading import ConfigError, NodeIndex, load_model, load_yaml, validate_model
+from gsscli.configs.reader import NodeIndex, load_yaml
+from gsscli.configs.validation import load_model, validate_model
+from gsscli.errors import ConfigError
 
 
 def write(tmp_path: Path, text: str | bytes, name: str = "situation.yaml") -> Path:

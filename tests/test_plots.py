@@ -16,7 +16,7 @@ from typer.testing import CliRunner
 import gsscli.cli.commands  # noqa: F401 — registers the commands on `app`
 from gsscli import api
 from gsscli.cli.app import app
-from gsscli.config import Kick, KickTable, default_kick_table
+from gsscli.configs.models import Kick, KickTable, default_kick_table
 from gsscli.plotting import decision_figure, heatmap_figure, kicks_figure
 
 ROOT = Path(__file__).resolve().parents[1]

@@ -16,7 +16,8 @@ from typer.testing import CliRunner
 
 import gsscli.cli.commands  # noqa: F401 — registers the commands on `app`
 from gsscli.cli.app import app
-from gsscli.loading import ConfigError, validate_model
+from gsscli.configs.validation import validate_model
+from gsscli.errors import ConfigError
 from gsscli.sim import config as sim_config
 from gsscli.sim.config import MatchConfig
 from gsscli.sim.match import play_match

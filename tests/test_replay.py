@@ -17,7 +17,7 @@ from typer.testing import CliRunner
 
 import gsscli.cli.commands  # noqa: F401 — registers the commands on `app`
 from gsscli.cli.app import app
-from gsscli.config import default_kick_table
+from gsscli.configs.models import default_kick_table
 from gsscli.replay import LogFormatError, ReplayRecorder, build_replay, encode_replay
 from gsscli.replay.build import render_html
 from gsscli.replay.encode import world_decision

@@ -1,4 +1,4 @@
-"""`gss report` and gsscli.report: the Table-1-like per-match table, the summary with
+"""`gss report` and analysis.report: the Table-1-like per-match table, the summary with
 intervals and p-value, the round-robin cross table and ratings, the JSON, Markdown
 and CSV writers, the plot, and partial or damaged folders. Folders are built by hand
 from known scores, so every figure is checkable."""
@@ -16,7 +16,7 @@ from typer.testing import CliRunner
 
 import gsscli.cli.commands  # noqa: F401 — registers the commands on `app`
 from gsscli.cli.app import app
-from gsscli.report import CSV_COLUMNS, running_table, to_csv, to_markdown
+from gsscli.tournament.analysis.report import CSV_COLUMNS, running_table, to_csv, to_markdown
 from gsscli.tournament.config import TournamentConfig
 from gsscli.tournament.folder import Folder
 from gsscli.tournament.plan import make_plan
@@ -137,7 +137,7 @@ def test_plot_axes_and_interval(tmp_path: Path) -> None:
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
 
-    from gsscli.plot_tournament import plot_goal_differences
+    from gsscli.tournament.analysis.plots import plot_goal_differences
 
     folder = table1_folder(tmp_path)
     data = json.loads(report(folder, "--format", "json").stdout)
@@ -198,7 +198,7 @@ def test_paired_round_robin_rates_each_seed_as_one_game(tmp_path: Path) -> None:
     takes their summed score as one game, while the cross table stays per match."""
     import numpy as np
 
-    from gsscli.ratings import bradley_terry
+    from gsscli.tournament.analysis.ratings import bradley_terry
 
     folder = tmp_path / "rr2"
     teams = [{"name": n, "strategy": "greedy"} for n in ("A", "B", "C")]

@@ -5,8 +5,8 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from gsscli.config import FieldConfig, RefereeConfig
-from gsscli.rules import (
+from gsscli.configs.models import FieldConfig, RefereeConfig
+from gsscli.model.rules import (
     GOAL_AGAINST,
     GOAL_FOR,
     IN_PLAY,
@@ -18,7 +18,7 @@ from gsscli.rules import (
     first_crossing,
     replacement,
 )
-from gsscli.scoring import make_geometry
+from gsscli.model.scoring import make_geometry
 
 GEO = make_geometry(FieldConfig(), RefereeConfig())
 # Default field: goal lines x = ±2.7, side lines y = ±1.8, posts y = ±0.4;

@@ -8,8 +8,8 @@ import numpy as np
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
-from gsscli.geometry import rotate_pi
-from gsscli.scoring import ModelContext, gss, reach_times, swapped
+from gsscli.model.geometry import rotate_pi
+from gsscli.model.scoring import ModelContext, gss, reach_times, swapped
 
 V = 0.40
 OMEGA = math.radians(120)
@@ -123,8 +123,8 @@ def test_gss_is_a_finite_probability_difference(
     own: list[tuple[float, float, float]], opp: list[tuple[float, float, float]],
     balls: list[tuple[float, float]],
 ) -> None:
-    from gsscli.config import FieldConfig, ModelParams, RobotConfig, default_kick_table
-    from gsscli.scoring import make_context
+    from gsscli.configs.models import FieldConfig, ModelParams, RobotConfig, default_kick_table
+    from gsscli.model.scoring import make_context
 
     c = make_context(FieldConfig(), RobotConfig(), ModelParams(), default_kick_table())
     b = gss(c, np.array(balls), np.array(own), np.array(opp))
@@ -141,8 +141,8 @@ def test_turning_the_field_and_swapping_teams_negates_gss(
     own: list[tuple[float, float, float]], opp: list[tuple[float, float, float]],
     balls: list[tuple[float, float]],
 ) -> None:
-    from gsscli.config import FieldConfig, ModelParams, RobotConfig, default_kick_table
-    from gsscli.scoring import make_context
+    from gsscli.configs.models import FieldConfig, ModelParams, RobotConfig, default_kick_table
+    from gsscli.model.scoring import make_context
 
     c = make_context(FieldConfig(), RobotConfig(), ModelParams(), default_kick_table())
     o, p, b = np.array(own), np.array(opp), np.array(balls)
@@ -157,8 +157,8 @@ def test_an_extra_opponent_next_to_the_ball_never_raises_p_catch(
     own: list[tuple[float, float, float]], opp: list[tuple[float, float, float]],
     ball: tuple[float, float], dist: float, where: float, heading: float,
 ) -> None:
-    from gsscli.config import FieldConfig, ModelParams, RobotConfig, default_kick_table
-    from gsscli.scoring import make_context
+    from gsscli.configs.models import FieldConfig, ModelParams, RobotConfig, default_kick_table
+    from gsscli.model.scoring import make_context
 
     c = make_context(FieldConfig(), RobotConfig(), ModelParams(), default_kick_table())
     b = np.array([ball])

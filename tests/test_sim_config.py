@@ -7,8 +7,8 @@ from pathlib import Path
 
 import pytest
 
-from gsscli.config import default_kick_table
-from gsscli.loading import ConfigError
+from gsscli.configs.models import default_kick_table
+from gsscli.errors import ConfigError
 from gsscli.sim.config import MatchConfig, load_match_config
 from gsscli.strategies.gss import GSSParams
 

@@ -9,8 +9,8 @@ import numpy as np
 import pytest
 from pydantic import ValidationError
 
-from gsscli.rules import GOAL_FOR, ball_path
-from gsscli.situation import load_situation
+from gsscli.configs.situation import load_situation
+from gsscli.model.rules import GOAL_FOR, ball_path
 from gsscli.strategies.base import WorldView
 from gsscli.strategies.gss import GSSParams, GSSStrategy
 

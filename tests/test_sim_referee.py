@@ -7,7 +7,7 @@ import math
 import numpy as np
 import pytest
 
-from gsscli.config import RefereeConfig
+from gsscli.configs.models import RefereeConfig
 from gsscli.sim import referee as rf
 from gsscli.sim.log import MemoryLog
 from gsscli.sim.match import _Match

@@ -7,7 +7,7 @@ import math
 import numpy as np
 
 from gsscli import api
-from gsscli.scoring import gss
+from gsscli.model.scoring import gss
 
 from .conftest import SITUATIONS
 

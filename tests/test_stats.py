@@ -1,4 +1,4 @@
-"""Tests for gsscli.stats and gsscli.ratings: hand-computed values, scipy cross-checks,
+"""Tests for analysis.stats and analysis.ratings: hand-computed values, scipy cross-checks,
 paper scenarios."""
 
 from __future__ import annotations
@@ -12,8 +12,8 @@ from hypothesis import given
 from hypothesis import strategies as st
 from scipy import stats as sps
 
-from gsscli.ratings import bradley_terry, cross_table
-from gsscli.stats import (
+from gsscli.tournament.analysis.ratings import bradley_terry, cross_table
+from gsscli.tournament.analysis.stats import (
     ELO_PER_NAT,
     elo_difference,
     mean_ci_bootstrap,

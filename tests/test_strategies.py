@@ -17,10 +17,10 @@ import numpy as np
 import pytest
 from scipy import stats
 
-from gsscli.config import KickTable, default_kick_table
-from gsscli.geometry import wrap
-from gsscli.loading import load_yaml
-from gsscli.scoring import reach_times
+from gsscli.configs.models import KickTable, default_kick_table
+from gsscli.configs.reader import load_yaml
+from gsscli.model.geometry import wrap
+from gsscli.model.scoring import reach_times
 from gsscli.strategies import (
     GreedyStrategy,
     MCPriorityParams,

@@ -8,8 +8,8 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from gsscli.kinds import validate_file
-from gsscli.loading import ConfigError
+from gsscli.configs.kinds import validate_file
+from gsscli.errors import ConfigError
 from gsscli.sim.config import MatchConfig
 from gsscli.strategies import BUILTIN
 from gsscli.tournament.config import (

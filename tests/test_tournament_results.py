@@ -13,7 +13,7 @@ from typing import Any
 import numpy as np
 import pytest
 
-from gsscli.stats import summarize_pairing
+from gsscli.tournament.analysis.stats import summarize_pairing
 from gsscli.tournament.config import Expect, TournamentConfig
 from gsscli.tournament.expect import check_expect
 from gsscli.tournament.plan import MatchSpec, TournamentPlan, make_plan

@@ -292,7 +292,7 @@ def test_progress_display_counts_matches_and_score() -> None:
 def test_a_second_run_on_the_same_folder_is_refused(tmp_path: Path) -> None:
     """Two runs appending to one results.jsonl would interleave; the folder lock
     refuses the second with a clear message (the first holds it here)."""
-    from gsscli.loading import ConfigError
+    from gsscli.errors import ConfigError
     from gsscli.tournament.folder import Folder
 
     out = tmp_path / "t"

@@ -2,7 +2,7 @@
 
 Each command module registers its commands on :data:`app`; a command parses its
 arguments, calls one library function and renders the result. User errors
-(:class:`gsscli.loading.ConfigError`) become one or two lines on stderr and exit 2.
+(:class:`gsscli.configs.reader.ConfigError`) become one or two lines on stderr and exit 2.
 """
 
 from __future__ import annotations

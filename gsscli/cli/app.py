@@ -43,7 +43,7 @@ def guarded(fn: F) -> F:
 
     @functools.wraps(fn)
     def wrapper(*args: Any, **kwargs: Any) -> Any:
-        from gsscli.loading import ConfigError
+        from gsscli.errors import ConfigError
 
         try:
             return fn(*args, **kwargs)
@@ -71,7 +71,8 @@ def _kind_hint(err: Exception, command: str) -> str | None:
     """When a file fails because it is another kind of config altogether, say so."""
     from pathlib import Path
 
-    from gsscli.loading import ConfigError, load_yaml
+    from gsscli.configs.reader import load_yaml
+    from gsscli.errors import ConfigError
 
     path = getattr(err, "path", None)
     expected = _COMMAND_KIND.get(command)
@@ -79,7 +80,7 @@ def _kind_hint(err: Exception, command: str) -> str | None:
     if path is None or expected is None or not ("unknown key" in text or "required" in text):
         return None
     try:
-        from gsscli.kinds import detect_kind
+        from gsscli.configs.kinds import detect_kind
 
         data, _ = load_yaml(Path(path))
         kind = detect_kind(Path(path), data)

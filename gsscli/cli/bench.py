@@ -29,7 +29,7 @@ def bench(
     `gss decide` end to end ≤ 0.8 s, a full match ≥ 400× real time.
     """
     from gsscli import bench as b
-    from gsscli.loading import ConfigError
+    from gsscli.errors import ConfigError
 
     paths = sorted(situations.glob("*.yaml")) if situations.is_dir() else [situations]
     if not paths:

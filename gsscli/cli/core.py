@@ -196,8 +196,8 @@ def validate(
         "--kind", help="Kind of config (default: detected from the keys).")] = None,
 ) -> None:
     """Check config files of any kind; print OK or exactly what is wrong (exit 2 if any fail)."""
-    from gsscli.kinds import validate_file
-    from gsscli.loading import ConfigError
+    from gsscli.configs.kinds import validate_file
+    from gsscli.errors import ConfigError
 
     bad = 0
     for f in files:

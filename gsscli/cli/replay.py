@@ -33,11 +33,12 @@ def replay(
         help="Page title (default: teams, strategies and seed).")] = None,
 ) -> None:
     """Turn a match log into one self-contained HTML replay, with the decision behind every kick."""
+    from gsscli.errors import LogFormatError
     from gsscli.replay import build_replay
 
     try:
         path = build_replay(log, out, title=title)
-    except ValueError as exc:  # not a readable match log (LogFormatError and JSON errors)
+    except LogFormatError as exc:  # not a readable match log
         raise fail(str(exc) if str(exc).startswith(str(log)) else f"{log}: {exc}") from None
     except OSError as exc:
         raise fail(f"{out}: cannot write the replay ({exc.strerror or exc})") from None
@@ -69,8 +70,8 @@ def show(
     from rich.console import Console
     from rich.table import Table
 
-    from gsscli.config import KickTable
-    from gsscli.loading import load_model
+    from gsscli.configs.models import KickTable
+    from gsscli.configs.validation import load_model
 
     kt = load_model(KickTable, table)
     t = Table(title=f"Kick table {kt.name}", caption=kt.source, title_style="bold")

@@ -109,7 +109,7 @@ class _Score:
         self.live = live
 
     def __rich__(self) -> RenderableType:
-        from gsscli.report import running_table
+        from gsscli.tournament.analysis.report import running_table
 
         return running_table(self.live.rows)
 
@@ -136,7 +136,7 @@ def _default_out(config: Path, configured: str | None) -> Path:
 
 
 def _finish(outcome: RunOutcome, json_out: bool, console: Console) -> int:
-    from gsscli.report import render
+    from gsscli.tournament.analysis.report import render
 
     summary = outcome.summary
     for problem in outcome.problems:
@@ -231,7 +231,7 @@ def report(
     """Render a finished or partial tournament again from its output folder."""
     from rich.console import Console
 
-    from gsscli import report as rp
+    from gsscli.tournament.analysis import report as rp
     from gsscli.tournament.folder import Folder
     from gsscli.tournament.results import read_results
     from gsscli.tournament.summary import summarize
@@ -248,7 +248,7 @@ def report(
         writer = {Format.json: rp.to_json, Format.md: rp.to_markdown, Format.csv: rp.to_csv}[fmt]
         typer.echo(writer(summary), nl=fmt is Format.json)
     if plot is not None:
-        from gsscli.plot_tournament import plot_goal_differences
+        from gsscli.tournament.analysis.plots import plot_goal_differences
 
         try:
             plot_goal_differences(summary, plot)

@@ -14,7 +14,7 @@ from importlib import resources
 from pathlib import Path
 from typing import Any
 
-from gsscli.config import KickTable
+from gsscli.configs.models import KickTable
 from gsscli.replay.encode import LogFormatError, encode_replay
 from gsscli.sim.log import EventSink, read_log
 

@@ -49,7 +49,8 @@ from typing import Any
 
 import numpy as np
 
-from gsscli.config import KickTable, default_kick_table
+from gsscli.configs.models import KickTable, default_kick_table
+from gsscli.errors import LogFormatError
 from gsscli.sim.log import SCHEMA_VERSION
 
 REPLAY_VERSION = 1
@@ -62,10 +63,6 @@ _SHOWN_HEADER_KEYS = (
     "half_length_s", "halves", "seed", "swap_ends", "frame_interval_s", "kicks",
 )
 _DEFAULT_COLOURS = ("red", "blue")
-
-
-class LogFormatError(ValueError):
-    """The records are not a gsscli match log this replay can read."""
 
 
 def encode_replay(header: Mapping[str, Any], records: Iterable[Mapping[str, Any]],

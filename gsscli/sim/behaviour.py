@@ -25,7 +25,7 @@ from __future__ import annotations
 
 import math
 
-from gsscli.config import KickTable
+from gsscli.configs.models import KickTable
 from gsscli.sim.config import BehaviourConfig
 from gsscli.sim.dynamics import drive
 from gsscli.sim.state import N_TEAM, TAU, Consts, Plan, World, is_keeper, wrap

@@ -37,7 +37,7 @@ from typing import Annotated, Any, Literal, TypeVar
 
 from pydantic import BaseModel, Field, ValidationInfo, field_validator, model_validator
 
-from gsscli.config import (
+from gsscli.configs.models import (
     FieldConfig,
     KickTable,
     ModelParams,
@@ -46,8 +46,9 @@ from gsscli.config import (
     Strict,
     default_kick_table,
 )
-from gsscli.loading import NodeIndex, load_model, validate_model
-from gsscli.references import load_mapping, preload, team_slots
+from gsscli.configs.reader import NodeIndex
+from gsscli.configs.references import load_mapping, preload, team_slots
+from gsscli.configs.validation import load_model, validate_model
 from gsscli.strategies.registry import StrategySpec
 
 __all__ = [
@@ -85,7 +86,7 @@ class TeamConfig(Strict):
 
     ``kicks`` and ``robot`` may be given inline or as a path to a YAML file
     (relative to the match config); the defaults are the shipped AIBO ERS-7 table
-    (:func:`gsscli.config.default_kick_table`) and :class:`RobotConfig`'s defaults.
+    (:func:`gsscli.configs.models.default_kick_table`) and :class:`RobotConfig`'s defaults.
     ``colour`` is only for replays.
     """
 

@@ -13,6 +13,7 @@ from __future__ import annotations
 
 import math
 
+from gsscli.errors import InvariantError
 from gsscli.sim.config import MatchConfig
 from gsscli.sim.dynamics import in_own_area
 from gsscli.sim.state import N_ROBOTS, Consts, World, is_keeper
@@ -20,10 +21,6 @@ from gsscli.sim.state import N_ROBOTS, Consts, World, is_keeper
 OVERLAP_TOL_M = 0.03
 """Largest robot–robot penetration tolerated: contact resolution is iterative and a
 field player held at its penalty area's edge can be squeezed a little."""
-
-
-class InvariantError(AssertionError):
-    """The simulation reached a state the rules forbid (a simulator bug)."""
 
 
 def check_world(w: World, c: Consts, cfg: MatchConfig) -> None:

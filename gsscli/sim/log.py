@@ -50,6 +50,8 @@ from collections.abc import Iterator
 from pathlib import Path
 from typing import IO, Any, Protocol
 
+from gsscli.errors import LogFormatError
+
 SCHEMA_VERSION = 1
 
 
@@ -113,7 +115,7 @@ def iter_log(path: str | Path) -> Iterator[dict[str, Any]]:
                 try:
                     yield json.loads(line)
                 except json.JSONDecodeError as exc:
-                    raise ValueError(f"{path}:{n}: not a JSON line ({exc.msg})") from None
+                    raise LogFormatError(f"{path}:{n}: not a JSON line ({exc.msg})") from None
 
 
 def read_log(path: str | Path) -> tuple[dict[str, Any], list[dict[str, Any]]]:
@@ -121,10 +123,10 @@ def read_log(path: str | Path) -> tuple[dict[str, Any], list[dict[str, Any]]]:
 
     Raises
     ------
-    ValueError
+    LogFormatError
         If the file is not a gsscli match log (no header first, bad JSON).
     """
     records = list(iter_log(path))
     if not records or records[0].get("type") != "header":
-        raise ValueError(f"{path}: not a match log (the first line is not a header)")
+        raise LogFormatError(f"{path}: not a match log (the first line is not a header)")
     return records[0], records[1:]

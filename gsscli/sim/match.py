@@ -20,7 +20,7 @@ from typing import Any
 
 import numpy as np
 
-from gsscli.rules import GOAL_FOR, ball_path
+from gsscli.model.rules import GOAL_FOR, ball_path
 from gsscli.sim import behaviour as bh
 from gsscli.sim import referee as rf
 from gsscli.sim.config import MatchConfig

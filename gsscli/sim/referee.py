@@ -1,10 +1,10 @@
 """The referee (``spec/rules.md``): goals, kick-offs, ball out, holding, illegal defender.
 
-Each rule is switched and tuned by :class:`gsscli.config.RefereeConfig`. Every
+Each rule is switched and tuned by :class:`gsscli.configs.models.RefereeConfig`. Every
 function here inspects or rearranges a :class:`~gsscli.sim.state.World` and returns
 what it called as a small :class:`Call` (or None); the match loop counts and logs
-the calls. Ball-out spots come from :func:`gsscli.rules.first_crossing` and
-:func:`gsscli.rules.replacement` with the team that touched the ball last — the
+the calls. Ball-out spots come from :func:`gsscli.model.rules.first_crossing` and
+:func:`gsscli.model.rules.replacement` with the team that touched the ball last — the
 same code the decision map uses for rep().
 """
 
@@ -16,8 +16,8 @@ from typing import Any
 
 import numpy as np
 
-from gsscli.config import RefereeConfig
-from gsscli.rules import LINE_END_MINUS, LINE_END_PLUS, LINE_SIDE, first_crossing, replacement
+from gsscli.configs.models import RefereeConfig
+from gsscli.model.rules import LINE_END_MINUS, LINE_END_PLUS, LINE_SIDE, first_crossing, replacement
 from gsscli.sim.dynamics import in_own_area
 from gsscli.sim.state import N_ROBOTS, N_TEAM, Consts, World, is_keeper, team_of, team_robots
 

@@ -18,8 +18,8 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from gsscli.geometry import Geometry
-from gsscli.scoring import make_geometry
+from gsscli.model.geometry import Geometry
+from gsscli.model.scoring import make_geometry
 from gsscli.sim.config import MatchConfig
 from gsscli.strategies.base import Action, WorldView
 

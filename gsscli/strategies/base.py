@@ -16,10 +16,10 @@ from typing import Any, ClassVar
 import numpy as np
 from pydantic import BaseModel, ConfigDict
 
-from gsscli.config import FieldConfig, KickTable, ModelParams, RefereeConfig, RobotConfig
-from gsscli.dribble import KickArrays
-from gsscli.geometry import FloatArray
-from gsscli.scoring import ModelContext, make_context
+from gsscli.configs.models import FieldConfig, KickTable, ModelParams, RefereeConfig, RobotConfig
+from gsscli.model.dribble import KickArrays
+from gsscli.model.geometry import FloatArray
+from gsscli.model.scoring import ModelContext, make_context
 
 
 class StrategyParams(BaseModel):
@@ -55,7 +55,7 @@ class TeamContext:
 
 
 def _default_kicks() -> KickTable:
-    from gsscli.config import default_kick_table
+    from gsscli.configs.models import default_kick_table
 
     return default_kick_table()
 
@@ -115,6 +115,6 @@ class Strategy(ABC):
 
 def turn_in_place(view: WorldView, heading: float) -> float:
     """Δθ (rad, wrapped) that turns the holder to ``heading``."""
-    from gsscli.geometry import wrap_scalar
+    from gsscli.model.geometry import wrap_scalar
 
     return wrap_scalar(heading - float(view.own[view.holder, 2]))

@@ -7,8 +7,8 @@ from typing import Annotated, Any
 import numpy as np
 from pydantic import Field
 
-from gsscli.decision import DecisionMap, decide
-from gsscli.rules import GOAL_FOR
+from gsscli.model.decision import DecisionMap, decide
+from gsscli.model.rules import GOAL_FOR
 from gsscli.strategies.base import Action, Strategy, StrategyParams, WorldView
 
 

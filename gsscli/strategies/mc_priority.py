@@ -22,7 +22,7 @@ For the robot holding the ball at :math:`b_0` with heading :math:`\theta_0`:
        p = b_0 + \max(r, 0)\,(\cos(h + \theta), \sin(h + \theta)),
 
    rolled from :math:`b_0` through the scorer's goal and rep() rules
-   (:func:`gsscli.rules.ball_path`), all C × N at once, from the match's Generator.
+   (:func:`gsscli.model.rules.ball_path`), all C × N at once, from the match's Generator.
 3. **Objectives**, each the fraction of a candidate's samples achieving it (a
    sample's *final* point is rep(p) for an out ball, p otherwise):
 
@@ -54,9 +54,9 @@ import numpy as np
 from numpy.typing import NDArray
 from pydantic import Field
 
-from gsscli.geometry import FloatArray, norm2, wrap
-from gsscli.rules import GOAL_AGAINST, GOAL_FOR, ball_path
-from gsscli.scoring import ModelContext, reach_times
+from gsscli.model.geometry import FloatArray, norm2, wrap
+from gsscli.model.rules import GOAL_AGAINST, GOAL_FOR, ball_path
+from gsscli.model.scoring import ModelContext, reach_times
 from gsscli.strategies.base import Action, Strategy, StrategyParams, WorldView
 
 #: Objectives in priority order; the column order of :attr:`Evaluation.prob`.
@@ -212,7 +212,7 @@ def _fastest(ctx: ModelContext, points: FloatArray, robots: FloatArray) -> Float
 def _pose_times(ctx: ModelContext, points: FloatArray, poses: FloatArray) -> FloatArray:
     """Eq. 8 time from ``poses[i]`` (P, 3) to ``points[i]`` (P, 2), row by row.
 
-    The same formula as :func:`gsscli.scoring.reach_times`, which pairs every robot
+    The same formula as :func:`gsscli.model.scoring.reach_times`, which pairs every robot
     with every point; here each sample has its own kicker pose (its candidate's
     heading), and the pairwise form would cost n_dir times more.
     """

@@ -1,7 +1,7 @@
 """Finding a strategy class by name: the built-ins, installed plug-ins (entry points of
 the group ``gsscli.strategies``) and references ``package.module:Class`` or
 ``path/to/file.py:Class``. Whatever a user can get wrong raises :class:`StrategyError`
-(a :class:`~gsscli.loading.ConfigError`): one line, no traceback.
+(a :class:`~gsscli.configs.reader.ConfigError`): one line, no traceback.
 """
 
 from __future__ import annotations
@@ -20,7 +20,7 @@ from typing import Any
 
 from pydantic import BaseModel
 
-from gsscli.loading import ConfigError
+from gsscli.errors import StrategyError
 from gsscli.strategies.base import Strategy
 from gsscli.strategies.greedy import GreedyStrategy
 from gsscli.strategies.gss import GSSStrategy
@@ -38,10 +38,6 @@ BUILTIN: dict[str, type[Strategy]] = {
 
 _HOW = ("a plug-in is a subclass of gsscli.strategies.Strategy with a Params model and "
         "decide(view, rng, *, record=False) -> Action")
-
-
-class StrategyError(ConfigError):
-    """A strategy name or plug-in reference that cannot be used (user error)."""
 
 
 # --------------------------------------------------------------------- resolution

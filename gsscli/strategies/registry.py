@@ -23,7 +23,7 @@ a YAML file holding the block (``strategy: mc_priority.yaml``) and the older
 
 Whatever a user can get wrong — an unknown name, a module that does not import, an
 object that is not a :class:`~gsscli.strategies.base.Strategy` — raises
-:class:`StrategyError` (a :class:`~gsscli.loading.ConfigError`), one line, no
+:class:`StrategyError` (a :class:`~gsscli.configs.reader.ConfigError`), one line, no
 traceback.
 """
 
@@ -49,7 +49,9 @@ from pydantic import (
 )
 from pydantic_core import InitErrorDetails, PydanticCustomError
 
-from gsscli.loading import ConfigError, NodeIndex, Position, load_yaml, validate_model
+from gsscli.configs.reader import NodeIndex, Position, load_yaml
+from gsscli.configs.validation import validate_model
+from gsscli.errors import ConfigError
 from gsscli.strategies.base import Strategy, StrategyParams, TeamContext
 from gsscli.strategies.catalog import (
     ParamInfo,

@@ -5,7 +5,8 @@
 play, resume), :mod:`~gsscli.tournament.results` (``results.jsonl``),
 :mod:`~gsscli.tournament.folder` (the output folder and its manifest),
 :mod:`~gsscli.tournament.summary` (statistics) and
-:mod:`~gsscli.tournament.expect` (CI bounds). Rendering is in :mod:`gsscli.report`.
+:mod:`~gsscli.tournament.expect` (CI bounds).
+Rendering is in :mod:`gsscli.tournament.analysis.report`.
 
 The names below are loaded on first use, so that importing the config module (as
 ``gss validate`` does) does not import the runner and scipy with it.

@@ -40,10 +40,11 @@ from pydantic import (
     model_validator,
 )
 
-from gsscli.config import FieldConfig, ModelParams, RefereeConfig, Strict
-from gsscli.kinds import register_kind
-from gsscli.loading import NodeIndex, load_model, validate_model
-from gsscli.references import Slot, load_mapping, preload, referenced_file, team_slots
+from gsscli.configs.kinds import register_kind
+from gsscli.configs.models import FieldConfig, ModelParams, RefereeConfig, Strict
+from gsscli.configs.reader import NodeIndex
+from gsscli.configs.references import Slot, load_mapping, preload, referenced_file, team_slots
+from gsscli.configs.validation import load_model, validate_model
 from gsscli.sim.config import (
     BehaviourConfig,
     MatchConfig,

@@ -6,7 +6,7 @@ import math
 from dataclasses import asdict, dataclass
 from typing import Any
 
-from gsscli.stats import PairingSummary
+from gsscli.tournament.analysis.stats import PairingSummary
 from gsscli.tournament.config import Expect
 
 __all__ = ["Check", "check_expect"]

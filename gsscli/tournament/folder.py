@@ -23,7 +23,7 @@ from typing import Any
 import numpy as np
 
 from gsscli import __version__
-from gsscli.loading import ConfigError
+from gsscli.errors import ConfigError
 from gsscli.tournament.config import TournamentConfig, config_hash
 from gsscli.tournament.plan import TournamentPlan
 

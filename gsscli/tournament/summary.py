@@ -12,8 +12,8 @@ from typing import Any
 
 import numpy as np
 
-from gsscli.ratings import bradley_terry, cross_table
-from gsscli.stats import PairingSummary, summarize_pairing
+from gsscli.tournament.analysis.ratings import bradley_terry, cross_table
+from gsscli.tournament.analysis.stats import PairingSummary, summarize_pairing
 from gsscli.tournament.expect import Check, check_expect
 from gsscli.tournament.plan import PairingPlan, TournamentPlan, bootstrap_rng
 

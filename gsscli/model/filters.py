@@ -13,10 +13,10 @@ from functools import lru_cache
 import numpy as np
 from numpy.typing import NDArray
 
-from gsscli.dribble import KickArrays
-from gsscli.geometry import FloatArray, wrap
-from gsscli.rules import GOAL_AGAINST, GOAL_FOR, ball_path
-from gsscli.scoring import ModelContext, gss
+from gsscli.model.dribble import KickArrays
+from gsscli.model.geometry import FloatArray, wrap
+from gsscli.model.rules import GOAL_AGAINST, GOAL_FOR, ball_path
+from gsscli.model.scoring import ModelContext, gss
 
 
 @lru_cache(maxsize=256)

@@ -4,7 +4,7 @@ Pure functions over match scores; no I/O. A *pairing* is team A vs team B over `
 matches. In the default paired design every seed is played twice with ends swapped,
 so the two matches of a seed share a ``pair_id`` and are not independent: tests and
 intervals then use one unit per pair (the mean goal difference of its matches).
-Ratings of many teams (cross tables, Bradley–Terry) are in :mod:`gsscli.ratings`.
+Ratings of many teams (cross tables, Bradley–Terry) are in :mod:`.ratings`.
 
 References
 ----------

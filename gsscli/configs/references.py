@@ -14,8 +14,10 @@ from typing import Any, TypeAlias
 
 from pydantic import BaseModel
 
-from gsscli.config import KickTable, RobotConfig
-from gsscli.loading import ConfigError, NodeIndex, load_model, load_yaml
+from gsscli.configs.models import KickTable, RobotConfig
+from gsscli.configs.reader import NodeIndex, load_yaml
+from gsscli.configs.validation import load_model
+from gsscli.errors import ConfigError
 
 Loc: TypeAlias = tuple[str | int, ...]
 Slot: TypeAlias = tuple[Loc, type[BaseModel]]

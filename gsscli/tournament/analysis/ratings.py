@@ -1,6 +1,6 @@
 """Ratings from many teams' results: round-robin cross tables and Bradley–Terry strengths.
 
-Split from :mod:`gsscli.stats` (which holds the per-pairing summaries, intervals and
+Split from :mod:`.stats` (which holds the per-pairing summaries, intervals and
 tests); pure functions over match scores, no I/O.
 
 References
@@ -20,7 +20,7 @@ from numpy.typing import ArrayLike, NDArray
 from scipy import sparse
 from scipy.sparse.csgraph import connected_components
 
-from gsscli.stats import ELO_PER_NAT, FloatArray, _ToDict, _z
+from gsscli.tournament.analysis.stats import ELO_PER_NAT, FloatArray, _ToDict, _z
 
 __all__ = ["BTResult", "CrossTable", "bradley_terry", "cross_table"]
 

@@ -12,7 +12,7 @@ from dataclasses import dataclass
 import numpy as np
 from numpy.typing import NDArray
 
-from gsscli.geometry import FloatArray, Geometry
+from gsscli.model.geometry import FloatArray, Geometry
 
 # Outcome codes of a ball path.
 IN_PLAY = 0

@@ -20,9 +20,9 @@ from dataclasses import dataclass
 import numpy as np
 from numpy.typing import NDArray
 
-from gsscli.config import KickTable, ModelParams
-from gsscli.geometry import FloatArray, norm2, wrap
-from gsscli.scoring import ModelContext
+from gsscli.configs.models import KickTable, ModelParams
+from gsscli.model.geometry import FloatArray, norm2, wrap
+from gsscli.model.scoring import ModelContext
 
 
 @dataclass(frozen=True)

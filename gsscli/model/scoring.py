@@ -20,8 +20,8 @@ from dataclasses import asdict, dataclass
 
 import numpy as np
 
-from gsscli.config import FieldConfig, KickTable, ModelParams, RefereeConfig, RobotConfig
-from gsscli.geometry import FloatArray, Geometry, norm2, wrap
+from gsscli.configs.models import FieldConfig, KickTable, ModelParams, RefereeConfig, RobotConfig
+from gsscli.model.geometry import FloatArray, Geometry, norm2, wrap
 
 _AT_BALL = 1e-9  # below this distance a robot is "at the ball": no turning term (eq. 8)
 _TINY = 1e-12

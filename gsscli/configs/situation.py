@@ -16,7 +16,7 @@ from typing import Annotated, Any, TypeVar
 import numpy as np
 from pydantic import BaseModel, BeforeValidator, Discriminator, Field, Tag
 
-from gsscli.config import (
+from gsscli.configs.models import (
     FieldConfig,
     KickTable,
     ModelParams,
@@ -25,8 +25,10 @@ from gsscli.config import (
     Strict,
     default_kick_table,
 )
-from gsscli.geometry import FloatArray
-from gsscli.loading import ConfigError, NodeIndex, load_model, load_yaml, validate_model
+from gsscli.configs.reader import NodeIndex, load_yaml
+from gsscli.configs.validation import load_model, validate_model
+from gsscli.errors import ConfigError
+from gsscli.model.geometry import FloatArray
 from gsscli.strategies.base import TeamContext
 
 M = TypeVar("M", bound=BaseModel)

@@ -14,8 +14,10 @@ from typing import Any
 
 from pydantic import BaseModel
 
-from gsscli.config import FieldConfig, KickTable, ModelParams, RefereeConfig, RobotConfig
-from gsscli.loading import ConfigError, load_model, load_yaml
+from gsscli.configs.models import FieldConfig, KickTable, ModelParams, RefereeConfig, RobotConfig
+from gsscli.configs.reader import load_yaml
+from gsscli.configs.validation import load_model
+from gsscli.errors import ConfigError
 
 
 @dataclass(frozen=True)
@@ -43,7 +45,7 @@ def register_kind(name: str, model: type[BaseModel], check: Callable[[Path], Any
 
 
 def _check_situation(p: Path) -> Any:
-    from gsscli.situation import load_situation
+    from gsscli.configs.situation import load_situation
 
     return load_situation(p)
 
@@ -55,7 +57,7 @@ def _check_strategy(p: Path) -> Any:
 
 
 def _builtin() -> None:
-    from gsscli.situation import SituationFile
+    from gsscli.configs.situation import SituationFile
 
     register_kind("field", FieldConfig)
     register_kind("referee", RefereeConfig)

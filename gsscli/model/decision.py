@@ -5,10 +5,10 @@ For the robot holding the ball at :math:`b_0` with heading :math:`\theta_0`:
 1. a polar grid of objective points :math:`p_m` around :math:`b_0`;
 2. ideal scores :math:`\pi_m = GSS(rep(p_m))` (eq. 17), with goal crossings;
 3. for each point the kick of least dribbling time (eqs. 19–20), using the
-   obstacle-avoiding axis when the straight one is blocked (:mod:`gsscli.dribble`);
+   obstacle-avoiding axis when the straight one is blocked (:mod:`gsscli.model.dribble`);
 4. filtered scores :math:`\tilde\pi_m` — the expected π where the ball really stops
    (eq. 18), by a Gaussian filter on the polar grid or by Monte Carlo
-   (:mod:`gsscli.filters`);
+   (:mod:`gsscli.model.filters`);
 5. final scores :math:`\hat\pi_m = \tilde\pi_m - \nu_2 t_d` when feasible, −1 otherwise
    (eq. 21); the largest wins, ties to the shorter dribble.
 
@@ -22,12 +22,12 @@ from dataclasses import dataclass, field
 import numpy as np
 from numpy.typing import NDArray
 
-from gsscli.config import ModelParams
-from gsscli.dribble import KickArrays, kick_per_point
-from gsscli.filters import gaussian_filter, montecarlo_filter
-from gsscli.geometry import FloatArray
-from gsscli.rules import GOAL_AGAINST, GOAL_FOR, OUT, ball_path
-from gsscli.scoring import ModelContext, gss
+from gsscli.configs.models import ModelParams
+from gsscli.model.dribble import KickArrays, kick_per_point
+from gsscli.model.filters import gaussian_filter, montecarlo_filter
+from gsscli.model.geometry import FloatArray
+from gsscli.model.rules import GOAL_AGAINST, GOAL_FOR, OUT, ball_path
+from gsscli.model.scoring import ModelContext, gss
 
 __all__ = [
     "BallControlAction",
