@@ -12,16 +12,19 @@ output contract of ``spec/gss.md`` (plain floats, radians, field frame).
 from __future__ import annotations
 
 import math
+from pathlib import Path
 from typing import Any
 
 import numpy as np
 
-from gsscli.configs.situation import Situation, load_situation
+from gsscli.configs.reader import NodeIndex
+from gsscli.configs.situation import read_situation, situation_spec
 from gsscli.errors import ConfigError
 from gsscli.model.decision import BallControlAction, DecisionMap
 from gsscli.model.decision import decide as _decide
 from gsscli.model.rules import GOAL_FOR
 from gsscli.model.scoring import GSSBreakdown, gss
+from gsscli.model.situation import Situation
 
 __all__ = [
     "DecisionMap",
@@ -31,7 +34,22 @@ __all__ = [
     "decision_dict",
     "load_situation",
     "score",
+    "situation_from_data",
 ]
+
+
+
+def load_situation(path: str | Path) -> Situation:
+    """Load, validate and resolve a situation file (ConfigError on any user error)."""
+    return Situation.from_spec(read_situation(path))
+
+
+def situation_from_data(data: Any, *, path: str | Path | None = None,
+                        index: NodeIndex | None = None,
+                        base_dir: Path | None = None) -> Situation:
+    """A situation from plain data (a parsed situation file); ConfigError if invalid."""
+    return Situation.from_spec(situation_spec(data, path=path, index=index, base_dir=base_dir))
+
 
 _TERMS = (
     "p_catch", "t_catch", "t_catch_opp", "t_free", "t_free_opp", "t_align", "t_align_opp",

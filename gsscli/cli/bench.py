@@ -8,12 +8,12 @@ from typing import Annotated, Any
 
 import typer
 
-from gsscli.cli.app import app, guarded
+from gsscli.cli.edge import command, guarded
 
 DEFAULT_SITUATIONS = Path("configs/situations")
 
 
-@app.command(epilog="Examples:\n\n  gss bench\n\n  gss bench --json --quick")
+@command(epilog="Examples:\n\n  gss bench\n\n  gss bench --json --quick")
 @guarded
 def bench(
     situations: Annotated[Path, typer.Option(

@@ -1,15 +1,92 @@
-"""Imports every command module so that each registers its commands on the app."""
+"""The typer application and its table of commands."""
 
 from __future__ import annotations
 
+import functools
 import importlib
-import importlib.util
+from typing import Annotated, Any
 
-# Command modules, in the order `gss --help` lists them.
-_MODULES = ["core", "match", "tournament", "replay", "strategies", "bench"]
+import typer
 
-for _name in _MODULES:
-    # Skip a module that is not there (yet); a module that is there but fails to
-    # import is a bug and must raise.
-    if importlib.util.find_spec(f"gsscli.cli.{_name}") is not None:
-        importlib.import_module(f"gsscli.cli.{_name}")
+from gsscli import __version__
+
+_app = typer.Typer(
+    name="gss",
+    help=(
+        "Probabilistic decision making for robot soccer: score game situations with the "
+        "Game Situation Score, see which kick a robot should make and why, play simulated "
+        "4 vs 4 matches and tournaments between strategies."
+    ),
+    no_args_is_help=True,
+    add_completion=False,
+    context_settings={"help_option_names": ["-h", "--help"]},
+    pretty_exceptions_enable=False,
+)
+
+
+# Every command, in the order `gss --help` lists them: name -> "module:function".
+# Resolved when the app is built, as plug-in strategies are; importing a command
+# module registers nothing.
+COMMANDS: dict[str, str] = {
+    "score": "gsscli.cli.core:score",
+    "decide": "gsscli.cli.core:decide",
+    "validate": "gsscli.cli.core:validate",
+    "match": "gsscli.cli.match:match",
+    "tournament": "gsscli.cli.tournament:tournament",
+    "report": "gsscli.cli.tournament:report",
+    "replay": "gsscli.cli.replay:replay",
+    "strategies": "gsscli.cli.strategies:strategies",
+    "bench": "gsscli.cli.bench:bench",
+}
+# Command groups: name -> (help, {sub-command: "module:function"}).
+GROUPS: dict[str, tuple[str, dict[str, str]]] = {
+    "kicks": ("Kick tables: where a kick stops the ball (μ, σ in polar coordinates).",
+              {"show": "gsscli.cli.replay:show"}),
+}
+
+
+def resolve(ref: str) -> Any:
+    """The object a ``"module:attr"`` string names."""
+    module, _, attr = ref.partition(":")
+    return getattr(importlib.import_module(module), attr)
+
+
+def _register(target: typer.Typer, name: str, ref: str) -> None:
+    fn = resolve(ref)
+    _, options = getattr(fn, "__gss_command__", (None, {}))
+    target.command(name, **options)(fn)
+
+
+@functools.cache
+def build_app() -> typer.Typer:
+    """The ``gss`` application with every command of :data:`COMMANDS` and :data:`GROUPS`."""
+    for name, ref in COMMANDS.items():
+        _register(_app, name, ref)
+    for group, (help_text, commands) in GROUPS.items():
+        sub = typer.Typer(name=group, help=help_text, no_args_is_help=True)
+        for name, ref in commands.items():
+            _register(sub, name, ref)
+        _app.add_typer(sub, name=group)
+    return _app
+
+
+def _version(value: bool) -> None:
+    if value:
+        typer.echo(f"gsscli {__version__}")
+        raise typer.Exit(0)
+
+
+@_app.callback()
+def _root(
+    version: Annotated[
+        bool,
+        typer.Option("--version", "-V", help="Print the version and exit.", callback=_version,
+                     is_eager=True),
+    ] = False,
+) -> None:
+    """gss — the Game Situation Score toolkit."""
+
+
+def main() -> None:
+    """Console-script entry point."""
+    build_app()()

@@ -9,7 +9,7 @@ from typing import Annotated, Any
 
 import typer
 
-from gsscli.cli.app import app, guarded
+from gsscli.cli.edge import command, guarded
 
 SituationArg = Annotated[
     Path, typer.Argument(help="Situation YAML file (see configs/situations/).", show_default=False)
@@ -29,7 +29,7 @@ def _deg(rad: float) -> str:
     return f"{math.degrees(rad):+.1f}°"
 
 
-@app.command(
+@command(
     epilog="Examples:\n\n  gss score configs/situations/open_goal.yaml\n\n"
     "  gss score configs/situations/fig2a_out_of_field.yaml --json",
 )
@@ -92,7 +92,7 @@ def _render_score(sit: Any, res: dict[str, Any]) -> None:
     con.print(t)
 
 
-@app.command(
+@command(
     epilog="Examples:\n\n  gss decide configs/situations/fig2b_leading_pass.yaml\n\n"
     "  gss decide configs/situations/fig2a_out_of_field.yaml --plot fig2a.png --top 5\n\n"
     "  gss decide configs/situations/open_goal.yaml --json",
@@ -185,7 +185,7 @@ def _render_decision(sit: Any, res: dict[str, Any], plot: Path | None) -> None:
         con.print(f"picture: {plot}")
 
 
-@app.command(
+@command(
     epilog="Examples:\n\n  gss validate kick_tables/aibo_ers7.yaml configs/*.yaml\n\n"
     "  gss validate my_situation.yaml --kind situation",
 )

@@ -9,7 +9,7 @@ from typing import Annotated, Any
 
 import typer
 
-from gsscli.cli.app import app, fail, guarded
+from gsscli.cli.edge import command, fail, guarded
 
 _EXAMPLE = """
 Example:
@@ -38,7 +38,7 @@ _ROWS: list[tuple[str, str]] = [
 ]
 
 
-@app.command("match", epilog=_EXAMPLE)
+@command("match", epilog=_EXAMPLE)
 @guarded
 def match(
     config: Annotated[Path, typer.Argument(help="Match config (YAML), e.g. configs/match.yaml.")],

@@ -8,7 +8,7 @@ from typing import Annotated
 
 import typer
 
-from gsscli.cli.app import app, fail, guarded
+from gsscli.cli.edge import command, fail, guarded
 
 _REPLAY_EXAMPLE = """
 Examples:
@@ -22,7 +22,7 @@ log has no decision data and the replay shows each kick's target only.
 """
 
 
-@app.command("replay", epilog=_REPLAY_EXAMPLE)
+@command("replay", epilog=_REPLAY_EXAMPLE)
 @guarded
 def replay(
     log: Annotated[Path, typer.Argument(help="Match event log (JSON Lines) from "
@@ -46,14 +46,7 @@ def replay(
     typer.echo(f"replay: {path} ({size / 1e6:.1f} MB) — open it in a browser")
 
 
-kicks_app = typer.Typer(
-    name="kicks", help="Kick tables: where a kick stops the ball (μ, σ in polar coordinates).",
-    no_args_is_help=True,
-)
-app.add_typer(kicks_app, name="kicks")
-
-
-@kicks_app.command(
+@command(
     "show",
     epilog="Examples:\n\n  gss kicks show kick_tables/aibo_ers7.yaml\n\n"
     "  gss kicks show kick_tables/aibo_ers7.yaml --plot kicks.png",

@@ -7,7 +7,7 @@ from typing import Annotated, Any
 
 import typer
 
-from gsscli.cli.app import app, guarded
+from gsscli.cli.edge import command, guarded
 
 _EXAMPLE = """
 Examples:
@@ -32,7 +32,7 @@ def _param_line(p: Any) -> str:
             + (f" — {p.description}" if p.description else ""))
 
 
-@app.command("strategies", epilog=_EXAMPLE)
+@command("strategies", epilog=_EXAMPLE)
 @guarded
 def strategies(
     as_json: Annotated[bool, typer.Option("--json", help="Print the list as JSON.")] = False,

@@ -19,7 +19,7 @@ from typing import TYPE_CHECKING, Annotated, Any
 
 import typer
 
-from gsscli.cli.app import app, fail, guarded
+from gsscli.cli.edge import command, fail, guarded
 
 if TYPE_CHECKING:
     from rich.console import Console, RenderableType
@@ -169,7 +169,7 @@ def _finish(outcome: RunOutcome, json_out: bool, console: Console) -> int:
     return EXIT_EXPECTATION if failed else 0
 
 
-@app.command("tournament", epilog=_TOURNAMENT_HELP)
+@command("tournament", epilog=_TOURNAMENT_HELP)
 @guarded
 def tournament(
     config: Annotated[Path, typer.Argument(help="Tournament config (YAML), e.g. "
@@ -219,7 +219,7 @@ class Format(StrEnum):
     csv = "csv"
 
 
-@app.command("report", epilog="Example:\n\n    gss report results/paper-table1 --plot gd.png")
+@command("report", epilog="Example:\n\n    gss report results/paper-table1 --plot gd.png")
 @guarded
 def report(
     folder: Annotated[Path, typer.Argument(help="A tournament's output folder.")],

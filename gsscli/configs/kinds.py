@@ -1,81 +1,92 @@
 """The kinds of config file `gss validate` knows, and how to tell them apart.
 
 A kind is a name, the set of top-level keys its schema allows, and a function that
-fully loads and checks a file of that kind (raising ConfigError). Later modules
-(match, tournament) register their kinds with :func:`register_kind`.
+fully loads and checks a file of that kind (raising ConfigError). The kinds are a
+table of ``"module:attr"`` strings, resolved on use.
 """
 
 from __future__ import annotations
 
-from collections.abc import Callable
+import importlib
 from dataclasses import dataclass
+from functools import cached_property
 from pathlib import Path
 from typing import Any
 
 from pydantic import BaseModel
 
-from gsscli.configs.models import FieldConfig, KickTable, ModelParams, RefereeConfig, RobotConfig
 from gsscli.configs.reader import load_yaml
 from gsscli.configs.validation import load_model
 from gsscli.errors import ConfigError
 
+# Every kind `gss validate` knows: name -> (schema "module:Model", checker
+# "module:function" or None to validate the file as the schema, description or None
+# for the schema's docstring). Resolved on use: this module imports none of them, so
+# the config layer does not depend on the match or tournament layers above it.
+_TABLE: dict[str, tuple[str, str | None, str | None]] = {
+    "field": ("gsscli.configs.models:FieldConfig", None, None),
+    "referee": ("gsscli.configs.models:RefereeConfig", None, None),
+    "robot": ("gsscli.configs.models:RobotConfig", None, None),
+    "model": ("gsscli.configs.models:ModelParams", None, None),
+    "kicks": ("gsscli.configs.models:KickTable", None, "A kick table"),
+    "situation": ("gsscli.configs.situation:SituationFile",
+                  "gsscli.configs.situation:read_situation", "A game situation"),
+    "match": ("gsscli.sim.config:MatchConfig", "gsscli.sim.config:load_match_config",
+              "A match between two teams"),
+    "tournament": ("gsscli.tournament.config:TournamentConfig",
+                   "gsscli.tournament.config:load_tournament_config",
+                   "A tournament: seeded matches between strategies"),
+    "strategy": ("gsscli.strategies.registry:StrategyBlock",
+                 "gsscli.strategies.registry:load_strategy_file",
+                 "A strategy block (strategy name and its parameters)"),
+}
+
+
+def resolve(ref: str) -> Any:
+    """The object a ``"module:attr"`` string names."""
+    module, _, attr = ref.partition(":")
+    return getattr(importlib.import_module(module), attr)
+
 
 @dataclass(frozen=True)
 class Kind:
+    """One kind of config file: its schema's top-level keys and its full check."""
+
     name: str
-    keys: frozenset[str]
-    required: frozenset[str]
-    check: Callable[[Path], Any]
-    description: str
+    schema: str
+    checker: str | None
+    summary: str | None
+
+    @cached_property
+    def model(self) -> type[BaseModel]:
+        """The pydantic model of the file's top level."""
+        model: type[BaseModel] = resolve(self.schema)
+        return model
+
+    @cached_property
+    def keys(self) -> frozenset[str]:
+        """The top-level keys the schema allows."""
+        return frozenset(f.alias or n for n, f in self.model.model_fields.items())
+
+    @cached_property
+    def required(self) -> frozenset[str]:
+        """The top-level keys the schema requires."""
+        fields = self.model.model_fields.items()
+        return frozenset(f.alias or n for n, f in fields if f.is_required())
+
+    @property
+    def description(self) -> str:
+        """One line saying what a file of this kind is."""
+        return self.summary or (self.model.__doc__ or "").strip().splitlines()[0]
+
+    def check(self, path: Path) -> Any:
+        """Fully load and check ``path`` as this kind (raises ConfigError)."""
+        if self.checker is None:
+            return load_model(self.model, path)
+        return resolve(self.checker)(path)
 
 
-KINDS: dict[str, Kind] = {}
-
-
-def register_kind(name: str, model: type[BaseModel], check: Callable[[Path], Any] | None = None,
-                  description: str = "") -> None:
-    """Register a kind whose top-level schema is ``model``."""
-    keys = frozenset(f.alias or n for n, f in model.model_fields.items())
-    required = frozenset(f.alias or n for n, f in model.model_fields.items() if f.is_required())
-    KINDS[name] = Kind(
-        name, keys, required,
-        check if check is not None else (lambda p: load_model(model, p)),
-        description or (model.__doc__ or "").strip().splitlines()[0],
-    )
-
-
-def _check_situation(p: Path) -> Any:
-    from gsscli.configs.situation import load_situation
-
-    return load_situation(p)
-
-
-def _check_strategy(p: Path) -> Any:
-    from gsscli.strategies.registry import load_strategy_file
-
-    return load_strategy_file(p)
-
-
-def _builtin() -> None:
-    from gsscli.configs.situation import SituationFile
-
-    register_kind("field", FieldConfig)
-    register_kind("referee", RefereeConfig)
-    register_kind("robot", RobotConfig)
-    register_kind("model", ModelParams)
-    register_kind("kicks", KickTable, description="A kick table")
-    register_kind("situation", SituationFile, _check_situation, "A game situation")
-    from gsscli.sim.config import MatchConfig, load_match_config
-
-    register_kind("match", MatchConfig, load_match_config, "A match between two teams")
-    import gsscli.tournament.config  # noqa: F401  (registers the "tournament" kind)
-    from gsscli.strategies.registry import StrategyBlock
-
-    register_kind("strategy", StrategyBlock, _check_strategy,
-                  "A strategy block (strategy name and its parameters)")
-
-
-_builtin()
+KINDS: dict[str, Kind] = {name: Kind(name, *row) for name, row in _TABLE.items()}
 
 
 def detect_kind(path: Path, data: Any) -> Kind:

@@ -14,6 +14,7 @@ from pathlib import Path
 from typing import Annotated, Any, TypeVar
 
 import numpy as np
+import numpy.typing as npt
 from pydantic import BaseModel, BeforeValidator, Discriminator, Field, Tag
 
 from gsscli.configs.models import (
@@ -28,10 +29,9 @@ from gsscli.configs.models import (
 from gsscli.configs.reader import NodeIndex, load_yaml
 from gsscli.configs.validation import load_model, validate_model
 from gsscli.errors import ConfigError
-from gsscli.model.geometry import FloatArray
-from gsscli.strategies.base import TeamContext
 
 M = TypeVar("M", bound=BaseModel)
+FloatArray = npt.NDArray[np.float64]
 
 # At most this many robots a team: the league plays 4, the simulator may try more.
 MAX_ROBOTS = 11
@@ -93,10 +93,12 @@ class SituationFile(Strict):
 
 
 @dataclass(frozen=True)
-class Situation:
-    """A resolved situation: arrays in the own frame (m, rad) and the team's configs.
+class SituationSpec:
+    """A validated situation file with its config references resolved.
 
-    ball : (2,); own : (n, 3); opponents : (m, 3); holder : index or None.
+    ball : (2,); own : (n, 3); opponents : (m, 3), in the own frame (m, rad); holder :
+    index into ``own`` or None. :class:`gsscli.model.situation.Situation` turns it
+    into the model's view (the team's model context).
     """
 
     ball: FloatArray
@@ -104,7 +106,12 @@ class Situation:
     opponents: FloatArray
     holder: int | None
     held_s: float
-    team: TeamContext
+    field: FieldConfig
+    referee: RefereeConfig
+    robot: RobotConfig
+    params: ModelParams
+    kicks: KickTable
+    kicks_opp: KickTable
     name: str
     description: str | None = None
     path: str | None = None
@@ -177,10 +184,10 @@ def _check_placement(
         raise ConfigError(errors, path=path)
 
 
-def situation_from_data(
+def situation_spec(
     data: Any, *, path: str | Path | None = None, index: NodeIndex | None = None,
     base_dir: Path | None = None,
-) -> Situation:
+) -> SituationSpec:
     """Validate plain data as a situation and resolve its config references."""
     if not isinstance(data, dict):
         raise ConfigError(
@@ -198,25 +205,22 @@ def situation_from_data(
     kicks = _resolve(raw.kicks, KickTable, base, default_kick_table(), "kicks", spath, index)
     kicks_opp = _resolve(raw.kicks_opp, KickTable, base, kicks, "kicks_opp", spath, index)
     _check_placement(raw, fld, robot, params, spath, index)
-    team = TeamContext(
-        field=fld, referee=referee, robot=robot, params=params, kicks=kicks,
-        kicks_opp=kicks_opp,
-    )
     name = raw.name or (Path(path).stem if path else "situation")
-    return Situation(
+    return SituationSpec(
         ball=np.array([raw.ball.x, raw.ball.y], dtype=np.float64),
         own=_poses(raw.own),
         opponents=_poses(raw.opponents),
         holder=raw.holder,
         held_s=raw.held_s,
-        team=team,
+        field=fld, referee=referee, robot=robot, params=params, kicks=kicks,
+        kicks_opp=kicks_opp,
         name=name,
         description=raw.description,
         path=spath,
     )
 
 
-def load_situation(path: str | Path) -> Situation:
+def read_situation(path: str | Path) -> SituationSpec:
     """Load and resolve a situation file (ConfigError on any user error)."""
     data, index = load_yaml(path)
-    return situation_from_data(data, path=str(path), index=index)
+    return situation_spec(data, path=str(path), index=index)

@@ -9,55 +9,19 @@ from __future__ import annotations
 
 from abc import ABC, abstractmethod
 from dataclasses import dataclass
-from dataclasses import field as dc_field
-from functools import cached_property
 from typing import Any, ClassVar
 
 import numpy as np
 from pydantic import BaseModel, ConfigDict
 
-from gsscli.configs.models import FieldConfig, KickTable, ModelParams, RefereeConfig, RobotConfig
-from gsscli.model.dribble import KickArrays
 from gsscli.model.geometry import FloatArray
-from gsscli.model.scoring import ModelContext, make_context
+from gsscli.model.team import TeamContext
 
 
 class StrategyParams(BaseModel):
     """Base of every strategy's parameter block (strict, like all configs)."""
 
     model_config = ConfigDict(extra="forbid", allow_inf_nan=False, frozen=True)
-
-
-@dataclass(frozen=True)
-class TeamContext:
-    """What a team knows about the game it plays: configs of its own side.
-
-    ``kicks`` is the team's own table, ``kicks_opp`` the opponents' (used by the
-    GSS model for the rival's chances; defaults to ``kicks``).
-    """
-
-    field: FieldConfig = dc_field(default_factory=FieldConfig)
-    referee: RefereeConfig = dc_field(default_factory=RefereeConfig)
-    robot: RobotConfig = dc_field(default_factory=RobotConfig)
-    params: ModelParams = dc_field(default_factory=ModelParams)
-    kicks: KickTable = dc_field(default_factory=lambda: _default_kicks())
-    kicks_opp: KickTable | None = None
-
-    @cached_property
-    def model(self) -> ModelContext:
-        return make_context(
-            self.field, self.robot, self.params, self.kicks, self.kicks_opp, self.referee
-        )
-
-    @cached_property
-    def kick_arrays(self) -> KickArrays:
-        return KickArrays.from_table(self.kicks)
-
-
-def _default_kicks() -> KickTable:
-    from gsscli.configs.models import default_kick_table
-
-    return default_kick_table()
 
 
 @dataclass(frozen=True)

@@ -40,7 +40,6 @@ from pydantic import (
     model_validator,
 )
 
-from gsscli.configs.kinds import register_kind
 from gsscli.configs.models import FieldConfig, ModelParams, RefereeConfig, Strict
 from gsscli.configs.reader import NodeIndex
 from gsscli.configs.references import Slot, load_mapping, preload, referenced_file, team_slots
@@ -282,7 +281,3 @@ def load_tournament_config(path: str | Path, *, seed: int | None = None) -> Tour
         data["seed"] = seed
     return validate_model(TournamentConfig, data, path=path, index=index,
                           context={"base_dir": str(path.parent)})
-
-
-register_kind("tournament", TournamentConfig, load_tournament_config,
-              "A tournament: seeded matches between strategies")

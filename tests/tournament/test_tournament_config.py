@@ -20,7 +20,7 @@ from gsscli.tournament.config import (
 )
 from gsscli.tournament.plan import make_plan, match_seed
 
-ROOT = Path(__file__).resolve().parents[1]
+ROOT = Path(__file__).resolve().parents[2]
 SHIPPED = sorted((ROOT / "tournaments").glob("*.yaml"))
 
 BASE = """\

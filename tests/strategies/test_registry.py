@@ -14,8 +14,7 @@ import pytest
 from pydantic import BaseModel
 from typer.testing import CliRunner
 
-import gsscli.cli.commands  # noqa: F401 — registers the commands on `app`
-from gsscli.cli.app import app
+from gsscli.cli import app
 from gsscli.configs.validation import validate_model
 from gsscli.errors import ConfigError
 from gsscli.sim import config as sim_config
@@ -39,7 +38,7 @@ from gsscli.strategies import (
     plugins,
 )
 
-ROOT = Path(__file__).resolve().parents[1]
+ROOT = Path(__file__).resolve().parents[2]
 EXAMPLES = ROOT / "examples"
 runner = CliRunner()
 

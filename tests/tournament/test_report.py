@@ -14,8 +14,7 @@ from typing import Any
 import pytest
 from typer.testing import CliRunner
 
-import gsscli.cli.commands  # noqa: F401 — registers the commands on `app`
-from gsscli.cli.app import app
+from gsscli.cli import app
 from gsscli.tournament.analysis.report import CSV_COLUMNS, running_table, to_csv, to_markdown
 from gsscli.tournament.config import TournamentConfig
 from gsscli.tournament.folder import Folder

@@ -1,32 +1,32 @@
-"""The typer application, shared options and the error edge."""
+"""The CLI's error edge: user errors become ``error:`` lines and an exit code.
+
+Exit codes come from :mod:`gsscli.errors` (one table for the whole tool). Command
+modules mark their functions with :func:`command`; :mod:`gsscli.cli.commands` registers
+them from its table.
+"""
 
 from __future__ import annotations
 
 import functools
 import sys
 from collections.abc import Callable
-from typing import Annotated, Any, TypeVar
+from typing import Any, TypeVar
 
 import typer
 
-from gsscli import __version__
-
-app = typer.Typer(
-    name="gss",
-    help=(
-        "Probabilistic decision making for robot soccer: score game situations with the "
-        "Game Situation Score, see which kick a robot should make and why, play simulated "
-        "4 vs 4 matches and tournaments between strategies."
-    ),
-    no_args_is_help=True,
-    add_completion=False,
-    context_settings={"help_option_names": ["-h", "--help"]},
-    pretty_exceptions_enable=False,
-)
+from gsscli.errors import EXIT_BAD_INPUT
 
 F = TypeVar("F", bound=Callable[..., Any])
 
-EXIT_BAD_INPUT = 2
+
+def command(name: str | None = None, **options: Any) -> Callable[[F], F]:
+    """Attach typer ``command()`` options to a function; registration is the app's table."""
+
+    def mark(fn: F) -> F:
+        fn.__gss_command__ = (name, options)  # type: ignore[attr-defined]
+        return fn
+
+    return mark
 
 
 def fail(lines: list[str] | str, code: int = EXIT_BAD_INPUT) -> typer.Exit:
@@ -94,26 +94,3 @@ def _kind_hint(err: Exception, command: str) -> str | None:
             f"{name.get(expected, expected + ' config')} ({where} reads it)")
 
 
-def _version(value: bool) -> None:
-    if value:
-        typer.echo(f"gsscli {__version__}")
-        raise typer.Exit(0)
-
-
-@app.callback()
-def _root(
-    version: Annotated[
-        bool,
-        typer.Option("--version", "-V", help="Print the version and exit.", callback=_version,
-                     is_eager=True),
-    ] = False,
-) -> None:
-    """gss — the Game Situation Score toolkit."""
-
-
-def main() -> None:
-    """Console-script entry point."""
-    # Importing the command modules registers their commands on `app`.
-    from gsscli.cli import commands  # noqa: F401
-
-    app()

@@ -9,6 +9,7 @@ from pathlib import Path
 import pytest
 from pydantic import BaseModel
 
+from gsscli.api import load_situation
 from gsscli.configs.kinds import KINDS, detect_kind, validate_file
 from gsscli.configs.models import (
     FieldConfig,
@@ -19,11 +20,10 @@ from gsscli.configs.models import (
     default_kick_table,
 )
 from gsscli.configs.reader import load_yaml
-from gsscli.configs.situation import load_situation
 from gsscli.configs.validation import load_model
 from gsscli.errors import ConfigError
 
-ROOT = Path(__file__).resolve().parents[1]
+ROOT = Path(__file__).resolve().parents[2]
 CONFIGS = ROOT / "configs"
 KICK_TABLES = ROOT / "kick_tables"
 SITUATIONS = CONFIGS / "situations"

@@ -12,7 +12,7 @@ from gsscli.errors import ConfigError
 from gsscli.sim.config import MatchConfig, load_match_config
 from gsscli.strategies.gss import GSSParams
 
-ROOT = Path(__file__).resolve().parents[1]
+ROOT = Path(__file__).resolve().parents[2]
 
 BASE = """\
 teams:

@@ -15,7 +15,7 @@ from gsscli.sim.log import MemoryLog
 from gsscli.sim.match import _Match
 from gsscli.sim.state import N_ROBOTS, Plan, view_for
 from gsscli.strategies.base import Action
-from tests.sim_helpers import config, parked_world
+from tests.sim.sim_helpers import config, parked_world
 
 
 def roll_until_rest(w, c, max_steps=10_000) -> int:

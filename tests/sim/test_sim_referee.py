@@ -13,7 +13,7 @@ from gsscli.sim.log import MemoryLog
 from gsscli.sim.match import _Match
 from gsscli.sim.state import N_ROBOTS, Plan
 from gsscli.strategies.base import Action
-from tests.sim_helpers import config, parked_world
+from tests.sim.sim_helpers import config, parked_world
 
 REF = RefereeConfig()
 

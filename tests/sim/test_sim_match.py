@@ -16,9 +16,9 @@ from gsscli.sim.log import MemoryLog, read_log
 from gsscli.sim.state import Plan
 from gsscli.strategies.base import Action
 from gsscli.strategies.registry import parse_strategy_spec
-from tests.sim_helpers import config, parked_world
+from tests.sim.sim_helpers import config, parked_world
 
-ROOT = Path(__file__).resolve().parents[1]
+ROOT = Path(__file__).resolve().parents[2]
 SHIPPED = ROOT / "configs" / "match.yaml"
 STAT_KEYS = {"goals", "shots_on_goal", "kicks_by_type", "passes_received",
              "possession_share", "balls_out", "holding_calls", "illegal_defender_calls"}

@@ -13,13 +13,12 @@ from typing import Any
 import pytest
 from typer.testing import CliRunner
 
-import gsscli.cli.commands  # noqa: F401 — registers the commands on `app`
 from gsscli import api
-from gsscli.cli.app import app
+from gsscli.cli import app
 from gsscli.configs.models import Kick, KickTable, default_kick_table
 from gsscli.plotting import decision_figure, heatmap_figure, kicks_figure
 
-ROOT = Path(__file__).resolve().parents[1]
+ROOT = Path(__file__).resolve().parents[2]
 SITUATIONS = ROOT / "configs" / "situations"
 KICK_TABLE = ROOT / "kick_tables" / "aibo_ers7.yaml"
 runner = CliRunner()

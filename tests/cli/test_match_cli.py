@@ -7,11 +7,10 @@ from pathlib import Path
 
 from typer.testing import CliRunner
 
-import gsscli.cli.commands  # noqa: F401 — registers the commands on `app`
-from gsscli.cli.app import app
+from gsscli.cli import app
 from gsscli.sim.log import read_log
 
-ROOT = Path(__file__).resolve().parents[1]
+ROOT = Path(__file__).resolve().parents[2]
 runner = CliRunner()
 
 SHORT = """\

@@ -9,12 +9,12 @@ import numpy as np
 import pytest
 from pydantic import ValidationError
 
-from gsscli.configs.situation import load_situation
+from gsscli.api import load_situation
 from gsscli.model.rules import GOAL_FOR, ball_path
 from gsscli.strategies.base import WorldView
 from gsscli.strategies.gss import GSSParams, GSSStrategy
 
-SITUATION = Path(__file__).resolve().parents[1] / "configs" / "situations" / "near_goal_push.yaml"
+SITUATION = Path(__file__).resolve().parents[2] / "configs" / "situations" / "near_goal_push.yaml"
 
 
 def _decide(margin: float | None):

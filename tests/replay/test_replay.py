@@ -15,8 +15,7 @@ import numpy as np
 import pytest
 from typer.testing import CliRunner
 
-import gsscli.cli.commands  # noqa: F401 — registers the commands on `app`
-from gsscli.cli.app import app
+from gsscli.cli import app
 from gsscli.configs.models import default_kick_table
 from gsscli.replay import LogFormatError, ReplayRecorder, build_replay, encode_replay
 from gsscli.replay.build import render_html
@@ -24,7 +23,7 @@ from gsscli.replay.encode import world_decision
 from gsscli.sim import load_match_config, play_match
 from gsscli.sim.log import SCHEMA_VERSION, JsonlWriter, MemoryLog
 
-ROOT = Path(__file__).resolve().parents[1]
+ROOT = Path(__file__).resolve().parents[2]
 runner = CliRunner()
 
 

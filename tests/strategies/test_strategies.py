@@ -33,7 +33,7 @@ from gsscli.strategies import (
 from gsscli.strategies.mc_priority import OBJECTIVES, Evaluation, _pose_times
 from gsscli.strategies.registry import MCPrioritySpec
 
-ROOT = Path(__file__).resolve().parents[1]
+ROOT = Path(__file__).resolve().parents[2]
 TEAM = TeamContext()
 REACH = TEAM.robot.radius_m + TEAM.field.ball_radius_m
 HALF_L = TEAM.field.half_length

@@ -32,7 +32,7 @@ from gsscli.replay import build_replay
 from gsscli.sim import load_match_config, play_match
 from gsscli.sim.log import MemoryLog
 
-ROOT = Path(__file__).resolve().parents[1]
+ROOT = Path(__file__).resolve().parents[2]
 WIDTH, HEIGHT = 1400, 900
 TIMEOUT_S = 30.0
 

@@ -8,8 +8,7 @@ import numpy as np
 
 from gsscli import api
 from gsscli.model.scoring import gss
-
-from .conftest import SITUATIONS
+from tests.conftest import SITUATIONS
 
 
 def _decide(name: str) -> tuple[api.Situation, api.DecisionMap]:

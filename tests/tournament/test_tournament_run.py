@@ -19,12 +19,11 @@ from pathlib import Path
 import pytest
 from typer.testing import CliRunner
 
-import gsscli.cli.commands  # noqa: F401 — registers the commands on `app`
-from gsscli.cli.app import app
+from gsscli.cli import app
 from gsscli.tournament import load_tournament_config, run_tournament
 from gsscli.tournament.runner import MatchTask, TaskFn, play_task
 
-ROOT = Path(__file__).resolve().parents[1]
+ROOT = Path(__file__).resolve().parents[2]
 
 CONFIG = """\
 name: tiny

@@ -15,11 +15,10 @@ from typing import Any
 import pytest
 from typer.testing import CliRunner, Result
 
-import gsscli.cli.commands  # noqa: F401 — registers the commands on `app`
 from gsscli import __version__
-from gsscli.cli.app import app
+from gsscli.cli import app
 
-ROOT = Path(__file__).resolve().parents[1]
+ROOT = Path(__file__).resolve().parents[2]
 SITUATIONS = sorted((ROOT / "configs" / "situations").glob("*.yaml"))
 KICK_TABLE = ROOT / "kick_tables" / "aibo_ers7.yaml"
 
@@ -531,7 +530,7 @@ def test_validate_missing_file_and_unknown_kind(tmp_path: Path) -> None:
 # ------------------------------------------------- the same checks through the Python API
 
 def test_placement_error_without_a_file_has_no_empty_prefix() -> None:
-    from gsscli.configs.situation import situation_from_data
+    from gsscli.api import situation_from_data
     from gsscli.errors import ConfigError
 
     data = {"ball": {"x": 0.0, "y": 0.0}, "own": [{"x": 0.0, "y": 0.0}],
