@@ -52,6 +52,7 @@ def bench(
 def _render(res: dict[str, Any]) -> None:
     from rich.console import Console
     from rich.table import Table
+    from rich.text import Text
 
     con = Console()
     t = Table(title="Decision time (in-process, median)")
@@ -59,7 +60,7 @@ def _render(res: dict[str, Any]) -> None:
     t.add_column("grid", justify="right")
     t.add_column("ms", justify="right")
     for r in res["decisions"]:
-        t.add_row(r["situation"], f"{r['grid'][0]}×{r['grid'][1]}", f"{r['decision_ms']:.2f}")
+        t.add_row(Text(str(r["situation"])), f"{r['grid'][0]}×{r['grid'][1]}", f"{r['decision_ms']:.2f}")
     con.print(t)
     med = sorted(r["decision_ms"] for r in res["decisions"])[len(res["decisions"]) // 2]
     g = res["gss"]
@@ -68,8 +69,8 @@ def _render(res: dict[str, Any]) -> None:
               f"{int(g['grid_points'])}-point map, {g['evals_per_s_100k'] / 1e6:.2f} M on 100k "
               "points (target ≥ 2 M)")
     c = res["cli"]
-    con.print(f"`{c['command']}` end to end: [bold]{c['median_s']:.3f} s[/bold] median "
-              f"(min {c['min_s']:.3f} s; target ≤ 0.8 s)")
+    con.print(Text.assemble(f"`{c['command']}` end to end: ", (f"{c['median_s']:.3f} s", "bold"),
+                            f" median (min {c['min_s']:.3f} s; target ≤ 0.8 s)"))
     if "match" in res:
         m = res["match"]
         con.print(f"full match: [bold]{m['wall_s']:.2f} s[/bold] for {m['duration_s']:.0f} "

@@ -52,9 +52,11 @@ def resolve(ref: str) -> Any:
 
 
 def _register(target: typer.Typer, name: str, ref: str) -> None:
+    from gsscli.cli.edge import last_resort
+
     fn = resolve(ref)
     _, options = getattr(fn, "__gss_command__", (None, {}))
-    target.command(name, **options)(fn)
+    target.command(name, **options)(last_resort(fn))
 
 
 @functools.cache

@@ -25,6 +25,14 @@ def _console() -> Any:
     return Console()
 
 
+def _plain(*parts: str | tuple[str, str]) -> Any:
+    """A rich Text of literal parts (``(text, style)`` for a styled one): names and paths
+    in it are never read as markup or emoji codes."""
+    from rich.text import Text
+
+    return Text.assemble(*parts)
+
+
 def _deg(rad: float) -> str:
     return f"{math.degrees(rad):+.1f}°"
 
@@ -65,7 +73,8 @@ def _render_score(sit: Any, res: dict[str, Any]) -> None:
     from rich.table import Table
 
     con = _console()
-    con.print(f"[bold]{sit.name}[/bold]  ball at ({sit.ball[0]:.2f}, {sit.ball[1]:.2f}) m")
+    con.print(_plain((sit.name, "bold"),
+                     f"  ball at ({sit.ball[0]:.2f}, {sit.ball[1]:.2f}) m"))
     con.print(f"GSS = [bold]{res['gss']:+.4f}[/bold]   P(we score next) = {res['p_own']:.4f}   "
               f"P(they score next) = {res['p_opp']:.4f}")
     if res["in_goal"]:
@@ -143,14 +152,14 @@ def _render_decision(sit: Any, res: dict[str, Any], plot: Path | None) -> None:
     from rich.table import Table
 
     con = _console()
-    con.print(f"[bold]{sit.name}[/bold]: robot {sit.holder} holds the ball at "
-              f"({sit.ball[0]:.2f}, {sit.ball[1]:.2f}) m, held {sit.held_s:.1f} s")
+    con.print(_plain((sit.name, "bold"), f": robot {sit.holder} holds the ball at "
+                     f"({sit.ball[0]:.2f}, {sit.ball[1]:.2f}) m, held {sit.held_s:.1f} s"))
     con.print(f"GSS now {res['gss_now']:+.4f}")
     dx, dy = res["displacement"]
     td = res["dribble_time"]
+    con.print(_plain("Choice: ", (str(res["kick"]), "bold"), " to "
+                     f"({res['target'][0]:.2f}, {res['target'][1]:.2f}) — {_what(res)}"))
     con.print(
-        f"Choice: [bold]{res['kick']}[/bold] to ({res['target'][0]:.2f}, "
-        f"{res['target'][1]:.2f}) — {_what(res)}\n"
         f"  dribble Δx = ({dx:+.2f}, {dy:+.2f}) m, turn Δθ = {_deg(res['rotation'])}, "
         f"t_d = {'∞' if td is None else f'{td:.2f} s'} (eq. 20)\n"
         f"  ideal π = {res['ideal']:+.4f} (eq. 17), filtered π̃ = {res['filtered']:+.4f} "
@@ -166,23 +175,24 @@ def _render_decision(sit: Any, res: dict[str, Any], plot: Path | None) -> None:
                          no_wrap=True)
         for a in res["alternatives"]:
             td = a["dribble_time"]
-            t.add_row(a["kick"] or "—", f"{a['target'][0]:.2f}, {a['target'][1]:.2f}",
+            t.add_row(_plain(a["kick"] or "—"), f"{a['target'][0]:.2f}, {a['target'][1]:.2f}",
                       _what(a, short=True), "∞" if td is None else f"{td:.2f}",
                       "—" if a["filtered"] is None else f"{a['filtered']:+.3f}",
                       f"{a['score']:+.3f}")
         con.print(t)
     shot = res.get("best_shot")
     if shot is not None and not res["goal"]:
-        con.print(f"Best shot on goal: {shot['kick']} to ({shot['target'][0]:.2f}, "
-                  f"{shot['target'][1]:.2f}), π̂ = {shot['score']:+.4f} "
-                  f"({res['score'] - shot['score']:.4f} below the choice)")
+        con.print(_plain("Best shot on goal: ", shot["kick"],
+                         f" to ({shot['target'][0]:.2f}, {shot['target'][1]:.2f}), "
+                         f"π̂ = {shot['score']:+.4f} "
+                         f"({res['score'] - shot['score']:.4f} below the choice)"))
     elif shot is None and not res["goal"]:
         con.print("No feasible shot on goal from here.")
     g = res["grid"]
     con.print(f"[dim]decision map: {g['radii']} × {g['headings']} points out to "
               f"{g['r_max']:.2f} m, {g['feasible_points']} feasible[/dim]")
     if plot is not None:
-        con.print(f"picture: {plot}")
+        con.print(_plain(f"picture: {plot}"))
 
 
 @command(
@@ -195,7 +205,12 @@ def validate(
     kind: Annotated[str | None, typer.Option(
         "--kind", help="Kind of config (default: detected from the keys).")] = None,
 ) -> None:
-    """Check config files of any kind; print OK or exactly what is wrong (exit 2 if any fail)."""
+    """Check config files of any kind; print OK or exactly what is wrong (exit 2 if any fail).
+
+    A plug-in strategy a config names ('file.py:Class' or 'module:Class') is checked by \
+importing it, and importing runs the plug-in's code: validate only configs whose \
+plug-ins you would also run.
+    """
     from gsscli.configs.kinds import validate_file
     from gsscli.errors import ConfigError
 

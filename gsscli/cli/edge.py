@@ -2,19 +2,23 @@
 
 Exit codes come from :mod:`gsscli.errors` (one table for the whole tool). Command
 modules mark their functions with :func:`command`; :mod:`gsscli.cli.commands` registers
-them from its table.
+them from its table, each wrapped in :func:`last_resort`, so that nothing a command
+raises ends as typer's default exit 1 (which means "an expectation failed"): a bug
+is an ``internal error:`` line and exit 3.
 """
 
 from __future__ import annotations
 
 import functools
+import os
 import sys
+import traceback
 from collections.abc import Callable
 from typing import Any, TypeVar
 
 import typer
 
-from gsscli.errors import EXIT_BAD_INPUT
+from gsscli.errors import EXIT_BAD_INPUT, EXIT_CRASH, EXIT_INTERRUPTED, GssError, exit_code
 
 F = TypeVar("F", bound=Callable[..., Any])
 
@@ -58,6 +62,73 @@ def guarded(fn: F) -> F:
             raise typer.Exit(0) from None
 
     return wrapper  # type: ignore[return-value]
+
+
+#: Set (to anything but "" or "0") to print the traceback of an internal error.
+TRACEBACK_ENV = "GSS_TRACEBACK"
+
+
+def last_resort(fn: F) -> F:
+    """Give every way out of a command its documented exit code.
+
+    typer's own exits (:class:`typer.Exit`, usage errors, aborts) pass through. A
+    :class:`~gsscli.errors.GssError` that got this far becomes ``error:`` and the
+    code :func:`gsscli.errors.exit_code` gives it; Ctrl-C becomes 130; anything else
+    — a bug, or strategy code that raised or called ``sys.exit`` — is one
+    ``internal error:`` line and exit 3, never typer's default 1 (the code of a failed
+    expectation) and never a bare traceback (set ``GSS_TRACEBACK=1`` for one).
+    """
+    passthrough = _typer_exits()
+
+    @functools.wraps(fn)
+    def wrapper(*args: Any, **kwargs: Any) -> Any:
+        try:
+            return fn(*args, **kwargs)
+        except passthrough:
+            raise
+        except GssError as err:
+            raise fail(str(err).splitlines() or [type(err).__name__], exit_code(err)) from None
+        except KeyboardInterrupt:
+            raise fail("interrupted", EXIT_INTERRUPTED) from None
+        except BrokenPipeError:  # `gss ... | head`
+            sys.stderr.close()
+            raise typer.Exit(0) from None
+        except SystemExit as exc:  # not typer's: code that tried to end the process
+            raise _internal(exc, f"something called sys.exit({exc.code!r})") from None
+        except Exception as exc:
+            raise _internal(exc, _describe(exc)) from None
+
+    return wrapper  # type: ignore[return-value]
+
+
+def _typer_exits() -> tuple[type[BaseException], ...]:
+    """typer's and click's own ways out (typer ≥ 0.2x bundles its own click)."""
+    kinds: set[type[BaseException]] = {typer.Exit, typer.Abort}
+    kinds |= {c for c in typer.BadParameter.__mro__ if c.__name__ == "ClickException"}
+    try:
+        import click
+    except ImportError:  # pragma: no cover - typer without a separate click
+        pass
+    else:
+        kinds |= {click.exceptions.Exit, click.exceptions.Abort, click.ClickException}
+    return tuple(kinds)
+
+
+def _describe(exc: BaseException) -> str:
+    text = str(exc).strip().splitlines()
+    return f"{type(exc).__name__}: {text[0]}" if text else type(exc).__name__
+
+
+def _internal(exc: BaseException, what: str) -> typer.Exit:
+    """Print the ``internal error:`` line (and the traceback if asked); the Exit (3) to raise."""
+    if os.environ.get(TRACEBACK_ENV, "") not in ("", "0"):
+        traceback.print_exception(exc, file=sys.stderr)
+    frames = traceback.extract_tb(exc.__traceback__)
+    where = f" (at {frames[-1].filename}:{frames[-1].lineno})" if frames else ""
+    typer.echo(f"internal error: {what}{where}", err=True)
+    typer.echo(f"this is a bug in gsscli or in a plug-in's code, not in your input; set "
+               f"{TRACEBACK_ENV}=1 for the traceback", err=True)
+    return typer.Exit(EXIT_CRASH)
 
 
 # Which kind of file each command reads, and which command reads each kind.

@@ -101,19 +101,20 @@ def _cell(key: str, value: Any) -> str:
 def _render(res: dict[str, Any], wall: float, log: Path | None) -> None:
     from rich.console import Console
     from rich.table import Table
+    from rich.text import Text  # names are the user's: literal text, never markup
 
     a, b = res["teams"]
     sa, sb = res["stats"][a], res["stats"][b]
     title = f"{a} {res['score'][0]} – {res['score'][1]} {b}"
     halves = ", ".join(f"{x}–{y}" for x, y in res["half_scores"])
-    table = Table(title=title, caption=f"halves: {halves}", title_style="bold")
+    table = Table(title=Text(title, style="bold"), caption=f"halves: {halves}")
     table.add_column("")
-    table.add_column(f"{a} ({res['strategies'][0]})", justify="right")
-    table.add_column(f"{b} ({res['strategies'][1]})", justify="right")
+    table.add_column(Text(f"{a} ({res['strategies'][0]})"), justify="right")
+    table.add_column(Text(f"{b} ({res['strategies'][1]})"), justify="right")
     for key, label in _ROWS:
         table.add_row(label, _cell(key, sa[key]), _cell(key, sb[key]))
     for kick in sorted(set(sa["kicks_by_type"]) | set(sb["kicks_by_type"])):
-        table.add_row(f"  kicks: {kick}", str(sa["kicks_by_type"].get(kick, 0)),
+        table.add_row(Text(f"  kicks: {kick}"), str(sa["kicks_by_type"].get(kick, 0)),
                       str(sb["kicks_by_type"].get(kick, 0)))
     console = Console()
     console.print(table)
@@ -122,4 +123,4 @@ def _render(res: dict[str, Any], wall: float, log: Path | None) -> None:
             f"seed {res['seed']}, {res['events_count']} events")
     if log is not None:
         line += f", log: {log}"
-    console.print(line)
+    console.print(line, markup=False, emoji=False)

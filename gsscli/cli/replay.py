@@ -62,17 +62,20 @@ def show(
     """Show a kick table, and optionally draw where each kick stops the ball."""
     from rich.console import Console
     from rich.table import Table
+    from rich.text import Text
 
     from gsscli.configs.models import KickTable
     from gsscli.configs.validation import load_model
 
     kt = load_model(KickTable, table)
-    t = Table(title=f"Kick table {kt.name}", caption=kt.source, title_style="bold")
+    # Names, notes and the source are the user's text: literal (Text), never markup.
+    t = Table(title=Text(f"Kick table {kt.name}", style="bold"),
+              caption=None if kt.source is None else Text(kt.source, style="table.caption"))
     for col in ("kick", "μ_r (m)", "μ_θ (°)", "σ_r (m)", "σ_θ (°)", "status", "note"):
         t.add_column(col, justify="left" if col in ("kick", "status", "note") else "right")
     for k in kt.kicks:
-        t.add_row(k.name, f"{k.mu_r:.2f}", f"{k.mu_theta_deg:+.1f}", f"{k.sigma_r:.2f}",
-                  f"{k.sigma_theta_deg:.1f}", k.status, k.note or "")
+        t.add_row(Text(k.name), f"{k.mu_r:.2f}", f"{k.mu_theta_deg:+.1f}", f"{k.sigma_r:.2f}",
+                  f"{k.sigma_theta_deg:.1f}", Text(k.status), Text(k.note or ""))
     con = Console()
     con.print(t)
     if plot is not None:
@@ -82,4 +85,4 @@ def show(
             save(kicks_figure(kt), plot)
         except OSError as exc:
             raise fail(f"{plot}: cannot write the picture ({exc.strerror or exc})") from None
-        con.print(f"picture: {plot}")
+        con.print(Text(f"picture: {plot}"))

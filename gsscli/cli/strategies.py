@@ -16,11 +16,17 @@ Examples:
 
     gss strategies --json
 
+    gss strategies --check my_strategy.py:MyStrategy
+
 A team's strategy in a match or tournament config is one of these names, or a
 plug-in as 'package.module:Class' or 'path/to/file.py:Class' (see the README):
 
     strategy: mc-priority
     strategy: {strategy: mc-priority, shoot_threshold: 0.6}
+
+--check imports the plug-in (so runs its code), builds it with its default
+parameters and asks it to decide on a handful of sample situations: it names the
+first problem (exit 2) or prints OK.
 """
 
 
@@ -36,30 +42,53 @@ def _param_line(p: Any) -> str:
 @guarded
 def strategies(
     as_json: Annotated[bool, typer.Option("--json", help="Print the list as JSON.")] = False,
+    check: Annotated[list[str] | None, typer.Option(
+        "--check", metavar="STRATEGY",
+        help="Instead of listing, check a strategy ('file.py:Class', 'module:Class' or a "
+             "name) on sample situations, as gsscli.strategies.check_strategy does; "
+             "repeatable.")] = None,
 ) -> None:
     """List the available strategies (built-in and installed plug-ins) and their parameters."""
     from dataclasses import asdict
 
     from gsscli.strategies.registry import available_strategies
 
+    if check:
+        _check(check)
+        return
+
     infos = available_strategies()
     if as_json:
         typer.echo(json.dumps([asdict(i) for i in infos], default=str))
         return
     from rich.console import Console
-    from rich.markup import escape
     from rich.table import Table
+    from rich.text import Text
 
+    # Names, descriptions and errors come from plug-ins: literal Text, never markup.
     table = Table(show_header=True, header_style="bold", show_lines=True)
     table.add_column("strategy", style="bold", no_wrap=True)
     table.add_column("description")
     table.add_column("parameters (default, bounds)")
     for info in infos:
-        source = "" if info.source == "built-in" else f"\n[dim]{escape(info.source)}[/dim]"
+        source = Text() if info.source == "built-in" else Text.assemble("\n", (info.source, "dim"))
         if info.error is not None:
-            table.add_row(escape(info.name),
-                          f"[red]cannot be used:[/red] {escape(info.error)}{source}", "")
+            table.add_row(Text(info.name),
+                          Text.assemble(("cannot be used:", "red"), " ", info.error, source), "")
             continue
-        params = "\n".join(escape(_param_line(p)) for p in info.params) or "—"
-        table.add_row(escape(info.name), escape(info.description) + source, params)
+        params = "\n".join(_param_line(p) for p in info.params) or "—"
+        table.add_row(Text(info.name), Text.assemble(info.description, source), Text(params))
     Console().print(table)
+
+
+def _check(refs: list[str]) -> None:
+    """``--check``: each strategy through check_strategy; the first problem is exit 2."""
+    from gsscli.strategies import check_strategy, get_strategy
+    from gsscli.strategies.check import sample_views
+    from gsscli.strategies.base import TeamContext
+
+    n = len(sample_views(TeamContext()))
+    for ref in refs:
+        check_strategy(get_strategy(ref), ref=ref)  # StrategyError: `guarded` prints it
+        typer.echo(f"OK  {ref}: a valid strategy class; valid, deterministic actions on "
+                   f"{n} sample views, which it left unchanged")

@@ -148,7 +148,8 @@ def _finish(outcome: RunOutcome, json_out: bool, console: Console) -> int:
         render(summary, console)
         console.print(f"\n{outcome.played} matches played in {outcome.wall_s:.1f} s on "
                       f"{outcome.workers} worker{'s' * (outcome.workers > 1)}; "
-                      f"results in {outcome.folder}/", highlight=False, soft_wrap=True)
+                      f"results in {outcome.folder}/", highlight=False, soft_wrap=True,
+                      markup=False, emoji=False)
     for err in outcome.errors:
         typer.echo(f"error: {err}", err=True)
     done, total = summary["matches_done"], summary["matches_total"]

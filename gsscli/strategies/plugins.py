@@ -55,9 +55,13 @@ def installed_entry_points() -> dict[str, metadata.EntryPoint]:
     return {ep.name: ep for ep in metadata.entry_points(group=ENTRY_POINT_GROUP)}
 
 
-def _describe_exc(exc: BaseException) -> str:
+def describe_exception(exc: BaseException) -> str:
+    """``Type: first line of the message``, to name a plug-in's exception in one line."""
     text = str(exc).strip().splitlines()
     return f"{type(exc).__name__}: {text[0]}" if text else type(exc).__name__
+
+
+_describe_exc = describe_exception
 
 
 @contextmanager

@@ -19,6 +19,7 @@ from typing import TYPE_CHECKING, Any
 if TYPE_CHECKING:
     from rich.console import Console
     from rich.table import Table
+    from rich.text import Text
 
 __all__ = ["MAX_MATCH_ROWS", "render", "running_table", "to_csv", "to_json", "to_markdown"]
 
@@ -125,34 +126,46 @@ def _status(summary: Summary) -> str:
 
 # ---- rich -----------------------------------------------------------------------------
 
+def _text(text: str, style: str = "") -> Text:
+    """Literal text for rich: team, strategy and tournament names are the user's, so
+    never markup (``[/]`` would crash rich, ``[red]X`` print as ``X``) nor emoji codes."""
+    from rich.text import Text
+
+    return Text(text, style=style)
+
+
 def _table(title: str | None, header: Sequence[str], rows: Sequence[Sequence[str]],
            right_from: int = 1, show_header: bool = True, caption: str | None = None) -> Table:
     from rich.table import Table
 
-    table = Table(title=title, title_style="bold", title_justify="left",
-                  show_header=show_header, caption=caption, caption_justify="left")
+    table = Table(title=None if title is None else _text(title, "bold"), title_justify="left",
+                  show_header=show_header, caption_justify="left",
+                  caption=None if caption is None else _text(caption, "table.caption"))
     for k, h in enumerate(header):
-        table.add_column(h, justify="right" if k >= right_from else "left")
+        table.add_column(_text(h), justify="right" if k >= right_from else "left")
     for row in rows:
-        table.add_row(*row)
+        table.add_row(*(_text(c) for c in row))
     return table
 
 
 def render(summary: Summary, console: Console, *, max_match_rows: int = MAX_MATCH_ROWS) -> None:
     """Print the whole report on ``console``."""
+    from rich.text import Text
+
     name = summary.get("name") or "tournament"
-    console.print(f"[bold]{name}[/bold] — {_status(summary)}, base seed {summary['seed']}")
+    console.print(Text.assemble(_text(name, "bold"),
+                                f" — {_status(summary)}, base seed {summary['seed']}"))
     for p in summary["pairings"]:
         console.print()
         if not p["matches"]:
-            console.print(f"{_title(p)}: no match played yet")
+            console.print(_text(f"{_title(p)}: no match played yet"))
             continue
         if len(p["matches"]) <= max_match_rows:
             console.print(_table(f"{_title(p)} — {p['teams'][0]}'s score first",
                                  _match_header(p), match_rows(p), right_from=3))
         else:
-            console.print(f"{_title(p)}: {len(p['matches'])} matches (one a line in "
-                          "results.jsonl)", soft_wrap=True)
+            console.print(_text(f"{_title(p)}: {len(p['matches'])} matches (one a line in "
+                                "results.jsonl)"), soft_wrap=True)
         console.print(_table(f"{p['teams'][0]} vs {p['teams'][1]}: summary", ["", ""],
                              summary_rows(p), show_header=False))
     if summary.get("cross_table") is not None:
@@ -170,8 +183,8 @@ def render(summary: Summary, console: Console, *, max_match_rows: int = MAX_MATC
         console.print()
         console.print("[bold]Expectations[/bold]")
         for ok, msg in checks:
-            console.print(("[green]pass[/green] " if ok else "[red]FAIL[/red] ") + msg,
-                          highlight=False, soft_wrap=True)
+            console.print(Text.assemble(("pass", "green") if ok else ("FAIL", "red"), " ",
+                                        _text(msg)), highlight=False, soft_wrap=True)
 
 
 def running_table(rows: Sequence[dict[str, Any]]) -> Table:
