@@ -60,7 +60,8 @@ def _render(res: dict[str, Any]) -> None:
     t.add_column("grid", justify="right")
     t.add_column("ms", justify="right")
     for r in res["decisions"]:
-        t.add_row(Text(str(r["situation"])), f"{r['grid'][0]}×{r['grid'][1]}", f"{r['decision_ms']:.2f}")
+        t.add_row(Text(str(r["situation"])), f"{r['grid'][0]}×{r['grid'][1]}",
+                  f"{r['decision_ms']:.2f}")
     con.print(t)
     med = sorted(r["decision_ms"] for r in res["decisions"])[len(res["decisions"]) // 2]
     g = res["gss"]

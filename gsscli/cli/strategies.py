@@ -84,8 +84,8 @@ def strategies(
 def _check(refs: list[str]) -> None:
     """``--check``: each strategy through check_strategy; the first problem is exit 2."""
     from gsscli.strategies import check_strategy, get_strategy
-    from gsscli.strategies.check import sample_views
     from gsscli.strategies.base import TeamContext
+    from gsscli.strategies.check import sample_views
 
     n = len(sample_views(TeamContext()))
     for ref in refs:

@@ -2,9 +2,10 @@
 
 Like Gymnasium's ``check_env``: it checks the class (what :func:`get_strategy` checks
 when a config names it), builds an instance for a default :class:`TeamContext`, asks
-it to decide on a handful of sample :class:`WorldView`\\ s — a kick-off, the attacking
-corner, the own penalty area near the holding limit, the goalkeeper holding the ball,
-the ball on the side line, teams with robots sent off, no opponent in the way — and
+it to decide on a handful of sample views (:class:`WorldView`) — a kick-off, the
+attacking corner, the own penalty area near the holding limit, the goalkeeper holding
+the ball, the ball on the side line, teams with robots sent off, only the opposing
+goalkeeper left — and
 checks every returned :class:`Action`. It stops at the first problem and raises
 :class:`~gsscli.errors.StrategyError` saying what is wrong and on which view; it
 returns the class when everything passed.
@@ -23,6 +24,7 @@ import math
 import numbers
 from collections.abc import Callable, Mapping
 from dataclasses import dataclass
+from functools import partial
 from typing import Any
 
 import numpy as np
@@ -249,34 +251,14 @@ def check_strategy(cls: Any, *, team: TeamContext | None = None,
         was given, or gives different actions for the same views and the same seeded
         ``numpy.random.Generator`` (randomness must come only from ``rng``).
     """
-    name = ref or getattr(cls, "__name__", repr(cls))
+    name: str = ref or str(getattr(cls, "__name__", repr(cls)))
     cls = check_strategy_class(cls, name)
     team = team if team is not None else TeamContext()
     p = _params(cls, params, name)
     views = sample_views(team)
-    runs = []
-    for run in range(2):  # two fresh instances, the same views and seeds: the same actions
-        strategy = _call(name, f"{cls.__name__}(team, params)", lambda: cls(team, p))
-        actions = []
-        for k, sample in enumerate(views):
-            for record in (False, True):
-                before = _snapshot(sample.view)
-                rng = np.random.default_rng([seed, k])
-                action = _call(name, f"decide() on the view '{sample.name}'",
-                               lambda s=strategy, v=sample.view, g=rng, r=record:
-                               s.decide(v, g, record=r))
-                problem = action_problem(action, team) or (
-                    _info_problem(action.info) if record else None)
-                if problem is not None:
-                    raise StrategyError(f"strategy '{name}': on the view '{sample.name}'"
-                                        f"{' (record=True)' if record else ''}: {problem}")
-                if not _same(before, _snapshot(sample.view)):
-                    raise StrategyError(f"strategy '{name}': decide() changed the view it "
-                                        f"was given ('{sample.name}'); treat the view as "
-                                        "read-only (copy an array before changing it)")
-                actions.append((sample.name, record, _key(action)))
-        runs.append(actions)
-    for (view_name, record, a), (_, _, b) in zip(*runs, strict=True):
+    # Two fresh instances, the same views and seeds: the same actions.
+    first, second = (_play(cls, team, p, views, seed, name) for _ in range(2))
+    for (view_name, record, a), (_, _, b) in zip(first, second, strict=True):
         if a != b:
             raise StrategyError(
                 f"strategy '{name}': decide() is not deterministic: the same view "
@@ -285,3 +267,31 @@ def check_strategy(cls: Any, *, team: TeamContext | None = None,
                 "argument (not `random` or `np.random`), and keep no state that depends on "
                 "anything else")
     return cls
+
+
+def _play(cls: type[Strategy], team: TeamContext, params: StrategyParams,
+          views: list[SampleView], seed: int, name: str) -> list[tuple[str, bool, str]]:
+    """One fresh instance decides on every view (without and with ``record``).
+
+    Each action is checked, and so is the view after it; returns the actions, each as
+    its :func:`_key`.
+    """
+    strategy = _call(name, f"{cls.__name__}(team, params)", partial(cls, team, params))
+    actions = []
+    for k, sample in enumerate(views):
+        for record in (False, True):
+            before = _snapshot(sample.view)
+            rng = np.random.default_rng([seed, k])
+            action = _call(name, f"decide() on the view '{sample.name}'",
+                           partial(strategy.decide, sample.view, rng, record=record))
+            problem = action_problem(action, team) or (
+                _info_problem(action.info) if record else None)
+            if problem is not None:
+                raise StrategyError(f"strategy '{name}': on the view '{sample.name}'"
+                                    f"{' (record=True)' if record else ''}: {problem}")
+            if not _same(before, _snapshot(sample.view)):
+                raise StrategyError(f"strategy '{name}': decide() changed the view it "
+                                    f"was given ('{sample.name}'); treat the view as "
+                                    "read-only (copy an array before changing it)")
+            actions.append((sample.name, record, _key(action)))
+    return actions
