@@ -4,6 +4,8 @@ from __future__ import annotations
 
 import json
 import math
+from collections.abc import Iterator
+from contextlib import contextmanager
 from pathlib import Path
 from typing import Annotated, Any
 
@@ -66,7 +68,18 @@ def score(
 def _heatmap(sit: Any, out: Path) -> None:
     from gsscli.plotting import heatmap_figure, save
 
-    save(heatmap_figure(sit), out)
+    with literal_plot_text():
+        save(heatmap_figure(sit), out)
+
+
+@contextmanager
+def literal_plot_text() -> Iterator[None]:
+    """Matplotlib text drawn inside is literal: a name with ``$`` is not math (mathtext
+    would misdraw it, or fail on ``$\\frac{$``)."""
+    import matplotlib
+
+    with matplotlib.rc_context({"text.parse_math": False}):
+        yield
 
 
 def _render_score(sit: Any, res: dict[str, Any]) -> None:
@@ -128,8 +141,9 @@ def decide(
         a = dm.action()
         title = (f"{sit.name}: decision map of own robot {sit.holder} — "
                  f"{a.kick} to ({a.target[0]:.2f}, {a.target[1]:.2f})")
-        save(decision_figure(dm, sit.team.field, sit.own, sit.opponents,
-                             sit.team.robot.radius_m, title, top=top), plot)
+        with literal_plot_text():
+            save(decision_figure(dm, sit.team.field, sit.own, sit.opponents,
+                                 sit.team.robot.radius_m, title, top=top), plot)
     if as_json:
         typer.echo(json.dumps(res))
         return

@@ -94,6 +94,8 @@ def last_resort(fn: F) -> F:
             sys.stderr.close()
             raise typer.Exit(0) from None
         except SystemExit as exc:  # not typer's: code that tried to end the process
+            if isinstance(exc.__context__, BrokenPipeError):  # rich's answer to `| head`
+                raise typer.Exit(0) from None
             raise _internal(exc, f"something called sys.exit({exc.code!r})") from None
         except Exception as exc:
             raise _internal(exc, _describe(exc)) from None

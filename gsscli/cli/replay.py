@@ -79,10 +79,12 @@ def show(
     con = Console()
     con.print(t)
     if plot is not None:
+        from gsscli.cli.core import literal_plot_text
         from gsscli.plotting import kicks_figure, save
 
         try:
-            save(kicks_figure(kt), plot)
+            with literal_plot_text():
+                save(kicks_figure(kt), plot)
         except OSError as exc:
             raise fail(f"{plot}: cannot write the picture ({exc.strerror or exc})") from None
         con.print(Text(f"picture: {plot}"))

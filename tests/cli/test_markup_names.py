@@ -283,3 +283,34 @@ def test_ctrl_c_is_130_and_library_errors_keep_their_codes(
         res = runner.invoke(app, ["score", sit])
         assert res.exit_code == code, (exc, res.output)
         assert line in res.output and "Traceback" not in res.output
+
+
+def test_a_closed_pipe_is_not_a_crash(tmp_path: Path, monkeypatch: pytest.MonkeyPatch) -> None:
+    # `gss score x.yaml | head -1`: rich answers a broken pipe with SystemExit(1).
+    from gsscli import api
+
+    def rich_on_broken_pipe(*args: Any, **kwargs: Any) -> None:
+        try:
+            raise BrokenPipeError(32, "Broken pipe")
+        except BrokenPipeError:
+            raise SystemExit(1) from None
+
+    monkeypatch.setattr(api, "load_situation", rich_on_broken_pipe)
+    res = runner.invoke(app, ["score", str(_situation(tmp_path))])
+    assert res.exit_code == 0 and "internal error" not in res.output
+
+
+def test_names_with_dollars_in_pictures(tmp_path: Path) -> None:
+    # Matplotlib reads "$...$" as math: a name like "$\frac{$" failed to draw.
+    kicks = yaml.safe_load(_kicks(tmp_path).read_text())
+    kicks["kicks"][0]["name"] = "$\\frac{$"
+    _write(tmp_path / "kicks.yaml", kicks)
+    sit = yaml.safe_load((ROOT / "configs" / "situations" / "open_goal.yaml").read_text())
+    sit.update(name="$\\frac{$ sit", kicks="kicks.yaml")
+    sit_path = _write(tmp_path / "sit.yaml", sit)
+    for args in (["decide", str(sit_path), "--plot", str(tmp_path / "d.png")],
+                 ["kicks", "show", str(tmp_path / "kicks.yaml"), "--plot",
+                  str(tmp_path / "k.png")]):
+        out = _clean(runner.invoke(app, args, env=WIDE))
+        assert "$\\frac{$" in out
+        assert Path(args[-1]).stat().st_size > 0
