@@ -65,13 +65,15 @@ def plot_goal_differences(summary: dict[str, Any], path: str | Path) -> Path:
         ax.set_ylim(0, top + 2.2)
         a, b = p["teams"]
         ax.set_title(f"{a} vs {b}: {s['wins']}-{s['draws']}-{s['losses']} in {s['n']} "
-                     f"matches, p = {s['p_value']:.3g} ({s['test_name']})", fontsize=10)
+                     f"matches, p = {s['p_value']:.3g} ({s['test_name']})", fontsize=10,
+                     parse_math=False)  # team names are literal text, never mathtext
         ax.set_ylabel("matches")
         ax.yaxis.get_major_locator().set_params(integer=True)
         ax.legend(fontsize=8, loc="upper left", bbox_to_anchor=(1.01, 1.0), frameon=False)
         ax.set_xlim(lo - 0.5, hi + 0.5)
     axes[-1, 0].set_xlabel("goal difference per match (first team's goals − second team's)")
-    fig.suptitle(f"{summary.get('name') or 'Tournament'}: goal differences", fontweight="bold")
+    fig.suptitle(f"{summary.get('name') or 'Tournament'}: goal differences", fontweight="bold",
+                 parse_math=False)
     fig.tight_layout()
     out = Path(path)
     fig.savefig(out, dpi=110)
