@@ -46,6 +46,7 @@ def score(
     from gsscli import api
 
     sit = api.load_situation(situation)
+    _warn(sit.warnings)
     res = api.score(sit)
     if heatmap is not None:
         _heatmap(sit, heatmap)
@@ -53,6 +54,11 @@ def score(
         typer.echo(json.dumps(res))
         return
     _render_score(sit, res)
+
+
+def _warn(lines: Any) -> None:
+    for line in lines:
+        typer.echo(f"warning: {line}", err=True)
 
 
 def _heatmap(sit: Any, out: Path) -> None:
@@ -111,6 +117,7 @@ def decide(
     from gsscli import api
 
     sit = api.load_situation(situation)
+    _warn(sit.warnings)
     dm = api.decide(sit)
     res = api.decision_dict(dm, top=top)
     if plot is not None:
@@ -202,7 +209,7 @@ def validate(
     bad = 0
     for f in files:
         try:
-            k = validate_file(f, kind)
+            k = validate_file(f, kind, warn=lambda line: _warn([line]))
         except ConfigError as err:
             bad += 1
             for ln in err.lines:

@@ -8,6 +8,7 @@ table of ``"module:attr"`` strings, resolved on use.
 from __future__ import annotations
 
 import importlib
+from collections.abc import Callable
 from dataclasses import dataclass
 from functools import cached_property
 from pathlib import Path
@@ -15,6 +16,7 @@ from typing import Any
 
 from pydantic import BaseModel
 
+from gsscli.configs.located import require_mapping
 from gsscli.configs.reader import load_yaml
 from gsscli.configs.validation import load_model
 from gsscli.errors import ConfigError
@@ -95,10 +97,7 @@ def detect_kind(path: Path, data: Any) -> Kind:
     Required keys weigh double, so that a situation (``ball``) or a kick table
     (``kicks``) is recognised even with a misspelt key beside it.
     """
-    if not isinstance(data, dict):
-        raise ConfigError(f"{path}: expected a mapping of keys at the top level, "
-                          f"got {type(data).__name__}", path=str(path))
-    keys = set(data)
+    keys = set(require_mapping(data, path, None))
 
     def weight(k: Kind) -> int:
         return len(keys & k.keys) + len(keys & k.required)
@@ -111,15 +110,22 @@ def detect_kind(path: Path, data: Any) -> Kind:
     return best
 
 
-def validate_file(path: str | Path, kind: str | None = None) -> Kind:
-    """Fully check one file; returns its kind, raises ConfigError on any problem."""
+def validate_file(path: str | Path, kind: str | None = None,
+                  warn: Callable[[str], None] | None = None) -> Kind:
+    """Fully check one file; returns its kind, raises ConfigError on any problem.
+
+    ``warn`` receives each warning line of the file (a doubtful situation, …).
+    """
     p = Path(path)
     if kind is not None:
         if kind not in KINDS:
             raise ConfigError(f"unknown kind '{kind}' (known: {', '.join(KINDS)})")
         k = KINDS[kind]
     else:
-        data, _ = load_yaml(p)
-        k = detect_kind(p, data)
-    k.check(p)
+        data, index = load_yaml(p)
+        k = detect_kind(p, require_mapping(data, p, index))
+    checked = k.check(p)
+    for line in getattr(checked, "warnings", ()):
+        if warn is not None:
+            warn(line)
     return k

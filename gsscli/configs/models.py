@@ -18,6 +18,8 @@ from typing import Annotated, Literal
 
 from pydantic import BaseModel, ConfigDict, Field, field_validator, model_validator
 
+from gsscli.configs.located import LocatedError
+
 # Largest decision grid we agree to allocate: each point costs a few hundred bytes
 # across the kick/axis arrays, so 200k points stays well under a gigabyte.
 MAX_GRID_POINTS = 200_000
@@ -51,19 +53,24 @@ class FieldConfig(Strict):
 
     @model_validator(mode="after")
     def _consistent(self) -> FieldConfig:
+        # Each rule blames the key of the smaller part (LocatedError), not the whole field.
         if self.goal_width_m >= self.width_m:
-            raise ValueError("goal_width_m must be smaller than width_m")
+            raise LocatedError("goal_width_m must be smaller than width_m", ("goal_width_m",))
         if self.penalty_area_width_m >= self.width_m:
-            raise ValueError("penalty_area_width_m must be smaller than width_m")
+            raise LocatedError("penalty_area_width_m must be smaller than width_m",
+                               ("penalty_area_width_m",))
         if self.penalty_area_depth_m >= self.length_m / 2:
-            raise ValueError("penalty_area_depth_m must be smaller than half of length_m")
+            raise LocatedError("penalty_area_depth_m must be smaller than half of length_m",
+                               ("penalty_area_depth_m",))
         if 2 * self.throw_in_inset_m >= self.width_m:
-            raise ValueError("throw_in_inset_m must be less than half of width_m")
+            raise LocatedError("throw_in_inset_m must be less than half of width_m",
+                               ("throw_in_inset_m",))
         if 2 * self.throw_in_end_margin_m >= self.length_m:
-            raise ValueError("throw_in_end_margin_m must be less than half of length_m")
+            raise LocatedError("throw_in_end_margin_m must be less than half of length_m",
+                               ("throw_in_end_margin_m",))
         if self.goal_depth_m > self.border_end_m + 1e-12 and self.border_end_m > 0:
             # A goal deeper than the carpet behind it would stick out of the world.
-            raise ValueError("goal_depth_m must not exceed border_end_m")
+            raise LocatedError("goal_depth_m must not exceed border_end_m", ("goal_depth_m",))
         return self
 
     @property

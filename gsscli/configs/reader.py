@@ -9,6 +9,7 @@ or broken file fails fast. No typer, rich or matplotlib here; the CLI prints.
 
 from __future__ import annotations
 
+import os
 import reprlib
 import stat
 from collections.abc import Iterator, Sequence
@@ -23,7 +24,7 @@ from yaml.nodes import MappingNode, Node, ScalarNode, SequenceNode
 
 from gsscli.errors import ConfigError
 
-__all__ = ["ConfigError", "FieldPath", "NodeIndex", "Position", "load_yaml", "short_repr"]
+__all__ = ["ConfigError", "FieldPath", "NodeIndex", "Position", "load_yaml", "short_repr", "shown"]
 
 FieldPath: TypeAlias = tuple[str | int, ...]
 Position: TypeAlias = tuple[int, int]
@@ -37,6 +38,13 @@ _SCALAR_TAGS = frozenset(_TAG + t for t in ("null", "bool", "int", "float", "str
 short_repr = reprlib.Repr()  # bounded, so a huge input cannot make a huge message
 short_repr.maxstring = short_repr.maxother = 60
 short_repr.maxlist = short_repr.maxdict = 5
+MAX_SHOWN_CHARS = 60
+
+
+def shown(value: Any) -> str:
+    """A bounded repr of a user's value for an error message (at most 60 characters)."""
+    text = short_repr.repr(value)
+    return text if len(text) <= MAX_SHOWN_CHARS else text[: MAX_SHOWN_CHARS - 3] + "..."
 
 
 class NodeIndex:
@@ -198,7 +206,7 @@ class _GuardedLoader(_Base):
             if key in explicit:
                 first = explicit[key][0].start_mark.line + 1
                 raise self._fail(key_node.start_mark,
-                                 f"duplicate key '{key}' (first defined at line {first})")
+                                 f"duplicate key {shown(key)} (first defined at line {first})")
             explicit[key] = (key_node, value_node)
         self._merging.discard(id(node))
         pairs = {k: v for k, v in merged.items() if k not in explicit} | explicit
@@ -210,7 +218,7 @@ class _GuardedLoader(_Base):
             raise self._fail(node.start_mark, "mapping keys must be plain strings")
         key = self._scalar(node)
         if not isinstance(key, str):  # YAML 1.1 reads `yes`, `on`, `1`, `~` as non-strings
-            raise self._fail(node.start_mark, f"key {node.value!r} is read as "
+            raise self._fail(node.start_mark, f"key {shown(node.value)} is read as "
                              f"{type(key).__name__}, not a string; put it in quotes")
         return key
 
@@ -221,32 +229,56 @@ class _GuardedLoader(_Base):
             return self.yaml_constructors[node.tag](self, node)
         except (ValueError, yaml.YAMLError):  # e.g. `!!int abc`, `2024-13-45`
             raise self._fail(node.start_mark,
-                             f"cannot read {node.value!r} as {_tag_name(node.tag)}") from None
+                             f"cannot read {shown(node.value)} as {_tag_name(node.tag)}") from None
 
     def _unsupported(self, node: Node) -> ConfigError:
-        return self._fail(node.start_mark, f"unsupported YAML tag '{_tag_name(node.tag)}' "
+        return self._fail(node.start_mark, f"unsupported YAML tag {shown(_tag_name(node.tag))} "
                           "(only plain mappings, lists and scalars are allowed)")
 
 
+_NOT_REGULAR = (
+    (stat.S_ISDIR, "is a directory, not a file"),
+    (stat.S_ISCHR, "is a character device, not a regular file"),
+    (stat.S_ISBLK, "is a block device, not a regular file"),
+    (stat.S_ISFIFO, "is a named pipe (FIFO), not a regular file"),
+    (stat.S_ISSOCK, "is a socket, not a regular file"),
+)
+
+
+def _not_regular(mode: int) -> str | None:
+    """Why a file of ``mode`` cannot be read as a config, or None for a regular file."""
+    if stat.S_ISREG(mode):
+        return None
+    return next((why for test, why in _NOT_REGULAR if test(mode)), "is not a regular file")
+
+
 def _read_text(path: Path, name: str, max_bytes: int) -> str:
-    """Read ``path`` as UTF-8 text, refusing anything but a small text file."""
+    """Read ``path`` as UTF-8 text, refusing anything but a small regular text file.
+
+    The file is looked at (``stat``) before it is opened, so a FIFO or a device is
+    refused instead of blocking or reading forever; what was opened is checked again.
+    """
     def fail(message: str) -> ConfigError:
         return ConfigError(f"{name}: {message}", path=name)
 
     try:
-        info = path.stat()
-        if stat.S_ISDIR(info.st_mode):
-            raise fail("is a directory, not a file")
-        if info.st_size > max_bytes:
-            raise fail(f"file is too large ({info.st_size} bytes; the limit is {max_bytes})")
+        if (why := _not_regular(path.stat().st_mode)) is not None:
+            raise fail(why)
         with path.open("rb") as fh:
-            raw = fh.read(max_bytes + 1)  # bounded even for /dev/zero or a growing file
+            info = os.fstat(fh.fileno())  # the file opened, if it was swapped since
+            if (why := _not_regular(info.st_mode)) is not None:
+                raise fail(why)
+            if info.st_size > max_bytes:
+                raise fail(f"file is too large ({info.st_size} bytes; the limit is {max_bytes})")
+            raw = fh.read(max_bytes + 1)  # bounded even for a growing file
     except (FileNotFoundError, NotADirectoryError):
         raise fail("no such file") from None
     except IsADirectoryError:
         raise fail("is a directory, not a file") from None
     except PermissionError:
         raise fail("cannot read file (permission denied)") from None
+    except ValueError:  # a NUL character in the name
+        raise fail("not a valid file name") from None
     except OSError as exc:
         raise fail(f"cannot read file ({exc.strerror or exc})") from None
     if len(raw) > max_bytes:

@@ -1,75 +1,86 @@
-"""Config files that name other config files: resolving and preloading the references.
+"""A sub-config given as a path or inline: the one mechanism every config kind uses.
 
-A match or tournament config may give a sub-config (``field``, a team's ``kicks``, …)
-as a path, relative to the file that names it. Before validation those strings are
-replaced by the loaded models, so that a missing file is reported at the line that
-names it (``file:line:col: teams[1].kicks: no such file …``) and an error inside it
-names that file.
+A situation, match or tournament config may give a sub-config (``field``, a team's
+``kicks``, a whole team, …) either inline, as a mapping, or as a file name relative
+to the file that names it. Annotate such a field ``Ref[Model]``: during validation a
+string is loaded as ``Model`` from the file it names (relative to the validation
+context's ``base_dir``, else the working directory), and a mapping or an instance is
+validated as usual. Paths inside a referenced file are relative to *that* file.
+
+A bad reference is reported at the key that names it, followed by the referenced
+file's own ``file:line:col`` lines::
+
+    match.yaml:5:12: teams[0].robot: in the referenced file 'robot.yaml':
+    /abs/robot.yaml:1:12: speed_m_s: Input should be greater than 0 (got -1)
 """
 
 from __future__ import annotations
 
+import functools
 from pathlib import Path
-from typing import Any, TypeAlias
+from typing import Annotated, Any, TypeVar
 
-from pydantic import BaseModel
+from pydantic import BaseModel, GetCoreSchemaHandler, ValidationInfo
+from pydantic_core import CoreSchema, core_schema
 
-from gsscli.configs.models import KickTable, RobotConfig
-from gsscli.configs.reader import NodeIndex, load_yaml
+from gsscli.configs.located import ReferencedFileError
 from gsscli.configs.validation import load_model
 from gsscli.errors import ConfigError
 
-Loc: TypeAlias = tuple[str | int, ...]
-Slot: TypeAlias = tuple[Loc, type[BaseModel]]
+__all__ = ["Ref", "base_context", "resolve_path"]
+
+M = TypeVar("M", bound=BaseModel)
+
+MAX_PATH_CHARS = 4096  # PATH_MAX on Linux; a longer string is not a file name
 
 
-def dotted(loc: Loc) -> str:
-    """``("teams", 1, "kicks")`` → ``teams[1].kicks``."""
-    return "".join(f"[{k}]" if isinstance(k, int) else f".{k}" for k in loc).lstrip(".")
-
-
-def referenced_file(path: Path, index: NodeIndex, loc: Loc, value: str) -> Path:
-    """The file that ``value`` (found at ``loc`` of the config ``path``) names.
-
-    Raises
-    ------
-    ConfigError
-        At the line of ``loc`` when there is no such file.
-    """
+def resolve_path(value: str, base_dir: str | Path | None) -> Path:
+    """The file ``value`` names: ``~`` expanded, relative to ``base_dir`` when given."""
     target = Path(value).expanduser()
-    target = target if target.is_absolute() else path.parent / target
-    if not target.is_file():
-        line, col = index.locate(loc) or (1, 1)
-        raise ConfigError(f"{path}:{line}:{col}: {dotted(loc)}: no such file '{value}' "
-                          f"(looked for {target})", path=path)
-    return target
+    return target if target.is_absolute() or base_dir is None else Path(base_dir) / target
 
 
-def team_slots(data: dict[str, Any]) -> list[Slot]:
-    """The places where the teams of ``data["teams"]`` may name a kick table or a robot."""
-    slots: list[Slot] = []
-    teams = data.get("teams")
-    if isinstance(teams, list):
-        for i, team in enumerate(teams):
-            if isinstance(team, dict):
-                slots += [(("teams", i, "kicks"), KickTable), (("teams", i, "robot"), RobotConfig)]
-    return slots
+def base_context(path: str | Path | None) -> dict[str, Any]:
+    """The validation context under which file names in ``path`` resolve next to it."""
+    return {"base_dir": str(Path(path).parent if path is not None else Path("."))}
 
 
-def preload(data: dict[str, Any], path: Path, index: NodeIndex, slots: list[Slot]) -> None:
-    """Replace every path string found at one of ``slots`` by its loaded model (in place)."""
-    for loc, model in slots:
-        parent: Any = data
-        for key in loc[:-1]:
-            parent = parent[key]
-        value = parent.get(loc[-1])
-        if isinstance(value, str):
-            parent[loc[-1]] = load_model(model, referenced_file(path, index, loc, value))
+def _exists(path: Path) -> bool:
+    try:
+        return path.exists()
+    except (OSError, ValueError):
+        return False
 
 
-def load_mapping(path: Path) -> tuple[dict[str, Any], NodeIndex]:
-    """A YAML file whose top level must be a mapping, with its node index."""
-    data, index = load_yaml(path)
-    if not isinstance(data, dict):
-        raise ConfigError(f"{path}:1:1: expected a mapping of keys at the top level", path=path)
-    return data, index
+def _load(model: type[BaseModel], value: Any, info: ValidationInfo) -> Any:
+    """A string is the name of a YAML file holding ``model``; anything else is left to it."""
+    if not isinstance(value, str):
+        return value
+    if not value.strip():
+        raise ValueError("empty path; give a file name relative to this file, "
+                         "or an inline mapping")
+    if len(value) > MAX_PATH_CHARS or "\0" in value:
+        raise ValueError(f"not a file name ({len(value)} characters"
+                         f"{', with a NUL character' if chr(0) in value else ''})")
+    context = dict(info.context or {})
+    target = resolve_path(value, context.get("base_dir"))
+    try:
+        return load_model(model, target, context={**context, **base_context(target)})
+    except ConfigError as err:
+        raise ReferencedFileError(value, err.lines, missing=not _exists(target)) from None
+
+
+class _FromFile:
+    """Pydantic marker: the annotated model may also be given as a file name."""
+
+    def __get_pydantic_core_schema__(self, source: Any, handler: GetCoreSchemaHandler
+                                     ) -> CoreSchema:
+        return core_schema.with_info_before_validator_function(
+            functools.partial(_load, source), handler(source))
+
+    def __repr__(self) -> str:
+        return "FromFile"
+
+
+Ref = Annotated[M, _FromFile()]
+"""``Ref[Model]``: a ``Model`` given inline or as the name of a YAML file holding one."""

@@ -15,8 +15,9 @@ from typing import Annotated, Any, TypeVar
 
 import numpy as np
 import numpy.typing as npt
-from pydantic import BaseModel, BeforeValidator, Discriminator, Field, Tag
+from pydantic import BaseModel, BeforeValidator, Field
 
+from gsscli.configs.located import field_path, require_mapping, where
 from gsscli.configs.models import (
     FieldConfig,
     KickTable,
@@ -26,8 +27,9 @@ from gsscli.configs.models import (
     Strict,
     default_kick_table,
 )
-from gsscli.configs.reader import NodeIndex, load_yaml
-from gsscli.configs.validation import load_model, validate_model
+from gsscli.configs.reader import FieldPath, NodeIndex, load_yaml
+from gsscli.configs.references import Ref, base_context
+from gsscli.configs.validation import validate_model
 from gsscli.errors import ConfigError
 
 M = TypeVar("M", bound=BaseModel)
@@ -35,6 +37,9 @@ FloatArray = npt.NDArray[np.float64]
 
 # At most this many robots a team: the league plays 4, the simulator may try more.
 MAX_ROBOTS = 11
+# Robot centres closer than this are "on one spot": the model's directions between
+# them are undefined (docs/model.md, "Situations the model refuses or warns about").
+SAME_SPOT_M = 0.001
 
 
 def _no_bool(v: Any) -> Any:
@@ -45,22 +50,6 @@ def _no_bool(v: Any) -> Any:
 
 
 StrictNumber = Annotated[float, BeforeValidator(_no_bool)]
-
-
-def _ref_kind(v: Any) -> str:
-    return "path" if isinstance(v, str) else "inline"
-
-
-def Ref(model: type[M]) -> Any:
-    """A config given as a path (str, relative to the file) or inline as ``model``.
-
-    The callable discriminator makes pydantic report only the errors of the form the
-    user chose, not of both.
-    """
-    return Annotated[
-        Annotated[str, Tag("path")] | Annotated[model, Tag("inline")],
-        Discriminator(_ref_kind),
-    ]
 
 
 class Ball(Strict):
@@ -84,12 +73,12 @@ class SituationFile(Strict):
     opponents: Annotated[list[Pose], Field(min_length=1, max_length=MAX_ROBOTS)]
     holder: Annotated[int, Field(ge=0, strict=True)] | None = None
     held_s: Annotated[float, Field(ge=0)] = 0.0
-    field: Ref(FieldConfig) | None = None  # type: ignore[valid-type]
-    referee: Ref(RefereeConfig) | None = None  # type: ignore[valid-type]
-    robot: Ref(RobotConfig) | None = None  # type: ignore[valid-type]
-    model: Ref(ModelParams) | None = None  # type: ignore[valid-type]
-    kicks: Ref(KickTable) | None = None  # type: ignore[valid-type]
-    kicks_opp: Ref(KickTable) | None = None  # type: ignore[valid-type]
+    field: Ref[FieldConfig] | None = None
+    referee: Ref[RefereeConfig] | None = None
+    robot: Ref[RobotConfig] | None = None
+    model: Ref[ModelParams] | None = None
+    kicks: Ref[KickTable] | None = None
+    kicks_opp: Ref[KickTable] | None = None
 
 
 @dataclass(frozen=True)
@@ -98,7 +87,8 @@ class SituationSpec:
 
     ball : (2,); own : (n, 3); opponents : (m, 3), in the own frame (m, rad); holder :
     index into ``own`` or None. :class:`gsscli.model.situation.Situation` turns it
-    into the model's view (the team's model context).
+    into the model's view (the team's model context). ``warnings`` are located lines
+    about a placement the model accepts but that is physically doubtful.
     """
 
     ball: FloatArray
@@ -115,96 +105,100 @@ class SituationSpec:
     name: str
     description: str | None = None
     path: str | None = None
+    warnings: tuple[str, ...] = ()
+
+
+def _given(value: M | None, default: M) -> M:
+    return default if value is None else value
 
 
 def _poses(items: list[Pose]) -> FloatArray:
     return np.array([[p.x, p.y, math.radians(p.theta_deg)] for p in items], dtype=np.float64)
 
 
-def _resolve(value: Any, model: type[M], base: Path, default: M, key: str,
-             path: str | None, index: NodeIndex | None) -> M:
-    """A referenced (path) or inline config; errors in a referenced file also name the
-    situation file and the key that points at it."""
-    if value is None:
-        return default
-    if isinstance(value, str):
-        if not value.strip():
-            raise ConfigError(f"{_where(path, index, (key,))}empty path; give a file name "
-                              "relative to this file, or an inline mapping", path=path)
-        try:
-            return load_model(model, base / value)
-        except ConfigError as err:
-            head = f"{_where(path, index, (key,))}in the referenced file '{value}':"
-            raise ConfigError([head, *err.lines], path=path) from None
-    assert isinstance(value, model)
-    return value
-
-
-def _where(path: str | None, index: NodeIndex | None, loc: tuple[str | int, ...]) -> str:
-    """``file:line:col: field.path[i]: `` — the prefix of an error line (parts may be absent)."""
-    pos = index.nearest(loc) if index is not None else None
-    parts = [p for p in (path, *(map(str, pos) if pos else ())) if p]
-    where = ":".join(parts)
-    field = "".join(f"[{p}]" if isinstance(p, int) else f".{p}" for p in loc).lstrip(".")
-    return "".join([f"{where}: " if where else "", f"{field}: " if field else ""])
-
-
 def _check_placement(
     raw: SituationFile, fld: FieldConfig, robot: RobotConfig, params: ModelParams,
     path: str | None, index: NodeIndex | None,
-) -> None:
-    """Cross-file rules: everything on the carpet, a real holder, a sane hold time."""
+) -> list[str]:
+    """Cross-file rules: everything on the carpet, a real holder, a sane hold time, no
+    two robots on one spot, no ball inside a robot; returns the warnings.
+
+    Raises
+    ------
+    ConfigError
+        One located line per broken rule.
+    """
     errors: list[str] = []
+    warnings: list[str] = []
+
+    def at(loc: FieldPath) -> str:
+        return where(path, index.nearest(loc) if index is not None else None, loc)
+
     hx = fld.half_length + fld.border_end_m
     hy = fld.half_width + fld.border_side_m
     allowed = f"allowed: |x| ≤ {hx:g} m, |y| ≤ {hy:g} m (field plus carpet border)"
-
-    def check(loc: tuple[str | int, ...], x: float, y: float, what: str) -> None:
+    robots: list[tuple[FieldPath, float, float]] = [
+        ((team, i), p.x, p.y) for team in ("own", "opponents")
+        for i, p in enumerate(getattr(raw, team))]
+    for loc, x, y in [(("ball",), raw.ball.x, raw.ball.y), *robots]:
         if not (abs(x) <= hx and abs(y) <= hy):
-            errors.append(
-                f"{_where(path, index, loc)}{what} at ({x:g}, {y:g}) is off the carpet; "
-                f"{allowed}"
-            )
-
-    check(("ball",), raw.ball.x, raw.ball.y, "the ball")
-    for team in ("own", "opponents"):
-        for i, p in enumerate(getattr(raw, team)):
-            check((team, i), p.x, p.y, "robot")
+            what = "the ball" if loc == ("ball",) else "robot"
+            errors.append(f"{at(loc)}{what} at ({x:g}, {y:g}) is off the carpet; {allowed}")
     if raw.holder is not None and raw.holder >= len(raw.own):
-        errors.append(
-            f"{_where(path, index, ('holder',))}index {raw.holder} does not exist; "
-            f"allowed: 0 to {len(raw.own) - 1} (an index into `own`)"
-        )
+        errors.append(f"{at(('holder',))}index {raw.holder} does not exist; "
+                      f"allowed: 0 to {len(raw.own) - 1} (an index into `own`)")
     if raw.held_s > params.hold_time_s:
-        errors.append(
-            f"{_where(path, index, ('held_s',))}{raw.held_s:g} s exceeds the holding "
-            f"limit T_hold = {params.hold_time_s:g} s"
-        )
+        errors.append(f"{at(('held_s',))}{raw.held_s:g} s exceeds the holding "
+                      f"limit T_hold = {params.hold_time_s:g} s")
+    r = robot.radius_m
+    for j, (loc, x, y) in enumerate(robots):
+        for other, ox, oy in robots[:j]:
+            d = math.hypot(x - ox, y - oy)
+            if d < SAME_SPOT_M:
+                errors.append(f"{at(loc)}this robot is on the same spot as "
+                              f"{field_path(other)} ({d * 1000:.2g} mm "
+                              "apart); the model is undefined for robots on one spot")
+            elif d < 2 * r:
+                warnings.append(f"{at(loc)}this robot overlaps "
+                                f"{field_path(other)} ({d:.3g} m apart, "
+                                f"less than 2 × radius_m = {2 * r:g} m)")
+    # A ball in a goal decides the segment (eq. 4), whoever "holds" it.
+    in_goal = abs(raw.ball.x) > fld.half_length and abs(raw.ball.y) < fld.half_goal
+    holder = ("own", raw.holder) if raw.holder is not None and raw.holder < len(raw.own) \
+        else None
+    for loc, x, y in robots:
+        d = math.hypot(raw.ball.x - x, raw.ball.y - y)
+        if d < r / 2:
+            errors.append(f"{at(('ball',))}the ball is inside {field_path(loc)}, {d:.3g} m "
+                          f"from its centre (less than radius_m / 2 = {r / 2:g} m); a robot "
+                          "has the ball at its front, about radius_m from its centre")
+        elif loc == holder and d > 2 * r and not in_goal:
+            warnings.append(f"{at(('holder',))}the holder {field_path(loc)} is {d:.3g} m "
+                            "from the ball; a robot holds the ball at its front (within "
+                            f"2 × radius_m = {2 * r:g} m)")
     if errors:
         raise ConfigError(errors, path=path)
+    return warnings
 
 
 def situation_spec(
     data: Any, *, path: str | Path | None = None, index: NodeIndex | None = None,
     base_dir: Path | None = None,
 ) -> SituationSpec:
-    """Validate plain data as a situation and resolve its config references."""
-    if not isinstance(data, dict):
-        raise ConfigError(
-            f"{path or '<situation>'}: expected a mapping of keys at the top level, "
-            f"got {type(data).__name__}", path=None if path is None else str(path)
-        )
-    raw = validate_model(SituationFile, data, path=path, index=index)
-    base = base_dir if base_dir is not None else (Path(path).parent if path else Path("."))
+    """Validate plain data as a situation and load the configs it names.
+
+    File names in it are relative to ``base_dir`` (default: the directory of ``path``,
+    else the working directory).
+    """
+    require_mapping(data, path, index)
+    context = base_context(path) if base_dir is None else {"base_dir": str(base_dir)}
+    raw = validate_model(SituationFile, data, path=path, index=index, context=context)
     spath = None if path is None else str(path)
-    fld = _resolve(raw.field, FieldConfig, base, FieldConfig(), "field", spath, index)
-    referee = _resolve(raw.referee, RefereeConfig, base, RefereeConfig(), "referee", spath,
-                       index)
-    robot = _resolve(raw.robot, RobotConfig, base, RobotConfig(), "robot", spath, index)
-    params = _resolve(raw.model, ModelParams, base, ModelParams(), "model", spath, index)
-    kicks = _resolve(raw.kicks, KickTable, base, default_kick_table(), "kicks", spath, index)
-    kicks_opp = _resolve(raw.kicks_opp, KickTable, base, kicks, "kicks_opp", spath, index)
-    _check_placement(raw, fld, robot, params, spath, index)
+    fld = _given(raw.field, FieldConfig())
+    robot = _given(raw.robot, RobotConfig())
+    params = _given(raw.model, ModelParams())
+    kicks = _given(raw.kicks, default_kick_table())
+    warnings = _check_placement(raw, fld, robot, params, spath, index)
     name = raw.name or (Path(path).stem if path else "situation")
     return SituationSpec(
         ball=np.array([raw.ball.x, raw.ball.y], dtype=np.float64),
@@ -212,11 +206,12 @@ def situation_spec(
         opponents=_poses(raw.opponents),
         holder=raw.holder,
         held_s=raw.held_s,
-        field=fld, referee=referee, robot=robot, params=params, kicks=kicks,
-        kicks_opp=kicks_opp,
+        field=fld, referee=_given(raw.referee, RefereeConfig()), robot=robot, params=params,
+        kicks=kicks, kicks_opp=_given(raw.kicks_opp, kicks),
         name=name,
         description=raw.description,
         path=spath,
+        warnings=tuple(warnings),
     )
 
 

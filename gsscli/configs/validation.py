@@ -13,19 +13,21 @@ from typing import Any, TypeVar, get_args
 
 from pydantic import BaseModel, ValidationError
 
-from gsscli.configs.reader import FieldPath, NodeIndex, Position, load_yaml, short_repr
+from gsscli.configs.located import (
+    LocatedError,
+    ReferencedFileError,
+    clip,
+    require_mapping,
+    where,
+)
+from gsscli.configs.reader import FieldPath, NodeIndex, Position, load_yaml, shown
 from gsscli.errors import ConfigError
 
 __all__ = ["load_model", "validate_model"]
 
 M = TypeVar("M", bound=BaseModel)
 MAX_SHOWN_ERRORS = 5
-
-
-def _kind(value: Any) -> str:
-    kinds = {dict: "a mapping", list: "a list", str: "a string", bool: "true/false",
-             int: "a number", float: "a number", type(None): "null"}
-    return kinds.get(type(value), f"a {type(value).__name__}")
+MAX_MESSAGE_CHARS = 400
 
 
 def _submodels(annotation: Any) -> list[type[BaseModel]]:
@@ -49,46 +51,72 @@ def _keys_at(model: type[BaseModel], loc: Sequence[str | int]) -> list[str]:
     return sorted({field.alias or name for m in models for name, field in m.model_fields.items()})
 
 
-def _walk(data: Any, loc: Sequence[str | int], err_type: str) -> tuple[FieldPath, FieldPath]:
-    """Split a pydantic loc into the path shown to the user and the path in ``data``."""
-    shown: list[str | int] = []
+def _walk(data: Any, loc: Sequence[str | int], keep_from: int) -> tuple[FieldPath, FieldPath]:
+    """Split a pydantic loc into the path shown to the user and the path in ``data``.
+
+    Items of ``loc`` from ``keep_from`` on are shown even when ``data`` lacks them
+    (a missing key, or the key a :class:`LocatedError` blames).
+    """
+    shown_loc: list[str | int] = []
     found: list[str | int] = []
-    current = data
+    current, inside = data, True
     for i, item in enumerate(loc):
-        if isinstance(current, dict) and isinstance(item, str) and item in current:
+        if inside and isinstance(current, dict) and isinstance(item, str) and item in current:
             current = current[item]
-        elif isinstance(current, list) and isinstance(item, int) and 0 <= item < len(current):
+        elif inside and isinstance(current, list) and isinstance(item, int) \
+                and 0 <= item < len(current):
             current = current[item]
-        else:  # union tags and model names are not in the file, but a missing key is the news
-            if i == len(loc) - 1 and err_type == "missing":
-                shown.append(item)
+        elif inside and isinstance(current, list) and isinstance(item, str) \
+                and i + 1 < len(loc) and isinstance(loc[i + 1], int):
+            shown_loc.append(item)  # a shorthand list for a mapping: `[A, B]` for `teams:`
             continue
-        shown.append(item)
+        else:  # union tags and model names are not in the file, but a missing key is the news
+            if i >= keep_from:
+                shown_loc.append(item)
+                inside = False
+            continue
+        shown_loc.append(item)
         found.append(item)
-    return tuple(shown), tuple(found)
+    return tuple(shown_loc), tuple(found)
 
 
-def _error_line(model: type[BaseModel], err: Any, data: Any, name: str | None,
-                index: NodeIndex | None) -> tuple[Position | None, str]:
+def _value_at(data: Any, path: FieldPath) -> Any:
+    for item in path:
+        data = data[item]
+    return data
+
+
+def _error_lines(model: type[BaseModel], err: Any, data: Any, name: str | None,
+                 index: NodeIndex | None) -> tuple[Position | None, list[str]]:
+    """The located line(s) of one pydantic error (several for a bad referenced file)."""
     loc, err_type, message = tuple(err["loc"]), err["type"], err["msg"]
-    shown, found = _walk(data, loc, err_type)
+    cause = (err.get("ctx") or {}).get("error")
+    keep_from = len(loc) - 1 if err_type == "missing" else len(loc)
+    if isinstance(cause, LocatedError):  # a cross-field rule blames a key below ``loc``
+        loc, keep_from = (*loc, *cause.loc), len(loc)
+    shown_loc, found = _walk(data, loc, keep_from)
     pos = None
     if index is not None:
         pos = (index.locate_key(found) if err_type == "extra_forbidden" else None) \
             or index.nearest(found)
+    prefix = where(name, pos, shown_loc)
+    if isinstance(cause, ReferencedFileError):
+        return pos, [prefix + cause.head(), *cause.lines]
     if err_type == "extra_forbidden":
         allowed = _keys_at(model, loc[:-1])
-        close = difflib.get_close_matches(str(loc[-1]), allowed, n=1)
+        close = difflib.get_close_matches(str(loc[-1])[:200], allowed, n=1)
         message = (f"unknown key, did you mean '{close[0]}'?" if close
                    else "unknown key" + (f"; allowed: {', '.join(allowed)}" if allowed else ""))
     elif err_type in ("value_error", "assertion_error"):
         message = message.split(", ", 1)[-1]  # drop pydantic's "Value error, " prefix
+    message = clip(message, MAX_MESSAGE_CHARS)  # a validator may echo a huge value
     if err_type not in ("missing", "extra_forbidden"):
-        got = short_repr.repr(err.get("input"))
-        message += f" (got {got if len(got) <= 60 else got[:57] + '...'})"
-    field = "".join(f"[{p}]" if isinstance(p, int) else f".{p}" for p in shown).lstrip(".")
-    where = ":".join([*([name] if name else []), *(map(str, pos) if pos else [])])
-    return pos, "".join([f"{where}: " if where else "", f"{field}: " if field else "", message])
+        if isinstance(cause, LocatedError):
+            got = shown(_value_at(data, found)) if found == shown_loc else None
+        else:  # a whole mapping is where the line points; echoing it says nothing
+            got = None if isinstance(err.get("input"), dict) else shown(err.get("input"))
+        message += f" (got {got})" if got is not None else ""
+    return pos, [prefix + message]
 
 
 def validate_model(model: type[M], data: Any, *, path: str | Path | None,
@@ -108,10 +136,10 @@ def validate_model(model: type[M], data: Any, *, path: str | Path | None,
     except ValidationError as exc:
         name = None if path is None else str(path)
         errors = exc.errors(include_url=False)
-        located = [_error_line(model, err, data, name, index) for err in errors]
+        located = [_error_lines(model, err, data, name, index) for err in errors]
         # Users read files top-down; pydantic reports in field order. Stable sort.
         located.sort(key=lambda item: item[0] or (1 << 62, 0))
-        lines = [line for _, line in located[:MAX_SHOWN_ERRORS]]
+        lines = [line for _, group in located[:MAX_SHOWN_ERRORS] for line in group]
         if (extra := len(errors) - MAX_SHOWN_ERRORS) > 0:
             lines.append(f"... and {extra} more error{'s' if extra > 1 else ''}")
         raise ConfigError(lines, path=name) from exc
@@ -126,8 +154,5 @@ def load_model(model: type[M], path: str | Path, *, context: dict[str, Any] | No
         For any problem with the file or its contents.
     """
     data, index = load_yaml(path)
-    if not isinstance(data, dict):
-        line, col = index.locate(()) or (1, 1)
-        raise ConfigError(f"{path}:{line}:{col}: expected a mapping of keys at the top "
-                          f"level, got {_kind(data)}", path=path)
+    require_mapping(data, path, index)
     return validate_model(model, data, path=path, index=index, context=context)

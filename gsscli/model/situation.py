@@ -16,6 +16,7 @@ class Situation:
     """A resolved situation: arrays in the own frame (m, rad) and the team's configs.
 
     ball : (2,); own : (n, 3); opponents : (m, 3); holder : index or None.
+    ``warnings``: located lines about a doubtful placement (the CLI prints them).
     """
 
     ball: FloatArray
@@ -27,6 +28,7 @@ class Situation:
     name: str
     description: str | None = None
     path: str | None = None
+    warnings: tuple[str, ...] = ()
 
     @classmethod
     def from_spec(cls, spec: SituationSpec) -> Situation:
@@ -35,4 +37,4 @@ class Situation:
                            params=spec.params, kicks=spec.kicks, kicks_opp=spec.kicks_opp)
         return cls(ball=spec.ball, own=spec.own, opponents=spec.opponents,
                    holder=spec.holder, held_s=spec.held_s, team=team, name=spec.name,
-                   description=spec.description, path=spec.path)
+                   description=spec.description, path=spec.path, warnings=spec.warnings)

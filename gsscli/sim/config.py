@@ -33,10 +33,11 @@ discriminated union on ``strategy``: a built-in with its parameters beside the n
 from __future__ import annotations
 
 from pathlib import Path
-from typing import Annotated, Any, Literal, TypeVar
+from typing import Annotated, Literal
 
-from pydantic import BaseModel, Field, ValidationInfo, field_validator, model_validator
+from pydantic import Field, model_validator
 
+from gsscli.configs.located import LocatedError, require_mapping
 from gsscli.configs.models import (
     FieldConfig,
     KickTable,
@@ -46,9 +47,9 @@ from gsscli.configs.models import (
     Strict,
     default_kick_table,
 )
-from gsscli.configs.reader import NodeIndex
-from gsscli.configs.references import load_mapping, preload, team_slots
-from gsscli.configs.validation import load_model, validate_model
+from gsscli.configs.reader import load_yaml
+from gsscli.configs.references import Ref, base_context
+from gsscli.configs.validation import validate_model
 from gsscli.strategies.registry import StrategySpec
 
 __all__ = [
@@ -57,28 +58,13 @@ __all__ = [
     "MatchConfig",
     "PhysicsConfig",
     "StrategySpec",
-    "SubConfigFiles",
     "TeamConfig",
     "load_match_config",
 ]
 
-M = TypeVar("M", bound=BaseModel)
 Pos = Annotated[float, Field(gt=0)]
 NonNeg = Annotated[float, Field(ge=0)]
 Unit = Annotated[float, Field(ge=0, le=1)]
-
-
-def _resolve(value: str, info: ValidationInfo) -> Path:
-    base = (info.context or {}).get("base_dir")
-    p = Path(value).expanduser()
-    return p if p.is_absolute() or base is None else Path(base) / p
-
-
-def _maybe_file(model: type[M], value: Any, info: ValidationInfo) -> Any:
-    """A string is a path to a YAML file holding ``model``; load it (ConfigError if bad)."""
-    if isinstance(value, str):
-        return load_model(model, _resolve(value, info))
-    return value
 
 
 class TeamConfig(Strict):
@@ -92,19 +78,9 @@ class TeamConfig(Strict):
 
     name: Annotated[str, Field(min_length=1, max_length=40)]
     strategy: StrategySpec
-    kicks: KickTable = Field(default_factory=default_kick_table)
-    robot: RobotConfig = Field(default_factory=RobotConfig)
+    kicks: Ref[KickTable] = Field(default_factory=default_kick_table)
+    robot: Ref[RobotConfig] = Field(default_factory=RobotConfig)
     colour: Annotated[str, Field(max_length=40)] | None = None
-
-    @field_validator("kicks", mode="before")
-    @classmethod
-    def _kicks_file(cls, v: Any, info: ValidationInfo) -> Any:
-        return _maybe_file(KickTable, v, info)
-
-    @field_validator("robot", mode="before")
-    @classmethod
-    def _robot_file(cls, v: Any, info: ValidationInfo) -> Any:
-        return _maybe_file(RobotConfig, v, info)
 
 
 class PhysicsConfig(Strict):
@@ -152,36 +128,15 @@ class LogConfig(Strict):
     frame_interval_s: NonNeg = 0.1
 
 
-class SubConfigFiles(Strict):
-    """Mixin: the ``field``, ``referee`` and ``model`` of a config may be paths to YAML
-    files (relative to the config, via the ``base_dir`` validation context) as well as
-    inline mappings. Shared by match and tournament configs."""
-
-    @field_validator("field", mode="before", check_fields=False)
-    @classmethod
-    def _field_file(cls, v: Any, info: ValidationInfo) -> Any:
-        return _maybe_file(FieldConfig, v, info)
-
-    @field_validator("referee", mode="before", check_fields=False)
-    @classmethod
-    def _referee_file(cls, v: Any, info: ValidationInfo) -> Any:
-        return _maybe_file(RefereeConfig, v, info)
-
-    @field_validator("model", mode="before", check_fields=False)
-    @classmethod
-    def _model_file(cls, v: Any, info: ValidationInfo) -> Any:
-        return _maybe_file(ModelParams, v, info)
-
-
-class MatchConfig(SubConfigFiles):
+class MatchConfig(Strict):
     """A whole match. Team A is ``teams[0]``; it attacks +x in the first half unless
     ``swap_ends``. Ends swap at half time when ``swap_at_half``."""
 
     name: str | None = None
     teams: Annotated[list[TeamConfig], Field(min_length=2, max_length=2)]
-    field: FieldConfig = Field(default_factory=FieldConfig)
-    referee: RefereeConfig = Field(default_factory=RefereeConfig)
-    model: ModelParams = Field(default_factory=ModelParams)
+    field: Ref[FieldConfig] = Field(default_factory=FieldConfig)
+    referee: Ref[RefereeConfig] = Field(default_factory=RefereeConfig)
+    model: Ref[ModelParams] = Field(default_factory=ModelParams)
     physics: PhysicsConfig = Field(default_factory=PhysicsConfig)
     behaviour: BehaviourConfig = Field(default_factory=BehaviourConfig)
     log: LogConfig = Field(default_factory=LogConfig)
@@ -197,28 +152,17 @@ class MatchConfig(SubConfigFiles):
     def _consistent(self) -> MatchConfig:
         a, b = self.teams
         if a.name == b.name:
-            raise ValueError(f"the two teams need different names (both are '{a.name}')")
-        robot_r = max(a.robot.radius_m, b.robot.radius_m)
-        if 2 * robot_r >= self.field.width_m / 4:
-            raise ValueError("robot radius_m is too large for the field")
+            raise LocatedError(f"the two teams need different names (both are '{a.name}')",
+                               ("teams", 1, "name"))
+        bigger = 0 if a.robot.radius_m >= b.robot.radius_m else 1
+        if 2 * self.teams[bigger].robot.radius_m >= self.field.width_m / 4:
+            raise LocatedError("robot radius_m is too large for the field",
+                               ("teams", bigger, "robot", "radius_m"))
         return self
 
     @property
     def duration_s(self) -> float:
         return self.half_length_s * self.halves
-
-
-# Where sub-config paths may appear in a match file, and what they hold.
-_FILE_FIELDS: list[tuple[tuple[str | int, ...], type[BaseModel]]] = [
-    (("field",), FieldConfig),
-    (("referee",), RefereeConfig),
-    (("model",), ModelParams),
-]
-
-
-def _preload(data: dict[str, Any], path: Path, index: NodeIndex) -> None:
-    """Replace path strings by loaded models, reporting a bad path at its line."""
-    preload(data, path, index, [*_FILE_FIELDS, *team_slots(data)])
 
 
 def load_match_config(path: str | Path) -> MatchConfig:
@@ -231,7 +175,6 @@ def load_match_config(path: str | Path) -> MatchConfig:
         For any problem in the file or the files it refers to, with file and line.
     """
     path = Path(path)
-    data, index = load_mapping(path)
-    _preload(data, path, index)
-    return validate_model(MatchConfig, data, path=path, index=index,
-                          context={"base_dir": str(path.parent)})
+    data, index = load_yaml(path)
+    require_mapping(data, path, index)
+    return validate_model(MatchConfig, data, path=path, index=index, context=base_context(path))

@@ -127,6 +127,32 @@ def read_log(path: str | Path) -> tuple[dict[str, Any], list[dict[str, Any]]]:
         If the file is not a gsscli match log (no header first, bad JSON).
     """
     records = list(iter_log(path))
-    if not records or records[0].get("type") != "header":
+    if not records or not isinstance(records[0], dict) or records[0].get("type") != "header":
         raise LogFormatError(f"{path}: not a match log (the first line is not a header)")
+    # Another version is reported as such by the reader of the log (replay.encode).
+    if records[0].get("version") == SCHEMA_VERSION \
+            and (problem := header_problem(records[0])) is not None:
+        raise LogFormatError(f"{path}:1: not a match log header ({problem})")
     return records[0], records[1:]
+
+
+def _is_number(value: Any) -> bool:
+    return isinstance(value, int | float) and not isinstance(value, bool)
+
+
+def header_problem(header: dict[str, Any]) -> str | None:
+    """What is wrong with the shape of a log header (schema version 1), or None."""
+    teams = header.get("teams")
+    if not isinstance(teams, list) or len(teams) != 2:
+        return "'teams' must be a list of two teams"
+    for k, team in enumerate(teams):
+        if not isinstance(team, dict) or not isinstance(team.get("name"), str) \
+                or not isinstance(team.get("strategy"), str):
+            return f"teams[{k}] must be a mapping with a 'name' and a 'strategy'"
+    radii = header.get("robot_radius_m")
+    if not isinstance(radii, list) or not radii or not all(map(_is_number, radii)):
+        return "'robot_radius_m' must be a list of numbers"
+    for key in ("field", "kicks", "kick_tables"):
+        if key in header and not isinstance(header[key], dict):
+            return f"'{key}' must be a mapping"
+    return None

@@ -40,15 +40,15 @@ from pydantic import (
     model_validator,
 )
 
+from gsscli.configs.located import LocatedError, require_mapping
 from gsscli.configs.models import FieldConfig, ModelParams, RefereeConfig, Strict
-from gsscli.configs.reader import NodeIndex
-from gsscli.configs.references import Slot, load_mapping, preload, referenced_file, team_slots
-from gsscli.configs.validation import load_model, validate_model
+from gsscli.configs.reader import load_yaml, shown
+from gsscli.configs.references import Ref, base_context
+from gsscli.configs.validation import validate_model
 from gsscli.sim.config import (
     BehaviourConfig,
     MatchConfig,
     PhysicsConfig,
-    SubConfigFiles,
     TeamConfig,
 )
 
@@ -70,11 +70,12 @@ def _like_match(name: str) -> Any:
     return copy.copy(MatchConfig.model_fields[name])
 
 
-class MatchSettings(SubConfigFiles):
+class MatchSettings(Strict):
     """What every match of the tournament shares: a match config without its teams,
-    seed, ends and log. Field, referee and model may be paths to YAML files."""
+    seed, ends and log. Field, referee and model may be paths to YAML files (each
+    field is copied from the match config's, its ``Ref`` marker with it)."""
 
-    field: FieldConfig = _like_match("field")
+    field: FieldConfig = _like_match("field")  # a Ref, like the match config's
     referee: RefereeConfig = _like_match("referee")
     model: ModelParams = _like_match("model")
     physics: PhysicsConfig = _like_match("physics")
@@ -136,7 +137,7 @@ class TournamentConfig(Strict):
     """A tournament: seeded matches between strategies, and what they must show."""
 
     name: Annotated[str, Field(max_length=120)] | None = None
-    teams: Annotated[list[TeamConfig], Field(min_length=2, max_length=64)]
+    teams: Annotated[list[Ref[TeamConfig]], Field(min_length=2, max_length=64)]
     pairings: Annotated[list[Pairing], Field(min_length=1)] | None = None
     round_robin: bool = False
     matches: Annotated[int, Field(ge=1, le=100_000)] = 10
@@ -150,37 +151,42 @@ class TournamentConfig(Strict):
     @classmethod
     def _unique_names(cls, teams: list[TeamConfig]) -> list[TeamConfig]:
         seen: set[str] = set()
-        for t in teams:
+        for i, t in enumerate(teams):
             if t.name in seen:
-                raise ValueError(f"two teams are named '{t.name}'; team names must differ")
+                raise LocatedError(f"two teams are named '{t.name}'; team names must differ",
+                                   (i, "name"))
             seen.add(t.name)
         return teams
 
     @model_validator(mode="after")
     def _format(self) -> TournamentConfig:
         if (self.pairings is None) == (not self.round_robin):
-            raise ValueError("give either `pairings:` (a list of [team A, team B]) or "
-                             "`round_robin: true`, not both and not neither")
+            raise LocatedError("give either `pairings:` (a list of [team A, team B]) or "
+                               "`round_robin: true`, not both and not neither",
+                               ("round_robin",) if self.round_robin else ("pairings",))
         names = [t.name for t in self.teams]
         seen: set[frozenset[str]] = set()
         for i, p in enumerate(self.pairings or []):
-            for n in p.teams:
+            for j, n in enumerate(p.teams):
                 if n not in names:
-                    raise ValueError(f"pairings[{i}]: no team named '{n}' "
-                                     f"(teams: {', '.join(names)})")
+                    raise LocatedError(f"no team named {shown(n)} (teams: {', '.join(names)})",
+                                       ("pairings", i, "teams", j))
             if p.teams[0] == p.teams[1]:
-                raise ValueError(f"pairings[{i}]: a team cannot play itself ('{p.teams[0]}')")
+                raise LocatedError(f"a team cannot play itself ('{p.teams[0]}')",
+                                   ("pairings", i, "teams", 1))
             if frozenset(p.teams) in seen:
-                raise ValueError(f"pairings[{i}]: {p.teams[0]} and {p.teams[1]} are paired "
-                                 "twice; list each pair of teams once")
+                raise LocatedError(f"{p.teams[0]} and {p.teams[1]} are paired twice; list "
+                                   "each pair of teams once", ("pairings", i, "teams"))
             seen.add(frozenset(p.teams))
         for i, p in enumerate(self.pairings or []):
             if self.paired and self.matches_of(p) % 2:
-                raise ValueError(f"pairings[{i}]: the paired design plays each seed twice, "
-                                 f"so matches must be even (got {self.matches_of(p)})")
+                raise LocatedError("the paired design plays each seed twice, so matches "
+                                   f"must be even (got {self.matches_of(p)})",
+                                   ("matches",) if p.matches is None
+                                   else ("pairings", i, "matches"))
         if self.paired and self.round_robin and self.matches % 2:
-            raise ValueError("the paired design plays each seed twice, so matches must be "
-                             f"even (got {self.matches})")
+            raise LocatedError("the paired design plays each seed twice, so matches must be "
+                               f"even (got {self.matches})", ("matches",))
         self._check_matches()
         return self
 
@@ -190,9 +196,19 @@ class TournamentConfig(Strict):
             try:
                 self.match_config(a, b)
             except ValidationError as exc:
-                msgs = "; ".join(e["msg"].removeprefix("Value error, ")
-                                 for e in exc.errors(include_url=False))
-                raise ValueError(f"{a.name} vs {b.name}: {msgs}") from None
+                errors = exc.errors(include_url=False)
+                msgs = "; ".join(e["msg"].removeprefix("Value error, ") for e in errors)
+                raise LocatedError(f"{a.name} vs {b.name}: {msgs}",
+                                   self._blamed(a, b, errors[0])) from None
+
+    def _blamed(self, a: TeamConfig, b: TeamConfig, err: Any) -> tuple[str | int, ...]:
+        """Where in this file a match's cross-field error is: its team, else ``match``."""
+        cause = (err.get("ctx") or {}).get("error")
+        loc = cause.loc if isinstance(cause, LocatedError) else ()
+        if loc[:1] == ("teams",) and len(loc) > 1 and loc[1] in (0, 1):
+            team = (a, b)[int(loc[1])]
+            return ("teams", self.teams.index(team), *loc[2:])
+        return ("match",)
 
     def matches_of(self, pairing: Pairing) -> int:
         """Matches to play in ``pairing`` (its own count, else the tournament's)."""
@@ -231,34 +247,6 @@ def config_hash(cfg: TournamentConfig) -> str:
     return "sha256:" + hashlib.sha256(text.encode()).hexdigest()
 
 
-def _file_slots(data: dict[str, Any]) -> list[Slot]:
-    slots: list[Slot] = []
-    match = data.get("match")
-    if isinstance(match, dict):
-        slots += [(("match", k), m) for k, m in
-                  (("field", FieldConfig), ("referee", RefereeConfig), ("model", ModelParams))]
-    return slots + team_slots(data)
-
-
-def _load_teams(data: dict[str, Any], path: Path, index: NodeIndex) -> None:
-    """A team given as a string is a team file (a TeamConfig); paths inside it are
-    resolved against that file's directory."""
-    teams = data.get("teams")
-    if not isinstance(teams, list):
-        return
-    for i, team in enumerate(teams):
-        if isinstance(team, str):
-            target = referenced_file(path, index, ("teams", i), team)
-            teams[i] = load_model(TeamConfig, target, context={"base_dir": str(target.parent)})
-
-
-def _preload(data: dict[str, Any], path: Path, index: NodeIndex) -> None:
-    """Replace sub-config paths by their loaded models; a missing file is reported at
-    the line that names it."""
-    _load_teams(data, path, index)
-    preload(data, path, index, _file_slots(data))
-
-
 def load_tournament_config(path: str | Path, *, seed: int | None = None) -> TournamentConfig:
     """Load and validate a tournament config.
 
@@ -275,9 +263,9 @@ def load_tournament_config(path: str | Path, *, seed: int | None = None) -> Tour
         For any problem in the file or the files it refers to, with file and line.
     """
     path = Path(path)
-    data, index = load_mapping(path)
-    _preload(data, path, index)
+    data, index = load_yaml(path)
+    require_mapping(data, path, index)
     if seed is not None:
         data["seed"] = seed
     return validate_model(TournamentConfig, data, path=path, index=index,
-                          context={"base_dir": str(path.parent)})
+                          context=base_context(path))

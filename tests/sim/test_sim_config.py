@@ -96,7 +96,10 @@ def test_an_error_inside_a_referenced_file_names_that_file(tmp_path):
                                         "    strategy: gss\n    robot: robot.yaml\n"))
     with pytest.raises(ConfigError) as info:
         load_match_config(path)
-    assert "robot.yaml:1" in info.value.lines[0] and "speed_m_s" in info.value.lines[0]
+    # The referencing file, line and key first, then the referenced file's own lines.
+    head, inner = info.value.lines
+    assert head.startswith(f"{path}:4:12: teams[0].robot: in the referenced file 'robot.yaml'")
+    assert "robot.yaml:1" in inner and "speed_m_s" in inner
 
 
 def test_configs_can_be_built_in_code_and_strings_are_paths():
