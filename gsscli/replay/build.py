@@ -55,17 +55,10 @@ def render_html(doc: Mapping[str, Any]) -> str:
 def _records(log: str | Path | Iterable[Mapping[str, Any]]
              ) -> tuple[Mapping[str, Any], list[Mapping[str, Any]]]:
     if isinstance(log, str | Path):
-        try:
-            header, rest = read_log(log)
-            return header, list(rest)
-        except FileNotFoundError:
-            raise LogFormatError(f"{log}: no such file") from None
-        except IsADirectoryError:
-            raise LogFormatError(f"{log}: is a directory, not a log file") from None
-        except UnicodeDecodeError:
-            raise LogFormatError(f"{log}: not a text log file (invalid UTF-8)") from None
-        except OSError as exc:
-            raise LogFormatError(f"{log}: cannot read the log ({exc.strerror or exc})") from None
+        # Bounded and checked (size, line length, nesting, regular file, header):
+        # every problem is a LogFormatError naming the file.
+        header, rest = read_log(log)
+        return header, list(rest)
     records = list(log)
     if not records:
         raise LogFormatError("the log is empty")

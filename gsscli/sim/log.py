@@ -50,6 +50,8 @@ from collections.abc import Iterator
 from pathlib import Path
 from typing import IO, Any, Protocol
 
+from gsscli.configs.jsonfile import MATCH_LOG, iter_jsonl
+from gsscli.configs.reader import short_repr
 from gsscli.errors import LogFormatError
 
 SCHEMA_VERSION = 1
@@ -108,14 +110,53 @@ def dumps(record: dict[str, Any]) -> str:
 
 
 def iter_log(path: str | Path) -> Iterator[dict[str, Any]]:
-    """Yield the records of a log file, header first."""
-    with Path(path).open(encoding="utf-8") as fh:
-        for n, line in enumerate(fh, 1):
-            if line.strip():
-                try:
-                    yield json.loads(line)
-                except json.JSONDecodeError as exc:
-                    raise LogFormatError(f"{path}:{n}: not a JSON line ({exc.msg})") from None
+    """Yield the records of a log file, header first, each checked to be an object.
+
+    Read within :data:`gsscli.configs.jsonfile.MATCH_LOG`'s limits (64 MB, a line up
+    to 1 MB, 64 levels of nesting): a log of ten full matches with decisions fits.
+
+    Raises
+    ------
+    LogFormatError
+        ``file[:line]: message`` for a missing, unreadable or non-regular file, one
+        beyond the limits, and a line that is not a JSON object (a torn last line too).
+    """
+    for line in iter_jsonl(path, MATCH_LOG):
+        if line.problem is not None:
+            cut = " — cut short?" if line.last_torn else ""
+            raise LogFormatError(f"{path}:{line.no}: not a JSON line ({line.problem}){cut}",
+                                 path=str(path))
+        if not isinstance(line.value, dict):
+            raise LogFormatError(f"{path}:{line.no}: not a log record (a JSON "
+                                 f"{type(line.value).__name__}, not an object)", path=str(path))
+        yield line.value
+
+
+def header_problem(header: dict[str, Any]) -> str | None:
+    """Why ``header`` is not a version-:data:`SCHEMA_VERSION` log header, or None.
+
+    Checks what readers rely on: ``type``, ``version``, two ``teams`` with a name and
+    a strategy, and ``robot_radius_m`` (one number a robot).
+    """
+    if header.get("type") != "header":
+        return "not a match log (the first line is not a header)"
+    if header.get("version") != SCHEMA_VERSION:
+        return (f"log schema version {short_repr.repr(header.get('version'))} is not supported "
+                f"(this gsscli reads version {SCHEMA_VERSION})")
+    teams = header.get("teams")
+    if not (isinstance(teams, list) and len(teams) == 2 and all(
+            isinstance(t, dict) and isinstance(t.get("name"), str)
+            and isinstance(t.get("strategy"), str)
+            and isinstance(t.get("colour"), str | None) for t in teams)):
+        return "header: 'teams' must be two objects with a 'name' and a 'strategy'"
+    radii = header.get("robot_radius_m")
+    if not (isinstance(radii, list) and 0 < len(radii) <= 64 and all(
+            isinstance(r, int | float) and not isinstance(r, bool) for r in radii)):
+        return "header: 'robot_radius_m' must be a list of numbers, one a robot"
+    for key in ("kicks", "field"):
+        if key in header and not isinstance(header[key], dict):
+            return f"header: '{key}' must be an object"
+    return None
 
 
 def read_log(path: str | Path) -> tuple[dict[str, Any], list[dict[str, Any]]]:
@@ -124,9 +165,12 @@ def read_log(path: str | Path) -> tuple[dict[str, Any], list[dict[str, Any]]]:
     Raises
     ------
     LogFormatError
-        If the file is not a gsscli match log (no header first, bad JSON).
+        If the file is not a gsscli match log (see :func:`iter_log`; no header
+        first, or a header of another shape).
     """
     records = list(iter_log(path))
-    if not records or records[0].get("type") != "header":
-        raise LogFormatError(f"{path}: not a match log (the first line is not a header)")
+    if not records:
+        raise LogFormatError(f"{path}: not a match log (the file is empty)", path=str(path))
+    if (problem := header_problem(records[0])) is not None:
+        raise LogFormatError(f"{path}:1: {problem}", path=str(path))
     return records[0], records[1:]

@@ -23,8 +23,11 @@ from typing import Any
 import numpy as np
 
 from gsscli import __version__
+from gsscli.configs.jsonfile import MANIFEST as MANIFEST_LIMITS
+from gsscli.configs.jsonfile import read_json
 from gsscli.errors import ConfigError
 from gsscli.tournament.config import TournamentConfig, config_hash
+from gsscli.tournament.manifest import check_manifest
 from gsscli.tournament.plan import TournamentPlan
 
 __all__ = ["MANIFEST", "RESULTS", "SUMMARY", "Folder", "now_iso"]
@@ -93,17 +96,12 @@ class Folder:
             os.close(fd)  # closing releases the lock
 
     def read_manifest(self) -> dict[str, Any] | None:
-        """The manifest, None if there is none; ConfigError if it is unreadable."""
-        try:
-            data = json.loads(self.manifest_path.read_text(encoding="utf-8"))
-        except FileNotFoundError:
-            return None
-        except (OSError, ValueError) as exc:
-            raise ConfigError(f"{self.manifest_path}: cannot read the manifest ({exc})",
-                              path=self.manifest_path) from None
-        if not isinstance(data, dict) or data.get("format") != MANIFEST_FORMAT:
-            raise ConfigError(f"{self.manifest_path}: not a gsscli tournament manifest",
-                              path=self.manifest_path)
+        """The manifest, None if there is none; LogFormatError (a ConfigError) if it is
+        unreadable, beyond :data:`~gsscli.configs.jsonfile.MANIFEST`'s limits or its
+        fields are damaged (:func:`~gsscli.tournament.manifest.check_manifest`)."""
+        data = read_json(self.manifest_path, MANIFEST_LIMITS, missing_ok=True)
+        if data is not None:
+            check_manifest(data, str(self.manifest_path), MANIFEST_FORMAT)
         return data
 
     def plan(self) -> tuple[TournamentPlan, dict[str, Any]]:

@@ -12,7 +12,10 @@ Reading never trusts the file: a line that is not valid JSON (e.g. cut short by 
 crash), lacks a field, has a wrong type, or does not belong to the tournament's
 plan (another seed, other teams, an index out of range) is reported as
 ``file:line: reason`` and skipped; so is a second, different record of a match
-already read. Nothing unverified is mixed into a summary.
+already read. Nothing unverified is mixed into a summary. A file gsscli cannot
+have written (a device or folder, too large, a line too long or deep, binary, or
+more than :data:`MAX_SKIPPED` unusable lines) is refused whole: a
+:class:`~gsscli.errors.LogFormatError` (:mod:`gsscli.configs.jsonfile`).
 """
 
 from __future__ import annotations
@@ -24,12 +27,17 @@ from dataclasses import dataclass, field
 from pathlib import Path
 from typing import IO, Any
 
+from gsscli.configs.jsonfile import RESULTS, iter_jsonl
+from gsscli.errors import LogFormatError
 from gsscli.tournament.plan import MatchSpec, TournamentPlan
 
-__all__ = ["Loaded", "ResultsWriter", "make_record", "read_results", "rewrite_results",
-           "without_timing"]
+__all__ = ["MAX_SKIPPED", "Loaded", "ResultsWriter", "make_record", "read_results",
+           "rewrite_results", "without_timing"]
 
 Key = tuple[int, int]
+
+#: More lines to skip than this and the file is refused whole (each crash cuts one).
+MAX_SKIPPED = 100
 
 
 def make_record(spec: MatchSpec, result: dict[str, Any], timing: dict[str, Any]) -> dict[str, Any]:
@@ -97,26 +105,23 @@ class Loaded:
 
 
 def read_results(path: str | Path, plan: TournamentPlan | None = None) -> Loaded:
-    """Read ``results.jsonl`` robustly (see the module doc); a missing file is empty."""
+    """Read ``results.jsonl`` robustly (see the module doc); a missing file is empty.
+
+    Raises
+    ------
+    LogFormatError
+        The file is not one gsscli can have written: not a regular file, beyond the
+        limits of :data:`gsscli.configs.jsonfile.RESULTS`, a line too long, too
+        deep or not text, or more than :data:`MAX_SKIPPED` lines to skip.
+    """
     path = Path(path)
     out = Loaded()
-    try:
-        raw = path.read_bytes()
-    except FileNotFoundError:
-        return out
-    out.partial_tail = bool(raw) and not raw.endswith(b"\n")
     first_line: dict[Key, int] = {}
-    for no, line in enumerate(raw.split(b"\n"), start=1):
-        if not line.strip():
-            continue
-        text = line.decode("utf-8", errors="replace")
-        reason: str | None
-        try:
-            rec = json.loads(text)
-        except ValueError:
-            rec, reason = None, "not valid JSON (a truncated or corrupt line)"
-        else:
-            reason = _problem(rec, plan)
+    for line in iter_jsonl(path, RESULTS, missing_ok=True):
+        out.partial_tail = line.last_torn
+        rec = line.value
+        reason = ("not valid JSON (a truncated or corrupt line)" if line.problem is not None
+                  else _problem(rec, plan))
         if reason is None:
             key = (rec["pairing"], rec["match"])
             if key in out.records:
@@ -125,10 +130,16 @@ def read_results(path: str | Path, plan: TournamentPlan | None = None) -> Loaded
                 reason = (f"a different record of pairing {key[0]} match {key[1]} "
                           f"than line {first_line[key]}; kept the first")
             else:
-                out.records[key], first_line[key] = rec, no
+                out.records[key], first_line[key] = rec, line.no
                 continue
-        out.problems.append(f"{path}:{no}: {reason} — skipped")
-        out.rejected.append((no, reason, text))
+        if len(out.rejected) == MAX_SKIPPED:
+            # Crashes cut at most one line each: this is not this tournament's file.
+            first_no, first_reason, _ = out.rejected[0]
+            raise LogFormatError([f"{path}: more than {MAX_SKIPPED} lines cannot be used; "
+                                  "not a results file of this tournament",
+                                  f"{path}:{first_no}: (the first) {first_reason}"], path=path)
+        out.problems.append(f"{path}:{line.no}: {reason} — skipped")
+        out.rejected.append((line.no, reason, line.text))
     return out
 
 
