@@ -46,7 +46,8 @@ MB = 1 << 20
 
 @dataclass(frozen=True)
 class Limits:
-    """How much of a file kind is read: ``what`` names the kind in messages."""
+    """How much of a file kind is read: ``what`` names the kind in messages;
+    ``max_line_bytes`` bounds a JSON Lines line, its newline not counted."""
 
     what: str
     max_bytes: int
