@@ -146,7 +146,7 @@ def test_a_bad_log_header_is_a_clear_log_format_error(tmp_path: Path) -> None:
                           '"robot_radius_m":[0.1]}\n{"type":"end","t":0,"score":[0,0]}\n',
                 "match.jsonl")
     err = refused("replay", log, "-o", tmp_path / "r.html")
-    assert f"{log}:1: not a match log header (teams[0] must be a mapping" in err
+    assert f"{log}:1: header: 'teams' must be two objects with a 'name' and a 'strategy'" in err
     assert "dictionary update" not in err
 
 
