@@ -25,7 +25,8 @@ from pathlib import Path
 __all__ = [
     "EXIT_BAD_INPUT", "EXIT_CRASH", "EXIT_EXPECTATION", "EXIT_INTERRUPTED",
     "BudgetError", "ConfigError", "ExpectationFailed", "GssError", "InvariantError",
-    "LogFormatError", "StrategyCrash", "StrategyError", "exit_code",
+    "LogFormatError", "StopFromOutside", "StrategyCrash", "StrategyError", "UserInterrupt",
+    "exit_code",
 ]
 
 EXIT_EXPECTATION = 1
@@ -83,6 +84,17 @@ class InvariantError(GssError, AssertionError):
     """The simulation reached a state the rules forbid (a simulator bug)."""
 
     exit_code = EXIT_CRASH
+
+
+class StopFromOutside(BaseException):
+    """A stop that comes from outside strategy code (a signal handler of gsscli, a match
+    timeout). The simulator's guard around strategy code lets it through; every other
+    BaseException raised there becomes :class:`StrategyCrash`."""
+
+
+class UserInterrupt(StopFromOutside, KeyboardInterrupt):
+    """Ctrl-C, SIGTERM or SIGHUP delivered to gsscli (exit 130), as opposed to a
+    KeyboardInterrupt that strategy code raised itself."""
 
 
 def exit_code(err: BaseException) -> int:

@@ -55,7 +55,27 @@ def match(
         "--swap-ends/--no-swap-ends",
         help="The first team attacks −x in the first half (default: the config's).")] = None,
 ) -> None:
-    """Play one match between the config's two teams and print the score and stats."""
+    """Play one match between the config's two teams and print the score and stats.
+
+    Exit codes: 0 played, 2 bad input, 3 strategy code crashed or called sys.exit (the
+    message names the strategy, its team and the match time), 130 interrupted."""
+    from gsscli.errors import EXIT_CRASH, EXIT_INTERRUPTED, StrategyCrash
+    from gsscli.tournament.runner import user_signals
+
+    try:
+        with user_signals():
+            _play(config, seed, json_out, log, decisions, replay, check, swap_ends)
+    except StrategyCrash as exc:
+        raise fail(str(exc), EXIT_CRASH) from None
+    except SystemExit as exc:  # plug-in code run while loading the config
+        raise fail(f"strategy code called sys.exit({exc.code!r}) while the config was "
+                   "loaded", EXIT_CRASH) from None
+    except KeyboardInterrupt:
+        raise fail("interrupted", EXIT_INTERRUPTED) from None
+
+
+def _play(config: Path, seed: int | None, json_out: bool, log: Path | None, decisions: bool,
+          replay: Path | None, check: bool, swap_ends: bool | None) -> None:
     from gsscli.sim import load_match_config, play_match
     from gsscli.sim.log import JsonlWriter
 

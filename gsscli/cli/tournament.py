@@ -1,20 +1,18 @@
 """``gss tournament`` (play a config-driven match series) and ``gss report`` (render it).
 
 Exit codes of ``gss tournament``: 0 every expectation met (or none given), 1 an
-expectation failed, 2 bad input, 3 the run did not finish (a worker died or a
-match raised; finished matches are kept, ``--resume`` plays the rest), 130
-interrupted (Ctrl-C or SIGTERM; likewise kept).
+expectation failed, 2 bad input, 3 the run did not finish (a worker died, a match
+raised, strategy code crashed or exited, or a match timed out; finished matches are
+kept, ``--resume`` plays the rest, and no expectation counts as met), 130
+interrupted (Ctrl-C, SIGTERM or SIGHUP; likewise kept).
 """
 
 from __future__ import annotations
 
 import json
-import signal
-from collections.abc import Iterator, Mapping
-from contextlib import contextmanager
+from collections.abc import Mapping
 from enum import StrEnum
 from pathlib import Path
-from types import FrameType
 from typing import TYPE_CHECKING, Annotated, Any
 
 import typer
@@ -30,6 +28,7 @@ if TYPE_CHECKING:
 EXIT_EXPECTATION = 1
 EXIT_INCOMPLETE = 3
 EXIT_INTERRUPTED = 130
+_SHOWN_ERRORS = 10
 
 _TOURNAMENT_HELP = """
 Examples:
@@ -41,8 +40,11 @@ Examples:
 Writes results.jsonl (a match a line, as it ends), manifest.json and summary.json
 into the output folder (default: the config's `out`, else results/<config name>).
 Exit codes: 0 expectations met (or none), 1 an expectation failed, 2 bad input,
-3 unfinished (a worker died or a match raised), 130 interrupted; after 3 or 130,
-`--resume` plays only the missing matches.
+3 unfinished (a worker died, a match raised, strategy code crashed or called
+sys.exit, or a match ran past match_timeout_s), 130 interrupted (Ctrl-C, SIGTERM,
+SIGHUP); after 3 or 130, `--resume` plays only the missing matches. A resume is
+refused if the config changed, or (unless --force) the code: a plug-in's source,
+gsscli, numpy or Python. The output folder must be new, empty or a tournament's.
 """
 
 
@@ -114,23 +116,6 @@ class _Score:
         return running_table(self.live.rows)
 
 
-@contextmanager
-def _sigterm_interrupts() -> Iterator[None]:
-    """A SIGTERM (CI cancelling a job) stops the run like Ctrl-C."""
-    def handler(signum: int, frame: FrameType | None) -> None:
-        raise KeyboardInterrupt
-
-    try:
-        old = signal.signal(signal.SIGTERM, handler)
-    except ValueError:  # not the main thread: leave signals alone
-        yield
-        return
-    try:
-        yield
-    finally:
-        signal.signal(signal.SIGTERM, old)
-
-
 def _default_out(config: Path, configured: str | None) -> Path:
     return Path(configured) if configured else Path("results") / config.stem
 
@@ -149,8 +134,13 @@ def _finish(outcome: RunOutcome, json_out: bool, console: Console) -> int:
         console.print(f"\n{outcome.played} matches played in {outcome.wall_s:.1f} s on "
                       f"{outcome.workers} worker{'s' * (outcome.workers > 1)}; "
                       f"results in {outcome.folder}/", highlight=False, soft_wrap=True)
-    for err in outcome.errors:
+    for note in outcome.notes:
+        typer.echo(f"note: {note}", err=True)
+    for err in outcome.errors[:_SHOWN_ERRORS]:
         typer.echo(f"error: {err}", err=True)
+    if len(outcome.errors) > _SHOWN_ERRORS:
+        typer.echo(f"error: ... and {len(outcome.errors) - _SHOWN_ERRORS} more failed "
+                   "match(es)", err=True)
     done, total = summary["matches_done"], summary["matches_total"]
     if outcome.status == "interrupted":
         typer.echo(f"interrupted: {done} of {total} matches are kept in {outcome.folder}/"
@@ -162,6 +152,9 @@ def _finish(outcome: RunOutcome, json_out: bool, console: Console) -> int:
         typer.echo(f"error: the tournament did not finish ({why}); {done} of {total} matches "
                    f"are kept in {outcome.folder}/results.jsonl; run again with --resume "
                    "to play the rest", err=True)
+        if summary["expectations"]["given"]:
+            typer.echo("error: the expect: bounds were not checked (that needs every match "
+                       "played), so they do not pass", err=True)
         return EXIT_INCOMPLETE
     failed = summary["expectations"]["failures"]
     for msg in failed:
@@ -176,13 +169,21 @@ def tournament(
                                            "tournaments/paper-table1.yaml.")],
     workers: Annotated[int | None, typer.Option(
         help="Worker processes (default: the config's, else all cores); 1 plays in "
-             "this process.", min=1, max=1024)] = None,
+             "this process. Capped at the cores (and the matches) unless --oversubscribe.",
+        min=1, max=1024)] = None,
+    oversubscribe: Annotated[bool, typer.Option(
+        "--oversubscribe", help="Start --workers processes even if that is more than "
+        "the cores.")] = False,
     out: Annotated[Path | None, typer.Option(
         help="Output folder (default: the config's `out`, else results/<config name>).")
     ] = None,
     resume: Annotated[bool, typer.Option(
         "--resume", help="Play only the matches missing from the output folder (same "
-        "config only).")] = False,
+        "config and code only).")] = False,
+    force: Annotated[bool, typer.Option(
+        "--force", help="With --resume: resume even though the code changed since the "
+        "run started (a plug-in's source, gsscli, numpy or Python); results may mix.")
+    ] = False,
     seed: Annotated[int | None, typer.Option(
         help="Base seed (default: the config's); every match's seed derives from it.",
         min=0, max=2**63 - 1)] = None,
@@ -192,19 +193,32 @@ def tournament(
     """Play every match of a tournament, in parallel, and report the statistics."""
     from rich.console import Console
 
+    from gsscli.errors import EXIT_CRASH, StrategyCrash
     from gsscli.tournament import load_tournament_config, run_tournament
+    from gsscli.tournament.runner import user_signals
 
-    cfg = load_tournament_config(config, seed=seed)
-    console = Console(highlight=False)
-    observer = _Live(console) if console.is_terminal and not json_out else None
-    folder = out if out is not None else _default_out(config, cfg.out)
+    if force and not resume:
+        raise fail("--force only applies with --resume")
+    folder = out
     try:
-        with _sigterm_interrupts():
+        with user_signals():
+            cfg = load_tournament_config(config, seed=seed)
+            console = Console(highlight=False)
+            observer = _Live(console) if console.is_terminal and not json_out else None
+            folder = out if out is not None else _default_out(config, cfg.out)
             outcome = run_tournament(cfg, folder, workers=workers, resume=resume,
-                                     observer=observer, config_file=str(config))
+                                     observer=observer, config_file=str(config),
+                                     force=force, oversubscribe=oversubscribe)
+    except StrategyCrash as exc:
+        raise fail(str(exc), EXIT_CRASH) from None
+    except SystemExit as exc:  # plug-in code run while loading the config
+        raise fail(f"strategy code called sys.exit({exc.code!r}) while the config was "
+                   "loaded", EXIT_CRASH) from None
     except OSError as exc:
         raise fail(f"{folder}: cannot write the results ({exc.strerror or exc})") from None
     except KeyboardInterrupt:  # before play started or while summarising
+        if folder is None:
+            raise fail("interrupted", EXIT_INTERRUPTED) from None
         raise fail(f"interrupted; finished matches are in {folder}/results.jsonl, "
                    "--resume plays the rest", EXIT_INTERRUPTED) from None
     code = _finish(outcome, json_out, console)

@@ -15,11 +15,13 @@ the robots. A strategy decision costs milliseconds but happens only on a take.
 from __future__ import annotations
 
 import math
+import traceback
 from pathlib import Path
 from typing import Any
 
 import numpy as np
 
+from gsscli.errors import StopFromOutside, StrategyCrash, StrategyError
 from gsscli.model.rules import GOAL_FOR, ball_path
 from gsscli.sim import behaviour as bh
 from gsscli.sim import referee as rf
@@ -39,13 +41,33 @@ from gsscli.sim.state import (
     view_for,
 )
 from gsscli.strategies import TeamContext
-from gsscli.strategies.base import Strategy
+from gsscli.strategies.base import Action, Strategy
 
 __all__ = ["MatchResult", "play_match"]
 
 
 def _r(v: float) -> float:
     return round(v, 3)
+
+
+def _what_it_did(exc: BaseException) -> str:
+    """``called sys.exit(0)``, ``raised ValueError: boom (plugin.py:12)``."""
+    if isinstance(exc, SystemExit):
+        return "called sys.exit()" if exc.code is None else f"called sys.exit({exc.code!r})"
+    text = str(exc).strip().splitlines()
+    what = f"raised {type(exc).__name__}" + (f": {text[0][:200]}" if text else "")
+    frames = traceback.extract_tb(exc.__traceback__)
+    if frames:
+        where = frames[-1]
+        what += f" ({Path(where.filename).name}:{where.lineno})"
+    return what
+
+
+def _crash(cfg: MatchConfig, team: int, when: str, exc: BaseException | str) -> StrategyCrash:
+    """Strategy code of ``team`` raised ``exc`` (or tried to exit): one line saying so."""
+    t = cfg.teams[team]
+    what = exc if isinstance(exc, str) else _what_it_did(exc)
+    return StrategyCrash(f"strategy '{t.strategy.name}' (team {t.name}) {what} {when}")
 
 
 class _Match:
@@ -62,8 +84,13 @@ class _Match:
         for k, team in enumerate(cfg.teams):
             ctx = TeamContext(field=cfg.field, referee=cfg.referee, robot=team.robot,
                               params=cfg.model, kicks=team.kicks, kicks_opp=self.kicks[1 - k])
-            cls = team.strategy.strategy_class()
-            self.strategies.append(cls(ctx, team.strategy.build_params()))
+            try:  # strategy code: whatever it raises, even SystemExit, is a StrategyCrash
+                cls = team.strategy.strategy_class()
+                self.strategies.append(cls(ctx, team.strategy.build_params()))
+            except (StopFromOutside, StrategyError):
+                raise
+            except BaseException as exc:
+                raise _crash(cfg, k, "while being created", exc) from exc
         self.tally = [TeamTally(), TeamTally()]
         self.names = (cfg.teams[0].name, cfg.teams[1].name)
         self.events = 0
@@ -153,7 +180,15 @@ class _Match:
             action = bh.clearance(w, self.c, i, self.kicks[team])
         else:
             view, _ = view_for(w, team)
-            action = self.strategies[team].decide(view, self.rng, record=self.record)
+            try:  # strategy code (see __init__)
+                action = self.strategies[team].decide(view, self.rng, record=self.record)
+            except StopFromOutside:
+                raise
+            except BaseException as exc:
+                raise _crash(self.cfg, team, f"during decide at t={w.t:.2f} s", exc) from exc
+            if not isinstance(action, Action):
+                raise _crash(self.cfg, team, f"during decide at t={w.t:.2f} s",
+                             f"returned {type(action).__name__}, not an Action,")
         self.tally[team].decisions += 1
         w.plan = bh.make_plan(w, i, action, self.kicks[team])
         if w.plan.kick < 0:

@@ -14,7 +14,9 @@ A tournament config is one YAML file (``tournaments/*.yaml`` are the shipped one
     paired: true                 # each seed twice, ends swapped (the default)
     seed: 2007                   # the base seed every match's seed derives from
     match: {half_length_s: 300, halves: 2}   # anything of a match config but teams
-    workers: 2                   # default: all cores
+    workers: 2                   # default: all cores (capped at them)
+    match_timeout_s: 120         # wall time a match may take; default: its simulated
+                                 # length (halves × half_length_s), at least 60 s
     out: results/my-tournament   # default: results/<file name without .yaml>
 
 Teams are :class:`gsscli.sim.config.TeamConfig` — the same block as in a match
@@ -144,6 +146,9 @@ class TournamentConfig(Strict):
     seed: Annotated[int, Field(ge=0, lt=2**63)] = 0
     match: MatchSettings = Field(default_factory=MatchSettings)
     workers: Annotated[int, Field(ge=1, le=1024)] | None = None
+    match_timeout_s: Annotated[float, Field(gt=0, le=1e6)] | None = Field(
+        None, description="wall-clock seconds a match may run before it is stopped and "
+        "reported (default: the match's simulated length, at least 60 s)")
     out: Annotated[str, Field(min_length=1)] | None = None
 
     @field_validator("teams")
@@ -223,10 +228,11 @@ class TournamentConfig(Strict):
 def config_hash(cfg: TournamentConfig) -> str:
     """SHA-256 of the resolved config, over everything that can change a result.
 
-    ``workers`` and ``out`` are left out: they change where and how fast, not what.
+    ``workers``, ``match_timeout_s`` and ``out`` are left out: they change where and
+    how fast, not what.
     Kick tables and other files are hashed by content (they are loaded by now).
     """
-    data = cfg.model_dump(mode="json", exclude={"workers", "out"})
+    data = cfg.model_dump(mode="json", exclude={"workers", "match_timeout_s", "out"})
     text = json.dumps(data, sort_keys=True, separators=(",", ":"), allow_nan=False)
     return "sha256:" + hashlib.sha256(text.encode()).hexdigest()
 
