@@ -499,9 +499,9 @@ class RunOutcome:
     notes: list[str] = field(default_factory=list)
 
 
-def _error_text(spec: MatchSpec, exc: BaseException) -> str:
-    where = (f"pairing {spec.pairing} match {spec.match} (seed {spec.seed}, swap_ends "
-             f"{spec.swap_ends})")
+def _error_text(spec: MatchSpec, exc: BaseException, teams: str = "") -> str:
+    where = (f"pairing {spec.pairing}{teams} match {spec.match} (seed {spec.seed}, "
+             f"swap_ends {spec.swap_ends})")
     if isinstance(exc, StrategyCrash | MatchTimeout):  # one line: what, where, when
         return f"{where}: {exc}"
     head = f"{where} raised {type(exc).__name__}: {exc}"
@@ -534,7 +534,8 @@ def _play(todo: list[MatchSpec], configs: Mapping[int, MatchConfig], engine: Eng
             except UserInterrupt:
                 raise
             except BaseException as exc:  # even SystemExit: never a silent exit 0
-                errors.append(_error_text(spec, exc))
+                a, b = (t.name for t in configs[spec.pairing].teams)
+                errors.append(_error_text(spec, exc, f" ({a} vs {b})"))
                 continue
             writer.write(record)
             observer.match_done(record)
