@@ -146,7 +146,7 @@ class TournamentConfig(Strict):
     seed: Annotated[int, Field(ge=0, lt=2**63)] = 0
     match: MatchSettings = Field(default_factory=MatchSettings)
     workers: Annotated[int, Field(ge=1, le=1024)] | None = None
-    match_timeout_s: Annotated[float, Field(gt=0, le=1e6)] | None = Field(
+    match_timeout_s: Annotated[float, Field(gt=0, le=1e6, strict=True)] | None = Field(
         None, description="wall-clock seconds a match may run before it is stopped and "
         "reported (default: the match's simulated length, at least 60 s)")
     out: Annotated[str, Field(min_length=1)] | None = None

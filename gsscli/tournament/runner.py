@@ -326,8 +326,11 @@ class ProcessEngine:
             what = f"pairing {task.spec.pairing} match {task.spec.match}"
             try:
                 w.conn.send((fn, task))
-            except (OSError, ValueError) as exc:
+            except (OSError, ValueError) as exc:  # the worker is gone: its sentinel tells
                 fut.set_exception(BrokenProcessPool(f"a worker could not take {what}: {exc}"))
+                continue
+            except Exception as exc:  # the task does not pickle
+                fut.set_exception(exc)
                 continue
             w.job = (fut, what)
             w.deadline = (None if self.match_timeout_s is None
@@ -360,6 +363,11 @@ class ProcessEngine:
                         ok, value, tb = w.conn.recv()
                     except (EOFError, OSError):
                         pass  # it died: its sentinel says so below
+                    except Exception as exc:  # an outcome that does not unpickle here
+                        w.job[0].set_exception(RuntimeError(
+                            f"the outcome of {w.job[1]} could not be read: {exc!r}"))
+                        w.job = w.deadline = None
+                        continue
                     else:
                         fut, _ = w.job
                         w.job = w.deadline = None

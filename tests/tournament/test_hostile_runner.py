@@ -293,7 +293,7 @@ def test_a_dying_parent_leaves_no_process_behind(tmp_path: Path, sig: signal.Sig
 
 
 def test_match_timeout_is_validated_and_not_part_of_the_config_hash(tmp_path: Path) -> None:
-    for bad in ("0", "-1", "1e9", "soon"):
+    for bad in ("0", "-1", "1e9", "soon", "true"):
         cfg = tournament_file(tmp_path, "Fine", extra=f"match_timeout_s: {bad}\n")
         result = runner.invoke(app, ["validate", str(cfg)])
         assert result.exit_code == 2 and "match_timeout_s" in result.stderr, (bad, result.output)
