@@ -19,10 +19,13 @@ Checks, each printed with its figures:
 - ``results.jsonl`` holds exactly the plan's matches, each once (no match lost,
   none duplicated), every line a valid record of this tournament;
 - no process of a killed run is left behind (its whole session is gone);
-- the parent's memory is flat: its resident set size (VmRSS, sampled every 50 ms) is
-  reported per cycle with its maximum, and in the last, longest cycle the maximum over
-  its second half of samples may exceed that over its first half by no more than
-  ``--rss-slack-mb`` (default 25 MB).
+- the parent's memory is flat while it plays: its resident set size (VmRSS, sampled
+  every 50 ms together with the number of matches written) is reported per cycle with
+  its maximum; over the matches of the last, longest cycle (after a warm-up of 5% of
+  them) a least-squares line of RSS against matches written may rise by no more than
+  ``--rss-slack-mb`` (default 25 MB) from its first match to its last. The final
+  summary (which reads every result and imports scipy) comes after play and is
+  reported, not judged.
 
 Exit status 0 when every check holds, 1 otherwise. Linux only (/proc).
 """
@@ -93,25 +96,27 @@ def _cycle(cmd: list[str], results: Path, stop_after: int | None, how: str,
     """One run of ``cmd``; stopped by ``how`` once ``stop_after`` new lines are written
     (None: run to the end). Returns its exit code, RSS samples and leftovers."""
     start_lines = _lines(results)
-    proc = subprocess.Popen(cmd, cwd=cwd, stdout=subprocess.PIPE, stderr=subprocess.PIPE,
-                            text=True, start_new_session=True)
-    samples: list[int] = []
+    out_file, err_file = cwd / "stdout.txt", cwd / "stderr.txt"  # a pipe could fill up
+    with out_file.open("w") as out, err_file.open("w") as err:
+        proc = subprocess.Popen(cmd, cwd=cwd, stdout=out, stderr=err, start_new_session=True)
+    samples: list[tuple[int, int]] = []  # (new lines written, RSS kB)
     stopped = False
     t0 = time.monotonic()
     try:
         while proc.poll() is None:
             rss = _rss_kb(proc.pid)
+            written = _lines(results) - start_lines
             if rss is not None:
-                samples.append(rss)
-            if stop_after is not None and not stopped \
-                    and _lines(results) - start_lines >= stop_after:
+                samples.append((written, rss))
+            if stop_after is not None and not stopped and written >= stop_after:
                 if how == "kill":
                     os.kill(proc.pid, signal.SIGKILL)
                 else:
                     os.killpg(proc.pid, signal.SIGINT)
                 stopped = True
             time.sleep(0.05)
-        stdout, stderr = proc.communicate(timeout=300)
+        proc.wait(timeout=300)
+        stdout, stderr = out_file.read_text(), err_file.read_text()
         deadline = time.monotonic() + 20
         while (left := _session(proc.pid)) and time.monotonic() < deadline:
             time.sleep(0.1)
@@ -126,6 +131,27 @@ def _cycle(cmd: list[str], results: Path, stop_after: int | None, how: str,
     return {"how": how if stopped else "to the end", "rc": proc.returncode,
             "new_lines": _lines(results) - start_lines, "wall_s": time.monotonic() - t0,
             "rss_kb": samples, "left_behind": left, "stdout": stdout, "stderr": stderr}
+
+
+def _max_mb(samples: list[tuple[int, int]]) -> float:
+    return max((kb for _, kb in samples), default=0) / 1024
+
+
+def _play_growth_mb(samples: list[tuple[int, int]], matches: int) -> dict[str, Any] | None:
+    """The least-squares rise of RSS (MB) over the matches of one cycle, warm-up left out;
+    None when there are too few samples to say."""
+    warm = max(2, matches // 20)
+    play = [(n, kb) for n, kb in samples if warm <= n < matches]
+    if matches < 40 or len(play) < 10 or len({n for n, _ in play}) < 3:
+        return None
+    mean_n = sum(n for n, _ in play) / len(play)
+    mean_kb = sum(kb for _, kb in play) / len(play)
+    var = sum((n - mean_n) ** 2 for n, _ in play)
+    slope = sum((n - mean_n) * (kb - mean_kb) for n, kb in play) / var  # kB per match
+    return {"matches": matches - warm, "samples": len(play),
+            "rise_mb": slope * (matches - warm) / 1024,
+            "play_max_mb": max(kb for _, kb in play) / 1024,
+            "summary_max_mb": max((kb for n, kb in samples if n >= matches), default=0) / 1024}
 
 
 def check_results(out: Path) -> dict[str, Any]:
@@ -182,7 +208,7 @@ def soak(matches: int = 1000, stops: int = 10, workers: int | None = None,
         cmd = base + (["--resume"] if out.exists() and (out / "manifest.json").exists() else [])
         c = _cycle(cmd, results, stop_after, how, work)
         cycles.append(c)
-        rss = c["rss_kb"]
+        rss = [kb for _, kb in c["rss_kb"]]
         say(f"  cycle {i + 1}: {c['how']:10s} rc {c['rc']:4d}  +{c['new_lines']:4d} lines  "
             f"{c['wall_s']:6.1f} s  parent RSS max {max(rss, default=0) / 1024:6.1f} MB "
             f"({len(rss)} samples)")
@@ -209,30 +235,33 @@ def soak(matches: int = 1000, stops: int = 10, workers: int | None = None,
         problems.append(f"{check['bad_lines']} unreadable line(s) in the final results.jsonl")
     if check["status"] != "complete":
         problems.append(f"manifest status is {check['status']}, not complete")
-    final = cycles[-1]["rss_kb"]
-    half = len(final) // 2
-    first_mb = max(final[:half], default=0) / 1024
-    second_mb = max(final[half:], default=0) / 1024
-    if half >= 10 and second_mb - first_mb > rss_slack_mb:
-        problems.append(f"parent RSS grew in the last cycle: {first_mb:.1f} MB max in its "
-                        f"first half, {second_mb:.1f} MB in its second")
+    growth = _play_growth_mb(cycles[-1]["rss_kb"], cycles[-1]["new_lines"])
+    if growth is not None and growth["rise_mb"] > rss_slack_mb:
+        problems.append(f"parent RSS rose {growth['rise_mb']:.1f} MB over the "
+                        f"{growth['matches']} matches of the last cycle (more than "
+                        f"{rss_slack_mb} MB)")
     report = {
         "ok": not problems, "problems": problems, "matches": total, "stops": len(cycles) - 1,
         "check": check,
-        "rss_max_mb": max((max(c["rss_kb"], default=0) for c in cycles), default=0) / 1024,
-        "rss_last_cycle_mb": {"first_half_max": first_mb, "second_half_max": second_mb,
-                              "samples": len(final)},
+        "rss_max_mb": max(_max_mb(c["rss_kb"]) for c in cycles),
+        "rss_last_cycle": growth,
         "cycles": [{k: v for k, v in c.items() if k not in ("rss_kb", "stdout", "stderr")}
-                   | {"rss_max_mb": max(c["rss_kb"], default=0) / 1024} for c in cycles],
+                   | {"rss_max_mb": _max_mb(c["rss_kb"])} for c in cycles],
         "out": str(out),
     }
     say(f"results: {check['lines']} lines for {check['planned']} planned matches; missing "
         f"{len(check['missing'])}, duplicated {len(check['duplicated'])}, unplanned "
         f"{len(check['unplanned'])}; torn lines set aside {check['torn_lines_set_aside']}; "
         f"{check['runs']} runs in the manifest")
-    say(f"memory: parent RSS max {report['rss_max_mb']:.1f} MB over all cycles; last cycle "
-        f"{first_mb:.1f} MB (first half) vs {second_mb:.1f} MB (second half), "
-        f"{len(final)} samples")
+    if growth is None:
+        say(f"memory: parent RSS max {report['rss_max_mb']:.1f} MB over all cycles; the last "
+            "cycle was too short to judge")
+    else:
+        say(f"memory: parent RSS max {report['rss_max_mb']:.1f} MB over all cycles; in the "
+            f"last cycle {growth['play_max_mb']:.1f} MB max while playing "
+            f"{growth['matches']} matches, a fitted rise of {growth['rise_mb']:+.2f} MB "
+            f"from first to last ({growth['samples']} samples); "
+            f"{growth['summary_max_mb']:.1f} MB max while summarising")
     say("OK" if report["ok"] else "FAILED:\n  " + "\n  ".join(problems))
     return report
 
