@@ -168,9 +168,11 @@ class Folder:
     def lock(self) -> Iterator[None]:
         """Hold the folder for one run: a second `gss tournament` on the same folder
         would interleave its lines with ours, so it is refused (ConfigError)."""
+        lock_path = self.path / LOCK
         try:
             self.path.mkdir(parents=True, exist_ok=True)
-            fd = os.open(self.path / LOCK, os.O_RDWR | os.O_CREAT, 0o644)
+            created = not lock_path.exists()
+            fd = os.open(lock_path, os.O_RDWR | os.O_CREAT, 0o644)
         except OSError as exc:
             raise ConfigError(f"{self.path}: cannot use this folder ({exc.strerror or exc})",
                               path=self.path) from None
@@ -186,6 +188,9 @@ class Folder:
             os.pwrite(fd, str(os.getpid()).encode(), 0)
             yield
         finally:
+            if created and not self.manifest_path.exists():  # refused: leave no trace
+                with contextlib.suppress(OSError):
+                    lock_path.unlink()
             os.close(fd)  # closing releases the lock
 
     def read_manifest(self) -> dict[str, Any] | None:

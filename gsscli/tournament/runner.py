@@ -8,6 +8,15 @@ and fsynced before the next result is looked at, so a Ctrl-C, a killed worker or
 a killed parent never loses a finished match, and ``--resume`` plays only what is
 missing. Results do not depend on the engine: every match's seed comes from the
 plan (:mod:`gsscli.tournament.plan`) and the parent writes what workers return.
+
+Hostile strategy code cannot end a run quietly: whatever it raises — SystemExit and
+KeyboardInterrupt included — is a :class:`~gsscli.errors.StrategyCrash` of that match
+(the simulator guards every call into strategy code), and a match running longer than
+:func:`match_timeout` is stopped (its worker killed and replaced) and reported. Either
+way the run ends with status ``errors`` and the CLI exits 3. Ctrl-C, SIGTERM and SIGHUP
+to the parent raise :class:`~gsscli.errors.UserInterrupt` (:func:`user_signals`),
+which the guard lets through: the run ends ``interrupted``. Workers exit when the
+parent does, even by kill -9 (they watch a lifeline pipe).
 """
 
 from __future__ import annotations

@@ -365,7 +365,7 @@ def test_foreign_files_in_out_are_never_overwritten(tmp_path: Path) -> None:
     assert result.exit_code == 2, result.output
     assert "holds files but no manifest.json (summary.json)" in result.stderr
     assert (out / "summary.json").read_text() == '{"mine": true}\n'
-    assert sorted(p.name for p in out.iterdir()) == [".lock", "summary.json"]
+    assert sorted(p.name for p in out.iterdir()) == ["summary.json"]  # no trace left
     empty = tmp_path / "empty"
     empty.mkdir()
     ok = runner.invoke(app, ["tournament", str(cfg), "--out", str(empty), "--workers", "1"])
