@@ -60,7 +60,7 @@ def match(
     Exit codes: 0 played, 2 bad input, 3 strategy code crashed or called sys.exit (the
     message names the strategy, its team and the match time), 130 interrupted."""
     from gsscli.errors import EXIT_CRASH, EXIT_INTERRUPTED, StrategyCrash
-    from gsscli.tournament.runner import user_signals
+    from gsscli.tournament.stops import user_signals
 
     try:
         with user_signals():

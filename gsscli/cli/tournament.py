@@ -195,7 +195,7 @@ def tournament(
 
     from gsscli.errors import EXIT_CRASH, StrategyCrash
     from gsscli.tournament import load_tournament_config, run_tournament
-    from gsscli.tournament.runner import user_signals
+    from gsscli.tournament.stops import user_signals
 
     if force and not resume:
         raise fail("--force only applies with --resume")

@@ -1,8 +1,10 @@
 """Tournaments: many seeded matches between strategies, and what they show.
 
 :mod:`~gsscli.tournament.config` (the YAML file), :mod:`~gsscli.tournament.plan`
-(matches and their seeds), :mod:`~gsscli.tournament.runner` (engines, durable
-play, resume), :mod:`~gsscli.tournament.results` (``results.jsonl``),
+(matches and their seeds), :mod:`~gsscli.tournament.runner` (durable play, resume),
+:mod:`~gsscli.tournament.engines` (where matches run: this process or a pool of
+workers), :mod:`~gsscli.tournament.stops` (signals, match timeouts),
+:mod:`~gsscli.tournament.results` (``results.jsonl``),
 :mod:`~gsscli.tournament.folder` (the output folder and its manifest),
 :mod:`~gsscli.tournament.summary` (statistics) and
 :mod:`~gsscli.tournament.expect` (CI bounds).
