@@ -1,166 +1,58 @@
 """Play a tournament's matches on an engine, durably, and summarise them.
 
-An *engine* runs match tasks and hands back futures (:class:`Engine`): in this
-process (:class:`SerialEngine`, one worker) or on a pool of processes
-(:class:`ProcessEngine`); a distributed engine needs only the same three methods.
+An *engine* (:mod:`gsscli.tournament.engines`) runs match tasks and hands back
+futures (:class:`Engine`): in this process (:class:`SerialEngine`, one worker) or
+on a pool of processes (:class:`ProcessEngine`); a distributed engine needs only the
+same three methods.
 The parent alone writes: each finished match is appended to ``results.jsonl``
 and fsynced before the next result is looked at, so a Ctrl-C, a killed worker or
 a killed parent never loses a finished match, and ``--resume`` plays only what is
 missing. Results do not depend on the engine: every match's seed comes from the
 plan (:mod:`gsscli.tournament.plan`) and the parent writes what workers return.
+
+Hostile strategy code cannot end a run quietly: whatever it raises — SystemExit and
+KeyboardInterrupt included — is a :class:`~gsscli.errors.StrategyCrash` of that match
+(the simulator guards every call into strategy code), and a match running longer than
+:func:`match_timeout` is stopped (its worker killed and replaced) and reported. Either
+way the run ends with status ``errors`` and the CLI exits 3. Ctrl-C, SIGTERM and SIGHUP
+to the parent raise :class:`~gsscli.errors.UserInterrupt` (:func:`user_signals`),
+which the guard lets through: the run ends ``interrupted``. Workers exit when the
+parent does, even by kill -9 (they watch a lifeline pipe).
 """
 
 from __future__ import annotations
 
-import multiprocessing as mp
-import os
-import signal
 import time
 import traceback
-from collections.abc import Callable, Iterator, Mapping
-from concurrent.futures import FIRST_COMPLETED, Future, ProcessPoolExecutor, wait
+from collections.abc import Mapping
+from concurrent.futures import FIRST_COMPLETED, Future, wait
 from concurrent.futures.process import BrokenProcessPool
-from contextlib import contextmanager
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any, Protocol
 
+from gsscli.errors import StrategyCrash, UserInterrupt
 from gsscli.sim.config import MatchConfig
 from gsscli.tournament.config import TournamentConfig
-from gsscli.tournament.folder import Folder, now_iso
+from gsscli.tournament.engines import (
+    Engine,
+    MatchTask,
+    ProcessEngine,
+    Record,
+    SerialEngine,
+    TaskFn,
+    default_workers,
+    play_task,
+)
+from gsscli.tournament.folder import Folder
 from gsscli.tournament.plan import MatchSpec, TournamentPlan, make_plan
-from gsscli.tournament.results import ResultsWriter, make_record, read_results, rewrite_results
+from gsscli.tournament.results import ResultsWriter, read_results, rewrite_results
+from gsscli.tournament.stops import MatchTimeout, match_timeout, user_signals
 from gsscli.tournament.summary import summarize
 
-__all__ = ["Engine", "MatchTask", "Observer", "ProcessEngine", "RunOutcome", "SerialEngine",
-           "default_workers", "play_task", "run_tournament"]
-
-Record = dict[str, Any]
-
-
-@dataclass(frozen=True)
-class MatchTask:
-    """What a worker needs to play one match (picklable)."""
-
-    spec: MatchSpec
-    config: MatchConfig
-
-
-def play_task(task: MatchTask) -> Record:
-    """Play one match; return its ``results.jsonl`` record (timing under ``timing``)."""
-    from gsscli.sim.match import play_match
-
-    start = time.perf_counter()
-    result = play_match(task.config, task.spec.seed, swap_ends=task.spec.swap_ends)
-    timing = {"wall_s": round(time.perf_counter() - start, 3), "worker": os.getpid(),
-              "finished": now_iso()}
-    return make_record(task.spec, result.to_dict(), timing)
-
-
-TaskFn = Callable[[MatchTask], Record]
-
-
-class Engine(Protocol):
-    """Where matches run. ``slots`` is how many tasks to keep submitted at once."""
-
-    slots: int
-
-    def submit(self, fn: TaskFn, task: MatchTask, /) -> Future[Record]:
-        """Start ``fn(task)``; the future holds its record or its exception."""
-        ...
-
-    def close(self) -> None:
-        """Release the engine after the last result."""
-        ...
-
-    def abort(self) -> None:
-        """Stop now: drop queued tasks and stop running ones (Ctrl-C, a broken pool)."""
-        ...
-
-
-class SerialEngine:
-    """Runs each task in this process when it is submitted (``--workers 1``)."""
-
-    slots = 1
-
-    def submit(self, fn: TaskFn, task: MatchTask, /) -> Future[Record]:
-        fut: Future[Record] = Future()
-        try:
-            fut.set_result(fn(task))
-        except Exception as exc:  # a bug in one match is reported, the others go on
-            fut.set_exception(exc)
-        return fut
-
-    def close(self) -> None:
-        pass
-
-    def abort(self) -> None:
-        pass
-
-
-@contextmanager
-def _sigint_ignored() -> Iterator[None]:
-    try:
-        old = signal.signal(signal.SIGINT, signal.SIG_IGN)
-    except ValueError:  # not the main thread
-        yield
-        return
-    try:
-        yield
-    finally:
-        signal.signal(signal.SIGINT, old)
-
-
-class ProcessEngine:
-    """A pool of ``workers`` processes (forkserver where available, else spawn).
-
-    Not fork: the parent runs a progress thread, and forking a threaded process can
-    deadlock a child on a lock held by another thread. Ctrl-C reaches the whole
-    process group, but only the parent decides what to do about it, so workers
-    ignore SIGINT: from birth under forkserver (children inherit the server's
-    dispositions, and the server is started with SIGINT ignored, before it imports
-    anything a keypress could interrupt), from their initializer under spawn.
-    """
-
-    def __init__(self, workers: int) -> None:
-        method = "forkserver" if "forkserver" in mp.get_all_start_methods() else "spawn"
-        ctx = mp.get_context(method)
-        if method == "forkserver":
-            from multiprocessing import forkserver, resource_tracker
-
-            ctx.set_forkserver_preload(["gsscli.tournament.runner"])  # imported once
-            with _sigint_ignored():
-                resource_tracker.ensure_running()
-                forkserver.ensure_running()
-        self.slots = 2 * workers  # a queued task per worker keeps every core busy
-        self._pool = ProcessPoolExecutor(workers, mp_context=ctx, initializer=signal.signal,
-                                         initargs=(signal.SIGINT, signal.SIG_IGN))
-
-    def submit(self, fn: TaskFn, task: MatchTask, /) -> Future[Record]:
-        return self._pool.submit(fn, task)
-
-    def close(self) -> None:
-        self._pool.shutdown(wait=True)
-
-    def abort(self) -> None:
-        # The executor has no way to stop a running task; terminating its processes
-        # (a private attribute, read defensively) is the only one. Finished matches
-        # are on disk already; the running ones are lost and --resume replays them.
-        processes = list((getattr(self._pool, "_processes", None) or {}).values())
-        self._pool.shutdown(wait=False, cancel_futures=True)
-        for p in processes:
-            if p.is_alive():
-                p.terminate()
-        for p in processes:
-            p.join(timeout=5)
-
-
-def default_workers() -> int:
-    """The cores this process may use."""
-    try:
-        return max(1, len(os.sched_getaffinity(0)))
-    except AttributeError:  # not on Linux
-        return max(1, os.cpu_count() or 1)
+__all__ = ["Engine", "MatchTask", "MatchTimeout", "Observer", "ProcessEngine", "RunOutcome",
+           "SerialEngine", "TaskFn", "default_workers", "match_timeout", "play_task",
+           "run_tournament", "user_signals"]
 
 
 class Observer(Protocol):
@@ -188,8 +80,10 @@ class _Quiet:
 
 @dataclass
 class RunOutcome:
-    """How a run ended. ``status``: ``complete``, ``interrupted`` (Ctrl-C, SIGTERM),
-    ``broken`` (a worker died) or ``errors`` (some match raised; see ``errors``)."""
+    """How a run ended. ``status``: ``complete``, ``interrupted`` (Ctrl-C, SIGTERM,
+    SIGHUP), ``broken`` (a worker died) or ``errors`` (some match raised, strategy code
+    crashed or a match timed out; see ``errors``). ``notes``: what the run adjusted
+    (workers capped at the cores or the matches, a forced resume)."""
 
     status: str
     summary: dict[str, Any]
@@ -199,11 +93,15 @@ class RunOutcome:
     workers: int
     problems: list[str] = field(default_factory=list)
     errors: list[str] = field(default_factory=list)
+    notes: list[str] = field(default_factory=list)
 
 
-def _error_text(spec: MatchSpec, exc: BaseException) -> str:
-    head = (f"pairing {spec.pairing} match {spec.match} (seed {spec.seed}, swap_ends "
-            f"{spec.swap_ends}) raised {type(exc).__name__}: {exc}")
+def _error_text(spec: MatchSpec, exc: BaseException, teams: str = "") -> str:
+    where = (f"pairing {spec.pairing}{teams} match {spec.match} (seed {spec.seed}, "
+             f"swap_ends {spec.swap_ends})")
+    if isinstance(exc, StrategyCrash | MatchTimeout):  # one line: what, where, when
+        return f"{where}: {exc}"
+    head = f"{where} raised {type(exc).__name__}: {exc}"
     cause = exc.__cause__  # a worker's traceback travels as the cause
     tb = str(cause) if cause is not None else "".join(traceback.format_exception(exc))
     return f"{head}\n{tb.rstrip()}"
@@ -226,11 +124,15 @@ def _play(todo: list[MatchSpec], configs: Mapping[int, MatchConfig], engine: Eng
             spec = pending.pop(fut)
             try:
                 record = fut.result()
-            except BrokenProcessPool:
+            except BrokenProcessPool as exc:
                 broken = True
+                errors.append(f"pairing {spec.pairing} match {spec.match}: {exc}")
                 continue
-            except Exception as exc:
-                errors.append(_error_text(spec, exc))
+            except UserInterrupt:
+                raise
+            except BaseException as exc:  # even SystemExit: never a silent exit 0
+                a, b = (t.name for t in configs[spec.pairing].teams)
+                errors.append(_error_text(spec, exc, f" ({a} vs {b})"))
                 continue
             writer.write(record)
             observer.match_done(record)
@@ -240,10 +142,29 @@ def _play(todo: list[MatchSpec], configs: Mapping[int, MatchConfig], engine: Eng
     return "errors" if errors else "complete"
 
 
+def _workers(asked: int | None, cfg: TournamentConfig, todo: int, oversubscribe: bool,
+             notes: list[str]) -> int:
+    """How many workers to start: as asked (else the config's, else all cores), but no
+    more than the cores unless ``oversubscribe``, and no more than the matches to play."""
+    cores = default_workers()
+    n = asked or cfg.workers or cores
+    where = "--workers" if asked else "the config's workers:"
+    if n > cores and not oversubscribe:
+        notes.append(f"{where} {n} is more than the {cores} core(s) this process may use; "
+                     f"using {cores} (--oversubscribe starts {n})")
+        n = cores
+    if 0 < todo < n:
+        if asked or cfg.workers:
+            notes.append(f"{where} {n}: only {todo} match(es) to play; using {todo}")
+        n = todo
+    return max(1, n)
+
+
 def run_tournament(cfg: TournamentConfig, out: str | Path, *, workers: int | None = None,
                    resume: bool = False, engine: Engine | None = None,
                    observer: Observer | None = None, config_file: str | None = None,
-                   task_fn: TaskFn = play_task) -> RunOutcome:
+                   task_fn: TaskFn = play_task, force: bool = False,
+                   oversubscribe: bool = False) -> RunOutcome:
     """Play every match of ``cfg`` not yet in ``out`` and summarise the folder.
 
     Parameters
@@ -254,8 +175,13 @@ def run_tournament(cfg: TournamentConfig, out: str | Path, *, workers: int | Non
         The output folder; created if missing.
     workers
         Processes (default: ``cfg.workers``, else all cores); 1 plays in this process.
+        Capped at the cores this process may use (and at the matches to play) with a
+        note in ``RunOutcome.notes``, unless ``oversubscribe``.
     resume
-        Complete the tournament already in ``out`` (refused if another config made it).
+        Complete the tournament already in ``out`` (refused if another config made it,
+        or if the code changed since: strategies' sources, gsscli, numpy, Python).
+    force
+        With ``resume``: resume even though the code changed (noted in the manifest).
     engine
         Where to run matches instead (a distributed engine, a test's engine).
     observer
@@ -267,50 +193,67 @@ def run_tournament(cfg: TournamentConfig, out: str | Path, *, workers: int | Non
     -------
     RunOutcome
         Its ``summary`` covers every valid record in ``results.jsonl``. A
-        KeyboardInterrupt during play is caught: the outcome is ``interrupted``.
+        KeyboardInterrupt (or SIGTERM, SIGHUP) during play is caught: the outcome is
+        ``interrupted``. Strategy code that raises, exits or outlives
+        :func:`match_timeout` makes that match an error (status ``errors``).
 
     Raises
     ------
     ConfigError
-        If ``out`` cannot be used (another tournament, another config).
+        If ``out`` cannot be used (another tournament, another config, changed code,
+        files gsscli did not write).
     """
     start = time.perf_counter()
     observer = observer or _Quiet()
     plan = make_plan(cfg)
     folder = Folder(out)
-    n_workers = workers or cfg.workers or default_workers()
+    notes: list[str] = []
+    timeout = match_timeout(cfg)
     with folder.lock():
-        manifest = folder.prepare(cfg, plan, resume=resume, workers=n_workers,
-                                  config_file=config_file)
+        manifest = folder.prepare(cfg, plan, resume=resume, workers=workers or cfg.workers,
+                                  config_file=config_file, force=force, notes=notes)
         loaded = read_results(folder.results_path, plan)
         todo = [s for s in plan.specs() if (s.pairing, s.match) not in loaded.records]
+        n_workers = _workers(workers, cfg, len(todo), oversubscribe, notes)
+        manifest["runs"][-1]["workers"] = n_workers
         configs = {i: cfg.match_config(a, b) for i, (a, b) in enumerate(cfg.team_pairs())}
         errors: list[str] = []
-        status = "complete"
-        observer.start(plan, loaded.records, len(todo))
         try:
-            if todo:
-                n_workers = min(n_workers, len(todo))
-                with ResultsWriter(folder.results_path) as writer:
-                    try:
-                        if engine is None:
-                            engine = (SerialEngine() if n_workers == 1
-                                      else ProcessEngine(n_workers))
-                        status = _play(todo, configs, engine, writer, observer, errors, task_fn)
-                        engine.close()
-                    except KeyboardInterrupt:
-                        status = "interrupted"
-                        if engine is not None:
-                            engine.abort()
-        finally:
-            observer.stop()
-        final = read_results(folder.results_path, plan)
-        summary = summarize(plan, final.records)
-        played = len(final.records) - len(loaded.records)
-        if status == "complete" and summary["complete"]:
-            rewrite_results(folder.results_path, final)
-        folder.write_summary(summary)
-        folder.finish(manifest, status if summary["complete"] or status != "complete"
-                      else "incomplete", played)
-        return RunOutcome(status, summary, folder.path, played, time.perf_counter() - start,
-                          n_workers, loaded.problems, errors)
+            return _run(plan, folder, manifest, loaded, todo, configs, n_workers, timeout,
+                        engine, observer, task_fn, errors, notes, start)
+        except BaseException:  # a second Ctrl-C while summarising, a full disk, a bug
+            folder.finish(manifest, "interrupted", 0)
+            raise
+
+
+def _run(plan: TournamentPlan, folder: Folder, manifest: dict[str, Any], loaded: Any,
+         todo: list[MatchSpec], configs: Mapping[int, MatchConfig], n_workers: int,
+         timeout: float, engine: Engine | None, observer: Observer, task_fn: TaskFn,
+         errors: list[str], notes: list[str], start: float) -> RunOutcome:
+    status = "complete"
+    observer.start(plan, loaded.records, len(todo))
+    try:
+        if todo:
+            with ResultsWriter(folder.results_path) as writer, user_signals():
+                try:
+                    if engine is None:
+                        engine = (SerialEngine(timeout) if n_workers == 1
+                                  else ProcessEngine(n_workers, timeout))
+                    status = _play(todo, configs, engine, writer, observer, errors, task_fn)
+                    engine.close()
+                except KeyboardInterrupt:
+                    status = "interrupted"
+                    if engine is not None:
+                        engine.abort()
+    finally:
+        observer.stop()
+    final = read_results(folder.results_path, plan)
+    summary = summarize(plan, final.records)
+    played = len(final.records) - len(loaded.records)
+    if status == "complete" and summary["complete"]:
+        rewrite_results(folder.results_path, final)
+    folder.write_summary(summary)
+    folder.finish(manifest, status if summary["complete"] or status != "complete"
+                  else "incomplete", played)
+    return RunOutcome(status, summary, folder.path, played, time.perf_counter() - start,
+                      n_workers, loaded.problems, errors, notes)
