@@ -2,12 +2,12 @@
 
 from __future__ import annotations
 
-import json
 from pathlib import Path
 from typing import Annotated, Any
 
 import typer
 
+from gsscli.cli import jsonout
 from gsscli.cli.edge import command, guarded
 
 DEFAULT_SITUATIONS = Path("configs/situations")
@@ -44,7 +44,7 @@ def bench(
     if match_bench is not None and not quick:
         res["match"] = match_bench()
     if as_json:
-        typer.echo(json.dumps(res))
+        typer.echo(jsonout.dumps(res))
         return
     _render(res)
 

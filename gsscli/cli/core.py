@@ -2,13 +2,13 @@
 
 from __future__ import annotations
 
-import json
 import math
 from pathlib import Path
 from typing import Annotated, Any
 
 import typer
 
+from gsscli.cli import jsonout
 from gsscli.cli.edge import command, guarded
 
 SituationArg = Annotated[
@@ -50,7 +50,7 @@ def score(
     if heatmap is not None:
         _heatmap(sit, heatmap)
     if as_json:
-        typer.echo(json.dumps(res))
+        typer.echo(jsonout.dumps(res))
         return
     _render_score(sit, res)
 
@@ -122,7 +122,7 @@ def decide(
         save(decision_figure(dm, sit.team.field, sit.own, sit.opponents,
                              sit.team.robot.radius_m, title, top=top), plot)
     if as_json:
-        typer.echo(json.dumps(res))
+        typer.echo(jsonout.dumps(res))
         return
     _render_decision(sit, res, plot)
 

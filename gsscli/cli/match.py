@@ -2,13 +2,13 @@
 
 from __future__ import annotations
 
-import json
 import time
 from pathlib import Path
 from typing import Annotated, Any
 
 import typer
 
+from gsscli.cli import jsonout
 from gsscli.cli.edge import command, fail, guarded
 
 _EXAMPLE = """
@@ -38,6 +38,15 @@ _ROWS: list[tuple[str, str]] = [
 ]
 
 
+# Raise the config's `budget:` (shared by `gss match` and `gss tournament`).
+BudgetStepsOpt = Annotated[float | None, typer.Option(
+    "--budget-steps", min=1, help="Allow this many simulator steps (replaces the config's "
+    "budget.max_steps; default 1e8).", show_default=False)]
+BudgetMemoryOpt = Annotated[float | None, typer.Option(
+    "--budget-memory-mb", min=1, help="Allow this much estimated memory per process, in MB "
+    "(replaces the config's budget.max_memory_mb; default 1024).", show_default=False)]
+
+
 @command("match", epilog=_EXAMPLE)
 @guarded
 def match(
@@ -54,12 +63,14 @@ def match(
     swap_ends: Annotated[bool | None, typer.Option(
         "--swap-ends/--no-swap-ends",
         help="The first team attacks −x in the first half (default: the config's).")] = None,
+    budget_steps: BudgetStepsOpt = None,
+    budget_memory_mb: BudgetMemoryOpt = None,
 ) -> None:
     """Play one match between the config's two teams and print the score and stats."""
     from gsscli.sim import load_match_config, play_match
     from gsscli.sim.log import JsonlWriter
 
-    cfg = load_match_config(config)
+    cfg = load_match_config(config, max_steps=budget_steps, max_memory_mb=budget_memory_mb)
     writer = None
     if log is not None:
         try:
@@ -85,7 +96,7 @@ def match(
         except OSError as exc:
             raise fail(f"{replay}: cannot write the replay ({exc.strerror or exc})") from None
     if json_out:
-        typer.echo(json.dumps(result.to_dict()))
+        typer.echo(jsonout.dumps(result.to_dict()))
         return
     _render(result.to_dict(), wall, log)
     if replay is not None:

@@ -26,7 +26,8 @@ plug-in as 'package.module:Class' or 'path/to/file.py:Class' (see the README):
 
 def _param_line(p: Any) -> str:
     default = "required" if p.required else (
-        json.dumps(p.default) if isinstance(p.default, bool | str) or p.default is None
+        json.dumps(p.default, allow_nan=False)
+        if isinstance(p.default, bool | str) or p.default is None
         else str(p.default))
     return (f"{p.name}: {p.type} = {default}" + (f" ({p.bounds})" if p.bounds else "")
             + (f" — {p.description}" if p.description else ""))
@@ -44,7 +45,7 @@ def strategies(
 
     infos = available_strategies()
     if as_json:
-        typer.echo(json.dumps([asdict(i) for i in infos], default=str))
+        typer.echo(json.dumps([asdict(i) for i in infos], default=str, allow_nan=False))
         return
     from rich.console import Console
     from rich.markup import escape

@@ -20,6 +20,7 @@ from typing import TYPE_CHECKING, Annotated, Any
 import typer
 
 from gsscli.cli.edge import command, fail, guarded
+from gsscli.cli.match import BudgetMemoryOpt, BudgetStepsOpt
 
 if TYPE_CHECKING:
     from rich.console import Console, RenderableType
@@ -188,13 +189,16 @@ def tournament(
         min=0, max=2**63 - 1)] = None,
     json_out: Annotated[bool, typer.Option(
         "--json", help="No progress; print the summary as one JSON object.")] = False,
+    budget_steps: BudgetStepsOpt = None,
+    budget_memory_mb: BudgetMemoryOpt = None,
 ) -> None:
     """Play every match of a tournament, in parallel, and report the statistics."""
     from rich.console import Console
 
     from gsscli.tournament import load_tournament_config, run_tournament
 
-    cfg = load_tournament_config(config, seed=seed)
+    cfg = load_tournament_config(config, seed=seed, max_steps=budget_steps,
+                                 max_memory_mb=budget_memory_mb)
     console = Console(highlight=False)
     observer = _Live(console) if console.is_terminal and not json_out else None
     folder = out if out is not None else _default_out(config, cfg.out)

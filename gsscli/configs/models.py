@@ -14,40 +14,154 @@ them equal.
 from __future__ import annotations
 
 import math
-from typing import Annotated, Literal
+import types
+from typing import Annotated, Any, Literal, Union, get_args, get_origin
 
-from pydantic import BaseModel, ConfigDict, Field, field_validator, model_validator
+from pydantic import (
+    BaseModel,
+    BeforeValidator,
+    ConfigDict,
+    Field,
+    ValidationInfo,
+    field_validator,
+    model_validator,
+)
+from pydantic_core import PydanticCustomError
 
-# Largest decision grid we agree to allocate: each point costs a few hundred bytes
-# across the kick/axis arrays, so 200k points stays well under a gigabyte.
+# Largest decision grid we agree to allocate: a point costs about 300 + 60 × kicks
+# bytes at the peak of one decision (measured), so 200k points of a 64-kick table
+# stay under a gigabyte.
 MAX_GRID_POINTS = 200_000
+# The Monte Carlo filter costs about 400 bytes per sample (grid points × mc_samples)
+# at its peak (measured): 2,000,000 samples stay under a gigabyte.
+MAX_MC_FILTER_SAMPLES = 2_000_000
+
+# Physical limits (docs/simulator.md, "Limits"): generous for any robot league and
+# for human football, small enough that every derived time, distance and score stays
+# a finite float.
+MAX_FIELD_LENGTH_M = 120.0  # FIFA's longest pitch
+MAX_FIELD_WIDTH_M = 90.0  # FIFA's widest pitch
+MAX_LENGTH_M = 120.0  # any other distance: nothing is longer than the field
+MAX_BALL_RADIUS_M = 0.5
+MAX_ROBOT_RADIUS_M = 2.0
+MAX_SPEED_M_S = 10.0  # robot speed: MSL robots reach ~4 m/s, a sprinter ~12
+MAX_TURN_RATE_DEG_S = 720.0  # 4π rad/s: two turns a second
+# Lower limits where a tiny positive value would make a reach time overflow to inf.
+MIN_SPEED_M_S = 0.01
+MIN_TURN_RATE_DEG_S = 1.0
+MAX_BALL_SPEED_M_S = 50.0  # a hard human shot is ~35 m/s
+MAX_DECELERATION_M_S2 = 100.0  # ~10 g
+MAX_DURATION_S = 3600.0  # any time constant, cooldown or penalty: an hour
+MAX_RATE_HZ = 100.0  # the model's rates ν1, ν2
+MAX_SEED = 2**63 - 1
+
+# Default work budget of a match or tournament (``budget:``); see docs/simulator.md.
+DEFAULT_MAX_STEPS = 100_000_000
+DEFAULT_MAX_MEMORY_MB = 1024.0
 
 
-class Strict(BaseModel):
-    """Base: unknown keys are errors, NaN/inf rejected, models immutable."""
+def _numeric(annotation: Any) -> bool:
+    """Whether ``annotation`` (a field's type, through Optional/Union/Annotated) is a
+    number (int or float) rather than bool, str or a model."""
+    if annotation is bool:
+        return False
+    if annotation in (int, float):
+        return True
+    origin = get_origin(annotation)
+    if origin is Annotated:
+        return _numeric(get_args(annotation)[0])
+    if origin in (Union, types.UnionType):
+        args = get_args(annotation)
+        return bool not in args and any(_numeric(a) for a in args)
+    return False
+
+
+def _element(annotation: Any) -> Any:
+    """The element type of ``list[X]``/``tuple[X, ...]``/``tuple[X, Y]`` (first), else None."""
+    origin = get_origin(annotation)
+    if origin is Annotated:
+        return _element(get_args(annotation)[0])
+    if origin in (list, tuple, set, frozenset):
+        args = [a for a in get_args(annotation) if a is not Ellipsis]
+        return args[0] if args and all(a == args[0] for a in args) else None
+    if origin in (Union, types.UnionType):
+        inner = [e for a in get_args(annotation) if (e := _element(a)) is not None]
+        return inner[0] if inner else None
+    return None
+
+
+def no_bool(value: Any) -> Any:
+    """Refuse a boolean where a number is expected.
+
+    YAML reads ``true``, ``yes`` and ``on`` as booleans and pydantic would take them
+    for 1; a config never means that. Use as ``BeforeValidator(no_bool)``; every
+    :class:`NumbersOnly` model applies it to its int and float fields by itself.
+    """
+    if isinstance(value, bool):
+        raise PydanticCustomError("number_type", "expected a number, got a boolean")
+    return value
+
+
+#: A float that refuses booleans (for models that are not :class:`NumbersOnly`).
+StrictNumber = Annotated[float, BeforeValidator(no_bool)]
+
+
+class NumbersOnly(BaseModel):
+    """Mixin: every int or float field (also inside ``list``/``tuple`` fields and
+    ``Optional``) refuses booleans — one rule for every config and strategy block,
+    subclasses included, so a new field cannot forget it."""
+
+    @field_validator("*", mode="before")
+    @classmethod
+    def _no_bool_numbers(cls, value: Any, info: ValidationInfo) -> Any:
+        field = cls.model_fields.get(info.field_name or "")
+        if field is None:
+            return value
+        if _numeric(field.annotation):
+            return no_bool(value)
+        element = _element(field.annotation)
+        if element is not None and _numeric(element) and isinstance(value, list | tuple):
+            for item in value:
+                no_bool(item)
+        return value
+
+
+class Strict(NumbersOnly):
+    """Base: unknown keys are errors, NaN/inf and booleans-for-numbers rejected,
+    models immutable."""
 
     model_config = ConfigDict(extra="forbid", allow_inf_nan=False, frozen=True)
 
 
 Pos = Annotated[float, Field(gt=0)]
 NonNeg = Annotated[float, Field(ge=0)]
+#: A length in metres, > 0 (≥ 0 for ``Gap``), at most :data:`MAX_LENGTH_M`.
+Length = Annotated[float, Field(gt=0, le=MAX_LENGTH_M)]
+Gap = Annotated[float, Field(ge=0, le=MAX_LENGTH_M)]
+#: A duration in seconds, > 0 (≥ 0 for ``Wait``), at most :data:`MAX_DURATION_S`.
+Duration = Annotated[float, Field(gt=0, le=MAX_DURATION_S)]
+Wait = Annotated[float, Field(ge=0, le=MAX_DURATION_S)]
+Rate = Annotated[float, Field(ge=0, le=MAX_RATE_HZ)]
 
 
 class FieldConfig(Strict):
     """Field geometry (RoboCup 2006 Four-Legged League defaults), metres."""
 
-    length_m: Pos = 5.40
-    width_m: Pos = 3.60
-    border_side_m: NonNeg = 0.20
-    border_end_m: NonNeg = 0.30
-    goal_width_m: Pos = 0.80
-    goal_depth_m: Pos = 0.30
-    penalty_area_width_m: Pos = 1.30
-    penalty_area_depth_m: Pos = 0.65
-    centre_circle_diameter_m: Pos = 0.36
-    throw_in_inset_m: NonNeg = 0.40
-    throw_in_end_margin_m: NonNeg = 1.00
-    ball_radius_m: Pos = 0.042
+    length_m: Annotated[float, Field(ge=0.5, le=MAX_FIELD_LENGTH_M, description=(
+        "0.5 to 120 m (FIFA's longest pitch)"))] = 5.40
+    width_m: Annotated[float, Field(ge=0.5, le=MAX_FIELD_WIDTH_M, description=(
+        "0.5 to 90 m (FIFA's widest pitch)"))] = 3.60
+    border_side_m: Gap = 0.20
+    border_end_m: Gap = 0.30
+    goal_width_m: Length = 0.80
+    goal_depth_m: Length = 0.30
+    penalty_area_width_m: Length = 1.30
+    penalty_area_depth_m: Length = 0.65
+    centre_circle_diameter_m: Length = 0.36
+    throw_in_inset_m: Gap = 0.40
+    throw_in_end_margin_m: Gap = 1.00
+    ball_radius_m: Annotated[float, Field(gt=0, le=MAX_BALL_RADIUS_M,
+                                          description="at most 0.5 m")] = 0.042
 
     @model_validator(mode="after")
     def _consistent(self) -> FieldConfig:
@@ -83,21 +197,25 @@ class RefereeConfig(Strict):
 
     goals: bool = True
     ball_out: bool = True
-    out_shift_m: NonNeg = 1.0
-    step_back_m: NonNeg = 0.30
+    out_shift_m: Gap = 1.0
+    step_back_m: Gap = 0.30
     holding: bool = True
-    hold_limit_s: Pos = 3.0
-    hold_cooldown_s: NonNeg = 1.0
+    hold_limit_s: Duration = 3.0
+    hold_cooldown_s: Wait = 1.0
     illegal_defender: bool = True
-    illegal_defender_penalty_s: NonNeg = 30.0
+    illegal_defender_penalty_s: Wait = 30.0
 
 
 class RobotConfig(Strict):
     """Robot kinematics (AIBO ERS-7, paper sec. 3.3, eq. 8)."""
 
-    speed_m_s: Pos = 0.40
-    turn_rate_deg_s: Pos = 120.0
-    radius_m: Pos = 0.12
+    speed_m_s: Annotated[float, Field(ge=MIN_SPEED_M_S, le=MAX_SPEED_M_S, description=(
+        "walking speed v_R, 0.01 to 10 m/s"))] = 0.40
+    turn_rate_deg_s: Annotated[float, Field(ge=MIN_TURN_RATE_DEG_S, le=MAX_TURN_RATE_DEG_S,
+                                            description=("turn rate ω_R, 1 to 720 °/s "
+                                                         "(4π rad/s)"))] = 120.0
+    radius_m: Annotated[float, Field(gt=0, le=MAX_ROBOT_RADIUS_M,
+                                     description="at most 2 m")] = 0.12
 
     @property
     def turn_rate_rad_s(self) -> float:
@@ -107,20 +225,25 @@ class RobotConfig(Strict):
 class ModelParams(Strict):
     """Constants of the GSS model and the decision map (paper's defaults)."""
 
-    nu1_hz: NonNeg = Field(0.3, description="eq. 13 rate ν1")
-    nu2_hz: NonNeg = Field(0.12, description="eq. 21 dribbling punishment ν2")
-    tau_s: NonNeg = Field(0.3, description="eq. 16 constant τ")
-    hold_time_s: Pos = Field(3.0, description="maximum ball holding time T_hold")
-    block_radius_m: NonNeg = Field(
-        0.15, description="an opponent centre this close to a kick path blocks it"
+    nu1_hz: Rate = Field(0.3, description="eq. 13 rate ν1, at most 100 Hz")
+    nu2_hz: Rate = Field(0.12, description="eq. 21 dribbling punishment ν2, at most 100 Hz")
+    tau_s: Wait = Field(0.3, description="eq. 16 constant τ, at most 3600 s")
+    hold_time_s: Duration = Field(3.0, description="maximum ball holding time T_hold, "
+                                  "at most 3600 s")
+    block_radius_m: Annotated[float, Field(ge=0, le=5.0)] = Field(
+        0.15, description="an opponent centre this close to a kick path blocks it (≤ 5 m)"
     )
-    avoid_step_deg: Annotated[float, Field(gt=0, le=90)] = 5.0
+    avoid_step_deg: Annotated[float, Field(ge=0.5, le=90, description=(
+        "step of the obstacle-avoiding axes, 0.5 to 90°"))] = 5.0
     avoid_max_deg: Annotated[float, Field(ge=0, le=180)] = 90.0
-    grid_radii: Annotated[int, Field(ge=1)] = 24
-    grid_headings: Annotated[int, Field(ge=1)] = 48
+    grid_radii: Annotated[int, Field(ge=1, le=MAX_GRID_POINTS, description=(
+        "radii of the decision map; radii × headings at most 200,000"))] = 24
+    grid_headings: Annotated[int, Field(ge=1, le=MAX_GRID_POINTS, description=(
+        "headings of the decision map; radii × headings at most 200,000"))] = 48
     filter: Literal["gaussian", "montecarlo"] = "gaussian"
-    mc_samples: Annotated[int, Field(ge=1, le=100_000)] = 64
-    mc_seed: int = 0
+    mc_samples: Annotated[int, Field(ge=1, le=100_000, description=(
+        "Monte Carlo filter samples per point; points × samples at most 2,000,000"))] = 64
+    mc_seed: Annotated[int, Field(ge=0, le=MAX_SEED)] = 0
 
     @model_validator(mode="after")
     def _grid_fits(self) -> ModelParams:
@@ -130,10 +253,10 @@ class ModelParams(Strict):
                 f"grid_radii × grid_headings = {m} points is too large "
                 f"(at most {MAX_GRID_POINTS} are allowed)"
             )
-        if self.filter == "montecarlo" and m * self.mc_samples > 20_000_000:
+        if self.filter == "montecarlo" and m * self.mc_samples > MAX_MC_FILTER_SAMPLES:
             raise ValueError(
-                f"montecarlo filter would draw {m * self.mc_samples} samples "
-                "(grid points × mc_samples must stay ≤ 20,000,000)"
+                f"montecarlo filter would draw {m * self.mc_samples:,} samples "
+                f"(grid points × mc_samples must stay ≤ {MAX_MC_FILTER_SAMPLES:,})"
             )
         return self
 
@@ -145,12 +268,12 @@ class Kick(Strict):
     """
 
     name: Annotated[str, Field(min_length=1, max_length=64)]
-    mu_r: Pos
+    mu_r: Annotated[Length, Field(description="mean kick distance, at most 120 m")]
     mu_theta_deg: Annotated[float, Field(ge=-360, le=360)]
-    sigma_r: Pos
-    sigma_theta_deg: Annotated[float, Field(gt=0, le=180)]
+    sigma_r: Annotated[Length, Field(description="spread of the distance, at most 120 m")]
+    sigma_theta_deg: Annotated[float, Field(ge=0.1, le=180, description="0.1 to 180°")]
     status: Literal["measured", "illustrative", "fitted"] = "illustrative"
-    note: str | None = None
+    note: Annotated[str, Field(max_length=2000)] | None = None
 
     @property
     def mu_theta(self) -> float:
@@ -164,8 +287,8 @@ class Kick(Strict):
 class KickTable(Strict):
     """A named table of kicks (``spec/kicks.md``)."""
 
-    name: Annotated[str, Field(min_length=1)]
-    source: str | None = None
+    name: Annotated[str, Field(min_length=1, max_length=120)]
+    source: Annotated[str, Field(max_length=2000)] | None = None
     kicks: Annotated[list[Kick], Field(min_length=1, max_length=64)]
 
     @field_validator("kicks")
@@ -190,6 +313,25 @@ class KickTable(Strict):
 
     def names(self) -> list[str]:
         return [k.name for k in self.kicks]
+
+
+class Budget(Strict):
+    """The work a match or tournament may ask for before it starts (``budget:``).
+
+    gsscli estimates, before playing anything, the simulator steps (matches ×
+    halves × half_length_s / dt_s) and the peak memory of one process (a strategy's
+    largest decision; for a tournament also the parent's results and statistics),
+    and refuses work beyond these limits with the estimate and how to raise them
+    (``BudgetError``, exit 2). Raise them here or with ``--budget-steps`` /
+    ``--budget-memory-mb``. The defaults let ~4,000 full-length matches run (a few
+    CPU-hours) in at most 1 GB a process; see docs/simulator.md, "Budget".
+    """
+
+    max_steps: Annotated[float, Field(gt=0, le=1e15, description=(
+        "simulator steps over all matches (default 1e8: ~4,000 matches of 2 × 600 s at "
+        "dt 0.05 s)"))] = float(DEFAULT_MAX_STEPS)
+    max_memory_mb: Annotated[float, Field(gt=0, le=1e7, description=(
+        "estimated peak memory of one process in MB (default 1024)"))] = DEFAULT_MAX_MEMORY_MB
 
 
 def default_kick_table() -> KickTable:

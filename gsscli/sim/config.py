@@ -38,17 +38,24 @@ from typing import Annotated, Any, Literal, TypeVar
 from pydantic import BaseModel, Field, ValidationInfo, field_validator, model_validator
 
 from gsscli.configs.models import (
+    MAX_BALL_SPEED_M_S,
+    MAX_DECELERATION_M_S2,
+    MAX_SEED,
+    Budget,
     FieldConfig,
+    Gap,
     KickTable,
     ModelParams,
     RefereeConfig,
     RobotConfig,
     Strict,
+    Wait,
     default_kick_table,
 )
 from gsscli.configs.reader import NodeIndex
 from gsscli.configs.references import load_mapping, preload, team_slots
 from gsscli.configs.validation import load_model, validate_model
+from gsscli.sim.budget import check_budget, match_estimate, with_budget
 from gsscli.strategies.registry import StrategySpec
 
 __all__ = [
@@ -63,9 +70,9 @@ __all__ = [
 ]
 
 M = TypeVar("M", bound=BaseModel)
-Pos = Annotated[float, Field(gt=0)]
-NonNeg = Annotated[float, Field(ge=0)]
 Unit = Annotated[float, Field(ge=0, le=1)]
+#: The smallest time step: 0.1 ms, finer than any robot's control loop.
+MIN_DT_S = 1e-4
 
 
 def _resolve(value: str, info: ValidationInfo) -> Path:
@@ -115,14 +122,16 @@ class PhysicsConfig(Strict):
     not measured.
     """
 
-    ball_deceleration_m_s2: Pos = 0.5
+    ball_deceleration_m_s2: Annotated[float, Field(gt=0, le=MAX_DECELERATION_M_S2, description=(
+        "at most 100 m/s²"))] = 0.5
     restitution_robot: Unit = 0.3
     restitution_post: Unit = 0.5
-    post_radius_m: NonNeg = 0.03
-    take_margin_m: NonNeg = Field(0.03, description="gap to the robot's front that still takes")
+    post_radius_m: Annotated[float, Field(ge=0, le=1.0, description="at most 1 m")] = 0.03
+    take_margin_m: Gap = Field(0.03, description="gap to the robot's front that still takes")
     take_angle_deg: Annotated[float, Field(gt=0, le=180)] = 30.0
-    take_speed_m_s: Pos = Field(0.8, description="a faster ball bounces instead of being taken")
-    kick_cooldown_s: NonNeg = Field(0.5, description="a kicker may not take the ball again sooner")
+    take_speed_m_s: Annotated[float, Field(gt=0, le=MAX_BALL_SPEED_M_S)] = Field(
+        0.8, description="a faster ball bounces instead of being taken (at most 50 m/s)")
+    kick_cooldown_s: Wait = Field(0.5, description="a kicker may not take the ball again sooner")
 
 
 class BehaviourConfig(Strict):
@@ -133,23 +142,23 @@ class BehaviourConfig(Strict):
     and make the longest kick).
     """
 
-    role_hysteresis_s: NonNeg = Field(0.2, description="the current attacker keeps its role "
-                                      "unless another is faster by this much (eq. 8 time)")
-    support_ahead_m: float = 0.8
-    support_side_m: NonNeg = 0.9
+    role_hysteresis_s: Wait = Field(0.2, description="the current attacker keeps its role "
+                                    "unless another is faster by this much (eq. 8 time)")
+    support_ahead_m: Annotated[float, Field(ge=-120, le=120)] = 0.8
+    support_side_m: Gap = 0.9
     defend_fraction: Annotated[float, Field(gt=0, lt=1)] = 0.4
-    keeper_distance_m: NonNeg = 0.3
-    keeper_clear_margin_m: NonNeg = 0.1
+    keeper_distance_m: Gap = 0.3
+    keeper_clear_margin_m: Gap = 0.1
     keeper_ball: Literal["strategy", "clear"] = "strategy"
-    area_margin_m: NonNeg = 0.02
-    approach_face_dist_m: NonNeg = Field(0.3, description="positioning robots face where "
-                                         "they walk when farther than this, else the ball")
+    area_margin_m: Gap = 0.02
+    approach_face_dist_m: Gap = Field(0.3, description="positioning robots face where "
+                                      "they walk when farther than this, else the ball")
 
 
 class LogConfig(Strict):
     """Event log settings; ``frame_interval_s`` 0 writes no frames."""
 
-    frame_interval_s: NonNeg = 0.1
+    frame_interval_s: Wait = 0.1
 
 
 class SubConfigFiles(Strict):
@@ -177,7 +186,7 @@ class MatchConfig(SubConfigFiles):
     """A whole match. Team A is ``teams[0]``; it attacks +x in the first half unless
     ``swap_ends``. Ends swap at half time when ``swap_at_half``."""
 
-    name: str | None = None
+    name: Annotated[str, Field(max_length=200)] | None = None
     teams: Annotated[list[TeamConfig], Field(min_length=2, max_length=2)]
     field: FieldConfig = Field(default_factory=FieldConfig)
     referee: RefereeConfig = Field(default_factory=RefereeConfig)
@@ -185,19 +194,25 @@ class MatchConfig(SubConfigFiles):
     physics: PhysicsConfig = Field(default_factory=PhysicsConfig)
     behaviour: BehaviourConfig = Field(default_factory=BehaviourConfig)
     log: LogConfig = Field(default_factory=LogConfig)
-    half_length_s: Annotated[float, Field(gt=0, le=36_000)] = 600.0
+    half_length_s: Annotated[float, Field(gt=0, le=36_000, description=(
+        "length of a half, at most 36,000 s (10 h)"))] = 600.0
     halves: Annotated[int, Field(ge=1, le=8)] = 2
-    dt_s: Annotated[float, Field(gt=0, le=0.2)] = 0.05
-    seed: Annotated[int, Field(ge=0)] = 0
+    dt_s: Annotated[float, Field(ge=MIN_DT_S, le=0.2, description=(
+        "time step, 0.0001 to 0.2 s"))] = 0.05
+    seed: Annotated[int, Field(ge=0, le=MAX_SEED)] = 0
     swap_ends: bool = False
     swap_at_half: bool = True
-
+    budget: Budget = Field(default_factory=Budget, description=(
+        "the work this match may ask for (max_steps, max_memory_mb); see Budget"))
 
     @model_validator(mode="after")
     def _consistent(self) -> MatchConfig:
         a, b = self.teams
         if a.name == b.name:
             raise ValueError(f"the two teams need different names (both are '{a.name}')")
+        if self.half_length_s < self.dt_s:
+            raise ValueError(f"half_length_s ({self.half_length_s}) is shorter than one time "
+                             f"step dt_s ({self.dt_s})")
         robot_r = max(a.robot.radius_m, b.robot.radius_m)
         if 2 * robot_r >= self.field.width_m / 4:
             raise ValueError("robot radius_m is too large for the field")
@@ -221,17 +236,27 @@ def _preload(data: dict[str, Any], path: Path, index: NodeIndex) -> None:
     preload(data, path, index, [*_FILE_FIELDS, *team_slots(data)])
 
 
-def load_match_config(path: str | Path) -> MatchConfig:
+def load_match_config(path: str | Path, *, max_steps: float | None = None,
+                      max_memory_mb: float | None = None) -> MatchConfig:
     """Load and validate a match config; relative sub-config paths are resolved
     against the config file's directory.
+
+    The match's work is checked against its ``budget:`` block, whose limits
+    ``max_steps`` / ``max_memory_mb`` replace when given (``--budget-steps``,
+    ``--budget-memory-mb``); the config returned carries the budget applied.
 
     Raises
     ------
     ConfigError
         For any problem in the file or the files it refers to, with file and line.
+    BudgetError
+        If the match needs more steps or memory than its budget allows.
     """
     path = Path(path)
     data, index = load_mapping(path)
     _preload(data, path, index)
-    return validate_model(MatchConfig, data, path=path, index=index,
-                          context={"base_dir": str(path.parent)})
+    cfg = validate_model(MatchConfig, data, path=path, index=index,
+                         context={"base_dir": str(path.parent)})
+    budget = with_budget(cfg.budget, max_steps, max_memory_mb)
+    check_budget(match_estimate(cfg), budget, what="this match", path=path, index=index)
+    return cfg if budget is cfg.budget else cfg.model_copy(update={"budget": budget})

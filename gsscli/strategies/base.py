@@ -12,14 +12,16 @@ from dataclasses import dataclass
 from typing import Any, ClassVar
 
 import numpy as np
-from pydantic import BaseModel, ConfigDict
+from pydantic import ConfigDict
 
+from gsscli.configs.models import NumbersOnly
 from gsscli.model.geometry import FloatArray
 from gsscli.model.team import TeamContext
 
 
-class StrategyParams(BaseModel):
-    """Base of every strategy's parameter block (strict, like all configs)."""
+class StrategyParams(NumbersOnly):
+    """Base of every strategy's parameter block (strict, like all configs: unknown
+    keys, NaN/inf and booleans for numbers are refused)."""
 
     model_config = ConfigDict(extra="forbid", allow_inf_nan=False, frozen=True)
 

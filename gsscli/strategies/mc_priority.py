@@ -83,6 +83,19 @@ class MCPriorityParams(StrategyParams):
                                       "spec, off by default")] = False
 
 
+#: Peak bytes per sample (candidate × Monte Carlo draw) of one decision, measured
+#: with tracemalloc in a 4 vs 4 situation (~315) and rounded up; see
+#: :func:`decision_bytes`.
+BYTES_PER_SAMPLE = 330
+
+
+def decision_bytes(params: MCPriorityParams, n_kicks: int) -> int:
+    """Upper estimate of the peak memory of one decision (bytes): every one of the
+    ``n_dir × n_kicks`` candidates feasible, ``n_samples`` draws each, all at once
+    (:meth:`MCPriorityStrategy.evaluate` holds them as (C, N) arrays)."""
+    return params.n_dir * n_kicks * params.n_samples * BYTES_PER_SAMPLE
+
+
 @dataclass(frozen=True)
 class Evaluation:
     """All candidates of one decision and their objective probabilities.

@@ -16,6 +16,7 @@ A tournament config is one YAML file (``tournaments/*.yaml`` are the shipped one
     match: {half_length_s: 300, halves: 2}   # anything of a match config but teams
     workers: 2                   # default: all cores
     out: results/my-tournament   # default: results/<file name without .yaml>
+    budget: {max_steps: 2e8}     # default 1e8 steps, 1024 MB a process (docs/simulator.md)
 
 Teams are :class:`gsscli.sim.config.TeamConfig` — the same block as in a match
 config — so a team's strategy and its parameters are written exactly as there; a
@@ -40,7 +41,7 @@ from pydantic import (
     model_validator,
 )
 
-from gsscli.configs.models import FieldConfig, ModelParams, RefereeConfig, Strict
+from gsscli.configs.models import MAX_SEED, Budget, FieldConfig, ModelParams, RefereeConfig, Strict
 from gsscli.configs.reader import NodeIndex
 from gsscli.configs.references import Slot, load_mapping, preload, referenced_file, team_slots
 from gsscli.configs.validation import load_model, validate_model
@@ -51,6 +52,7 @@ from gsscli.sim.config import (
     SubConfigFiles,
     TeamConfig,
 )
+from gsscli.tournament.budget import apply_budget
 
 __all__ = [
     "Expect",
@@ -62,6 +64,8 @@ __all__ = [
 ]
 
 Prob = Annotated[float, Field(ge=0, le=1)]
+#: A goal difference a match (bounds of ``expect:``).
+GoalDiff = Annotated[float, Field(ge=-1000, le=1000)]
 
 
 def _like_match(name: str) -> Any:
@@ -102,9 +106,9 @@ class Expect(Strict):
     first team, so a significant loss never passes it.
     """
 
-    min_mean_goal_diff: float | None = None
+    min_mean_goal_diff: GoalDiff | None = None
     min_win_rate: Prob | None = None
-    min_goal_diff_ci_low: float | None = None
+    min_goal_diff_ci_low: GoalDiff | None = None
     interval: Literal["t", "bootstrap"] = "t"
     max_p_value: Annotated[float, Field(gt=0, le=1)] | None = None
 
@@ -137,14 +141,17 @@ class TournamentConfig(Strict):
 
     name: Annotated[str, Field(max_length=120)] | None = None
     teams: Annotated[list[TeamConfig], Field(min_length=2, max_length=64)]
-    pairings: Annotated[list[Pairing], Field(min_length=1)] | None = None
+    pairings: Annotated[list[Pairing], Field(min_length=1, max_length=2016)] | None = None
     round_robin: bool = False
     matches: Annotated[int, Field(ge=1, le=100_000)] = 10
     paired: bool = Field(True, description="play each seed twice, ends swapped")
-    seed: Annotated[int, Field(ge=0, lt=2**63)] = 0
+    seed: Annotated[int, Field(ge=0, le=MAX_SEED)] = 0
     match: MatchSettings = Field(default_factory=MatchSettings)
     workers: Annotated[int, Field(ge=1, le=1024)] | None = None
-    out: Annotated[str, Field(min_length=1)] | None = None
+    out: Annotated[str, Field(min_length=1, max_length=4096)] | None = None
+    budget: Budget = Field(default_factory=Budget, description=(
+        "the work the tournament may ask for (max_steps over all matches, max_memory_mb "
+        "a process); checked before anything is played"))
 
     @field_validator("teams")
     @classmethod
@@ -223,10 +230,11 @@ class TournamentConfig(Strict):
 def config_hash(cfg: TournamentConfig) -> str:
     """SHA-256 of the resolved config, over everything that can change a result.
 
-    ``workers`` and ``out`` are left out: they change where and how fast, not what.
-    Kick tables and other files are hashed by content (they are loaded by now).
+    ``workers``, ``out`` and ``budget`` are left out: they change where, how fast and
+    whether it may run, not what. Kick tables and other files are hashed by content
+    (they are loaded by now).
     """
-    data = cfg.model_dump(mode="json", exclude={"workers", "out"})
+    data = cfg.model_dump(mode="json", exclude={"workers", "out", "budget"})
     text = json.dumps(data, sort_keys=True, separators=(",", ":"), allow_nan=False)
     return "sha256:" + hashlib.sha256(text.encode()).hexdigest()
 
@@ -259,8 +267,10 @@ def _preload(data: dict[str, Any], path: Path, index: NodeIndex) -> None:
     preload(data, path, index, _file_slots(data))
 
 
-def load_tournament_config(path: str | Path, *, seed: int | None = None) -> TournamentConfig:
-    """Load and validate a tournament config.
+def load_tournament_config(path: str | Path, *, seed: int | None = None,
+                           max_steps: float | None = None,
+                           max_memory_mb: float | None = None) -> TournamentConfig:
+    """Load and validate a tournament config, and check its work against its budget.
 
     Parameters
     ----------
@@ -268,16 +278,23 @@ def load_tournament_config(path: str | Path, *, seed: int | None = None) -> Tour
         The YAML file; relative paths inside it are resolved against its directory.
     seed
         Overrides the file's base ``seed`` (``gss tournament --seed``).
+    max_steps, max_memory_mb
+        Replace the limits of the file's ``budget:`` (``--budget-steps``,
+        ``--budget-memory-mb``); the config returned carries the budget applied.
 
     Raises
     ------
     ConfigError
         For any problem in the file or the files it refers to, with file and line.
+    BudgetError
+        If the tournament needs more steps or memory than its budget allows.
     """
     path = Path(path)
     data, index = load_mapping(path)
     _preload(data, path, index)
     if seed is not None:
         data["seed"] = seed
-    return validate_model(TournamentConfig, data, path=path, index=index,
-                          context={"base_dir": str(path.parent)})
+    cfg = validate_model(TournamentConfig, data, path=path, index=index,
+                         context={"base_dir": str(path.parent)})
+    return apply_budget(cfg, max_steps=max_steps, max_memory_mb=max_memory_mb,
+                        path=path, index=index)

@@ -26,9 +26,12 @@ other match's seed, and so its result, unchanged. The pairing's bootstrap uses
 
 from __future__ import annotations
 
+import bisect
 import hashlib
-from dataclasses import asdict, dataclass
-from typing import Any
+import itertools
+from collections.abc import Iterator, Sequence
+from dataclasses import asdict, dataclass, field
+from typing import Any, overload
 
 import numpy as np
 
@@ -36,6 +39,7 @@ from gsscli.tournament.config import Expect, TournamentConfig
 
 __all__ = [
     "MatchSpec",
+    "MatchSpecs",
     "PairingPlan",
     "TournamentPlan",
     "bootstrap_rng",
@@ -99,6 +103,42 @@ class PairingPlan:
                    None if exp is None else Expect.model_validate(exp))
 
 
+class MatchSpecs(Sequence[MatchSpec]):
+    """Every match of a plan, pairing by pairing, in index order — computed on demand.
+
+    A sequence (``len``, indexing, slicing, iteration) that holds no MatchSpec: a
+    tournament of millions of matches costs a few bytes per pairing, and each spec
+    is derived from the plan when asked for.
+    """
+
+    def __init__(self, plan: TournamentPlan) -> None:
+        self._plan = plan
+
+    def __len__(self) -> int:
+        return self._plan.total
+
+    def __iter__(self) -> Iterator[MatchSpec]:
+        plan = self._plan
+        return (plan.spec(p.index, m) for p in plan.pairings for m in range(p.matches))
+
+    @overload
+    def __getitem__(self, i: int) -> MatchSpec: ...
+
+    @overload
+    def __getitem__(self, i: slice) -> list[MatchSpec]: ...
+
+    def __getitem__(self, i: int | slice) -> MatchSpec | list[MatchSpec]:
+        if isinstance(i, slice):
+            return [self[j] for j in range(*i.indices(len(self)))]
+        n = len(self)
+        if not -n <= i < n:
+            raise IndexError(f"match {i} of a plan of {n}")
+        i %= n
+        starts = self._plan.starts
+        k = bisect.bisect_right(starts, i) - 1
+        return self._plan.spec(k, i - starts[k])
+
+
 @dataclass(frozen=True)
 class TournamentPlan:
     """Everything needed to derive, check and summarise the matches, without the
@@ -110,10 +150,16 @@ class TournamentPlan:
     round_robin: bool
     teams: tuple[str, ...]
     pairings: tuple[PairingPlan, ...]
+    # Where each pairing's matches start in the flat order (derived, not compared).
+    starts: tuple[int, ...] = field(init=False, repr=False, compare=False)
 
-    def specs(self) -> list[MatchSpec]:
-        """Every match, pairing by pairing, in index order."""
-        return [self.spec(p.index, m) for p in self.pairings for m in range(p.matches)]
+    def __post_init__(self) -> None:
+        counts = (p.matches for p in self.pairings)
+        object.__setattr__(self, "starts", (0, *itertools.accumulate(counts))[:-1])
+
+    def specs(self) -> MatchSpecs:
+        """Every match, pairing by pairing, in index order (a lazy sequence)."""
+        return MatchSpecs(self)
 
     def spec(self, pairing: int, match: int) -> MatchSpec:
         """Match ``match`` of pairing ``pairing`` (its seed and ends)."""
@@ -128,6 +174,7 @@ class TournamentPlan:
 
     def to_dict(self) -> dict[str, Any]:
         d = asdict(self)
+        del d["starts"]
         d["teams"] = list(self.teams)
         d["pairings"] = [p.to_dict() for p in self.pairings]
         return d

@@ -189,7 +189,7 @@ def rewrite_results(path: str | Path, loaded: Loaded) -> None:
         with (path.parent / "rejected.jsonl").open("ab") as fh:
             for no, reason, text in loaded.rejected:
                 obj = {"file": path.name, "line": no, "reason": reason, "text": text}
-                fh.write((json.dumps(obj) + "\n").encode("utf-8"))
+                fh.write((json.dumps(obj, allow_nan=False) + "\n").encode("utf-8"))
             _sync(fh)
     _atomic_write(path, (json.dumps(loaded.records[k], allow_nan=False, separators=(",", ":"))
                          + "\n" for k in sorted(loaded.records)))

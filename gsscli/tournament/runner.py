@@ -17,7 +17,7 @@ import os
 import signal
 import time
 import traceback
-from collections.abc import Callable, Iterator, Mapping
+from collections.abc import Callable, Iterable, Iterator, Mapping
 from concurrent.futures import FIRST_COMPLETED, Future, ProcessPoolExecutor, wait
 from concurrent.futures.process import BrokenProcessPool
 from contextlib import contextmanager
@@ -26,6 +26,7 @@ from pathlib import Path
 from typing import Any, Protocol
 
 from gsscli.sim.config import MatchConfig
+from gsscli.tournament.budget import check_tournament
 from gsscli.tournament.config import TournamentConfig
 from gsscli.tournament.folder import Folder, now_iso
 from gsscli.tournament.plan import MatchSpec, TournamentPlan, make_plan
@@ -209,7 +210,7 @@ def _error_text(spec: MatchSpec, exc: BaseException) -> str:
     return f"{head}\n{tb.rstrip()}"
 
 
-def _play(todo: list[MatchSpec], configs: Mapping[int, MatchConfig], engine: Engine,
+def _play(todo: Iterable[MatchSpec], configs: Mapping[int, MatchConfig], engine: Engine,
           writer: ResultsWriter, observer: Observer, errors: list[str],
           task_fn: TaskFn) -> str:
     """Keep ``engine`` fed until ``todo`` is done; write each result as it arrives."""
@@ -273,9 +274,12 @@ def run_tournament(cfg: TournamentConfig, out: str | Path, *, workers: int | Non
     ------
     ConfigError
         If ``out`` cannot be used (another tournament, another config).
+    BudgetError
+        If the tournament needs more than ``cfg.budget`` allows (nothing is played).
     """
     start = time.perf_counter()
     observer = observer or _Quiet()
+    check_tournament(cfg)
     plan = make_plan(cfg)
     folder = Folder(out)
     n_workers = workers or cfg.workers or default_workers()
@@ -283,14 +287,16 @@ def run_tournament(cfg: TournamentConfig, out: str | Path, *, workers: int | Non
         manifest = folder.prepare(cfg, plan, resume=resume, workers=n_workers,
                                   config_file=config_file)
         loaded = read_results(folder.results_path, plan)
-        todo = [s for s in plan.specs() if (s.pairing, s.match) not in loaded.records]
+        # Lazily: a plan of millions of matches is never held as a list.
+        todo = (s for s in plan.specs() if (s.pairing, s.match) not in loaded.records)
+        n_todo = plan.total - len(loaded.records)  # read_results keeps only planned matches
         configs = {i: cfg.match_config(a, b) for i, (a, b) in enumerate(cfg.team_pairs())}
         errors: list[str] = []
         status = "complete"
-        observer.start(plan, loaded.records, len(todo))
+        observer.start(plan, loaded.records, n_todo)
         try:
-            if todo:
-                n_workers = min(n_workers, len(todo))
+            if n_todo:
+                n_workers = min(n_workers, n_todo)
                 with ResultsWriter(folder.results_path) as writer:
                     try:
                         if engine is None:

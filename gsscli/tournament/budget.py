@@ -1,0 +1,74 @@
+"""How much work a tournament asks for, estimated from its config before it starts.
+
+The steps are the sum over its matches (:func:`gsscli.sim.budget.match_steps`,
+every match shares the tournament's ``match:`` settings). The memory is the peak
+of one process, the larger of
+
+- a worker's: the largest decision of any team's strategy
+  (:func:`gsscli.sim.budget.decision_bytes`);
+- the parent's: the results it holds to summarise (~8 KB a match, as read back
+  from ``results.jsonl``), the pairings' match configs (~8 KB each), and the
+  largest pairing's bootstrap interval, which resamples all of the pairing's units
+  at once (``n_resamples × units`` indices and values: 10,000 × 17 bytes a unit).
+
+Nothing of the plan is materialised: the plan is itself lazy
+(:mod:`gsscli.tournament.plan`), so this is O(pairings).
+"""
+
+from __future__ import annotations
+
+from pathlib import Path
+from typing import TYPE_CHECKING
+
+from gsscli.configs.reader import NodeIndex
+from gsscli.sim.budget import Estimate, check_budget, decision_bytes, match_steps, with_budget
+
+if TYPE_CHECKING:  # tournament.config uses this module when it loads a file
+    from gsscli.tournament.config import TournamentConfig
+
+__all__ = ["BOOTSTRAP_RESAMPLES", "apply_budget", "check_tournament", "tournament_estimate"]
+
+#: Resamples of the pairing's bootstrap interval (the default of
+#: :func:`gsscli.tournament.analysis.stats.mean_ci_bootstrap`; a test keeps them equal).
+BOOTSTRAP_RESAMPLES = 10_000
+BOOTSTRAP_BYTES_PER_UNIT = 17 * BOOTSTRAP_RESAMPLES
+RECORD_BYTES = 8 * 1024
+PAIRING_BYTES = 8 * 1024
+
+
+def tournament_estimate(cfg: TournamentConfig) -> Estimate:
+    """The work of every match of ``cfg`` (see the module doc)."""
+    m = cfg.match
+    counts = [cfg.matches_of(p) for p in cfg.resolved_pairings()]
+    total = sum(counts)
+    per_match = match_steps(m.half_length_s, m.halves, m.dt_s)
+    playing = {name for p in cfg.resolved_pairings() for name in p.teams}
+    decisions = [decision_bytes(t, m.model) for t in cfg.teams if t.name in playing]
+    worker, worker_why = max(decisions, key=lambda item: item[0])
+    units = max(c // 2 if cfg.paired else c for c in counts)
+    parent = (total * RECORD_BYTES + len(counts) * PAIRING_BYTES
+              + units * BOOTSTRAP_BYTES_PER_UNIT)
+    parent_why = (f"the parent holding {total:,} results and bootstrapping a pairing of "
+                  f"{units:,} {'seeds' if cfg.paired else 'matches'}")
+    memory, memory_why = (worker, worker_why) if worker >= parent else (parent, parent_why)
+    return Estimate(float(total * per_match), memory,
+                    f"{total:,} matches × {m.halves} halves × {m.half_length_s:g} s / "
+                    f"dt_s {m.dt_s:g} s", memory_why)
+
+
+def check_tournament(cfg: TournamentConfig, *, path: str | Path | None = None,
+                     index: NodeIndex | None = None) -> None:
+    """Refuse ``cfg`` if its work is beyond ``cfg.budget`` (BudgetError)."""
+    check_budget(tournament_estimate(cfg), cfg.budget, what="this tournament", path=path,
+                 index=index)
+
+
+def apply_budget(cfg: TournamentConfig, *, max_steps: float | None = None,
+                 max_memory_mb: float | None = None, path: str | Path | None = None,
+                 index: NodeIndex | None = None) -> TournamentConfig:
+    """``cfg`` with its budget's limits replaced by those given, checked (BudgetError)."""
+    budget = with_budget(cfg.budget, max_steps, max_memory_mb)
+    if budget is not cfg.budget:
+        cfg = cfg.model_copy(update={"budget": budget})
+    check_tournament(cfg, path=path, index=index)
+    return cfg
