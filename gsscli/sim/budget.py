@@ -25,21 +25,20 @@ The tournament adds its totals in :mod:`gsscli.tournament.budget`.
 from __future__ import annotations
 
 import math
+from collections.abc import Sequence
 from dataclasses import dataclass
 from pathlib import Path
-from typing import TYPE_CHECKING, Any
+from typing import Any, Protocol
 
-from gsscli.configs.models import Budget, ModelParams
+from gsscli.configs.models import Budget, KickTable, ModelParams
 from gsscli.configs.reader import NodeIndex
 from gsscli.configs.validation import validate_model
 from gsscli.errors import BudgetError
 from gsscli.strategies import mc_priority
 
-if TYPE_CHECKING:  # sim.config uses this module to check what it loads
-    from gsscli.sim.config import MatchConfig, TeamConfig
-
-__all__ = ["STEPS_PER_SECOND", "Estimate", "check_budget", "decision_bytes", "gss_map_bytes",
-           "match_estimate", "match_steps", "with_budget"]
+__all__ = ["STEPS_PER_SECOND", "Estimate", "MatchLike", "MatchWithTeams", "TeamLike",
+           "check_budget", "decision_bytes", "gss_map_bytes", "match_estimate", "match_steps",
+           "with_budget"]
 
 MB = 1024 * 1024
 #: Simulator steps a second on one core, measured with the built-in strategies
@@ -48,6 +47,45 @@ STEPS_PER_SECOND = 10_000
 GSS_BYTES_PER_POINT = 320
 GSS_BYTES_PER_POINT_KICK = 64
 MC_FILTER_BYTES_PER_SAMPLE = 420
+
+
+# What an estimate reads of a config; sim.config checks what it loads with this
+# module, so it is described here rather than imported.
+class TeamLike(Protocol):
+    """A team of a config (:class:`gsscli.sim.config.TeamConfig`)."""
+
+    @property
+    def name(self) -> str: ...
+
+    @property
+    def strategy(self) -> Any: ...
+
+    @property
+    def kicks(self) -> KickTable: ...
+
+
+class MatchLike(Protocol):
+    """The settings of a match (:class:`gsscli.sim.config.MatchConfig`, and the
+    tournament's ``match:`` block, which has no teams)."""
+
+    @property
+    def half_length_s(self) -> float: ...
+
+    @property
+    def halves(self) -> int: ...
+
+    @property
+    def dt_s(self) -> float: ...
+
+    @property
+    def model(self) -> ModelParams: ...
+
+
+class MatchWithTeams(MatchLike, Protocol):
+    """A match config with its two teams."""
+
+    @property
+    def teams(self) -> Sequence[TeamLike]: ...
 
 
 @dataclass(frozen=True)
@@ -75,7 +113,7 @@ def gss_map_bytes(model: ModelParams, n_kicks: int) -> float:
     return float(total)
 
 
-def decision_bytes(team: TeamConfig, model: ModelParams) -> tuple[float, str]:
+def decision_bytes(team: TeamLike, model: ModelParams) -> tuple[float, str]:
     """Peak bytes of one decision of ``team``'s strategy, and what it is made of."""
     spec: Any = team.strategy
     n_kicks = len(team.kicks.kicks)
@@ -93,7 +131,7 @@ def decision_bytes(team: TeamConfig, model: ModelParams) -> tuple[float, str]:
     return 0.0, f"team {team.name} ({name}): not estimated"
 
 
-def match_estimate(cfg: MatchConfig, matches: int = 1) -> Estimate:
+def match_estimate(cfg: MatchWithTeams, matches: int = 1) -> Estimate:
     """The work of ``matches`` matches of ``cfg``."""
     steps = matches * match_steps(cfg.half_length_s, cfg.halves, cfg.dt_s)
     per_team = [decision_bytes(t, cfg.model) for t in cfg.teams]

@@ -17,16 +17,49 @@ Nothing of the plan is materialised: the plan is itself lazy
 
 from __future__ import annotations
 
+from collections.abc import Sequence
 from pathlib import Path
-from typing import TYPE_CHECKING
+from typing import Any, Protocol
 
+from gsscli.configs.models import Budget
 from gsscli.configs.reader import NodeIndex
-from gsscli.sim.budget import Estimate, check_budget, decision_bytes, match_steps, with_budget
+from gsscli.sim.budget import (
+    Estimate,
+    MatchLike,
+    TeamLike,
+    check_budget,
+    decision_bytes,
+    match_steps,
+)
 
-if TYPE_CHECKING:  # tournament.config uses this module when it loads a file
-    from gsscli.tournament.config import TournamentConfig
+__all__ = ["BOOTSTRAP_RESAMPLES", "TournamentLike", "check_tournament", "tournament_estimate"]
 
-__all__ = ["BOOTSTRAP_RESAMPLES", "apply_budget", "check_tournament", "tournament_estimate"]
+
+class _PairingLike(Protocol):
+    @property
+    def teams(self) -> tuple[str, str]: ...
+
+
+class TournamentLike(Protocol):
+    """What the estimate reads of a :class:`gsscli.tournament.config.TournamentConfig`
+    (which checks what it loads with this module, so it is not imported here)."""
+
+    @property
+    def teams(self) -> Sequence[TeamLike]: ...
+
+    @property
+    def match(self) -> MatchLike: ...
+
+    @property
+    def paired(self) -> bool: ...
+
+    @property
+    def budget(self) -> Budget: ...
+
+    def resolved_pairings(self) -> Sequence[_PairingLike]: ...
+
+    def matches_of(self, pairing: Any, /) -> int: ...
+
 
 #: Resamples of the pairing's bootstrap interval (the default of
 #: :func:`gsscli.tournament.analysis.stats.mean_ci_bootstrap`; a test keeps them equal).
@@ -36,7 +69,7 @@ RECORD_BYTES = 8 * 1024
 PAIRING_BYTES = 8 * 1024
 
 
-def tournament_estimate(cfg: TournamentConfig) -> Estimate:
+def tournament_estimate(cfg: TournamentLike) -> Estimate:
     """The work of every match of ``cfg`` (see the module doc)."""
     m = cfg.match
     counts = [cfg.matches_of(p) for p in cfg.resolved_pairings()]
@@ -56,19 +89,8 @@ def tournament_estimate(cfg: TournamentConfig) -> Estimate:
                     f"dt_s {m.dt_s:g} s", memory_why)
 
 
-def check_tournament(cfg: TournamentConfig, *, path: str | Path | None = None,
+def check_tournament(cfg: TournamentLike, *, path: str | Path | None = None,
                      index: NodeIndex | None = None) -> None:
     """Refuse ``cfg`` if its work is beyond ``cfg.budget`` (BudgetError)."""
     check_budget(tournament_estimate(cfg), cfg.budget, what="this tournament", path=path,
                  index=index)
-
-
-def apply_budget(cfg: TournamentConfig, *, max_steps: float | None = None,
-                 max_memory_mb: float | None = None, path: str | Path | None = None,
-                 index: NodeIndex | None = None) -> TournamentConfig:
-    """``cfg`` with its budget's limits replaced by those given, checked (BudgetError)."""
-    budget = with_budget(cfg.budget, max_steps, max_memory_mb)
-    if budget is not cfg.budget:
-        cfg = cfg.model_copy(update={"budget": budget})
-    check_tournament(cfg, path=path, index=index)
-    return cfg

@@ -45,6 +45,7 @@ from gsscli.configs.models import MAX_SEED, Budget, FieldConfig, ModelParams, Re
 from gsscli.configs.reader import NodeIndex
 from gsscli.configs.references import Slot, load_mapping, preload, referenced_file, team_slots
 from gsscli.configs.validation import load_model, validate_model
+from gsscli.sim.budget import with_budget
 from gsscli.sim.config import (
     BehaviourConfig,
     MatchConfig,
@@ -52,7 +53,7 @@ from gsscli.sim.config import (
     SubConfigFiles,
     TeamConfig,
 )
-from gsscli.tournament.budget import apply_budget
+from gsscli.tournament.budget import check_tournament
 
 __all__ = [
     "Expect",
@@ -296,5 +297,8 @@ def load_tournament_config(path: str | Path, *, seed: int | None = None,
         data["seed"] = seed
     cfg = validate_model(TournamentConfig, data, path=path, index=index,
                          context={"base_dir": str(path.parent)})
-    return apply_budget(cfg, max_steps=max_steps, max_memory_mb=max_memory_mb,
-                        path=path, index=index)
+    budget = with_budget(cfg.budget, max_steps, max_memory_mb)
+    if budget is not cfg.budget:
+        cfg = cfg.model_copy(update={"budget": budget})
+    check_tournament(cfg, path=path, index=index)
+    return cfg
