@@ -32,7 +32,8 @@ first problem (exit 2) or prints OK.
 
 def _param_line(p: Any) -> str:
     default = "required" if p.required else (
-        json.dumps(p.default) if isinstance(p.default, bool | str) or p.default is None
+        json.dumps(p.default, allow_nan=False)
+        if isinstance(p.default, bool | str) or p.default is None
         else str(p.default))
     return (f"{p.name}: {p.type} = {default}" + (f" ({p.bounds})" if p.bounds else "")
             + (f" — {p.description}" if p.description else ""))
@@ -59,7 +60,7 @@ def strategies(
 
     infos = available_strategies()
     if as_json:
-        typer.echo(json.dumps([asdict(i) for i in infos], default=str))
+        typer.echo(json.dumps([asdict(i) for i in infos], default=str, allow_nan=False))
         return
     from rich.console import Console
     from rich.table import Table

@@ -24,7 +24,7 @@ from __future__ import annotations
 
 import time
 import traceback
-from collections.abc import Mapping
+from collections.abc import Iterable, Mapping
 from concurrent.futures import FIRST_COMPLETED, Future, wait
 from concurrent.futures.process import BrokenProcessPool
 from dataclasses import dataclass, field
@@ -33,6 +33,7 @@ from typing import Any, Protocol
 
 from gsscli.errors import StrategyCrash, UserInterrupt
 from gsscli.sim.config import MatchConfig
+from gsscli.tournament.budget import check_tournament
 from gsscli.tournament.config import TournamentConfig
 from gsscli.tournament.engines import (
     Engine,
@@ -107,7 +108,7 @@ def _error_text(spec: MatchSpec, exc: BaseException, teams: str = "") -> str:
     return f"{head}\n{tb.rstrip()}"
 
 
-def _play(todo: list[MatchSpec], configs: Mapping[int, MatchConfig], engine: Engine,
+def _play(todo: Iterable[MatchSpec], configs: Mapping[int, MatchConfig], engine: Engine,
           writer: ResultsWriter, observer: Observer, errors: list[str],
           task_fn: TaskFn) -> str:
     """Keep ``engine`` fed until ``todo`` is done; write each result as it arrives."""
@@ -202,9 +203,12 @@ def run_tournament(cfg: TournamentConfig, out: str | Path, *, workers: int | Non
     ConfigError
         If ``out`` cannot be used (another tournament, another config, changed code,
         files gsscli did not write).
+    BudgetError
+        If the tournament needs more than ``cfg.budget`` allows (nothing is played).
     """
     start = time.perf_counter()
     observer = observer or _Quiet()
+    check_tournament(cfg)
     plan = make_plan(cfg)
     folder = Folder(out)
     notes: list[str] = []
@@ -213,13 +217,15 @@ def run_tournament(cfg: TournamentConfig, out: str | Path, *, workers: int | Non
         manifest = folder.prepare(cfg, plan, resume=resume, workers=workers or cfg.workers,
                                   config_file=config_file, force=force, notes=notes)
         loaded = read_results(folder.results_path, plan)
-        todo = [s for s in plan.specs() if (s.pairing, s.match) not in loaded.records]
-        n_workers = _workers(workers, cfg, len(todo), oversubscribe, notes)
+        # Lazily: a plan of millions of matches is never held as a list.
+        todo = (s for s in plan.specs() if (s.pairing, s.match) not in loaded.records)
+        n_todo = plan.total - len(loaded.records)  # read_results keeps only planned matches
+        n_workers = _workers(workers, cfg, n_todo, oversubscribe, notes)
         manifest["runs"][-1]["workers"] = n_workers
         configs = {i: cfg.match_config(a, b) for i, (a, b) in enumerate(cfg.team_pairs())}
         errors: list[str] = []
         try:
-            return _run(plan, folder, manifest, loaded, todo, configs, n_workers, timeout,
+            return _run(plan, folder, manifest, loaded, todo, n_todo, configs, n_workers, timeout,
                         engine, observer, task_fn, errors, notes, start)
         except BaseException:  # a second Ctrl-C while summarising, a full disk, a bug
             folder.finish(manifest, "interrupted", 0)
@@ -227,13 +233,14 @@ def run_tournament(cfg: TournamentConfig, out: str | Path, *, workers: int | Non
 
 
 def _run(plan: TournamentPlan, folder: Folder, manifest: dict[str, Any], loaded: Any,
-         todo: list[MatchSpec], configs: Mapping[int, MatchConfig], n_workers: int,
+         todo: Iterable[MatchSpec], n_todo: int, configs: Mapping[int, MatchConfig],
+         n_workers: int,
          timeout: float, engine: Engine | None, observer: Observer, task_fn: TaskFn,
          errors: list[str], notes: list[str], start: float) -> RunOutcome:
     status = "complete"
-    observer.start(plan, loaded.records, len(todo))
+    observer.start(plan, loaded.records, n_todo)
     try:
-        if todo:
+        if n_todo:
             with ResultsWriter(folder.results_path) as writer, user_signals():
                 try:
                     if engine is None:
