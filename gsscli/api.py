@@ -22,6 +22,7 @@ from gsscli.configs.situation import read_situation, situation_spec
 from gsscli.errors import ConfigError
 from gsscli.model.decision import BallControlAction, DecisionMap
 from gsscli.model.decision import decide as _decide
+from gsscli.model.possession import Possession
 from gsscli.model.rules import GOAL_FOR
 from gsscli.model.scoring import GSSBreakdown, gss
 from gsscli.model.situation import Situation
@@ -87,11 +88,9 @@ def decide(sit: Situation, rng: np.random.Generator | None = None) -> DecisionMa
             f"{sit.path or sit.name}: holder: no robot holds the ball; add `holder: <index "
             "into own>` to decide", path=sit.path,
         )
-    t = sit.team
-    return _decide(
-        t.model, t.params, t.kick_arrays, sit.ball, sit.own, sit.opponents, sit.holder,
-        sit.held_s, rng=rng,
-    )
+    view = Possession(ball=sit.ball, own=sit.own, opponents=sit.opponents,
+                      holder=sit.holder, held_s=sit.held_s)
+    return _decide(sit.team, view, rng)
 
 
 def _num(v: float) -> float | None:

@@ -22,17 +22,20 @@ from dataclasses import dataclass, field
 import numpy as np
 from numpy.typing import NDArray
 
-from gsscli.configs.models import ModelParams
-from gsscli.model.dribble import KickArrays, kick_per_point
+from gsscli.model.dribble import KickArrays, KickChoice, kick_per_point
 from gsscli.model.filters import gaussian_filter, montecarlo_filter
 from gsscli.model.geometry import FloatArray
+from gsscli.model.possession import Possession
 from gsscli.model.rules import GOAL_AGAINST, GOAL_FOR, OUT, ball_path
 from gsscli.model.scoring import ModelContext, gss
+from gsscli.model.team import TeamContext
 
 __all__ = [
     "BallControlAction",
     "DecisionMap",
     "KickArrays",
+    "KickChoice",
+    "Possession",
     "decide",
     "gaussian_filter",
     "ideal_scores",
@@ -195,44 +198,40 @@ def _ideal_and_now(
 
 
 def decide(
-    ctx: ModelContext,
-    params: ModelParams,
-    kicks: KickArrays,
-    ball: FloatArray,
-    own: FloatArray,
-    opp: FloatArray,
-    holder: int,
-    held_s: float = 0.0,
-    rng: np.random.Generator | None = None,
+    team: TeamContext, view: Possession, rng: np.random.Generator | None = None
 ) -> DecisionMap:
-    """Build the decision map for the robot ``own[holder]`` holding the ball and choose.
+    """Build the decision map for the robot ``view.own[view.holder]`` and choose.
 
     Parameters
     ----------
-    ctx, params, kicks : model constants, decision-map settings, the holder's kicks.
-    ball : (2,) b0; own : (n, 3); opp : (m, 3), own frame (m, rad).
-    holder : index into ``own``; held_s : time the ball has been held already (s).
+    team : the holder's team: model constants (``team.model``), decision-map settings
+        (``team.params``) and its kicks (``team.kick_arrays``).
+    view : the ball, both teams' poses (own frame, m, rad), the holder and how long it
+        has held the ball.
     rng : Generator for the Monte Carlo filter (default: seeded from ``params.mc_seed``).
     """
-    b0 = np.asarray(ball, dtype=np.float64).reshape(2)
-    own = np.asarray(own, dtype=np.float64).reshape(-1, 3)
-    opp = np.asarray(opp, dtype=np.float64).reshape(-1, 3)
+    ctx, params, kicks = team.model, team.params, team.kick_arrays
+    holder = view.holder
+    b0 = np.asarray(view.ball, dtype=np.float64).reshape(2)
+    own = np.asarray(view.own, dtype=np.float64).reshape(-1, 3)
+    opp = np.asarray(view.opponents, dtype=np.float64).reshape(-1, 3)
     theta0 = float(own[holder, 2])
-    remaining = ctx.t_hold - held_s
+    remaining = ctx.t_hold - view.held_s
     r_max = float(kicks.mu_r.max()) + ctx.v * max(remaining, 0.0)
     n_r, n_t = params.grid_radii, params.grid_headings
     radii, headings, pts = polar_grid(b0, r_max, n_r, n_t)
     flat = pts.reshape(-1, 2)
 
-    ideal, code, final, gss_now = _ideal_and_now(ctx, b0, flat, own, opp)
-    kick, t_d, axis, spot, rot = kick_per_point(ctx, params, kicks, b0, theta0, flat, opp)
+    ideal, code, final, gss_now = _ideal_and_now(ctx, b0, flat, own, opp)  # eq. 17
+    choice = kick_per_point(ctx, params, kicks, b0, theta0, flat, opp)  # eqs. 19–20
+    t_d, axis, spot = choice.dribble_time, choice.axis, choice.spot
     shape = (n_r, n_t)
-    ideal_g, kick_g = ideal.reshape(shape), kick.reshape(shape)
+    ideal_g, kick_g = ideal.reshape(shape), choice.kick.reshape(shape)
     if params.filter == "gaussian":
-        filtered = gaussian_filter(ideal_g, kick_g, kicks, r_max)
+        filtered = gaussian_filter(ideal_g, kick_g, kicks, r_max)  # eq. 18
     else:
         gen = rng if rng is not None else np.random.default_rng(params.mc_seed)
-        filtered = montecarlo_filter(
+        filtered = montecarlo_filter(  # eq. 18
             ctx, kicks, kick_g, axis.reshape(shape), spot, own, opp, params.mc_samples, gen
         )
     t_d_g = t_d.reshape(shape)
@@ -255,7 +254,7 @@ def decide(
         dribble_time=t_d_g,
         axis=axis.reshape(shape),
         spot=spot.reshape(n_r, n_t, 2),
-        rotation=rot.reshape(shape),
+        rotation=choice.rotation.reshape(shape),
         feasible=feasible,
         kick_names=kicks.names,
         best=int(order[0]),

@@ -81,6 +81,45 @@ def _block_cosines(rho: FloatArray, mu: FloatArray, radius: float) -> FloatArray
     return c
 
 
+@dataclass(frozen=True)
+class KickChoice:
+    """Eqs. 19–20 for (P,) objective points: the kick l(p) of each and how to line it up.
+
+    Attributes
+    ----------
+    kick : (P,) index of l(p) into the kick table (−1 if no kick has a free axis).
+    dribble_time : (P,) t_d(l(p), p) in s (inf if none).
+    axis : (P,) kick axis angle (rad).
+    spot : (P, 2) where the robot kicks from (μ_r,l before p on the axis).
+    rotation : (P,) Δθ, the turn the kick needs (rad).
+    """
+
+    kick: NDArray[np.intp]
+    dribble_time: FloatArray
+    axis: FloatArray
+    spot: FloatArray
+    rotation: FloatArray
+
+
+@dataclass(frozen=True)
+class _Targets:
+    """Objective points (P, 2) seen from b0: direction ``angle`` (rad) and ``distance``."""
+
+    b0: FloatArray
+    points: FloatArray
+    angle: FloatArray
+    distance: FloatArray
+
+
+@dataclass(frozen=True)
+class _Axes:
+    """Per point and kick (P, K): dribbling time t_d (s), kick axis angle and Δθ (rad)."""
+
+    dribble_time: FloatArray
+    axis: FloatArray
+    rotation: FloatArray
+
+
 def kick_per_point(
     ctx: ModelContext,
     params: ModelParams,
@@ -89,19 +128,13 @@ def kick_per_point(
     theta0: float,
     points: FloatArray,
     opp: FloatArray,
-) -> tuple[NDArray[np.intp], FloatArray, FloatArray, FloatArray, FloatArray]:
+) -> KickChoice:
     """Eqs. 19–20 for (P, 2) points: the kick of least dribbling time and its axis.
 
     On the straight axis b0 → p the robot walks |d_m − μ_r,l| and turns
     wrap(angle(p − b0) − μ_θ,l − θ0); when an opponent blocks that path, the nearest
     free axis through p (±δ, ±2δ, …) is used instead, walking to the spot μ_r,l
     before p on it; no free axis: t_d = ∞.
-
-    Returns
-    -------
-    kick : (P,) index of l(p) (−1 if no kick has a free axis)
-    t_d : (P,) dribbling time (inf if none)
-    axis : (P,) kick axis angle (rad); spot : (P, 2) kick spot; rotation : (P,) Δθ.
     """
     n_p = len(points)
     rel = points - b0
@@ -110,34 +143,36 @@ def kick_per_point(
     # Straight axis for every point and kick (eq. 20).
     walk = np.abs(d_m[:, None] - kicks.mu_r[None, :])  # (P, K)
     rot = wrap(base[:, None] - kicks.mu_theta[None, :] - theta0)
-    t_d = walk / ctx.v + np.abs(rot) / ctx.omega
-    axis = np.broadcast_to(base[:, None], t_d.shape).copy()
+    t_d = walk / ctx.v + np.abs(rot) / ctx.omega  # eq. 20
+    axes = _Axes(t_d, np.broadcast_to(base[:, None], t_d.shape), rot)
 
     if len(opp) and params.block_radius_m > 0:
-        _avoid_obstacles(ctx, params, kicks, b0, theta0, points, opp, base, d_m, t_d, axis,
-                         rot)
+        axes = _avoid_obstacles(ctx, params, kicks, theta0, _Targets(b0, points, base, d_m),
+                                opp, axes)
 
-    best = np.argmin(t_d, axis=1)  # eq. 19 (ties: first kick in the table)
+    best = np.argmin(axes.dribble_time, axis=1)  # eq. 19 (ties: first kick in the table)
     rows = np.arange(n_p)
-    t_best = t_d[rows, best]
+    t_best = axes.dribble_time[rows, best]
     kick = np.where(np.isfinite(t_best), best, -1).astype(np.intp)
-    ax = axis[rows, best]
+    ax = axes.axis[rows, best]
     mu = kicks.mu_r[best]
     spot = np.stack([points[:, 0] - mu * np.cos(ax), points[:, 1] - mu * np.sin(ax)], axis=1)
-    return kick, t_best, ax, spot, rot[rows, best]
+    return KickChoice(kick=kick, dribble_time=t_best, axis=ax, spot=spot,
+                      rotation=axes.rotation[rows, best])
 
 
 def _avoid_obstacles(
-    ctx: ModelContext, params: ModelParams, kicks: KickArrays, b0: FloatArray, theta0: float,
-    points: FloatArray, opp: FloatArray, base: FloatArray, d_m: FloatArray,
-    t_d: FloatArray, axis: FloatArray, rot: FloatArray,
-) -> None:
-    """Replace blocked straight axes by the nearest free one; updates t_d, axis, rot.
+    ctx: ModelContext, params: ModelParams, kicks: KickArrays, theta0: float,
+    targets: _Targets, opp: FloatArray, straight: _Axes,
+) -> _Axes:
+    """The axes with each blocked straight one replaced by the nearest free one (t_d = ∞
+    and axis NaN where there is none); ``straight`` itself when nothing is blocked.
 
     The loops run over the few opponents and offset chunks, never over points: each
     step is one array operation over all points (kept innermost and below a few
     hundred kB, where numpy's temporaries are cheap).
     """
+    points, base, d_m, b0 = targets.points, targets.angle, targets.distance, targets.b0
     qx = opp[:, 0:1] - points[None, :, 0]  # (O, P) opponent relative to p
     qy = opp[:, 1:2] - points[None, :, 1]
     rho = norm2(qx, qy)
@@ -155,20 +190,20 @@ def _avoid_obstacles(
                              np.inf).min(axis=0)  # (P,)
     blocked = kicks.mu_r[None, :] > first_contact[:, None]  # (P, K)
     if not np.any(blocked):
-        return
-    t_straight = np.where(blocked, np.inf, t_d)
-    t_d[blocked] = np.inf
-    axis[blocked] = np.nan
+        return straight
+    t_d = np.where(blocked, np.inf, straight.dribble_time)
+    axis = np.where(blocked, np.nan, straight.axis)
+    rot = straight.rotation.copy()
     # An opponent standing on p blocks every axis: no search for those. And a detour
     # cannot beat a free kick of the same point that is already quicker: on any axis
     # the walk is at least |d_m − μ_r,l| (the spot lies on the circle of radius μ_r,l
     # around p), so those searches could not change l(p_m) or its t_d (eq. 19).
     hopeless = np.any(rho <= radius, axis=0)  # (P,)
     lower = np.abs(d_m[:, None] - kicks.mu_r[None, :]) / ctx.v
-    best_free = np.min(t_straight, axis=1)
+    best_free = np.min(t_d, axis=1)
     pb, kb = np.nonzero(blocked & ~hopeless[:, None] & (lower < best_free[:, None]))
     if len(pb) == 0:
-        return
+        return _Axes(t_d, axis, rot)
     step = np.radians(params.avoid_step_deg)
     n_steps = int(np.floor(params.avoid_max_deg / params.avoid_step_deg + 1e-9))
     beta = np.arctan2(qy[:, pb], qx[:, pb])  # (O, B) direction from p to each opponent
@@ -184,6 +219,7 @@ def _avoid_obstacles(
     axis[pf, kf] = alpha
     rot[pf, kf] = r
     t_d[pf, kf] = walk / ctx.v + np.abs(r) / ctx.omega  # eq. 20 on the detour
+    return _Axes(t_d, axis, rot)
 
 
 def _first_free_offset(

@@ -14,7 +14,7 @@ from typing import Any, ClassVar
 import numpy as np
 from pydantic import BaseModel, ConfigDict
 
-from gsscli.model.geometry import FloatArray
+from gsscli.model.possession import Possession
 from gsscli.model.team import TeamContext
 
 
@@ -25,19 +25,16 @@ class StrategyParams(BaseModel):
 
 
 @dataclass(frozen=True)
-class WorldView:
+class WorldView(Possession):
     """The world as one team sees it, in its own frame (m, rad).
 
     ball : (2,); own : (n, 3) own robots (x, y, θ), index 0 the goalkeeper;
     opponents : (m, 3); holder : index into ``own`` of the robot with the ball;
-    held_s : how long it has held it; time_s : match clock.
+    held_s : how long it has held it; time_s : match clock. A
+    :class:`~gsscli.model.possession.Possession` (what the model decides about) with
+    the clock.
     """
 
-    ball: FloatArray
-    own: FloatArray
-    opponents: FloatArray
-    holder: int
-    held_s: float = 0.0
     time_s: float = 0.0
 
 

@@ -36,11 +36,7 @@ class GSSStrategy(Strategy):
     Params = GSSParams
 
     def decision_map(self, view: WorldView, rng: np.random.Generator) -> DecisionMap:
-        t = self.team
-        return decide(
-            t.model, t.params, t.kick_arrays, view.ball, view.own, view.opponents,
-            view.holder, view.held_s, rng=rng,
-        )
+        return decide(self.team, view, rng)
 
     def decide(
         self, view: WorldView, rng: np.random.Generator, *, record: bool = False

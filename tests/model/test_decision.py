@@ -14,10 +14,13 @@ from gsscli.model.decision import decide
 from gsscli.model.dribble import KickArrays, kick_per_point
 from gsscli.model.filters import _angular_kernel, _radial_kernel, gaussian_filter
 from gsscli.model.geometry import point_segment_distance
+from gsscli.model.possession import Possession
 from gsscli.model.scoring import ModelContext, make_context
+from gsscli.model.team import TeamContext
 
 KICKS = KickArrays.from_table(default_kick_table())
 PARAMS = ModelParams()
+TEAM = TeamContext()  # its model is the `ctx` fixture's
 NAMES = list(KICKS.names)
 
 
@@ -26,9 +29,10 @@ def test_eq20_straight_axis_no_dribble_for_a_point_at_the_kick_distance(
 ) -> None:
     # Robot at the ball facing +x; a point 2.2 m straight ahead is the forward kick's
     # mean: no walk, no turn.
-    kick, t_d, _axis, spot, _rot = kick_per_point(
+    c = kick_per_point(
         ctx, PARAMS, KICKS, np.zeros(2), 0.0, np.array([[2.2, 0.0]]), np.empty((0, 3))
     )
+    kick, t_d, spot = c.kick, c.dribble_time, c.spot
     assert NAMES[kick[0]] == "forward"
     assert t_d[0] == pytest.approx(0.0, abs=1e-12)
     np.testing.assert_allclose(spot[0], [0.0, 0.0], atol=1e-12)
@@ -40,9 +44,10 @@ def test_eq19_picks_the_kick_of_least_dribbling_time(ctx: ModelContext) -> None:
     #   soft-forward  |1 − 0.6| / 0.4                  = 1.0 s
     #   head-left     |1 − 1.2| / 0.4 + 75° / 120°/s   = 0.5 + 0.625 = 1.125 s
     #   side-left     |1 − 0.7| / 0.4 + 90° / 120°/s   = 0.75 + 0.75 = 1.5 s
-    kick, t_d, _, _, rot = kick_per_point(
+    c = kick_per_point(
         ctx, PARAMS, KICKS, np.zeros(2), 0.0, np.array([[1.0, 0.0]]), np.empty((0, 3))
     )
+    kick, t_d, rot = c.kick, c.dribble_time, c.rotation
     assert NAMES[kick[0]] == "soft-forward"
     assert t_d[0] == pytest.approx(1.0)
     assert rot[0] == pytest.approx(0.0)
@@ -51,9 +56,10 @@ def test_eq19_picks_the_kick_of_least_dribbling_time(ctx: ModelContext) -> None:
 def test_eq20_turn_uses_the_kick_angle(ctx: ModelContext) -> None:
     # Point 1.2 m to the left (+y): head-left (μ_θ = 75°) needs heading 15°, a 15° turn
     # = 0.125 s and no walk; side-left (90°) needs no turn but walks 0.5 m = 1.25 s.
-    kick, t_d, _, _, rot = kick_per_point(
+    c = kick_per_point(
         ctx, PARAMS, KICKS, np.zeros(2), 0.0, np.array([[0.0, 1.2]]), np.empty((0, 3))
     )
+    kick, t_d, rot = c.kick, c.dribble_time, c.rotation
     assert NAMES[kick[0]] == "head-left"
     assert t_d[0] == pytest.approx(0.125)
     assert rot[0] == pytest.approx(math.radians(15))
@@ -80,7 +86,8 @@ def test_obstacle_avoiding_axis_agrees_with_brute_force(
     b0 = np.array([0.0, 0.0])
     rng = np.random.default_rng(len(opps))
     pts = rng.uniform(-2.0, 2.0, (40, 2))
-    kick, t_d, axis, spot, _ = kick_per_point(ctx, PARAMS, KICKS, b0, theta0, pts, opp)
+    c = kick_per_point(ctx, PARAMS, KICKS, b0, theta0, pts, opp)
+    kick, t_d, axis, spot = c.kick, c.dribble_time, c.axis, c.spot
     radius = PARAMS.block_radius_m
     step = math.radians(PARAMS.avoid_step_deg)
     order = [0] + [s * j for j in range(1, 19) for s in (1, -1)]
@@ -143,9 +150,9 @@ def _open_situation() -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     return ball, own, opp
 
 
-def test_eq21_final_score_and_infeasible_points(ctx: ModelContext) -> None:
+def test_eq21_final_score_and_infeasible_points() -> None:
     ball, own, opp = _open_situation()
-    dm = decide(ctx, PARAMS, KICKS, ball, own, opp, holder=1, held_s=2.0)
+    dm = decide(TEAM, Possession(ball, own, opp, holder=1, held_s=2.0))
     remaining = 3.0 - 2.0
     feas = dm.dribble_time < remaining
     assert np.array_equal(feas, dm.feasible)
@@ -156,16 +163,16 @@ def test_eq21_final_score_and_infeasible_points(ctx: ModelContext) -> None:
     assert dm.radii[-1] == pytest.approx(2.6)
 
 
-def test_nothing_is_feasible_when_the_holding_time_is_used_up(ctx: ModelContext) -> None:
+def test_nothing_is_feasible_when_the_holding_time_is_used_up() -> None:
     ball, own, opp = _open_situation()
-    dm = decide(ctx, PARAMS, KICKS, ball, own, opp, holder=1, held_s=3.0)
+    dm = decide(TEAM, Possession(ball, own, opp, holder=1, held_s=3.0))
     assert not dm.feasible.any()
     assert np.all(dm.score == -1.0)
 
 
-def test_choice_is_the_maximum_with_ties_to_the_shorter_dribble(ctx: ModelContext) -> None:
+def test_choice_is_the_maximum_with_ties_to_the_shorter_dribble() -> None:
     ball, own, opp = _open_situation()
-    dm = decide(ctx, PARAMS, KICKS, ball, own, opp, holder=1)
+    dm = decide(TEAM, Possession(ball, own, opp, holder=1))
     flat_score, flat_td = dm.score.ravel(), dm.dribble_time.ravel()
     best = dm.best
     assert flat_score[best] == flat_score.max()
@@ -176,9 +183,7 @@ def test_choice_is_the_maximum_with_ties_to_the_shorter_dribble(ctx: ModelContex
     assert a.kick in NAMES
 
 
-def test_montecarlo_filter_agrees_with_the_gaussian_one_where_no_dribbling_is_needed(
-    ctx: ModelContext,
-) -> None:
+def test_montecarlo_filter_agrees_with_the_gaussian_one_where_no_dribbling_is_needed() -> None:
     """Both filters estimate E[π] under the kick's PDF (eq. 18). Where the robot kicks
     (nearly) from the ball (t_d < 0.2 s: the kick spot lies within 8 cm of b0, so the
     polar grid's axes are the PDF's axes), and the map is smooth (no opponent near the
@@ -189,9 +194,9 @@ def test_montecarlo_filter_agrees_with_the_gaussian_one_where_no_dribbling_is_ne
     ≈ 0.1 m and 7.5° steps and truncates it at the grid's ends, which we bound at
     0.02 on a smooth map. So |MC − gaussian| ≤ 0.02 + 4 · SE."""
     ball, own, opp = _open_situation()
-    gauss = decide(ctx, PARAMS, KICKS, ball, own, opp, holder=1)
+    gauss = decide(TEAM, Possession(ball, own, opp, holder=1))
     mc_params = PARAMS.model_copy(update={"filter": "montecarlo", "mc_samples": 4000})
-    mc = decide(ctx, mc_params, KICKS, ball, own, opp, holder=1,
+    mc = decide(TeamContext(params=mc_params), Possession(ball, own, opp, holder=1),
                 rng=np.random.default_rng(7))
     no_dribble = (gauss.dribble_time < 0.2) & (gauss.code == 0)
     assert no_dribble.sum() >= 20
@@ -200,19 +205,20 @@ def test_montecarlo_filter_agrees_with_the_gaussian_one_where_no_dribbling_is_ne
     assert diff.max() <= 0.02 + 4 * se, diff.max()
 
 
-def test_montecarlo_filter_is_deterministic_for_a_seed(ctx: ModelContext) -> None:
+def test_montecarlo_filter_is_deterministic_for_a_seed() -> None:
     ball, own, opp = _open_situation()
     p = PARAMS.model_copy(update={"filter": "montecarlo", "mc_samples": 32})
-    a = decide(ctx, p, KICKS, ball, own, opp, 1, rng=np.random.default_rng(3))
-    b = decide(ctx, p, KICKS, ball, own, opp, 1, rng=np.random.default_rng(3))
-    c = decide(ctx, p, KICKS, ball, own, opp, 1, rng=np.random.default_rng(4))
+    team = TeamContext(params=p)
+    a = decide(team, Possession(ball, own, opp, 1), np.random.default_rng(3))
+    b = decide(team, Possession(ball, own, opp, 1), np.random.default_rng(3))
+    c = decide(team, Possession(ball, own, opp, 1), np.random.default_rng(4))
     assert np.array_equal(a.filtered, b.filtered, equal_nan=True)
     assert not np.array_equal(a.filtered, c.filtered, equal_nan=True)
 
 
-def test_alternatives_are_distinct_options(ctx: ModelContext) -> None:
+def test_alternatives_are_distinct_options() -> None:
     ball, own, opp = _open_situation()
-    dm = decide(ctx, PARAMS, KICKS, ball, own, opp, holder=1)
+    dm = decide(TEAM, Possession(ball, own, opp, holder=1))
     alts = dm.alternatives(4)
     pts = np.array([dm.action().target, *[a.target for a in alts]])
     d = np.hypot(*(pts[:, None, :] - pts[None, :, :]).transpose(2, 0, 1))
