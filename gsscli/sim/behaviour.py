@@ -28,48 +28,58 @@ import math
 from gsscli.configs.models import KickTable
 from gsscli.sim.config import BehaviourConfig
 from gsscli.sim.dynamics import drive
-from gsscli.sim.state import N_TEAM, TAU, Consts, Plan, World, is_keeper, wrap
+from gsscli.sim.state import (
+    TAU,
+    Consts,
+    Phase,
+    Plan,
+    World,
+    is_keeper,
+    team_of,
+    team_robots,
+    wrap,
+)
 from gsscli.strategies.base import Action
 
 
-def reach_time(w: World, c: Consts, i: int, px: float, py: float) -> float:
-    """Eq. 8: time for robot ``i`` to reach (px, py), turning first (s)."""
-    dx, dy = px - w.x[i], py - w.y[i]
+def reach_time(world: World, consts: Consts, robot: int, px: float, py: float) -> float:
+    """Eq. 8: time for ``robot`` to reach (px, py), turning first (s)."""
+    dx, dy = px - world.x[robot], py - world.y[robot]
     d = math.hypot(dx, dy)
     if d < 1e-9:
         return 0.0
-    turn = (math.atan2(dy, dx) - w.th[i] + math.pi) % TAU - math.pi
-    return d / c.speed[i] + abs(turn) / c.omega[i]
+    turn = (math.atan2(dy, dx) - world.th[robot] + math.pi) % TAU - math.pi
+    return d / consts.speed[robot] + abs(turn) / consts.omega[robot]
 
 
-def ball_ahead(w: World, c: Consts, t: float) -> tuple[float, float]:
+def ball_ahead(world: World, consts: Consts, t: float) -> tuple[float, float]:
     """Where the free ball will be after ``t`` seconds of free rolling."""
-    s = math.hypot(w.bvx, w.bvy)
-    if s <= 0.0 or w.holder >= 0:
-        return w.bx, w.by
-    t = min(t, s / c.decel)
-    d = (s * t - 0.5 * c.decel * t * t) / s
-    return w.bx + w.bvx * d, w.by + w.bvy * d
+    s = math.hypot(world.bvx, world.bvy)
+    if s <= 0.0 or world.holder >= 0:
+        return world.bx, world.by
+    t = min(t, s / consts.decel)
+    d = (s * t - 0.5 * consts.decel * t * t) / s
+    return world.bx + world.bvx * d, world.by + world.bvy * d
 
 
-def intercept(w: World, c: Consts, i: int) -> tuple[float, float, float]:
-    """Where robot ``i`` can meet the ball and how long it takes (eq. 8 time).
+def intercept(world: World, consts: Consts, robot: int) -> tuple[float, float, float]:
+    """Where ``robot`` can meet the ball and how long it takes (eq. 8 time).
 
     For a rolling ball two fixed-point rounds of "where will the ball be when I get
     there" (:func:`ball_ahead`) — enough for a decelerating ball, and it makes the
     robot that a pass is meant for the one that goes for it. Inlined (this is the
     hottest function of the simulator); same arithmetic as :func:`reach_time`.
     """
-    x, y, th = w.x[i], w.y[i], w.th[i]
-    v, om = c.speed[i], c.omega[i]
-    bx, by, bvx, bvy = w.bx, w.by, w.bvx, w.bvy
-    moving = w.holder < 0 and (bvx != 0.0 or bvy != 0.0)
+    x, y, th = world.x[robot], world.y[robot], world.th[robot]
+    v, om = consts.speed[robot], consts.omega[robot]
+    bx, by, bvx, bvy = world.bx, world.by, world.bvx, world.bvy
+    moving = world.holder < 0 and (bvx != 0.0 or bvy != 0.0)
     s = math.hypot(bvx, bvy) if moving else 0.0
     px, py, t = bx, by, 0.0
     for k in range(3 if moving else 1):
         if k:
-            tt = min(t, s / c.decel)
-            dd = (s * tt - 0.5 * c.decel * tt * tt) / s
+            tt = min(t, s / consts.decel)
+            dd = (s * tt - 0.5 * consts.decel * tt * tt) / s
             px, py = bx + bvx * dd, by + bvy * dd
         dx, dy = px - x, py - y
         d = math.hypot(dx, dy)
@@ -81,193 +91,199 @@ def intercept(w: World, c: Consts, i: int) -> tuple[float, float, float]:
     return px, py, t
 
 
-def choose_attacker(w: World, c: Consts, b: BehaviourConfig,
+def choose_attacker(world: World, consts: Consts, behaviour: BehaviourConfig,
                     team: int) -> tuple[int, float, float]:
     """The team's attacker (global index; −1 when its goalkeeper holds the ball) and
     where it will meet the ball."""
-    h = w.holder
-    if h >= 0 and h // N_TEAM == team:
-        return (-1 if is_keeper(h) else h), w.bx, w.by
-    best, best_t, best_p = -1, math.inf, (w.bx, w.by)
-    cur = w.attacker[team]
+    h = world.holder
+    if h >= 0 and team_of(h) == team:
+        return (-1 if is_keeper(h) else h), world.bx, world.by
+    best, best_t, best_p = -1, math.inf, (world.bx, world.by)
+    cur = world.attacker[team]
     cur_t, cur_p = math.inf, best_p
-    base = team * N_TEAM
-    for i in range(base + 1, base + N_TEAM):
-        if not w.active[i]:
+    for i in team_robots(team)[1:]:  # the field players
+        if not world.active[i]:
             continue
-        px, py, t = intercept(w, c, i)
+        px, py, t = intercept(world, consts, i)
         if t < best_t:
             best, best_t, best_p = i, t, (px, py)
         if i == cur:
             cur_t, cur_p = t, (px, py)
-    if cur_t < math.inf and cur_t <= best_t + b.role_hysteresis_s:
+    if cur_t < math.inf and cur_t <= best_t + behaviour.role_hysteresis_s:
         return cur, cur_p[0], cur_p[1]
     return best, best_p[0], best_p[1]
 
 
-def chase(w: World, c: Consts, i: int, px: float, py: float) -> None:
+def chase(world: World, consts: Consts, robot: int, px: float, py: float) -> None:
     """Walk to (px, py), where the ball can be met, so that it ends at the robot's front."""
-    dx, dy = px - w.x[i], py - w.y[i]
+    dx, dy = px - world.x[robot], py - world.y[robot]
     d = math.hypot(dx, dy)
     if d < 1e-9:
         return
-    stop = c.robot_r[i] + c.ball_r
+    stop = consts.robot_r[robot] + consts.ball_r
     heading = math.atan2(dy, dx)
     k = max(d - stop, 0.0) / d
-    drive(w, c, i, w.x[i] + dx * k, w.y[i] + dy * k, heading, c.dt)
+    drive(world, consts, robot, world.x[robot] + dx * k, world.y[robot] + dy * k, heading,
+          consts.dt)
 
 
-def go_to(w: World, c: Consts, b: BehaviourConfig, i: int, tx: float, ty: float) -> None:
+def go_to(world: World, consts: Consts, behaviour: BehaviourConfig, robot: int, tx: float,
+          ty: float) -> None:
     """Walk to a position (world frame), facing the way when far and the ball when near."""
-    dx, dy = tx - w.x[i], ty - w.y[i]
+    dx, dy = tx - world.x[robot], ty - world.y[robot]
     d = math.hypot(dx, dy)
-    if d > b.approach_face_dist_m:
+    if d > behaviour.approach_face_dist_m:
         heading = math.atan2(dy, dx)
     else:
-        heading = math.atan2(w.by - w.y[i], w.bx - w.x[i])
-        if d < 0.01 and abs(wrap(heading - w.th[i])) < 0.05:
-            w.vx[i] = w.vy[i] = 0.0
+        heading = math.atan2(world.by - world.y[robot], world.bx - world.x[robot])
+        if d < 0.01 and abs(wrap(heading - world.th[robot])) < 0.05:
+            world.vx[robot] = world.vy[robot] = 0.0
             return  # in place: no jitter
-    drive(w, c, i, tx, ty, heading, c.dt)
+    drive(world, consts, robot, tx, ty, heading, consts.dt)
 
 
-def _outside_area(c: Consts, b: BehaviourConfig, x: float, y: float,
+def _outside_area(consts: Consts, behaviour: BehaviourConfig, x: float, y: float,
                   r: float) -> tuple[float, float]:
     """A team-frame target moved out of the own penalty area (with the robot's radius)."""
-    if x < -c.area_x + r + b.area_margin_m and abs(y) < c.area_y + r:
-        x = -c.area_x + r + b.area_margin_m
+    if x < -consts.area_x + r + behaviour.area_margin_m and abs(y) < consts.area_y + r:
+        x = -consts.area_x + r + behaviour.area_margin_m
     return x, y
 
 
-def support_spots(c: Consts, b: BehaviourConfig, bx: float, by: float) -> list[tuple[float, float]]:
+def support_spots(consts: Consts, behaviour: BehaviourConfig, bx: float,
+                  by: float) -> list[tuple[float, float]]:
     """Team-frame support and defence spots for a ball at (bx, by) (team frame)."""
-    r = max(c.robot_r)
-    side = -math.copysign(b.support_side_m, by)
-    sx = min(max(bx + b.support_ahead_m, -c.area_x + r + 0.3), c.half_length - 0.4)
-    sy = min(max(side, -c.half_width + r), c.half_width - r)
-    gx = -c.half_length
-    dx = gx + b.defend_fraction * (bx - gx)
-    dy = b.defend_fraction * by
-    dx = min(dx, max(bx - 0.3, -c.half_length + r))
-    return [_outside_area(c, b, sx, sy, r), _outside_area(c, b, dx, dy, r)]
+    r = max(consts.robot_r)
+    side = -math.copysign(behaviour.support_side_m, by)
+    sx = min(max(bx + behaviour.support_ahead_m, -consts.area_x + r + 0.3),
+             consts.half_length - 0.4)
+    sy = min(max(side, -consts.half_width + r), consts.half_width - r)
+    gx = -consts.half_length
+    dx = gx + behaviour.defend_fraction * (bx - gx)
+    dy = behaviour.defend_fraction * by
+    dx = min(dx, max(bx - 0.3, -consts.half_length + r))
+    return [_outside_area(consts, behaviour, sx, sy, r),
+            _outside_area(consts, behaviour, dx, dy, r)]
 
 
-def keeper_wants_ball(w: World, c: Consts, b: BehaviourConfig, i: int) -> bool:
+def keeper_wants_ball(world: World, consts: Consts, behaviour: BehaviourConfig, robot: int) -> bool:
     """The ball is free (or an opponent's) and inside the keeper's area plus a margin."""
-    if w.holder >= 0 and w.holder // N_TEAM == i // N_TEAM:
+    if world.holder >= 0 and team_of(world.holder) == team_of(robot):
         return False
-    s = w.sign[i // N_TEAM]
-    bx, by = s * w.bx, s * w.by
-    m = b.keeper_clear_margin_m
-    return bx < -c.area_x + m and abs(by) < c.area_y + m and bx > -c.half_length - 0.05
+    s = world.sign[team_of(robot)]
+    bx, by = s * world.bx, s * world.by
+    m = behaviour.keeper_clear_margin_m
+    return (bx < -consts.area_x + m and abs(by) < consts.area_y + m
+            and bx > -consts.half_length - 0.05)
 
 
-def keeper(w: World, c: Consts, b: BehaviourConfig, i: int) -> None:
+def keeper(world: World, consts: Consts, behaviour: BehaviourConfig, robot: int) -> None:
     """Guard the line from the own goal's centre to the ball; clear balls in the area."""
-    if keeper_wants_ball(w, c, b, i):
-        px, py, _ = intercept(w, c, i)
-        chase(w, c, i, px, py)
+    if keeper_wants_ball(world, consts, behaviour, robot):
+        px, py, _ = intercept(world, consts, robot)
+        chase(world, consts, robot, px, py)
         return
-    s = w.sign[i // N_TEAM]
-    bx, by = s * w.bx, s * w.by
-    gx = -c.half_length
+    s = world.sign[team_of(robot)]
+    bx, by = s * world.bx, s * world.by
+    gx = -consts.half_length
     dx, dy = bx - gx, by
     d = math.hypot(dx, dy)
-    kd = b.keeper_distance_m
+    kd = behaviour.keeper_distance_m
     tx, ty = (gx + kd, 0.0) if d < 1e-9 else (gx + kd * dx / d, kd * dy / d)
-    tx = max(tx, gx + c.robot_r[i] * 0.5)
-    go_to(w, c, b, i, s * tx, s * ty)
+    tx = max(tx, gx + consts.robot_r[robot] * 0.5)
+    go_to(world, consts, behaviour, robot, s * tx, s * ty)
 
 
-def behave(w: World, c: Consts, b: BehaviourConfig, team: int) -> None:
+def behave(world: World, consts: Consts, behaviour: BehaviourConfig, team: int) -> None:
     """One step of the base behaviour for every active robot of ``team`` except the
     ball holder (whose plan :func:`execute_plan` runs). Keeping field players out of
     their own penalty area is done after contacts, by the match loop."""
-    att, px, py = choose_attacker(w, c, b, team)
-    w.attacker[team] = att
-    s = w.sign[team]
-    base = team * N_TEAM
-    holder, active = w.holder, w.active
-    others = [i for i in range(base + 1, base + N_TEAM)
-              if active[i] and i != att and i != holder]
+    att, px, py = choose_attacker(world, consts, behaviour, team)
+    world.attacker[team] = att
+    s = world.sign[team]
+    goalkeeper = team_robots(team)[0]
+    holder, active = world.holder, world.active
+    others = [i for i in team_robots(team)[1:] if active[i] and i != att and i != holder]
     if others:
-        spots = support_spots(c, b, s * w.bx, s * w.by)
+        spots = support_spots(consts, behaviour, s * world.bx, s * world.by)
         if len(others) == 1:
             # One player left: defend when the ball is in the own half, else support.
-            order = [1 if s * w.bx < 0 else 0]
+            order = [1 if s * world.bx < 0 else 0]
         else:
-            p0 = (s * w.x[others[0]], s * w.y[others[0]])
-            p1 = (s * w.x[others[1]], s * w.y[others[1]])
+            p0 = (s * world.x[others[0]], s * world.y[others[0]])
+            p1 = (s * world.x[others[1]], s * world.y[others[1]])
             d_keep = math.dist(p0, spots[0]) + math.dist(p1, spots[1])
             d_swap = math.dist(p0, spots[1]) + math.dist(p1, spots[0])
             order = [0, 1] if d_keep <= d_swap else [1, 0]
         for i, k in zip(others, order, strict=False):
             tx, ty = spots[k]
-            go_to(w, c, b, i, s * tx, s * ty)
-    if active[base] and base != holder:
-        keeper(w, c, b, base)
+            go_to(world, consts, behaviour, i, s * tx, s * ty)
+    if active[goalkeeper] and goalkeeper != holder:
+        keeper(world, consts, behaviour, goalkeeper)
     if att >= 0 and att != holder:
-        chase(w, c, att, px, py)
+        chase(world, consts, att, px, py)
 
 
-def make_plan(w: World, i: int, action: Action, kicks: KickTable) -> Plan:
-    """Turn a team-frame :class:`Action` into a world-frame :class:`Plan` for robot ``i``."""
-    s = w.sign[i // N_TEAM]
+def make_plan(world: World, robot: int, action: Action, kicks: KickTable) -> Plan:
+    """Turn a team-frame :class:`Action` into a world-frame :class:`Plan` for ``robot``."""
+    s = world.sign[team_of(robot)]
     dx, dy = action.displacement
     names = [k.name for k in kicks.kicks]
     kick = names.index(action.kick) if action.kick in names else -1
     ok = kick >= 0 and all(map(math.isfinite, (dx, dy, action.rotation)))
     if not ok:
         # The strategy found no feasible kick: hold and let the referee call it.
-        return Plan(i, w.bx, w.by, w.th[i], -1, action, phase=3)
-    return Plan(i, w.bx + s * dx, w.by + s * dy, wrap(w.th[i] + action.rotation), kick, action)
+        return Plan(robot, world.bx, world.by, world.th[robot], -1, action, phase=Phase.HOLD)
+    return Plan(robot, world.bx + s * dx, world.by + s * dy,
+                wrap(world.th[robot] + action.rotation), kick, action)
 
 
-def clearance(w: World, c: Consts, i: int, kicks: KickTable) -> Action:
+def clearance(world: World, consts: Consts, robot: int, kicks: KickTable) -> Action:
     """The keeper's plain clearance: turn away from the own goal, longest kick."""
-    s = w.sign[i // N_TEAM]
+    s = world.sign[team_of(robot)]
     longest = max(kicks.kicks, key=lambda k: k.mu_r)
-    away = math.atan2(w.by, w.bx + s * c.half_length)  # from own goal centre to the ball
-    rot = wrap(away - longest.mu_theta - w.th[i])
+    # From the own goal's centre to the ball:
+    away = math.atan2(world.by, world.bx + s * consts.half_length)
+    rot = wrap(away - longest.mu_theta - world.th[robot])
     return Action(displacement=(0.0, 0.0), rotation=rot, kick=longest.name)
 
 
-def execute_plan(w: World, c: Consts, budget: float) -> bool:
+def execute_plan(world: World, consts: Consts, budget: float) -> bool:
     """Advance the holder's plan by ``budget`` seconds; True when it is time to kick.
 
     Dribbling moves robot and ball together at v_R (omnidirectional walk), the turn
     pivots the robot about the ball at ω_R, so an unobstructed plan takes exactly
     the dribbling time t_d of eq. 20.
     """
-    p = w.plan
-    i = w.holder
+    p = world.plan
+    i = world.holder
     if p is None or i < 0:
         return False
-    x0, y0 = w.x[i], w.y[i]
-    if p.phase == 0:
-        dx, dy = p.spot_x - w.bx, p.spot_y - w.by
+    x0, y0 = world.x[i], world.y[i]
+    if p.phase is Phase.DRIBBLE:
+        dx, dy = p.spot_x - world.bx, p.spot_y - world.by
         d = math.hypot(dx, dy)
-        step = min(d, c.speed[i] * budget)
+        step = min(d, consts.speed[i] * budget)
         if d > 1e-12:
-            w.x[i] += dx / d * step
-            w.y[i] += dy / d * step
-            w.bx += dx / d * step
-            w.by += dy / d * step
+            world.x[i] += dx / d * step
+            world.y[i] += dy / d * step
+            world.bx += dx / d * step
+            world.by += dy / d * step
         if step >= d - 1e-9:
-            p.phase = 1
-            budget -= step / c.speed[i]
+            p.phase = Phase.PIVOT
+            budget -= step / consts.speed[i]
         else:
             budget = 0.0
-    if p.phase == 1 and budget > 0.0:
-        err = wrap(p.heading - w.th[i])
-        turn = min(abs(err), c.omega[i] * budget)
-        th = wrap(w.th[i] + math.copysign(turn, err))
-        reach = c.robot_r[i] + c.ball_r
-        w.th[i] = th
-        w.x[i] = w.bx - reach * math.cos(th)
-        w.y[i] = w.by - reach * math.sin(th)
+    if p.phase is Phase.PIVOT and budget > 0.0:
+        err = wrap(p.heading - world.th[i])
+        turn = min(abs(err), consts.omega[i] * budget)
+        th = wrap(world.th[i] + math.copysign(turn, err))
+        reach = consts.robot_r[i] + consts.ball_r
+        world.th[i] = th
+        world.x[i] = world.bx - reach * math.cos(th)
+        world.y[i] = world.by - reach * math.sin(th)
         if turn >= abs(err) - 1e-9:
-            p.phase = 2
-    w.vx[i] = (w.x[i] - x0) / c.dt
-    w.vy[i] = (w.y[i] - y0) / c.dt
-    return p.phase == 2
+            p.phase = Phase.KICK
+    world.vx[i] = (world.x[i] - x0) / consts.dt
+    world.vy[i] = (world.y[i] - y0) / consts.dt
+    return p.phase is Phase.KICK

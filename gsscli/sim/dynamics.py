@@ -26,28 +26,28 @@ import math
 from gsscli.sim.state import N_ROBOTS, Consts, World, is_keeper, team_of, wrap
 
 
-def drive(w: World, c: Consts, i: int, tx: float, ty: float, heading: float,
+def drive(world: World, consts: Consts, robot: int, tx: float, ty: float, heading: float,
           budget: float) -> None:
-    """Turn robot ``i`` towards ``heading``, then walk towards (tx, ty) with the time left."""
-    x0, y0, th = w.x[i], w.y[i], w.th[i]
+    """Turn ``robot`` towards ``heading``, then walk towards (tx, ty) with the time left."""
+    x0, y0, th = world.x[robot], world.y[robot], world.th[robot]
     err = wrap(heading - th)
-    om = c.omega[i]
+    om = consts.omega[robot]
     turn_t = abs(err) / om
     if turn_t >= budget:
-        w.th[i] = wrap(th + math.copysign(om * budget, err))
+        world.th[robot] = wrap(th + math.copysign(om * budget, err))
         rest = 0.0
     else:
-        w.th[i] = heading
+        world.th[robot] = heading
         rest = budget - turn_t
     if rest > 0.0:
         dx, dy = tx - x0, ty - y0
         d = math.hypot(dx, dy)
         if d > 1e-12:
-            step = min(d, c.speed[i] * rest)
-            w.x[i] = x0 + dx / d * step
-            w.y[i] = y0 + dy / d * step
-    w.vx[i] = (w.x[i] - x0) / c.dt
-    w.vy[i] = (w.y[i] - y0) / c.dt
+            step = min(d, consts.speed[robot] * rest)
+            world.x[robot] = x0 + dx / d * step
+            world.y[robot] = y0 + dy / d * step
+    world.vx[robot] = (world.x[robot] - x0) / consts.dt
+    world.vy[robot] = (world.y[robot] - y0) / consts.dt
 
 
 @functools.lru_cache(maxsize=64)
@@ -59,7 +59,7 @@ def _pairs(active: tuple[bool, ...], radius: tuple[float, ...]
     return act, [(i, j, radius[i] + radius[j]) for a, i in enumerate(act) for j in act[a + 1:]]
 
 
-def separate(w: World, c: Consts) -> bool:
+def separate(world: World, consts: Consts) -> bool:
     """One pass of contact resolution; True if anything moved.
 
     Overlapping robots are pushed apart (half each); then robots standing on the held
@@ -67,8 +67,8 @@ def separate(w: World, c: Consts) -> bool:
     robot walks through a dribbled ball). Call it with :func:`constrain` until
     nothing moves (``match.settle``).
     """
-    x, y, r = w.x, w.y, c.robot_r
-    act, pairs = _pairs(tuple(w.active), r)
+    x, y, r = world.x, world.y, consts.robot_r
+    act, pairs = _pairs(tuple(world.active), r)
     moved = False
     for i, j, dmin in pairs:
         dx = x[j] - x[i]
@@ -88,153 +88,154 @@ def separate(w: World, c: Consts) -> bool:
         x[j] += dx * push
         y[j] += dy * push
         moved = True
-    h = w.holder
+    h = world.holder
     if h >= 0:
-        w.attach_ball(c)
+        world.attach_ball(consts)
         for j in act:
             if j == h:
                 continue
-            dx, dy = x[j] - w.bx, y[j] - w.by
-            dmin = r[j] + c.ball_r
+            dx, dy = x[j] - world.bx, y[j] - world.by
+            dmin = r[j] + consts.ball_r
             d2 = dx * dx + dy * dy
             if d2 < dmin * dmin - 1e-12 and d2 > 1e-18:
                 d = math.sqrt(d2)
-                x[j] = w.bx + dx / d * dmin
-                y[j] = w.by + dy / d * dmin
+                x[j] = world.bx + dx / d * dmin
+                y[j] = world.by + dy / d * dmin
                 moved = True
     return moved
 
 
-def constrain(w: World, c: Consts, margin: float) -> bool:
+def constrain(world: World, consts: Consts, margin: float) -> bool:
     """After contacts: every robot on the carpet and out of the goals, the held ball
     on the carpet too, every field player but the ball holder out of its own penalty
     area. True if a robot was moved."""
     moved = False
-    xs, ys, hl, holder = w.x, w.y, c.half_length, w.holder
+    xs, ys, hl, holder = world.x, world.y, consts.half_length, world.holder
     for i in range(N_ROBOTS):
-        if not w.active[i]:
+        if not world.active[i]:
             continue
         x, y = xs[i], ys[i]
-        lim_y = c.carpet_y - c.robot_r[i]
+        lim_y = consts.carpet_y - consts.robot_r[i]
         if not (-hl < x < hl and -lim_y < y < lim_y):  # near an edge: the full test
-            confine(w, c, i)
+            confine(world, consts, i)
         if i == holder:
-            _ball_on_carpet(w, c, i)
-        elif i & 3 and abs(xs[i]) >= c.area_x:
-            keep_out_of_area(w, c, i, margin)
+            _ball_on_carpet(world, consts, i)
+        elif i & 3 and abs(xs[i]) >= consts.area_x:
+            keep_out_of_area(world, consts, i, margin)
         if xs[i] != x or ys[i] != y:
             moved = True
     return moved
 
 
-def _ball_on_carpet(w: World, c: Consts, i: int) -> None:
-    """Shift holder ``i`` so that the ball at its front stays on the carpet (matters
+def _ball_on_carpet(world: World, consts: Consts, robot: int) -> None:
+    """Shift the holder ``robot`` so that the ball at its front stays on the carpet (matters
     only with the out rule off: otherwise the ball is out long before)."""
-    reach = c.robot_r[i] + c.ball_r
-    fx = w.x[i] + reach * math.cos(w.th[i])
-    fy = w.y[i] + reach * math.sin(w.th[i])
-    lx, ly = c.carpet_x - c.ball_r, c.carpet_y - c.ball_r
-    w.x[i] -= fx - min(max(fx, -lx), lx)
-    w.y[i] -= fy - min(max(fy, -ly), ly)
+    reach = consts.robot_r[robot] + consts.ball_r
+    fx = world.x[robot] + reach * math.cos(world.th[robot])
+    fy = world.y[robot] + reach * math.sin(world.th[robot])
+    lx, ly = consts.carpet_x - consts.ball_r, consts.carpet_y - consts.ball_r
+    world.x[robot] -= fx - min(max(fx, -lx), lx)
+    world.y[robot] -= fy - min(max(fy, -ly), ly)
 
 
-def confine(w: World, c: Consts, i: int) -> None:
-    """Keep robot ``i`` on the carpet and out of the goals."""
-    r = c.robot_r[i]
-    x, y = w.x[i], w.y[i]
-    if -c.half_length < x < c.half_length and -c.carpet_y + r < y < c.carpet_y - r:
+def confine(world: World, consts: Consts, robot: int) -> None:
+    """Keep ``robot`` on the carpet and out of the goals."""
+    r = consts.robot_r[robot]
+    x, y = world.x[robot], world.y[robot]
+    hl, cy = consts.half_length, consts.carpet_y
+    if -hl < x < hl and -cy + r < y < cy - r:
         return  # the common case: well inside
-    lim_x, lim_y = c.carpet_x - r, c.carpet_y - r
-    x = min(max(w.x[i], -lim_x), lim_x)
-    y = min(max(w.y[i], -lim_y), lim_y)
+    lim_x, lim_y = consts.carpet_x - r, consts.carpet_y - r
+    x = min(max(world.x[robot], -lim_x), lim_x)
+    y = min(max(world.y[robot], -lim_y), lim_y)
     ax, ay = abs(x), abs(y)
-    if ax > c.half_length and ay < c.half_goal + r:
+    if ax > consts.half_length and ay < consts.half_goal + r:
         # Inside a goal: leave by the shorter way, back over the line or out sideways.
-        if ax - c.half_length <= c.half_goal + r - ay:
-            x = math.copysign(c.half_length, x)
+        if ax - consts.half_length <= consts.half_goal + r - ay:
+            x = math.copysign(consts.half_length, x)
         else:
-            y = math.copysign(c.half_goal + r, y if y != 0.0 else 1.0)
-    w.x[i], w.y[i] = x, y
+            y = math.copysign(consts.half_goal + r, y if y != 0.0 else 1.0)
+    world.x[robot], world.y[robot] = x, y
 
 
-def in_own_area(w: World, c: Consts, i: int) -> bool:
-    """Robot ``i``'s centre is in its own team's penalty area."""
-    xt = w.sign[team_of(i)] * w.x[i]
-    return -c.half_length <= xt <= -c.area_x and abs(w.y[i]) <= c.area_y
+def in_own_area(world: World, consts: Consts, robot: int) -> bool:
+    """Whether the centre of ``robot`` is in its own team's penalty area."""
+    xt = world.sign[team_of(robot)] * world.x[robot]
+    return -consts.half_length <= xt <= -consts.area_x and abs(world.y[robot]) <= consts.area_y
 
 
-def keep_out_of_area(w: World, c: Consts, i: int, margin: float) -> None:
-    """Move field player ``i`` to the nearest point just outside its own penalty area."""
-    if is_keeper(i) or not in_own_area(w, c, i):
+def keep_out_of_area(world: World, consts: Consts, robot: int, margin: float) -> None:
+    """Move field player ``robot`` to the nearest point just outside its own penalty area."""
+    if is_keeper(robot) or not in_own_area(world, consts, robot):
         return
-    s = w.sign[team_of(i)]
-    xt, y = s * w.x[i], w.y[i]
-    to_front = -c.area_x + margin - xt
-    to_side = c.area_y + margin - abs(y)
+    s = world.sign[team_of(robot)]
+    xt, y = s * world.x[robot], world.y[robot]
+    to_front = -consts.area_x + margin - xt
+    to_side = consts.area_y + margin - abs(y)
     if to_front <= to_side:
-        w.x[i] = s * (-c.area_x + margin)
+        world.x[robot] = s * (-consts.area_x + margin)
     else:
-        w.y[i] = math.copysign(c.area_y + margin, y if y != 0.0 else 1.0)
+        world.y[robot] = math.copysign(consts.area_y + margin, y if y != 0.0 else 1.0)
 
 
-def _bounce(w: World, nx: float, ny: float, ovx: float, ovy: float, e: float) -> None:
+def _bounce(world: World, nx: float, ny: float, ovx: float, ovy: float, restitution: float) -> None:
     """Reflect the ball's velocity relative to an obstacle moving at (ovx, ovy)."""
-    vn = (w.bvx - ovx) * nx + (w.bvy - ovy) * ny
+    vn = (world.bvx - ovx) * nx + (world.bvy - ovy) * ny
     if vn < 0.0:
-        w.bvx -= (1.0 + e) * vn * nx
-        w.bvy -= (1.0 + e) * vn * ny
+        world.bvx -= (1.0 + restitution) * vn * nx
+        world.bvy -= (1.0 + restitution) * vn * ny
 
 
-def _obstacles(w: World, c: Consts) -> list[tuple[float, float, float, int]]:
+def _obstacles(world: World, consts: Consts) -> list[tuple[float, float, float, int]]:
     """Discs the ball can hit: (x, y, contact radius, robot index or −1 for a post)."""
-    rb = c.ball_r
-    obs = [(w.x[j], w.y[j], c.robot_r[j] + rb, j)
-           for j in range(N_ROBOTS) if w.active[j] and j != w.immune]
-    obs += c.posts
+    rb = consts.ball_r
+    obs = [(world.x[j], world.y[j], consts.robot_r[j] + rb, j)
+           for j in range(N_ROBOTS) if world.active[j] and j != world.immune]
+    obs += consts.posts
     return obs
 
 
-def push_ball(w: World, c: Consts) -> None:
+def push_ball(world: World, consts: Consts) -> None:
     """Robots that walked into the free ball push it out of their disc (and kick it
     along with their own velocity); each contact is a touch."""
     for j in range(N_ROBOTS):
-        if not w.active[j] or j == w.immune:
+        if not world.active[j] or j == world.immune:
             continue
-        dx, dy = w.bx - w.x[j], w.by - w.y[j]
-        dmin = c.robot_r[j] + c.ball_r
+        dx, dy = world.bx - world.x[j], world.by - world.y[j]
+        dmin = consts.robot_r[j] + consts.ball_r
         d2 = dx * dx + dy * dy
         if d2 >= dmin * dmin:
             continue
         d = math.sqrt(d2)
         if d < 1e-9:
-            dx, dy, d = math.cos(w.th[j]), math.sin(w.th[j]), 1.0
+            dx, dy, d = math.cos(world.th[j]), math.sin(world.th[j]), 1.0
         nx, ny = dx / d, dy / d
-        w.bx, w.by = w.x[j] + nx * dmin, w.y[j] + ny * dmin
-        _bounce(w, nx, ny, w.vx[j], w.vy[j], c.e_robot)
-        w.last_touch = j
+        world.bx, world.by = world.x[j] + nx * dmin, world.y[j] + ny * dmin
+        _bounce(world, nx, ny, world.vx[j], world.vy[j], consts.e_robot)
+        world.last_touch = j
 
 
-def roll_ball(w: World, c: Consts) -> None:
+def roll_ball(world: World, consts: Consts) -> None:
     """Advance the free ball by one step: constant deceleration, swept bounces."""
-    if w.immune >= 0:
-        j = w.immune
-        clear = c.robot_r[j] + c.ball_r + 1e-3
-        if (w.bx - w.x[j]) ** 2 + (w.by - w.y[j]) ** 2 > clear * clear:
-            w.immune = -1
-    push_ball(w, c)
-    s = math.hypot(w.bvx, w.bvy)
+    if world.immune >= 0:
+        j = world.immune
+        clear = consts.robot_r[j] + consts.ball_r + 1e-3
+        if (world.bx - world.x[j]) ** 2 + (world.by - world.y[j]) ** 2 > clear * clear:
+            world.immune = -1
+    push_ball(world, consts)
+    s = math.hypot(world.bvx, world.bvy)
     if s <= 0.0:
         return
-    y_start = w.by
-    a, tau = c.decel, c.dt
-    obs = _obstacles(w, c)
+    y_start = world.by
+    a, tau = consts.decel, consts.dt
+    obs = _obstacles(world, consts)
     for _ in range(4):  # at most a few bounces in one step
-        ux, uy = w.bvx / s, w.bvy / s
+        ux, uy = world.bvx / s, world.bvy / s
         s_end = s - a * tau
         dist = (s + s_end) * 0.5 * tau if s_end > 0.0 else s * s / (2.0 * a)
         hit_f, hit = 2.0, None
         for ox, oy, rho, j in obs:
-            mx, my = w.bx - ox, w.by - oy
+            mx, my = world.bx - ox, world.by - oy
             reach = dist + rho
             mm = mx * mx + my * my
             if mm > reach * reach:
@@ -250,65 +251,65 @@ def roll_ball(w: World, c: Consts) -> None:
             if f < hit_f:
                 hit_f, hit = f, (ox, oy, rho, j)
         if hit is None or hit_f > 1.0:
-            w.bx += ux * dist
-            w.by += uy * dist
+            world.bx += ux * dist
+            world.by += uy * dist
             s = max(s_end, 0.0)
-            w.bvx, w.bvy = ux * s, uy * s
+            world.bvx, world.bvy = ux * s, uy * s
             break
         ox, oy, rho, j = hit
         travel = hit_f * dist
-        w.bx += ux * travel
-        w.by += uy * travel
+        world.bx += ux * travel
+        world.by += uy * travel
         s_c = math.sqrt(max(s * s - 2.0 * a * travel, 0.0))
         tau -= (s - s_c) / a
-        w.bvx, w.bvy = ux * s_c, uy * s_c
-        nx, ny = (w.bx - ox) / rho, (w.by - oy) / rho
+        world.bvx, world.bvy = ux * s_c, uy * s_c
+        nx, ny = (world.bx - ox) / rho, (world.by - oy) / rho
         if j >= 0:
-            _bounce(w, nx, ny, w.vx[j], w.vy[j], c.e_robot)
-            w.last_touch = j
+            _bounce(world, nx, ny, world.vx[j], world.vy[j], consts.e_robot)
+            world.last_touch = j
         else:
-            _bounce(w, nx, ny, 0.0, 0.0, c.e_post)
-        s = math.hypot(w.bvx, w.bvy)
+            _bounce(world, nx, ny, 0.0, 0.0, consts.e_post)
+        s = math.hypot(world.bvx, world.bvy)
         if s <= 1e-9 or tau <= 1e-9:
             break
-    if abs(w.bx) > c.half_length:
-        _goal_walls(w, c, y_start)
-    _carpet_walls(w, c)
+    if abs(world.bx) > consts.half_length:
+        _goal_walls(world, consts, y_start)
+    _carpet_walls(world, consts)
 
 
-def _goal_walls(w: World, c: Consts, y_start: float) -> None:
+def _goal_walls(world: World, consts: Consts, y_start: float) -> None:
     """Behind a goal line, the goal's side walls (y = ±w/2) reflect the ball, from
     inside and outside (reached only with goal/out rules off: otherwise play stops
     when the ball crosses the line)."""
-    inside = c.half_goal - c.ball_r
-    outside = c.half_goal + c.ball_r
-    was_in = abs(y_start) < c.half_goal
-    ay = abs(w.by)
+    inside = consts.half_goal - consts.ball_r
+    outside = consts.half_goal + consts.ball_r
+    was_in = abs(y_start) < consts.half_goal
+    ay = abs(world.by)
     if was_in and ay > inside:
-        w.by = math.copysign(2 * inside - ay, w.by)
-        w.bvy = -w.bvy * c.e_post
+        world.by = math.copysign(2 * inside - ay, world.by)
+        world.bvy = -world.bvy * consts.e_post
     elif not was_in and ay < outside:
-        w.by = math.copysign(2 * outside - ay, w.by if w.by != 0.0 else y_start)
-        w.bvy = -w.bvy * c.e_post
+        world.by = math.copysign(2 * outside - ay, world.by if world.by != 0.0 else y_start)
+        world.bvy = -world.bvy * consts.e_post
 
 
-def _carpet_walls(w: World, c: Consts) -> None:
+def _carpet_walls(world: World, consts: Consts) -> None:
     """Reflect the ball at the carpet's edge (reached only with goal/out rules off)."""
-    lx, ly = c.carpet_x - c.ball_r, c.carpet_y - c.ball_r
-    if abs(w.bx) > lx:
-        w.bx = math.copysign(2 * lx - abs(w.bx), w.bx)
-        w.bvx = -w.bvx * c.e_post
-    if abs(w.by) > ly:
-        w.by = math.copysign(2 * ly - abs(w.by), w.by)
-        w.bvy = -w.bvy * c.e_post
+    lx, ly = consts.carpet_x - consts.ball_r, consts.carpet_y - consts.ball_r
+    if abs(world.bx) > lx:
+        world.bx = math.copysign(2 * lx - abs(world.bx), world.bx)
+        world.bvx = -world.bvx * consts.e_post
+    if abs(world.by) > ly:
+        world.by = math.copysign(2 * ly - abs(world.by), world.by)
+        world.bvy = -world.bvy * consts.e_post
 
 
-def launch(w: World, c: Consts, i: int, r: float, angle: float) -> None:
-    """Kick: the ball leaves robot ``i``'s front at sqrt(2 a r) along ``angle`` (world)."""
-    v0 = math.sqrt(2.0 * c.decel * max(r, 0.0))
-    w.bvx, w.bvy = v0 * math.cos(angle), v0 * math.sin(angle)
-    w.holder = -1
-    w.plan = None
-    w.immune = i  # a side or back kick passes through the kicker's own disc
-    w.last_touch = i
-    w.no_take_until[i] = w.t + c.kick_cooldown
+def launch(world: World, consts: Consts, robot: int, r: float, angle: float) -> None:
+    """Kick: the ball leaves ``robot``'s front at sqrt(2 a r) along ``angle`` (world)."""
+    v0 = math.sqrt(2.0 * consts.decel * max(r, 0.0))
+    world.bvx, world.bvy = v0 * math.cos(angle), v0 * math.sin(angle)
+    world.holder = -1
+    world.plan = None
+    world.immune = robot  # a side or back kick passes through the kicker's own disc
+    world.last_touch = robot
+    world.no_take_until[robot] = world.t + consts.kick_cooldown

@@ -23,38 +23,40 @@ OVERLAP_TOL_M = 0.03
 field player held at its penalty area's edge can be squeezed a little."""
 
 
-def check_world(w: World, c: Consts, cfg: MatchConfig) -> None:
+def check_world(world: World, consts: Consts, cfg: MatchConfig) -> None:
     """Raise :class:`InvariantError` naming the first broken invariant."""
 
     def fail(msg: str) -> None:
-        raise InvariantError(f"t={w.t:.2f}s: {msg}")
+        raise InvariantError(f"t={world.t:.2f}s: {msg}")
 
-    values = [w.bx, w.by, w.bvx, w.bvy, *w.x, *w.y, *w.th, *w.vx, *w.vy]
+    values = [world.bx, world.by, world.bvx, world.bvy, *world.x, *world.y, *world.th,
+              *world.vx, *world.vy]
     if not all(math.isfinite(v) for v in values):
         fail("a position or velocity is not finite")
-    in_goal = abs(w.bx) > c.half_length and abs(w.by) < c.half_goal
-    on_carpet = abs(w.bx) <= c.carpet_x + 1e-9 and abs(w.by) <= c.carpet_y + 1e-9
+    in_goal = abs(world.bx) > consts.half_length and abs(world.by) < consts.half_goal
+    on_carpet = abs(world.bx) <= consts.carpet_x + 1e-9 and abs(world.by) <= consts.carpet_y + 1e-9
     if not (on_carpet or in_goal):
-        fail(f"ball off the carpet at ({w.bx:.3f}, {w.by:.3f})")
-    if w.holder >= 0:
-        i = w.holder
-        if not w.active[i]:
+        fail(f"ball off the carpet at ({world.bx:.3f}, {world.by:.3f})")
+    if world.holder >= 0:
+        i = world.holder
+        if not world.active[i]:
             fail(f"holder {i} is not on the field")
-        reach = c.robot_r[i] + c.ball_r
-        fx = w.x[i] + reach * math.cos(w.th[i])
-        fy = w.y[i] + reach * math.sin(w.th[i])
-        if math.hypot(fx - w.bx, fy - w.by) > 1e-6:
+        reach = consts.robot_r[i] + consts.ball_r
+        fx = world.x[i] + reach * math.cos(world.th[i])
+        fy = world.y[i] + reach * math.sin(world.th[i])
+        if math.hypot(fx - world.bx, fy - world.by) > 1e-6:
             fail(f"held ball is not at holder {i}'s front")
-        if w.plan is None or w.plan.robot != i:
+        if world.plan is None or world.plan.robot != i:
             fail(f"holder {i} has no plan of its own")
-    act = [i for i in range(N_ROBOTS) if w.active[i]]
+    act = [i for i in range(N_ROBOTS) if world.active[i]]
     for a, i in enumerate(act):
         for j in act[a + 1:]:
-            gap = math.hypot(w.x[i] - w.x[j], w.y[i] - w.y[j]) - c.robot_r[i] - c.robot_r[j]
+            gap = (math.hypot(world.x[i] - world.x[j], world.y[i] - world.y[j])
+                   - consts.robot_r[i] - consts.robot_r[j])
             if gap < -OVERLAP_TOL_M:
                 fail(f"robots {i} and {j} overlap by {-gap:.3f} m")
     for i in act:
-        if is_keeper(i) or not in_own_area(w, c, i):
+        if is_keeper(i) or not in_own_area(world, consts, i):
             continue
-        if cfg.referee.illegal_defender or i != w.holder:
+        if cfg.referee.illegal_defender or i != world.holder:
             fail(f"field player {i} is in its own penalty area")

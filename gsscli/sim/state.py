@@ -1,7 +1,7 @@
 """The simulator's mutable world state and the flat constants it is stepped with.
 
-Indexing: 8 robots, global index ``i`` in 0..7; team ``i // 4`` (0 = team A, the
-config's first team), ``i % 4 == 0`` is that team's goalkeeper. Positions are in
+Indexing: 8 robots, global index ``i`` in 0..7; team :func:`team_of` (0 = team A,
+the config's first team, robots 0–3), :func:`is_keeper` (the first of each team). Positions are in
 the *world* frame (origin at the centre spot, goals at x = ±L/2); each team's
 direction of attack is ``World.sign[team]`` (+1 attacks +x). A team's own frame
 is the world frame times ``sign`` — (x, y, θ) → (s·x, s·y, θ + (s < 0)·π) — which
@@ -15,6 +15,7 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass, field
+from enum import Enum
 
 import numpy as np
 
@@ -33,12 +34,12 @@ def wrap(a: float) -> float:
     return (a + math.pi) % TAU - math.pi
 
 
-def team_of(i: int) -> int:
-    return i // N_TEAM
+def team_of(robot: int) -> int:
+    return robot // N_TEAM
 
 
-def is_keeper(i: int) -> bool:
-    return i % N_TEAM == 0
+def is_keeper(robot: int) -> bool:
+    return robot % N_TEAM == 0
 
 
 @dataclass(frozen=True)
@@ -72,7 +73,7 @@ class Consts:
 
 def make_consts(cfg: MatchConfig) -> Consts:
     f, ph = cfg.field, cfg.physics
-    robots = [cfg.teams[i // N_TEAM].robot for i in range(N_ROBOTS)]
+    robots = [cfg.teams[team_of(i)].robot for i in range(N_ROBOTS)]
     return Consts(
         dt=cfg.dt_s,
         half_length=f.half_length,
@@ -101,12 +102,22 @@ def make_consts(cfg: MatchConfig) -> Consts:
     )
 
 
+class Phase(Enum):
+    """Where the ball holder is in executing its :class:`Plan`."""
+
+    DRIBBLE = "dribble"  # walk with the ball to the kick spot
+    PIVOT = "pivot"  # turn about the ball to the kick heading
+    KICK = "kick"  # lined up: kick now
+    HOLD = "hold"  # no kick (the strategy found none): hold until the referee calls it
+
+
 @dataclass
 class Plan:
     """The ball holder's ball control action, executed phase by phase.
 
-    ``phase``: 0 dribble the ball to (spot_x, spot_y), 1 pivot about the ball to
-    ``heading``, 2 kick. ``action`` is what the strategy returned (team frame).
+    ``phase`` (:class:`Phase`): dribble the ball to (spot_x, spot_y), pivot about the
+    ball to ``heading``, kick; or hold. ``action`` is what the strategy returned (team
+    frame).
     """
 
     robot: int
@@ -115,7 +126,7 @@ class Plan:
     heading: float
     kick: int  # index into the team's kick table, −1: no kick (hold until called)
     action: Action
-    phase: int = 0
+    phase: Phase = Phase.DRIBBLE
 
 
 @dataclass
@@ -145,13 +156,13 @@ class World:
     sign: list[float] = field(default_factory=lambda: [1.0, -1.0])
     score: list[int] = field(default_factory=lambda: [0, 0])
 
-    def pose(self, i: int) -> tuple[float, float, float]:
-        return self.x[i], self.y[i], self.th[i]
+    def pose(self, robot: int) -> tuple[float, float, float]:
+        return self.x[robot], self.y[robot], self.th[robot]
 
-    def attach_ball(self, c: Consts) -> None:
+    def attach_ball(self, consts: Consts) -> None:
         """Put the ball at the holder's front (contact distance)."""
         i = self.holder
-        d = c.robot_r[i] + c.ball_r
+        d = consts.robot_r[i] + consts.ball_r
         self.bx = self.x[i] + d * math.cos(self.th[i])
         self.by = self.y[i] + d * math.sin(self.th[i])
         self.bvx = self.bvy = 0.0
@@ -166,27 +177,27 @@ def team_robots(team: int) -> range:
     return range(team * N_TEAM, (team + 1) * N_TEAM)
 
 
-def view_for(w: World, team: int) -> tuple[WorldView, list[int]]:
+def view_for(world: World, team: int) -> tuple[WorldView, list[int]]:
     """The team's :class:`WorldView` (own frame) and the global index of each ``own`` row.
 
     Only active robots are shown; the goalkeeper is always ``own[0]``.
     """
-    s = w.sign[team]
+    s = world.sign[team]
     flip = math.pi if s < 0 else 0.0
-    own_idx = [i for i in team_robots(team) if w.active[i]]
-    opp_idx = [i for i in team_robots(1 - team) if w.active[i]]
+    own_idx = [i for i in team_robots(team) if world.active[i]]
+    opp_idx = [i for i in team_robots(1 - team) if world.active[i]]
 
     def rows(idx: list[int]) -> np.ndarray:
-        return np.array([[s * w.x[i], s * w.y[i], wrap(w.th[i] + flip)] for i in idx],
+        return np.array([[s * world.x[i], s * world.y[i], wrap(world.th[i] + flip)] for i in idx],
                         dtype=np.float64).reshape(-1, 3)
 
-    holder = own_idx.index(w.holder) if w.holder in own_idx else -1
+    holder = own_idx.index(world.holder) if world.holder in own_idx else -1
     view = WorldView(
-        ball=np.array([s * w.bx, s * w.by]),
+        ball=np.array([s * world.bx, s * world.by]),
         own=rows(own_idx),
         opponents=rows(opp_idx),
         holder=holder,
-        held_s=max(0.0, w.t - w.hold_start) if holder >= 0 else 0.0,
-        time_s=w.t,
+        held_s=max(0.0, world.t - world.hold_start) if holder >= 0 else 0.0,
+        time_s=world.t,
     )
     return view, own_idx

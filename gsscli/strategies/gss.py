@@ -24,7 +24,7 @@ class GSSParams(StrategyParams):
     the robot shoots whenever the best feasible shot (a target whose roll enters the
     attacked goal) scores at least π̂_best − m. Measured in the simulator (full
     matches against ``greedy``): faithful +1.75 goals a match, ``shoot_margin: 0.4``
-    +6.0; details in the notes of :mod:`gsscli.sim` and ``docs/model.md``.
+    +6.0; details in ``docs/simulator.md`` and ``docs/model.md``.
     """
 
     shoot_margin: Annotated[float, Field(ge=0.0, le=2.0)] = 0.0

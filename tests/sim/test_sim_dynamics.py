@@ -13,7 +13,7 @@ from gsscli.sim import behaviour as bh
 from gsscli.sim.dynamics import constrain, drive, launch, roll_ball, separate
 from gsscli.sim.log import MemoryLog
 from gsscli.sim.match import _Match
-from gsscli.sim.state import N_ROBOTS, Plan, view_for
+from gsscli.sim.state import N_ROBOTS, Phase, Plan, view_for
 from gsscli.strategies.base import Action
 from tests.sim.sim_helpers import config, parked_world
 
@@ -85,6 +85,27 @@ def test_holder_executes_the_action_in_the_eq20_dribbling_time():
     assert (steps + 1) * c.dt == pytest.approx(t_d, abs=c.dt)  # kicks in the step it ends
     assert (w.bx, w.by) == pytest.approx((b0[0] + dx, b0[1] + dy))  # pivoted about the ball
     assert w.th[i] == pytest.approx(rot)
+
+
+def test_plan_phases_run_dribble_pivot_kick_and_a_plan_without_a_kick_holds():
+    w, c, _ = parked_world()
+    i = 1
+    w.x[i], w.y[i], w.th[i] = -0.5, 0.0, 0.0
+    w.holder = i
+    w.attach_ball(c)
+    kicks = config().teams[0].kicks
+    w.plan = bh.make_plan(w, i, Action((0.2, 0.0), 1.0, "forward"), kicks)
+    seen = [w.plan.phase]
+    while not bh.execute_plan(w, c, c.dt):
+        if w.plan.phase is not seen[-1]:
+            seen.append(w.plan.phase)
+    assert [*seen, w.plan.phase] == [Phase.DRIBBLE, Phase.PIVOT, Phase.KICK]
+    # A kick the team's table does not have: the holder keeps the ball until called.
+    w.plan = bh.make_plan(w, i, Action((0.2, 0.0), 1.0, "no-such-kick"), kicks)
+    assert w.plan.phase is Phase.HOLD and w.plan.kick == -1
+    pose = w.pose(i)
+    assert not any(bh.execute_plan(w, c, c.dt) for _ in range(200))
+    assert w.pose(i) == pose
 
 
 def test_ball_bounces_off_a_robot_and_never_passes_through():
@@ -198,7 +219,7 @@ def test_kick_outcomes_follow_the_kick_gaussians():
         w.x[1], w.y[1], w.th[1] = 0.0, 0.0, 0.3
         w.holder = 1
         w.attach_ball(c)
-        w.plan = Plan(1, w.bx, w.by, 0.3, idx, Action((0.0, 0.0), 0.0, kick.name), phase=2)
+        w.plan = Plan(1, w.bx, w.by, 0.3, idx, Action((0.0, 0.0), 0.0, kick.name), phase=Phase.KICK)
         m.kick()
         rs.append(log.records[-1]["r"])
         angles.append(log.records[-1]["angle"] - 0.3)
