@@ -81,7 +81,10 @@ def match(
     wall = time.perf_counter() - start
     if replay is not None:
         try:
-            sink.write(replay)
+            # The teams' strategies draw their decisions (a plug-in's file reference is
+            # relative to the config, which the replay would not know).
+            sink.write(replay, strategies={t.name: t.strategy.strategy_class()
+                                           for t in cfg.teams})
         except OSError as exc:
             raise fail(f"{replay}: cannot write the replay ({exc.strerror or exc})") from None
     if json_out:

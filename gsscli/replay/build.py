@@ -17,6 +17,7 @@ from typing import Any
 from gsscli.configs.models import KickTable
 from gsscli.replay.encode import LogFormatError, encode_replay
 from gsscli.sim.log import EventSink, read_log
+from gsscli.strategies.base import Strategy
 
 _MARKERS = ("/*__CSS__*/", "/*__JS__*/", "__DATA__")
 
@@ -74,7 +75,8 @@ def _records(log: str | Path | Iterable[Mapping[str, Any]]
 
 def build_replay(log: str | Path | Iterable[Mapping[str, Any]], out: str | Path,
                  title: str | None = None,
-                 kick_tables: Mapping[str, KickTable] | None = None) -> Path:
+                 kick_tables: Mapping[str, KickTable] | None = None,
+                 strategies: Mapping[str, type[Strategy]] | None = None) -> Path:
     """Write the HTML replay of a match log.
 
     Parameters
@@ -85,6 +87,9 @@ def build_replay(log: str | Path | Iterable[Mapping[str, Any]], out: str | Path,
     title : the page's title (default: the teams, strategies and seed).
     kick_tables : the teams' kick tables by team name, when the log's header lacks
         them (see :func:`~gsscli.replay.encode.encode_replay`).
+    strategies : the teams' strategy classes by team name, which draw their
+        decisions; by default looked up by the names in the log (a plug-in file
+        reference relative to the log file's folder or the working directory).
 
     Returns
     -------
@@ -102,7 +107,9 @@ def build_replay(log: str | Path | Iterable[Mapping[str, Any]], out: str | Path,
     header, records = _records(log)
     if not isinstance(header, Mapping):
         raise LogFormatError("not a match log: the first record is not an object")
-    doc = encode_replay(header, records, title=title, kick_tables=kick_tables)
+    base_dir = Path(log).parent if isinstance(log, str | Path) else None
+    doc = encode_replay(header, records, title=title, kick_tables=kick_tables,
+                        strategies=strategies, base_dir=base_dir)
     path = Path(out)
     path.write_text(render_html(doc), encoding="utf-8")
     return path
@@ -125,6 +132,8 @@ class ReplayRecorder:
             self._then.emit(record)
 
     def write(self, out: str | Path, title: str | None = None,
-              kick_tables: Mapping[str, KickTable] | None = None) -> Path:
+              kick_tables: Mapping[str, KickTable] | None = None,
+              strategies: Mapping[str, type[Strategy]] | None = None) -> Path:
         """Write the replay of the records so far (:func:`build_replay`)."""
-        return build_replay(self.records, out, title=title, kick_tables=kick_tables)
+        return build_replay(self.records, out, title=title, kick_tables=kick_tables,
+                            strategies=strategies)

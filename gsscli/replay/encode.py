@@ -25,33 +25,24 @@ timeline), ``t``, ``type``, ``team`` (index or null), ``robot`` and a human ``te
 positions in events are metres, as in the log. A kick also carries ``kick``,
 ``from`` (ball), ``target``, ``end`` (where a free roll would stop), ``on_target``,
 ``outcome`` (what became of it: the next take, goal or out) and ``decision``: the
-strategy's decision data turned into the **world frame** (the log keeps it in the
-kicking team's own frame, which is the world turned by 180° for the team attacking
-−x):
-
-- ``{"type": "gss", "ball": [m, m], "radii_mm": [...], "headings_mrad": [...],
-  "score": [...], "best": k, "gss_now": g}`` — the polar decision map, ``score`` the
-  final score π̂ of each grid point in thousandths, row-major (radius, heading),
-  −1000 for infeasible points; ``best`` the flat index of the chosen point;
-- ``{"type": "mc-priority", "ball", "objectives": [names], "objective": the chosen
-  one, "kicks": [names], "ck": [kick index], "ch": [heading, mrad], "cp": [[P per
-  candidate, thousandths] per objective], "chosen": index, "cx"/"cy": [mean stop
-  point, mm] (when the kick table is known)}`` — one column per field, a candidate
-  per position;
-- ``{"type": <other>}`` for any other strategy: the viewer shows the target only.
+strategy's decision data as its strategy draws it, in the **world frame** (the log
+keeps it in the kicking team's own frame, which is the world turned by 180° for the
+team attacking −x); its form: :mod:`gsscli.replay.decisions`.
 """
 
 from __future__ import annotations
 
-import math
-from collections.abc import Iterable, Mapping, Sequence
+from collections.abc import Iterable, Mapping
+from pathlib import Path
 from typing import Any
 
 import numpy as np
 
 from gsscli.configs.models import KickTable, default_kick_table
 from gsscli.errors import LogFormatError
+from gsscli.replay.decisions import StrategyFinder, world_decision
 from gsscli.sim.log import SCHEMA_VERSION
+from gsscli.strategies.base import Strategy
 
 REPLAY_VERSION = 1
 
@@ -67,7 +58,9 @@ _DEFAULT_COLOURS = ("red", "blue")
 
 def encode_replay(header: Mapping[str, Any], records: Iterable[Mapping[str, Any]],
                   title: str | None = None,
-                  kick_tables: Mapping[str, KickTable] | None = None) -> dict[str, Any]:
+                  kick_tables: Mapping[str, KickTable] | None = None,
+                  strategies: Mapping[str, type[Strategy]] | None = None,
+                  base_dir: str | Path | None = None) -> dict[str, Any]:
     """Build the replay document from a log's header and its other records.
 
     Parameters
@@ -77,8 +70,13 @@ def encode_replay(header: Mapping[str, Any], records: Iterable[Mapping[str, Any]
     title : shown above the field (default: "A vs B (strategies), seed s").
     kick_tables : each team's kick table by team name, for a log whose header does
         not carry them (``kick_tables``): the viewer draws a kick's μ ± σ region and
-        the mc-priority candidates' mean stop points from them. Missing both, a team
-        whose kick names are those of the default table is taken to use it.
+        a strategy's candidates from them. Missing both, a team whose kick names are
+        those of the default table is taken to use it.
+    strategies : each team's strategy class by team name; a team not given is looked
+        up by the strategy name in the header (built-ins, installed plug-ins,
+        ``module:Class``, or ``file.py:Class`` relative to ``base_dir`` or the working
+        directory). Its :meth:`~gsscli.strategies.base.Strategy.replay_view` draws the
+        team's decisions; one that cannot be found shows each kick's target.
 
     Raises
     ------
@@ -95,7 +93,10 @@ def encode_replay(header: Mapping[str, Any], records: Iterable[Mapping[str, Any]
         team["colour"] = team.get("colour") or _DEFAULT_COLOURS[k]
     n_robots = len(header["robot_radius_m"])
     tables = _kick_tables(header, kick_tables)
-    enc = _Encoder(teams, n_robots, tables)
+    find = StrategyFinder(base_dirs=() if base_dir is None else (base_dir,))
+    given = strategies or {}
+    drawers = [given.get(t["name"]) or t.get("strategy") or None for t in teams]
+    enc = _Encoder(teams, n_robots, tables, drawers, find)
     for n, rec in enumerate(records, 2):
         try:
             enc.add(rec)
@@ -129,8 +130,10 @@ class _Encoder:
     """Accumulates timeline states and events, record by record."""
 
     def __init__(self, teams: list[dict[str, Any]], n_robots: int,
-                 kick_tables: Mapping[str, list[dict[str, Any]]]) -> None:
+                 kick_tables: Mapping[str, list[dict[str, Any]]],
+                 strategies: list[str | type[Strategy] | None], find: StrategyFinder) -> None:
         self.teams, self.n_robots, self.kick_tables = teams, n_robots, kick_tables
+        self.strategies, self.find = strategies, find
         self.per_team = n_robots // 2
         self.t: list[int] = []
         self.ball: list[tuple[int, int]] = []
@@ -269,7 +272,8 @@ class _Encoder:
         info = rec.get("decision")
         if isinstance(info, Mapping):
             table = self.kick_tables.get(self.teams[team]["name"])
-            ev["decision"] = world_decision(info, self.sign[team], table)
+            ev["decision"] = world_decision(info, self.sign[team], table,
+                                            self.strategies[team], self.find)
 
 
     def timeline(self) -> dict[str, Any]:
@@ -291,27 +295,6 @@ class _Encoder:
         }
 
 
-def world_decision(info: Mapping[str, Any], s: float,
-                   kicks: Sequence[Mapping[str, Any]] | None = None) -> dict[str, Any]:
-    """A strategy's decision info (its team's frame) in the world frame.
-
-    ``s`` is +1 when the team attacks +x (frames agree) and −1 when it attacks −x
-    (the team's frame is the world turned by 180°: (x, y) ↦ (−x, −y), θ ↦ θ + π).
-    ``kicks`` is the team's kick table (rows with ``name``, ``mu_r``,
-    ``mu_theta_deg``), when known.
-    """
-    kind = str(info.get("type", "?"))
-    try:
-        if kind == "gss":
-            return _gss(info, s)
-        if kind == "mc-priority":
-            return _mc_priority(info, s, kicks)
-    except (KeyError, IndexError, TypeError, ValueError):
-        # Decision data of another version: the replay still shows the kick's target.
-        return {"type": kind, "unreadable": True}
-    return {"type": kind}
-
-
 def _kick_tables(header: Mapping[str, Any], given: Mapping[str, KickTable] | None
                  ) -> dict[str, list[dict[str, Any]]]:
     """Each team's kick table as plain rows (name, μ_r, μ_θ°, σ_r, σ_θ°), if known."""
@@ -331,58 +314,6 @@ def _kick_tables(header: Mapping[str, Any], given: Mapping[str, KickTable] | Non
             chosen = default
         if chosen is not None:
             out[name] = [k.model_dump(include=set(rows)) for k in chosen.kicks]
-    return out
-
-
-def _gss(info: Mapping[str, Any], s: float) -> dict[str, Any]:
-    turn = 0.0 if s > 0 else math.pi
-    score = np.asarray(info["score"], dtype=np.float64)
-    headings = np.asarray(info["headings"], dtype=np.float64) + turn
-    return {
-        "type": "gss",
-        "ball": [round(s * float(v), 4) for v in info["ball"]],
-        "radii_mm": [round(1000 * float(r)) for r in info["radii"]],
-        "headings_mrad": np.round(1000 * headings).astype(np.int64).tolist(),
-        "score": np.round(1000 * score).astype(np.int64).ravel().tolist(),
-        "best": int(info["best"]),
-        "gss_now": float(info.get("gss_now", math.nan)) if "gss_now" in info else None,
-    }
-
-
-def _mc_priority(info: Mapping[str, Any], s: float, kicks: Sequence[Mapping[str, Any]] | None
-                 ) -> dict[str, Any]:
-    """The `mc-priority` strategy's candidates (``gsscli.strategies.mc_priority.compact``).
-
-    Its rows are ``[kick index, heading (rad), P(objective) for each objective]``; the
-    mean stop point of a candidate (where the viewer draws it) needs the kick table's
-    μ_r and μ_θ, so ``cx``/``cy`` are there only when the table is known.
-    """
-    turn = 0.0 if s > 0 else math.pi
-    ball = [s * float(v) for v in info["ball"]] if "ball" in info else None
-    objectives = [str(o) for o in info.get("objectives", [])]
-    rows = np.asarray(info.get("candidates") or [], dtype=np.float64).reshape(
-        -1, 2 + len(objectives))
-    kick = rows[:, 0].astype(np.int64)
-    heading = rows[:, 1] + turn
-    out: dict[str, Any] = {
-        "type": "mc-priority",
-        "ball": None if ball is None else [round(v, 4) for v in ball],
-        "objectives": objectives,
-        "objective": info.get("objective"),
-        "kicks": list(info.get("kicks", [])),
-        "ck": kick.tolist(),
-        "ch": np.round(1000 * heading).astype(np.int64).tolist(),
-        "cp": np.round(1000 * rows[:, 2:]).astype(np.int64).T.tolist(),
-        "chosen": info.get("chosen"),
-    }
-    by_name = {k["name"]: k for k in kicks or []}
-    names = out["kicks"]
-    if names and ball is not None and all(n in by_name for n in names):
-        mu_r = np.array([float(by_name[n]["mu_r"]) for n in names])[kick]
-        mu_th = np.radians([float(by_name[n]["mu_theta_deg"]) for n in names])[kick]
-        aim = heading + mu_th
-        out["cx"] = np.round(1000 * (ball[0] + mu_r * np.cos(aim))).astype(np.int64).tolist()
-        out["cy"] = np.round(1000 * (ball[1] + mu_r * np.sin(aim))).astype(np.int64).tolist()
     return out
 
 

@@ -8,8 +8,9 @@ action, BCA = (Δx, Δθ, kick) (paper eq. 2), for the robot that holds the ball
 from __future__ import annotations
 
 from abc import ABC, abstractmethod
+from collections.abc import Mapping, Sequence
 from dataclasses import dataclass
-from typing import Any, ClassVar
+from typing import Any, ClassVar, Literal, TypedDict
 
 import numpy as np
 from pydantic import BaseModel, ConfigDict
@@ -56,6 +57,53 @@ class Action:
     info: dict[str, Any] | None = None
 
 
+class PolarLayer(TypedDict, total=False):
+    """A map over a polar grid around ``centre``: one cell per (radius, heading)."""
+
+    kind: Literal["polar"]
+    centre: Sequence[float]  # (x, y), m
+    radii: Sequence[float]  # m, increasing
+    headings: Sequence[float]  # rad
+    values: Sequence[float | None]  # row-major (radius, heading); None: no value (grey)
+    label: str  # the value's name, for the hover read-out (e.g. "π̂")
+    missing: str  # what a None cell means (e.g. "infeasible")
+
+
+class PointsLayer(TypedDict, total=False):
+    """Candidate points, each a dot coloured by its value (the largest drawn on top)."""
+
+    kind: Literal["points"]
+    x: Sequence[float]  # m
+    y: Sequence[float]  # m
+    values: Sequence[float | None]
+
+
+class ReplayView(TypedDict, total=False):
+    """How one decision is drawn in a replay (:meth:`Strategy.replay_view`).
+
+    Positions are in the deciding team's own frame, as in its :class:`WorldView`; the
+    replay turns them into the world frame. Every key is optional.
+
+    ball : (x, y) where the decision was made (the dribble to the kick spot starts here).
+    layers : drawn under the kick's marks, in order, coloured by ``legend``'s scale.
+    chosen : (x, y) the point the strategy chose (default: the kick's target).
+    value : the chosen point's value, marked on the legend.
+    legend : ``{"label": str, "range": [lo, hi] or None}``; None: from the layers' values.
+    facts : ``[label, text]`` pairs shown beside the kick's own facts.
+    table : ``{"columns": [str], "rows": [[str]], "highlight": row index or None}``.
+    notes : paragraphs of plain text explaining the decision.
+    """
+
+    ball: Sequence[float]
+    layers: list[PolarLayer | PointsLayer]
+    chosen: Sequence[float] | None
+    value: float | None
+    legend: dict[str, Any]
+    facts: list[tuple[str, str]]
+    table: dict[str, Any]
+    notes: list[str]
+
+
 class Strategy(ABC):
     """Decides what the ball holder does. Subclasses set ``name`` and ``Params``."""
 
@@ -72,6 +120,28 @@ class Strategy(ABC):
         self, view: WorldView, rng: np.random.Generator, *, record: bool = False
     ) -> Action:
         """Choose the BCA for ``view.own[view.holder]``; ``record`` asks for ``info``."""
+
+    @classmethod
+    def replay_view(
+        cls, record: Mapping[str, Any], kicks: Sequence[Mapping[str, Any]] | None = None
+    ) -> ReplayView | None:
+        """How a decision record of this strategy is drawn in a replay (``gss replay``).
+
+        Parameters
+        ----------
+        record : the ``info`` of an :class:`Action` this strategy returned with
+            ``record=True``, as logged with the kick (JSON data, the team's own frame).
+        kicks : the team's kick table as rows (``name``, ``mu_r`` m, ``mu_theta_deg``,
+            ``sigma_r`` m, ``sigma_theta_deg``) when the log or the caller knows it.
+
+        Returns
+        -------
+        ReplayView or None
+            What to draw; None (the default) shows the kick's target only. A record
+            this method cannot read may raise KeyError, IndexError, TypeError or
+            ValueError: the replay then says the decision data could not be read.
+        """
+        return None
 
 
 def turn_in_place(view: WorldView, heading: float) -> float:

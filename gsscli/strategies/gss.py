@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+import math
+from collections.abc import Mapping, Sequence
 from typing import Annotated, Any
 
 import numpy as np
@@ -9,7 +11,14 @@ from pydantic import Field
 
 from gsscli.model.decision import DecisionMap, decide
 from gsscli.model.rules import GOAL_FOR
-from gsscli.strategies.base import Action, Strategy, StrategyParams, WorldView
+from gsscli.strategies.base import (
+    Action,
+    PolarLayer,
+    ReplayView,
+    Strategy,
+    StrategyParams,
+    WorldView,
+)
 
 
 class GSSParams(StrategyParams):
@@ -56,6 +65,53 @@ class GSSStrategy(Strategy):
             displacement=a.displacement, rotation=a.rotation, kick=a.kick,
             target=a.target, info=info,
         )
+
+
+    @classmethod
+    def replay_view(
+        cls, record: Mapping[str, Any], kicks: Sequence[Mapping[str, Any]] | None = None
+    ) -> ReplayView | None:
+        """The decision map (:func:`compact_map`) as a polar layer of π̂, the chosen point."""
+        return map_view(record)
+
+
+def map_view(record: Mapping[str, Any]) -> ReplayView:
+    """A logged :func:`compact_map` as a replay view: π̂ over the polar grid."""
+    ball = [float(v) for v in record["ball"]]
+    radii = [float(r) for r in record["radii"]]
+    headings = [float(h) for h in record["headings"]]
+    rows = record["score"]
+    if len(rows) != len(radii) or any(len(row) != len(headings) for row in rows):
+        raise ValueError("score is not a radii × headings grid")
+    # eq. 21 gives −1 to an infeasible point
+    values = [None if v <= -1.0 else float(v) for row in rows for v in row]
+    best = int(record["best"])
+    chosen_value = values[best]
+    r, h = radii[best // len(headings)], headings[best % len(headings)]
+    chosen = [ball[0] + r * math.cos(h), ball[1] + r * math.sin(h)]
+    feasible = [v for v in values if v is not None]
+    if chosen_value is None:
+        verdict = "infeasible"
+    else:
+        higher = sum(v > chosen_value for v in feasible)
+        verdict = f"{chosen_value:+.3f}" + (f" ({higher} points higher)" if higher else
+                                            f" — the best of {len(feasible)} feasible points")
+    gss_now = record.get("gss_now")
+    layer: PolarLayer = {"kind": "polar", "centre": ball, "radii": radii, "headings": headings,
+                         "values": values, "label": "π̂", "missing": "infeasible"}
+    return {
+        "ball": ball,
+        "layers": [layer],
+        "chosen": chosen,
+        "value": chosen_value,
+        "legend": {"label": "final score π̂ of each point", "range": None},
+        "facts": [("chosen π̂", verdict),
+                  ("GSS now", "—" if gss_now is None else f"{float(gss_now):+.3f}")],
+        "notes": [f"The robot scored {len(values)} objective points ({len(radii)} radii × "
+                  f"{len(headings)} headings around the ball) by the final score π̂ = π̃ − "
+                  "ν₂·t_d and kicked towards the best. Grey: infeasible (the robot cannot "
+                  "line up a kick there within the holding time)."],
+    }
 
 
 def compact_map(dm: DecisionMap) -> dict[str, Any]:

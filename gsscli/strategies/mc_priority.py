@@ -47,6 +47,8 @@ References
 
 from __future__ import annotations
 
+import math
+from collections.abc import Mapping, Sequence
 from dataclasses import dataclass
 from typing import Annotated, Any
 
@@ -57,7 +59,14 @@ from pydantic import Field
 from gsscli.model.geometry import FloatArray, norm2, wrap
 from gsscli.model.rules import GOAL_AGAINST, GOAL_FOR, ball_path
 from gsscli.model.scoring import ModelContext, reach_times
-from gsscli.strategies.base import Action, Strategy, StrategyParams, WorldView
+from gsscli.strategies.base import (
+    Action,
+    PointsLayer,
+    ReplayView,
+    Strategy,
+    StrategyParams,
+    WorldView,
+)
 
 #: Objectives in priority order; the column order of :attr:`Evaluation.prob`.
 OBJECTIVES = ("shoot", "pass", "self-pass", "clear")
@@ -199,6 +208,13 @@ class MCPriorityStrategy(Strategy):
         return Action(displacement=(0.0, 0.0), rotation=float(ev.rotation[i]), kick=ka.names[k],
                       target=(float(target[0]), float(target[1])), info=info)
 
+    @classmethod
+    def replay_view(
+        cls, record: Mapping[str, Any], kicks: Sequence[Mapping[str, Any]] | None = None
+    ) -> ReplayView | None:
+        """The candidates (:func:`compact`) at their mean stop points, by P(objective)."""
+        return candidates_view(record, kicks)
+
 
 def _fastest(ctx: ModelContext, points: FloatArray, robots: FloatArray) -> FloatArray:
     """Smallest eq. 8 time of ``robots`` (n, 3) to each point (P, 2); inf if n = 0."""
@@ -240,3 +256,62 @@ def compact(ev: Evaluation, ch: Choice, kick_names: tuple[str, ...],
         "candidates": [[int(r[0]), *map(float, r[1:])] for r in rows],
         "chosen": ch.index,
     }
+
+
+def candidates_view(record: Mapping[str, Any],
+                    kicks: Sequence[Mapping[str, Any]] | None) -> ReplayView:
+    """A logged :func:`compact` record as a replay view.
+
+    Each candidate is drawn at its mean stop point b0 + μ_r,l (cos, sin)(h + μ_θ,l),
+    coloured by the probability of the chosen objective; that needs the kick table's
+    μ_r and μ_θ, so without it the candidates are only listed (the table).
+    """
+    objectives = [str(o) for o in record["objectives"]]
+    names = [str(n) for n in record["kicks"]]
+    rows = [[float(v) for v in row] for row in record.get("candidates") or []]
+    if any(len(row) != 2 + len(objectives) for row in rows):
+        raise ValueError("a candidate row does not have one P per objective")
+    objective = record.get("objective")
+    j = objectives.index(objective) if objective in objectives else 0
+    chosen = record.get("chosen")
+    c = int(chosen) if isinstance(chosen, int) and 0 <= chosen < len(rows) else None
+    p = [row[2 + j] for row in rows]
+    view: ReplayView = {
+        "value": None if c is None else p[c],
+        "legend": {"label": f"P({objectives[j]}) of each candidate", "range": [0.0, 1.0]},
+        "table": {
+            "columns": ["objective", "best P", "chosen P"],
+            "rows": [[o, f"{max((row[2 + q] for row in rows), default=0.0):.3f}",
+                      "—" if c is None else f"{rows[c][2 + q]:.3f}"]
+                     for q, o in enumerate(objectives)],
+            "highlight": j,
+        },
+        "notes": [f"The robot sampled the outcome of {len(rows)} candidates (kick × heading) "
+                  "and took the first objective, in priority order, whose best candidate "
+                  "was likely enough; then that objective's most probable candidate."],
+    }
+    if c is not None:
+        kick = names[int(rows[c][0])] if 0 <= int(rows[c][0]) < len(names) else "?"
+        view["facts"] = [
+            ("objective", f"{objectives[j]}, P = {p[c]:.3f}"),
+            ("aim", f"turn to {math.degrees(rows[c][1]):.0f}° (0° faces the opponents' "
+                    f"goal), {kick}"),
+        ]
+    by_name = {str(k["name"]): k for k in kicks or []}
+    if "ball" in record:
+        view["ball"] = [float(v) for v in record["ball"]]
+    if "ball" in record and names and all(n in by_name for n in names):
+        bx, by = view["ball"]
+        xs, ys = [], []
+        for row in rows:
+            k = by_name[names[int(row[0])]]
+            aim = row[1] + math.radians(float(k["mu_theta_deg"]))
+            xs.append(bx + float(k["mu_r"]) * math.cos(aim))
+            ys.append(by + float(k["mu_r"]) * math.sin(aim))
+        layer: PointsLayer = {"kind": "points", "x": xs, "y": ys, "values": p}
+        view["layers"] = [layer]
+        view["chosen"] = None if c is None else [xs[c], ys[c]]
+    else:
+        view["notes"].append("The kick table is not in the log: candidates are listed, "
+                             "not drawn.")
+    return view

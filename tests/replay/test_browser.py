@@ -314,9 +314,9 @@ def test_replay_plays_scrubs_and_explains_kicks(browser: Browser, replay: Path,
     box = b.js("(() => { const r = document.getElementById('field').getBoundingClientRect();"
                " return [r.left, r.top]; })()")
     view = b.js("window.gssReplay.view()")
-    d = ev["decision"]
-    r0, h0 = d["radii_mm"][3] / 1000, d["headings_mrad"][5] / 1000
-    wx, wy = d["ball"][0] + r0 * math.cos(h0), d["ball"][1] + r0 * math.sin(h0)
+    grid = ev["decision"]["layers"][0]
+    r0, h0 = grid["radii_mm"][3] / 1000, grid["headings_mrad"][5] / 1000
+    wx, wy = grid["centre"][0] + r0 * math.cos(h0), grid["centre"][1] + r0 * math.sin(h0)
     b.call("Input.dispatchMouseEvent", {"type": "mouseMoved",
                                         "x": box[0] + view["ox"] + wx * view["scale"],
                                         "y": box[1] + view["oy"] - wy * view["scale"]})

@@ -19,7 +19,7 @@ from gsscli.cli import app
 from gsscli.configs.models import default_kick_table
 from gsscli.replay import LogFormatError, ReplayRecorder, build_replay, encode_replay
 from gsscli.replay.build import render_html
-from gsscli.replay.encode import world_decision
+from gsscli.replay.decisions import world_decision
 from gsscli.sim import load_match_config, play_match
 from gsscli.sim.log import SCHEMA_VERSION, JsonlWriter, MemoryLog
 
@@ -165,19 +165,24 @@ def test_gss_decision_in_the_frame_of_a_team_attacking_minus_x_is_turned() -> No
     kicks = [e for e in encode_replay(log[0], log[1:])["events"] if e["type"] == "kick"]
     first, last = kicks[0]["decision"], kicks[2]["decision"]
     # First half: A attacks +x, frames agree.
-    assert first["ball"] == [0.3, -0.2]
-    assert first["headings_mrad"] == [0, 1571]
-    assert first["radii_mm"] == [500, 1000]
-    assert first["score"] == [100, -1000, 300, 200]
-    assert first["best"] == 2 and first["gss_now"] == 0.05
+    assert first["type"] == "gss" and first["ball"] == [0.3, -0.2]
+    grid = first["layers"][0]
+    assert grid["kind"] == "polar" and grid["centre"] == [0.3, -0.2]
+    assert grid["headings_mrad"] == [0, 1571]
+    assert grid["radii_mm"] == [500, 1000]
+    assert grid["values"] == [100, None, 300, 200]  # −1: infeasible
+    # The chosen point is grid point 2, (r, θ) = (1.0, 0) from the ball.
+    assert first["chosen"] == pytest.approx([1.3, -0.2]) and first["value"] == 0.3
+    assert ["GSS now", "+0.050"] in first["facts"]
+    assert ["chosen π̂", "+0.300 — the best of 3 feasible points"] in first["facts"]
     # Second half: A attacks −x; (x, y) ↦ (−x, −y), θ ↦ θ + π.
     assert last["ball"] == [-0.3, 0.2]
-    assert last["headings_mrad"] == [3142, 4712]
-    assert last["score"] == first["score"]
-    # Its best point, (r, θ) = (1.0, π) from (−0.3, 0.2), is where A's target lies.
-    best_r, best_h = last["radii_mm"][1] / 1000, last["headings_mrad"][0] / 1000
-    pt = (last["ball"][0] + best_r * math.cos(best_h), last["ball"][1] + best_r * math.sin(best_h))
-    assert pt == pytest.approx(tuple(kicks[2]["target"]), abs=1e-3)
+    turned = last["layers"][0]
+    assert turned["centre"] == [-0.3, 0.2]
+    assert turned["headings_mrad"] == [3142, 4712]
+    assert turned["values"] == grid["values"]
+    # Its chosen point, (r, θ) = (1.0, π) from (−0.3, 0.2), is where A's target lies.
+    assert last["chosen"] == pytest.approx(kicks[2]["target"], abs=1e-3)
 
 
 def test_mc_priority_candidates_are_drawn_at_their_mean_stop_points() -> None:
@@ -189,15 +194,22 @@ def test_mc_priority_candidates_are_drawn_at_their_mean_stop_points() -> None:
             "candidates": [[fwd, 0.0, 0.1, 0.7, 0.0, 1.0], [back, math.pi / 2, 0.0, 0.2, 0.5, 0.4]],
             "chosen": 0}
     rows = [k.model_dump() for k in table.kicks]
-    d = world_decision(info, -1.0, rows)
+    d = world_decision(info, -1.0, rows, "mc-priority")
     assert d["ball"] == [-1.0, -0.5]
-    assert d["ck"] == [fwd, back]
-    assert d["ch"] == [3142, 4712]
-    assert d["cp"] == [[100, 0], [700, 200], [0, 500], [1000, 400]]
-    assert d["objective"] == "pass" and d["chosen"] == 0
+    dots = d["layers"][0]
     # forward: 2.2 m along θ = π from (−1, −0.5); back (μ_θ = 180°) at heading 3π/2: +y.
-    assert d["cx"] == [-3200, -1000] and d["cy"] == [-500, 400]
-    assert "cx" not in world_decision(info, 1.0, None)  # no kick table: listed, not drawn
+    assert dots["kind"] == "points"
+    assert dots["x_mm"] == [-3200, -1000] and dots["y_mm"] == [-500, 400]
+    assert dots["values"] == [700, 200]  # P(pass), the chosen objective
+    assert d["chosen"] == pytest.approx([-3.2, -0.5]) and d["value"] == 0.7
+    assert d["legend"] == {"label": "P(pass) of each candidate", "range": [0.0, 1.0]}
+    assert d["table"]["rows"] == [["shoot", "0.100", "0.100"], ["pass", "0.700", "0.700"],
+                                  ["self-pass", "0.500", "0.000"], ["clear", "1.000", "1.000"]]
+    assert d["table"]["highlight"] == 1
+    assert ["objective", "pass, P = 0.700"] in d["facts"]
+    # No kick table: listed, not drawn.
+    bare = world_decision(info, 1.0, None, "mc-priority")
+    assert bare["layers"] == [] and bare["chosen"] is None and bare["table"] == d["table"]
 
 
 def test_unknown_or_unreadable_decisions_keep_just_their_type() -> None:
@@ -205,6 +217,10 @@ def test_unknown_or_unreadable_decisions_keep_just_their_type() -> None:
     assert world_decision({"no": "type"}, -1.0) == {"type": "?"}
     garbled = {"type": "gss", "radii": "x"}
     assert world_decision(garbled, 1.0) == {"type": "gss", "unreadable": True}
+    # The strategy that wrote it reads it: a record of an unknown shape is unreadable.
+    assert world_decision({"type": "new", "x": 1}, 1.0, None, "mc-priority") == \
+        {"type": "new", "unreadable": True}
+    assert world_decision(GSS_INFO, 1.0, None, "no-such-strategy") == {"type": "gss"}
 
 
 def test_kick_tables_come_from_the_header_the_caller_or_the_default() -> None:
@@ -288,12 +304,17 @@ def test_every_gss_kick_aims_at_its_decision_maps_best_point(short_log: MemoryLo
     assert len(kicks) >= 10 and halves == {False, True}
     for e in kicks:
         d = e["decision"]
-        nh = len(d["headings_mrad"])
-        r = d["radii_mm"][d["best"] // nh] / 1000
-        h = d["headings_mrad"][d["best"] % nh] / 1000
-        best = (d["ball"][0] + r * math.cos(h), d["ball"][1] + r * math.sin(h))
-        assert best == pytest.approx(tuple(e["target"]), abs=3e-3), e["t"]
-        assert max(d["score"]) == d["score"][d["best"]]
+        grid = d["layers"][0]
+        r = np.asarray(grid["radii_mm"])[:, None] / 1000
+        h = np.asarray(grid["headings_mrad"])[None, :] / 1000
+        cells = np.stack([grid["centre"][0] + r * np.cos(h),
+                          grid["centre"][1] + r * np.sin(h)], axis=-1).reshape(-1, 2)
+        k = int(np.argmin(np.hypot(*(cells - d["chosen"]).T)))  # the chosen cell
+        assert tuple(cells[k]) == pytest.approx(tuple(e["target"]), abs=3e-3), e["t"]
+        assert tuple(d["chosen"]) == pytest.approx(tuple(e["target"]), abs=3e-3), e["t"]
+        values = grid["values"]
+        assert values[k] == round(1000 * d["value"])
+        assert max(v for v in values if v is not None) == values[k]
 
 
 def test_file_and_records_give_the_same_replay(short_log: MemoryLog, tmp_path: Path) -> None:

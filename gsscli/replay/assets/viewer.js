@@ -312,69 +312,74 @@
   }
 
   // ---- the decision overlay --------------------------------------------------------
-  function gssRange(d) {
-    var lo = Infinity, hi = -Infinity, feasible = 0;
-    for (var k = 0; k < d.score.length; k++) {
-      var v = d.score[k];
-      if (v > -1000) { feasible++; if (v < lo) lo = v; if (v > hi) hi = v; }
-    }
-    if (!feasible) { lo = -1000; hi = 1000; }
+  // A kick's decision is its strategy's replay view (gsscli/replay/decisions.py):
+  // layers of values (polar cells, points), the chosen point, facts, a table, notes.
+  function isView(d) { return !!d && !d.unreadable && Array.isArray(d.layers); }
+  function viewRange(d) {  // the colour scale: the view's own, or its values' range
+    var given = d.legend && d.legend.range;
+    if (given) return { lo: given[0], hi: given[1], given: true };
+    var lo = Infinity, hi = -Infinity, n = 0;
+    d.layers.forEach(function (layer) {
+      layer.values.forEach(function (v) {
+        if (v === null) return;
+        n++; if (v < lo) lo = v; if (v > hi) hi = v;
+      });
+    });
+    if (!n) { lo = -1000; hi = 1000; }
     if (hi - lo < 1) { lo -= 1; hi += 1; }
-    return { lo: lo / 1000, hi: hi / 1000, feasible: feasible };
+    return { lo: lo / 1000, hi: hi / 1000, given: false };
   }
+  function colourOf(v, rg) { return viridis((v / 1000 - rg.lo) / (rg.hi - rg.lo)); }
   function cellEdges(values, k) {  // edges of cell k from the midpoints between values
     var n = values.length, v = values[k];
     var step = n > 1 ? (k + 1 < n ? values[k + 1] - v : v - values[k - 1]) : v;
     var prev = n > 1 ? (k > 0 ? v - values[k - 1] : values[k + 1] - v) : v;
     return [v - prev / 2, v + step / 2];
   }
-  function drawGSS(d) {
-    var nr = d.radii_mm.length, nh = d.headings_mrad.length, rg = gssRange(d);
-    var radii = d.radii_mm.map(function (r) { return r / 1000; });
-    var heads = d.headings_mrad.map(function (h) { return h / 1000; });
-    var cx = d.ball[0], cy = d.ball[1];
+  function drawPolar(layer, rg) {
+    var nr = layer.radii_mm.length, nh = layer.headings_mrad.length;
+    var radii = layer.radii_mm.map(function (r) { return r / 1000; });
+    var heads = layer.headings_mrad.map(function (h) { return h / 1000; });
+    var cx = layer.centre[0], cy = layer.centre[1];
     ctx.save();
     for (var a = 0; a < nr; a++) {
       var re = cellEdges(radii, a), r0 = Math.max(0, re[0]), r1 = re[1];
       for (var b = 0; b < nh; b++) {
         var he = nh > 1 ? cellEdges(heads, b) : [0, 2 * Math.PI];
-        var v = d.score[a * nh + b];
+        var v = layer.values[a * nh + b];
         ctx.beginPath();
         ctx.arc(cx, cy, r1, he[0], he[1], false);
         ctx.arc(cx, cy, r0, he[1], he[0], true);
         ctx.closePath();
-        if (v <= -1000) {
+        if (v === null) {
           ctx.globalAlpha = 0.35; ctx.fillStyle = '#444';
         } else {
-          ctx.globalAlpha = 0.78; ctx.fillStyle = viridis((v / 1000 - rg.lo) / (rg.hi - rg.lo));
+          ctx.globalAlpha = 0.78; ctx.fillStyle = colourOf(v, rg);
         }
         ctx.fill();
       }
     }
     ctx.restore();
-    var best = d.best, br = Math.floor(best / nh), bh = best % nh;
-    return { range: rg, chosen: [cx + radii[br] * Math.cos(heads[bh]),
-      cy + radii[br] * Math.sin(heads[bh])], value: d.score[best] / 1000 };
   }
-  function mcObjective(d) {
-    var j = d.objectives.indexOf(d.objective);
-    return j < 0 ? 0 : j;
+  function drawPoints(layer, rg) {
+    var P = layer.values;
+    var order = P.map(function (v, q) { return q; });
+    order.sort(function (a, b) {  // the largest on top; points without a value below
+      return (P[a] === null ? -Infinity : P[a]) - (P[b] === null ? -Infinity : P[b]);
+    });
+    order.forEach(function (q) {
+      ctx.beginPath(); ctx.arc(layer.x_mm[q] / 1000, layer.y_mm[q] / 1000, px(5), 0, 2 * Math.PI);
+      ctx.fillStyle = P[q] === null ? '#444' : colourOf(P[q], rg); ctx.fill();
+      ctx.lineWidth = px(0.8); ctx.strokeStyle = '#000'; ctx.stroke();
+    });
   }
-  function drawMC(d, ev) {
-    var j = mcObjective(d), P = d.cp[j] || [], c = d.chosen;
-    var has = d.cx && d.cy && d.cx.length === P.length;
-    if (has) {
-      var order = P.map(function (v, q) { return q; });
-      order.sort(function (a, b) { return P[a] - P[b]; });  // the likeliest on top
-      order.forEach(function (q) {
-        ctx.beginPath(); ctx.arc(d.cx[q] / 1000, d.cy[q] / 1000, px(5), 0, 2 * Math.PI);
-        ctx.fillStyle = viridis(P[q] / 1000); ctx.fill();
-        ctx.lineWidth = px(0.8); ctx.strokeStyle = '#000'; ctx.stroke();
-      });
-    }
-    var chosen = has && typeof c === 'number' ? [d.cx[c] / 1000, d.cy[c] / 1000] : ev.target;
-    return { range: { lo: 0, hi: 1 }, chosen: chosen,
-      value: typeof c === 'number' && P.length > c ? P[c] / 1000 : null, j: j };
+  function drawView(d, ev) {
+    var rg = viewRange(d);
+    d.layers.forEach(function (layer) {
+      if (layer.kind === 'polar') drawPolar(layer, rg);
+      else if (layer.kind === 'points') drawPoints(layer, rg);
+    });
+    return { range: rg, chosen: d.chosen || ev.target, value: d.value };
   }
   function kickParams(ev) {
     var table = (H.kick_tables || {})[TEAMS[ev.team].name] || [];
@@ -400,9 +405,7 @@
   function drawKick(ev, full) {  // the map (or, while playing, a faint target line)
     var d = ev.decision, res = null;
     world();
-    var known = d && !d.unreadable;
-    if (full && known && d.type === 'gss') res = drawGSS(d);
-    else if (full && known && d.type === 'mc-priority') res = drawMC(d, ev);
+    if (full && isView(d)) res = drawView(d, ev);
     if (!full && ev.target) {
       arrow(ev.from, ev.target, 'rgba(255,255,255,0.6)', 1.2, [4, 4]);
       ring(ev.target, 6, 'rgba(255,255,255,0.8)', 1.5);
@@ -524,54 +527,23 @@
       ['outcome', esc(ev.outcome || '—')]
     ];
     var html = '';
-    if (d && d.type === 'gss' && res) {
-      var rg = res.range, n = d.score.length;
-      var better = 0;
-      for (var q = 0; q < n; q++) if (d.score[q] > d.score[d.best]) better++;
-      rows.splice(4, 0, ['chosen π̂', '<b>' + signed(res.value, 3) + '</b>' +
-        (better ? ' (' + better + ' points higher)' : ' — the best of ' + rg.feasible +
-        ' feasible points')]);
-      rows.splice(5, 0, ['GSS now', d.gss_now === null ? '—' : signed(d.gss_now, 3)]);
-      html += '<p class="muted">The robot scored ' + n + ' objective points (' +
-        d.radii_mm.length + ' radii × ' + d.headings_mrad.length + ' headings around the ball)' +
-        ' by the final score π̂ = π̃ − ν₂·t_d and kicked towards the best. Grey: infeasible ' +
-        '(the robot cannot line up a kick there within the holding time).</p>';
-      legend.hidden = false;
-      el('legend-bar').style.background = VIRIDIS_CSS;
-      el('legend-min').textContent = signed(rg.lo, 2);
-      el('legend-max').textContent = signed(rg.hi, 2);
-      el('legend-label').textContent = 'final score π̂ of each point';
-      el('legend-mark').style.left = (100 * (res.value - rg.lo) / (rg.hi - rg.lo)) + '%';
-    } else if (d && d.type === 'mc-priority' && res) {
-      var j = res.j, ncand = d.ck.length, c = d.chosen;
-      html += '<p class="muted">The robot sampled the outcome of ' + ncand + ' candidates ' +
-        '(kick × heading) and took the first objective, in priority order, whose best ' +
-        'candidate was likely enough; then that objective\'s most probable candidate.</p>';
-      html += '<table><tr><th>objective</th><th class="num">best P</th>' +
-        '<th class="num">chosen P</th></tr>' + d.objectives.map(function (o, q) {
-          var best = Math.max.apply(null, d.cp[q].length ? d.cp[q] : [0]) / 1000;
-          var mine = typeof c === 'number' ? d.cp[q][c] / 1000 : null;
-          return '<tr' + (q === j ? ' class="chosen"' : '') + '><td>' + esc(o) +
-            (q === j ? ' ✔' : '') + '</td><td class="num">' + num(best, 3) +
-            '</td><td class="num">' + num(mine, 3) + '</td></tr>';
-        }).join('') + '</table>';
-      if (typeof c === 'number') {
-        rows.splice(4, 0, ['objective', '<b>' + esc(d.objective) + '</b>, P = ' +
-          num(res.value, 3)]);
-        rows.splice(5, 0, ['aim', 'turn to ' + num(d.ch[c] * 0.18 / Math.PI, 0) + '°, ' +
-          esc(d.kicks[d.ck[c]] || '?')]);
+    if (isView(d) && res) {
+      var rg = res.range;
+      rows.splice.apply(rows, [4, 0].concat(d.facts.map(function (f) {
+        return [esc(f[0]), esc(f[1])];
+      })));
+      html += d.notes.map(function (n) { return '<p class="muted">' + esc(n) + '</p>'; }).join('');
+      if (d.table) html += viewTable(d.table);
+      if (d.legend && d.legend.label) {
+        var fmt = function (x) { return rg.given ? String(+x.toFixed(2)) : signed(x, 2); };
+        legend.hidden = false;
+        el('legend-bar').style.background = VIRIDIS_CSS;
+        el('legend-min').textContent = fmt(rg.lo);
+        el('legend-max').textContent = fmt(rg.hi);
+        el('legend-label').textContent = d.legend.label;
+        el('legend-mark').style.left = typeof res.value === 'number' ?
+          (100 * (res.value - rg.lo) / (rg.hi - rg.lo)) + '%' : '-10px';
       }
-      if (!d.cx) {
-        html += '<p class="muted">The kick table is not in the log: candidates are listed, ' +
-          'not drawn.</p>';
-      }
-      legend.hidden = false;
-      el('legend-bar').style.background = VIRIDIS_CSS;
-      el('legend-min').textContent = '0';
-      el('legend-max').textContent = '1';
-      el('legend-label').textContent = 'P(' + d.objective + ') of each candidate';
-      el('legend-mark').style.left = typeof res.value === 'number' ?
-        (100 * res.value) + '%' : '-10px';
     } else {
       html += '<p class="muted">' + (d ? (d.unreadable ? 'The decision data of this kick (' +
         esc(d.type) + ') could not be read: shown is its target.' : 'This strategy (' +
@@ -585,6 +557,17 @@
     notes.innerHTML = html + '<p class="key"><span><i style="color:#ff2a2a">◯</i> chosen ' +
       'point</span><span><i>┅</i> the kick\'s μ ± σ region</span><span>' +
       '<i style="color:#ff8c00">✕</i> where it stopped</span></p>';
+  }
+  function viewTable(t) {
+    var j = t.highlight;
+    return '<table><tr>' + t.columns.map(function (c, q) {
+      return '<th' + (q ? ' class="num"' : '') + '>' + esc(c) + '</th>';
+    }).join('') + '</tr>' + t.rows.map(function (row, r) {
+      return '<tr' + (r === j ? ' class="chosen"' : '') + '>' + row.map(function (c, q) {
+        return '<td' + (q ? ' class="num"' : '') + '>' + esc(c) +
+          (q === 0 && r === j ? ' ✔' : '') + '</td>';
+      }).join('') + '</tr>';
+    }).join('') + '</table>';
   }
   function summary() {
     var kicks = [0, 0], onTarget = [0, 0];
@@ -775,30 +758,39 @@
     window.addEventListener('resize', resize);
   }
 
-  // ---- hover: π̂ of the grid point under the mouse ----------------------------------
-  function hover(e) {
-    var tip = el('hover');
-    var o = lastOverlay, d = o && EVENTS[o.k].decision;
-    if (!d || d.type !== 'gss' || d.unreadable) { tip.hidden = true; return; }
-    var rect = canvas.getBoundingClientRect();
-    var w = toWorld(e.clientX - rect.left, e.clientY - rect.top);
-    var dx = w[0] - d.ball[0], dy = w[1] - d.ball[1], r = Math.hypot(dx, dy) * 1000;
-    var radii = d.radii_mm, nh = d.headings_mrad.length, a = 0;
+  // ---- hover: the value of the polar cell under the mouse ---------------------------
+  function polarCell(layer, x, y) {  // flat index of the cell at (x, y), or −1
+    var dx = x - layer.centre[0], dy = y - layer.centre[1], r = Math.hypot(dx, dy) * 1000;
+    var radii = layer.radii_mm, nh = layer.headings_mrad.length, a = 0;
     for (var q = 1; q < radii.length; q++) {
       if (Math.abs(radii[q] - r) < Math.abs(radii[a] - r)) a = q;
     }
     var cellR = radii.length > 1 ? (radii[1] - radii[0]) : radii[0];
-    if (Math.abs(radii[a] - r) > cellR * 0.75) { tip.hidden = true; return; }
+    if (Math.abs(radii[a] - r) > cellR * 0.75) return -1;
     var ang = Math.atan2(dy, dx), b = 0, bestD = Infinity;
     for (q = 0; q < nh; q++) {
-      var dd = Math.abs(Math.atan2(Math.sin(ang - d.headings_mrad[q] / 1000),
-        Math.cos(ang - d.headings_mrad[q] / 1000)));
+      var dd = Math.abs(Math.atan2(Math.sin(ang - layer.headings_mrad[q] / 1000),
+        Math.cos(ang - layer.headings_mrad[q] / 1000)));
       if (dd < bestD) { bestD = dd; b = q; }
     }
-    var v = d.score[a * nh + b];
+    return a * nh + b;
+  }
+  function hover(e) {
+    var tip = el('hover');
+    var o = lastOverlay, d = o && EVENTS[o.k].decision;
+    var layer = isView(d) ? d.layers.filter(function (l) { return l.kind === 'polar'; })[0] : null;
+    if (!layer) { tip.hidden = true; return; }
+    var rect = canvas.getBoundingClientRect();
+    var w = toWorld(e.clientX - rect.left, e.clientY - rect.top);
+    var k = polarCell(layer, w[0], w[1]);
+    if (k < 0) { tip.hidden = true; return; }
+    var v = layer.values[k], nh = layer.headings_mrad.length;
+    var chosen = d.chosen ? polarCell(layer, d.chosen[0], d.chosen[1]) : -1;
     tip.hidden = false;
-    tip.textContent = (v <= -1000 ? 'infeasible' : 'π̂ = ' + signed(v / 1000, 3)) +
-      '   r = ' + num(radii[a] / 1000, 2) + ' m' + (a * nh + b === d.best ? '  (chosen)' : '');
+    tip.textContent = (v === null ? (layer.missing || 'no value') :
+      (layer.label || 'value') + ' = ' + signed(v / 1000, 3)) +
+      '   r = ' + num(layer.radii_mm[Math.floor(k / nh)] / 1000, 2) + ' m' +
+      (k === chosen ? '  (chosen)' : '');
     var wrap = el('canvas-wrap').getBoundingClientRect();
     tip.style.left = (e.clientX - wrap.left + 14) + 'px';
     tip.style.top = (e.clientY - wrap.top + 10) + 'px';
