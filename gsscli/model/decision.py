@@ -224,16 +224,15 @@ def decide(
 
     ideal, code, final, gss_now = _ideal_and_now(ctx, b0, flat, own, opp)  # eq. 17
     choice = kick_per_point(ctx, params, kicks, b0, theta0, flat, opp)  # eqs. 19–20
-    t_d, axis, spot = choice.dribble_time, choice.axis, choice.spot
+    t_d = choice.dribble_time
     shape = (n_r, n_t)
     ideal_g, kick_g = ideal.reshape(shape), choice.kick.reshape(shape)
     if params.filter == "gaussian":
         filtered = gaussian_filter(ideal_g, kick_g, kicks, r_max)  # eq. 18
     else:
         gen = rng if rng is not None else np.random.default_rng(params.mc_seed)
-        filtered = montecarlo_filter(  # eq. 18
-            ctx, kicks, kick_g, axis.reshape(shape), spot, own, opp, params.mc_samples, gen
-        )
+        mc = montecarlo_filter(ctx, kicks, choice, own, opp, params.mc_samples, gen)  # eq. 18
+        filtered = mc.reshape(shape)
     t_d_g = t_d.reshape(shape)
     feasible = t_d_g < remaining
     score = np.where(feasible, filtered - ctx.nu2 * t_d_g, -1.0)  # eq. 21
@@ -252,8 +251,8 @@ def decide(
         score=score,
         kick=kick_g,
         dribble_time=t_d_g,
-        axis=axis.reshape(shape),
-        spot=spot.reshape(n_r, n_t, 2),
+        axis=choice.axis.reshape(shape),
+        spot=choice.spot.reshape(n_r, n_t, 2),
         rotation=choice.rotation.reshape(shape),
         feasible=feasible,
         kick_names=kicks.names,

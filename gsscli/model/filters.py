@@ -13,7 +13,7 @@ from functools import lru_cache
 import numpy as np
 from numpy.typing import NDArray
 
-from gsscli.model.dribble import KickArrays
+from gsscli.model.dribble import KickArrays, KickChoice
 from gsscli.model.geometry import FloatArray, wrap
 from gsscli.model.rules import GOAL_AGAINST, GOAL_FOR, ball_path
 from gsscli.model.scoring import ModelContext, gss
@@ -64,9 +64,7 @@ def gaussian_filter(
 def montecarlo_filter(
     ctx: ModelContext,
     kicks: KickArrays,
-    kick: NDArray[np.intp],
-    axis: FloatArray,
-    spot: FloatArray,
+    choice: KickChoice,
     own: FloatArray,
     opp: FloatArray,
     n_samples: int,
@@ -74,18 +72,19 @@ def montecarlo_filter(
 ) -> FloatArray:
     """Eq. 18 by Monte Carlo: mean GSS(rep(·)) over ``n_samples`` kick outcomes per point.
 
-    Each sample draws r ~ N(μ_r, σ_r²), θ ~ N(μ_θ, σ_θ²) relative to the robot's kick
-    pose (at ``spot``, heading ``axis − μ_θ``) and rolls the ball from the spot.
-    Points without a kick keep NaN (they are infeasible).
+    ``choice`` is each point's kick, axis and spot (eqs. 19–20, (P,) arrays). Each
+    sample draws r ~ N(μ_r, σ_r²), θ ~ N(μ_θ, σ_θ²) relative to the robot's kick pose
+    (at the spot, heading ``axis − μ_θ``) and rolls the ball from the spot. Returns
+    (P,) values; points without a kick keep NaN (they are infeasible).
     """
-    flat_k = kick.ravel()
+    flat_k = choice.kick
     ok = flat_k >= 0
     out = np.full(flat_k.shape, np.nan)
     if not np.any(ok):
-        return out.reshape(kick.shape)
+        return out
     k = flat_k[ok]
-    sp = spot.reshape(-1, 2)[ok]
-    kick_heading = axis.ravel()[ok] - kicks.mu_theta[k]
+    sp = choice.spot[ok]
+    kick_heading = choice.axis[ok] - kicks.mu_theta[k]
     n = len(k)
     r = kicks.mu_r[k][:, None] + kicks.sigma_r[k][:, None] * rng.standard_normal((n, n_samples))
     th = kicks.mu_theta[k][:, None] + kicks.sigma_theta[k][:, None] * rng.standard_normal(
@@ -96,7 +95,7 @@ def montecarlo_filter(
     starts = np.broadcast_to(sp[:, None, :], finals.shape).reshape(-1, 2)
     vals = _path_values(ctx, starts, finals.reshape(-1, 2), own, opp)
     out[ok] = vals.reshape(n, n_samples).mean(axis=1)
-    return out.reshape(kick.shape)
+    return out
 
 
 def _path_values(
