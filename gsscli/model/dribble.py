@@ -135,6 +135,11 @@ def kick_per_point(
     wrap(angle(p − b0) − μ_θ,l − θ0); when an opponent blocks that path, the nearest
     free axis through p (±δ, ±2δ, …) is used instead, walking to the spot μ_r,l
     before p on it; no free axis: t_d = ∞.
+
+    Returns
+    -------
+    KickChoice
+        Per point: l(p), t_d, the axis, the kick spot and Δθ.
     """
     n_p = len(points)
     rel = points - b0
