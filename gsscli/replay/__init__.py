@@ -2,8 +2,10 @@
 decision the kicker's strategy evaluated.
 
 :mod:`~gsscli.replay.encode` turns a match event log (:mod:`gsscli.sim.log`) into a
-compact replay document (plain JSON data); :mod:`~gsscli.replay.build` writes it,
-with the viewer's script and style, into one HTML file that needs no network.
+compact replay document (plain JSON data), asking each kick's strategy how its
+decision is drawn (:mod:`~gsscli.replay.decisions`); :mod:`~gsscli.replay.build`
+writes it, with the viewer's script and style, into one HTML file that needs no
+network.
 """
 
 from __future__ import annotations
