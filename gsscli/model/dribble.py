@@ -112,12 +112,17 @@ class _Targets:
 
 
 @dataclass(frozen=True)
-class _Axes:
-    """Per point and kick (P, K): dribbling time t_d (s), kick axis angle and Δθ (rad)."""
+class _Detours:
+    """What the obstacle search found: the blocked straight axes, (P, K), and for some
+    of them (point ``point[j]``, kick ``kick[j]``) a free axis ``axis[j]`` with its Δθ
+    ``rotation[j]`` and dribbling time ``dribble_time[j]``."""
 
-    dribble_time: FloatArray
+    blocked: NDArray[np.bool_]
+    point: NDArray[np.intp]
+    kick: NDArray[np.intp]
     axis: FloatArray
     rotation: FloatArray
+    dribble_time: FloatArray
 
 
 def kick_per_point(
@@ -149,29 +154,35 @@ def kick_per_point(
     walk = np.abs(d_m[:, None] - kicks.mu_r[None, :])  # (P, K)
     rot = wrap(base[:, None] - kicks.mu_theta[None, :] - theta0)
     t_d = walk / ctx.v + np.abs(rot) / ctx.omega  # eq. 20
-    axes = _Axes(t_d, np.broadcast_to(base[:, None], t_d.shape), rot)
+    axis = np.broadcast_to(base[:, None], t_d.shape)
 
     if len(opp) and params.block_radius_m > 0:
-        axes = _avoid_obstacles(ctx, params, kicks, theta0, _Targets(b0, points, base, d_m),
-                                opp, axes)
+        detours = _avoid_obstacles(ctx, params, kicks, theta0,
+                                   _Targets(b0, points, base, d_m), opp, t_d)
+        if detours is not None:  # blocked axes: t_d = ∞ unless a detour is free
+            t_d[detours.blocked] = np.inf
+            axis = axis.copy()
+            axis[detours.blocked] = np.nan
+            j = detours.point, detours.kick
+            axis[j], rot[j], t_d[j] = detours.axis, detours.rotation, detours.dribble_time
 
-    best = np.argmin(axes.dribble_time, axis=1)  # eq. 19 (ties: first kick in the table)
+    best = np.argmin(t_d, axis=1)  # eq. 19 (ties: first kick in the table)
     rows = np.arange(n_p)
-    t_best = axes.dribble_time[rows, best]
+    t_best = t_d[rows, best]
     kick = np.where(np.isfinite(t_best), best, -1).astype(np.intp)
-    ax = axes.axis[rows, best]
+    ax = axis[rows, best]
     mu = kicks.mu_r[best]
     spot = np.stack([points[:, 0] - mu * np.cos(ax), points[:, 1] - mu * np.sin(ax)], axis=1)
     return KickChoice(kick=kick, dribble_time=t_best, axis=ax, spot=spot,
-                      rotation=axes.rotation[rows, best])
+                      rotation=rot[rows, best])
 
 
 def _avoid_obstacles(
     ctx: ModelContext, params: ModelParams, kicks: KickArrays, theta0: float,
-    targets: _Targets, opp: FloatArray, straight: _Axes,
-) -> _Axes:
-    """The axes with each blocked straight one replaced by the nearest free one (t_d = ∞
-    and axis NaN where there is none); ``straight`` itself when nothing is blocked.
+    targets: _Targets, opp: FloatArray, t_straight: FloatArray,
+) -> _Detours | None:
+    """Which straight axes (dribbling times ``t_straight``, (P, K)) an opponent blocks,
+    and the nearest free axis for those that need one; None when nothing is blocked.
 
     The loops run over the few opponents and offset chunks, never over points: each
     step is one array operation over all points (kept innermost and below a few
@@ -195,20 +206,19 @@ def _avoid_obstacles(
                              np.inf).min(axis=0)  # (P,)
     blocked = kicks.mu_r[None, :] > first_contact[:, None]  # (P, K)
     if not np.any(blocked):
-        return straight
-    t_d = np.where(blocked, np.inf, straight.dribble_time)
-    axis = np.where(blocked, np.nan, straight.axis)
-    rot = straight.rotation.copy()
+        return None
+    t_free = np.where(blocked, np.inf, t_straight)
     # An opponent standing on p blocks every axis: no search for those. And a detour
     # cannot beat a free kick of the same point that is already quicker: on any axis
     # the walk is at least |d_m − μ_r,l| (the spot lies on the circle of radius μ_r,l
     # around p), so those searches could not change l(p_m) or its t_d (eq. 19).
     hopeless = np.any(rho <= radius, axis=0)  # (P,)
     lower = np.abs(d_m[:, None] - kicks.mu_r[None, :]) / ctx.v
-    best_free = np.min(t_d, axis=1)
+    best_free = np.min(t_free, axis=1)
     pb, kb = np.nonzero(blocked & ~hopeless[:, None] & (lower < best_free[:, None]))
+    none = np.empty(0)
     if len(pb) == 0:
-        return _Axes(t_d, axis, rot)
+        return _Detours(blocked, pb, kb, none, none, none)
     step = np.radians(params.avoid_step_deg)
     n_steps = int(np.floor(params.avoid_max_deg / params.avoid_step_deg + 1e-9))
     beta = np.arctan2(qy[:, pb], qx[:, pb])  # (O, B) direction from p to each opponent
@@ -221,10 +231,7 @@ def _avoid_obstacles(
     walk = norm2(points[pf, 0] - mu * np.cos(alpha) - b0[0],
                  points[pf, 1] - mu * np.sin(alpha) - b0[1])
     r = wrap(alpha - kicks.mu_theta[kf] - theta0)
-    axis[pf, kf] = alpha
-    rot[pf, kf] = r
-    t_d[pf, kf] = walk / ctx.v + np.abs(r) / ctx.omega  # eq. 20 on the detour
-    return _Axes(t_d, axis, rot)
+    return _Detours(blocked, pf, kf, alpha, r, walk / ctx.v + np.abs(r) / ctx.omega)  # eq. 20
 
 
 def _first_free_offset(

@@ -1,5 +1,5 @@
 """Eqs. 19–20 as values: :class:`KickChoice` and the obstacle search's return value
-(it gives new axes and leaves the straight ones it was given as they were)."""
+(the detours it found; the straight axes it was given stay as they were)."""
 
 from __future__ import annotations
 
@@ -10,7 +10,7 @@ from gsscli.model.dribble import (
     KickArrays,
     KickChoice,
     _avoid_obstacles,
-    _Axes,
+    _Detours,
     _Targets,
     kick_per_point,
 )
@@ -21,42 +21,40 @@ KICKS = KickArrays.from_table(default_kick_table())
 PARAMS = ModelParams()
 
 
-def _straight(ctx: ModelContext, points: np.ndarray) -> tuple[_Targets, _Axes]:
+def _straight(ctx: ModelContext, points: np.ndarray) -> tuple[_Targets, np.ndarray]:
     base = np.arctan2(points[:, 1], points[:, 0])
     d_m = norm2(points[:, 0], points[:, 1])
     rot = wrap(base[:, None] - KICKS.mu_theta[None, :])
     t_d = np.abs(d_m[:, None] - KICKS.mu_r[None, :]) / ctx.v + np.abs(rot) / ctx.omega
-    axis = np.repeat(base[:, None], len(KICKS.names), axis=1)
-    return _Targets(np.zeros(2), points, base, d_m), _Axes(t_d, axis, rot)
+    return _Targets(np.zeros(2), points, base, d_m), t_d
 
 
-def test_the_obstacle_search_returns_new_axes_and_leaves_its_input_alone(
+def test_the_obstacle_search_returns_its_detours_and_leaves_its_input_alone(
     ctx: ModelContext,
 ) -> None:
     # An opponent halfway along the straight path to a point 2 m ahead blocks the long
     # kicks there; a point to the side stays free.
     points = np.array([[2.0, 0.0], [0.0, -1.5]])
     opp = np.array([[1.0, 0.0, np.pi]])
-    targets, straight = _straight(ctx, points)
-    before = [a.copy() for a in (straight.dribble_time, straight.axis, straight.rotation)]
-    out = _avoid_obstacles(ctx, PARAMS, KICKS, 0.0, targets, opp, straight)
-    for a, b in zip(before, (straight.dribble_time, straight.axis, straight.rotation),
-                    strict=True):
-        np.testing.assert_array_equal(a, b)
+    targets, t_straight = _straight(ctx, points)
+    before = t_straight.copy()
+    found = _avoid_obstacles(ctx, PARAMS, KICKS, 0.0, targets, opp, t_straight)
+    np.testing.assert_array_equal(t_straight, before)
+    assert isinstance(found, _Detours)
     forward = KICKS.names.index("forward")
-    # The blocked forward kick of point 0 moved off the straight axis (a detour) ...
-    assert out.axis[0, forward] != straight.axis[0, forward]
-    assert out.dribble_time[0, forward] > straight.dribble_time[0, forward]
-    # ... and point 1, unblocked, kept its straight axes.
-    np.testing.assert_array_equal(out.axis[1], straight.axis[1])
-    np.testing.assert_array_equal(out.dribble_time[1], straight.dribble_time[1])
+    assert found.blocked[0, forward] and not found.blocked[1].any()
+    # The blocked forward kick of point 0 has a detour off the straight axis, slower.
+    (j,) = np.flatnonzero((found.point == 0) & (found.kick == forward))
+    assert found.axis[j] != 0.0
+    assert found.dribble_time[j] > t_straight[0, forward]
+    np.testing.assert_allclose(found.rotation[j], wrap(found.axis[j]))  # μ_θ = 0, θ0 = 0
 
 
-def test_nothing_blocked_gives_the_straight_axes_back(ctx: ModelContext) -> None:
+def test_nothing_blocked_gives_no_detours(ctx: ModelContext) -> None:
     points = np.array([[2.0, 0.0], [0.0, -1.5]])
-    targets, straight = _straight(ctx, points)
+    targets, t_straight = _straight(ctx, points)
     far = np.array([[-2.0, 1.5, 0.0]])  # behind the ball, off every path
-    assert _avoid_obstacles(ctx, PARAMS, KICKS, 0.0, targets, far, straight) is straight
+    assert _avoid_obstacles(ctx, PARAMS, KICKS, 0.0, targets, far, t_straight) is None
 
 
 def test_kick_choice_fields_agree_with_each_other(ctx: ModelContext) -> None:
