@@ -185,9 +185,9 @@ def _same(a: tuple[Any, ...], b: tuple[Any, ...]) -> bool:
 
 
 def _key(action: Action) -> str:
-    """An action's content, for comparing two runs (info included, NaN-safe)."""
+    """An action's content, for comparing two runs (info included, NaN-safe: no JSON)."""
     return repr((tuple(action.displacement), action.rotation, action.kick, action.target,
-                 json.dumps(action.info, sort_keys=True, default=repr)))
+                 action.info))
 
 
 def _params(cls: type[Strategy], params: StrategyParams | Mapping[str, Any] | None,

@@ -81,7 +81,7 @@ def test_an_error_in_a_referenced_file_names_the_key_then_the_file(
     path = write(tmp_path, text)
     assert error_lines(load, path) == [
         f"{path}:{pos}: {key}: in the referenced file 'sub/robot.yaml':",
-        f"{robot}:2:12: speed_m_s: Input should be greater than 0 (got -1)",
+        f"{robot}:2:12: speed_m_s: Input should be greater than or equal to 0.01 (got -1)",
     ]
 
 

@@ -117,9 +117,8 @@ def test_the_gss_estimate_bounds_its_measured_peak(flt: str) -> None:
 
     params = ModelParams(grid_radii=100, grid_headings=200, filter=flt, mc_samples=50)
     team = TeamContext(params=params)
-    ctx, ka = team.model, team.kick_arrays
-    measured = _peak(lambda: decide(ctx, params, ka, VIEW.ball, VIEW.own, VIEW.opponents, 1,
-                                    rng=np.random.default_rng(1)))
+    team.model, team.kick_arrays  # noqa: B018  (built before measuring)
+    measured = _peak(lambda: decide(team, VIEW, rng=np.random.default_rng(1)))
     estimate = gss_map_bytes(params, len(team.kicks.kicks))
     assert 0.6 * estimate <= measured <= estimate
 
