@@ -15,7 +15,7 @@ from typing import Any
 import pytest
 from typer.testing import CliRunner, Result
 
-from gsscli import __version__
+from gsscli import __version__, api
 from gsscli.cli import app
 
 ROOT = Path(__file__).resolve().parents[2]
@@ -157,7 +157,17 @@ def test_decide_gss_now_equals_score_of_the_same_situation() -> None:
 @pytest.mark.parametrize("top", [0, 1, 5])
 def test_decide_top_limits_the_alternatives(top: int) -> None:
     out = ok_json("decide", SITUATIONS[0], "--json", "--top", str(top))
-    assert len(out["alternatives"]) <= top
+    assert len(out["alternatives"]) == top  # the map has far more than 5 options
+    # The CLI lists the decision map's own alternatives, in order.
+    dm = api.decide(api.load_situation(SITUATIONS[0]))
+    assert out["alternatives"] == json.loads(json.dumps(
+        [api.action_dict(a) for a in dm.alternatives(top)]))
+    if top:
+        assert out["alternatives"][0]["score"] <= out["score"]
+        text = invoke("decide", SITUATIONS[0], "--top", str(top)).stdout
+        assert "Next best alternatives" in text
+        for alt in out["alternatives"]:
+            assert f"{alt['target'][0]:.2f}, {alt['target'][1]:.2f}" in text
 
 
 def test_decide_top_out_of_range_is_a_usage_error() -> None:

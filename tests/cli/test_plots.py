@@ -105,6 +105,18 @@ def test_heatmap_and_decision_figures_are_labelled() -> None:
                                   sit.team.robot.radius_m, "decision map"))
 
 
+def test_decision_figure_marks_each_alternative() -> None:
+    sit = api.load_situation(SITUATIONS / "fig2b_leading_pass.yaml")
+    dm = api.decide(sit)
+    fig = decision_figure(dm, sit.team.field, sit.own, sit.opponents,
+                          sit.team.robot.radius_m, "decision map", top=3)
+    marked = [tuple(line.get_xydata()[0]) for line in fig.axes[0].get_lines()
+              if line.get_markeredgecolor() == "orange"]
+    assert marked == [pytest.approx(a.target) for a in dm.alternatives(3)]
+    assert len(marked) == 3
+    _check_figure(fig)
+
+
 def test_a_plot_that_cannot_be_written_is_a_clean_error(tmp_path: Path) -> None:
     res = runner.invoke(app, ["kicks", "show", str(KICK_TABLE), "--plot",
                               str(tmp_path / "missing" / "k.png")])

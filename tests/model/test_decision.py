@@ -219,3 +219,20 @@ def test_alternatives_are_distinct_options(ctx: ModelContext) -> None:
     assert np.all(d[np.triu_indices(len(pts), 1)] >= 0.25)
     scores = [dm.action().score, *[a.score for a in alts]]
     assert scores == sorted(scores, reverse=True)
+    # Exactly the requested number, and each one the best-scoring point at least
+    # 0.25 m from every point listed before it (checked on the whole grid, not
+    # through ``order``).
+    assert len(alts) == 4
+    flat_pts = dm.points.reshape(-1, 2)
+    flat_score = dm.score.ravel()
+    listed = [dm.action().flat_index]
+    for alt in alts:
+        far = np.all(np.hypot(*(flat_pts[:, None, :] - flat_pts[listed][None, :, :])
+                              .transpose(2, 0, 1)) >= 0.25, axis=1)
+        assert far[alt.flat_index]
+        assert alt.score == flat_score[far].max()
+        assert alt == dm.action(alt.flat_index)
+        listed.append(alt.flat_index)
+    assert dm.alternatives(0) == []
+    assert dm.alternatives(1) == alts[:1]
+    assert dm.alternatives(2) == alts[:2]

@@ -7,6 +7,7 @@ from __future__ import annotations
 
 import json
 import os
+import shutil
 import signal
 import subprocess
 import sys
@@ -140,6 +141,44 @@ def _die_at(match: int, task: MatchTask) -> dict[str, object]:
     return play_task(task)
 
 
+def _counted(calls: list[int], task: MatchTask) -> dict[str, object]:
+    calls.append(task.spec.match)
+    return play_task(task)
+
+
+class Todo:
+    """An observer noting how many matches a run said it would play."""
+
+    def __init__(self) -> None:
+        self.todo: list[int] = []
+
+    def start(self, plan: object, records: object, todo: int) -> None:
+        self.todo.append(todo)
+
+    def match_done(self, record: object) -> None:
+        pass
+
+    def stop(self) -> None:
+        pass
+
+
+def test_resume_of_a_finished_run_plays_no_match(reference: tuple[Path, Path],
+                                                 tmp_path: Path) -> None:
+    cfg_path, ref = reference
+    out = tmp_path / "done"
+    shutil.copytree(ref, out)
+    before = (out / "results.jsonl").read_bytes()  # timing included: nothing re-run
+    calls: list[int] = []
+    todo = Todo()
+    outcome = run_tournament(load_tournament_config(cfg_path), out, workers=1, resume=True,
+                             task_fn=partial(_counted, calls), observer=todo)
+    assert outcome.status == "complete" and outcome.played == 0
+    assert calls == [] and todo.todo == [0]
+    assert (out / "results.jsonl").read_bytes() == before
+    manifest = json.loads((out / "manifest.json").read_text())
+    assert manifest["runs"][-1]["status"] == "complete"
+
+
 def test_killed_worker_keeps_finished_matches_and_resume_completes(
         reference: tuple[Path, Path], tmp_path: Path) -> None:
     cfg_path, ref = reference
@@ -153,8 +192,13 @@ def test_killed_worker_keeps_finished_matches_and_resume_completes(
     assert all(kept[k] == expected[k] for k in kept)
     manifest = json.loads((out / "manifest.json").read_text())
     assert manifest["status"] == "broken"
-    resumed = run_tournament(cfg, out, workers=1, resume=True)
+    calls: list[int] = []
+    resumed = run_tournament(cfg, out, workers=1, resume=True,
+                             task_fn=partial(_counted, calls))
     assert resumed.status == "complete" and resumed.played == 6 - len(kept)
+    # Only the missing matches are played again, not every match (de-duplication
+    # would hide a full replay from ``played``).
+    assert sorted(calls) == sorted(m for m in range(6) if (0, m) not in kept)
     assert lines(out) == lines(ref)
     manifest = json.loads((out / "manifest.json").read_text())
     assert [r["status"] for r in manifest["runs"]] == ["broken", "complete"]
