@@ -98,6 +98,23 @@ def test_bootstrap_deterministic_and_contains_mean() -> None:
     assert first[0] < x.mean() < first[1]
 
 
+@pytest.mark.parametrize("seed", [0, 1, 2])
+def test_bootstrap_confidence_level_by_hand(seed: int) -> None:
+    # 20 zeros and 20 ones: a resample's mean is Binomial(40, 1/2) / 40, whose CDF at
+    # 13, 14, 15 is 0.019, 0.040, 0.077 (and symmetric at 26, 25, 24). So the 2.5 %
+    # and 97.5 % points (95 %) are 14/40 and 26/40, the 5 % and 95 % points (90 %)
+    # 15/40 and 25/40, each ≥ 4 standard errors of a 10 000-resample CDF from the edge.
+    assert sps.binom.cdf([13, 14, 15], 40, 0.5) == pytest.approx([0.0192, 0.0403, 0.0769],
+                                                                   abs=1e-4)
+    x = [0.0] * 20 + [1.0] * 20
+    assert mean_ci_bootstrap(x, np.random.default_rng(seed)) == (0.35, 0.65)
+    assert mean_ci_bootstrap(x, np.random.default_rng(seed), confidence=0.95) == (0.35, 0.65)
+    assert mean_ci_bootstrap(x, np.random.default_rng(seed), confidence=0.90) == (0.375, 0.625)
+    # summarize_pairing reports the 95 % interval (here the units are the 0/1 diffs).
+    s = summarize_pairing(np.array(x), np.zeros(40), rng=np.random.default_rng(seed))
+    assert s.confidence == 0.95 and s.ci_bootstrap == (0.35, 0.65)
+
+
 def test_bootstrap_constant_sample() -> None:
     assert mean_ci_bootstrap([5.0] * 6, np.random.default_rng(0)) == (5.0, 5.0)
 
@@ -113,10 +130,34 @@ def test_sign_test_10_of_10() -> None:
     assert sign_test([0, 0, 0]) == 1.0
 
 
-def test_wilcoxon_matches_scipy() -> None:
-    d = np.array([3, -1, 4, 1, 5, 9, -2, 6, 0, 5, 3, 5])
-    expected = sps.wilcoxon(d, zero_method="wilcox").pvalue
-    assert wilcoxon_test(d) == pytest.approx(expected)
+def _wilcoxon_by_enumeration(d: np.ndarray) -> float:
+    """Exact two-sided signed-rank p-value: every one of the 2^m sign patterns of the
+    ranks of the m non-zero |d| is equally likely under H0."""
+    d = d[d != 0]
+    ranks = sps.rankdata(np.abs(d))
+    w = ranks[d > 0].sum()
+    signs = (np.arange(2 ** d.size)[:, None] >> np.arange(d.size)) & 1
+    w_all = signs @ ranks
+    return min(1.0, 2.0 * min(np.mean(w_all <= w), np.mean(w_all >= w)))
+
+
+def test_wilcoxon_by_hand() -> None:
+    # d = 1, -2, 3, 4, 5: W- = 2. Sign patterns (of 32) with W- ≤ 2: {}, {1}, {2} -> 3;
+    # two-sided p = 2 · 3/32 = 0.1875.
+    assert wilcoxon_test([1, -2, 3, 4, 5]) == pytest.approx(0.1875)
+    assert wilcoxon_test([-1, -2, -3, -4, -5]) == pytest.approx(2 / 32)
+    # Zeros are dropped before ranking (zero_method="wilcox"): the same p-value.
+    assert wilcoxon_test([0, 1, -2, 0, 3, 4, 5]) == pytest.approx(0.1875)
+
+
+@pytest.mark.parametrize("n", [5, 7, 10, 12])
+def test_wilcoxon_agrees_with_exact_enumeration(n: int) -> None:
+    rng = np.random.default_rng(n)
+    for _ in range(4):
+        # Distinct magnitudes (no ties), random signs, and two zeros to drop.
+        d = rng.permutation(np.arange(1, n + 1)) * rng.choice([-1, 1], n)
+        d = np.concatenate([d, [0, 0]]).astype(float)
+        assert wilcoxon_test(d) == pytest.approx(_wilcoxon_by_enumeration(d), rel=1e-9)
 
 
 def test_wilcoxon_no_nonzero_is_one() -> None:
