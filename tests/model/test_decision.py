@@ -116,6 +116,28 @@ def test_obstacle_avoiding_axis_agrees_with_brute_force(
             assert _blocked(s, p, opp, radius + 1e-9)
 
 
+def test_detour_reaches_the_full_90_degrees(ctx: ModelContext) -> None:
+    # One kick (μ_r = 0.6 m straight ahead). The point p = (1, 0) has an opponent
+    # 0.1502 m before it on the line to the ball: its disc (R = 0.15 m) covers every
+    # axis within asin(0.15 / 0.1502) = 87.0° of the straight one, so the first free
+    # axis of the search (±5°, ±10°, …) is +90° (+ wins the tie): the robot walks
+    # with the ball to the spot (1, −0.6) and turns 90° (eq. 20).
+    one = KickArrays(("k",), np.array([0.6]), np.array([0.0]), np.array([0.1]),
+                     np.array([0.1]))
+    p = np.array([[1.0, 0.0]])
+    opp = np.array([[1.0 - 0.1502, 0.0, math.pi]])
+    kick, t_d, axis, spot, rot = kick_per_point(ctx, PARAMS, one, np.zeros(2), 0.0, p, opp)
+    assert kick[0] == 0
+    assert axis[0] == pytest.approx(math.pi / 2)
+    np.testing.assert_allclose(spot[0], [1.0, -0.6], atol=1e-12)
+    assert rot[0] == pytest.approx(math.pi / 2)
+    assert t_d[0] == pytest.approx(math.hypot(1.0, 0.6) / 0.4 + 90.0 / 120.0)
+    # The same point with the search cut to ±85°: no free axis, no kick.
+    cut = PARAMS.model_copy(update={"avoid_max_deg": 85.0})
+    kick, t_d, *_ = kick_per_point(ctx, cut, one, np.zeros(2), 0.0, p, opp)
+    assert kick[0] == -1 and np.isinf(t_d[0])
+
+
 def test_kernels_are_normalised_and_a_constant_map_stays_constant() -> None:
     kr = _radial_kernel(3.4, 24, 0.3)
     kt = _angular_kernel(48, math.radians(15))
