@@ -5,6 +5,7 @@ from __future__ import annotations
 import math
 
 import numpy as np
+import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
@@ -70,6 +71,64 @@ def test_eq11_aligning_time_counts_the_turn_to_the_goal(ctx: ModelContext) -> No
     b = gss(ctx, np.array([[0.0, 0.0]]), np.array([[0.0, -1.0, math.pi / 2]]),
             np.array([[-2.0, 1.5, 0.0]]))
     np.testing.assert_allclose(b.t_align, [0.75], rtol=1e-12)
+
+
+def test_gss_worked_example_with_an_aligning_time(ctx: ModelContext) -> None:
+    # Own robot (1, −0.5) facing +y walks 0.5 m up to the ball (1, 0): 1.25 s, and
+    # arrives heading +90°; the attacked goal centre (2.7, 0) lies at 0°, so t_a =
+    # 90° / 120°/s = 0.75 s (eq. 11). Opponent (−0.2, 0) facing +x: 1.2 m, 3.0 s; it
+    # arrives heading 0° and must turn 180° to its goal (−2.7, 0): t'_a = 1.5 s.
+    own = np.array([[1.0, -0.5, math.pi / 2]])
+    opp = np.array([[-0.2, 0.0, 0.0]])
+    b = gss(ctx, np.array([[1.0, 0.0]]), own, opp)
+    t_c, t_co = 0.5 / V, 1.2 / V
+    t_f = t_co - t_c  # eq. 10: 1.75 s
+    t_a, t_ao = 0.75, 1.5
+    phi = 2 * math.atan(0.4 / 1.7)  # > σ̄_θ: the opening factor is 1
+    d_opp_goal, d_own_goal = 1.7, 3.7
+    now = ((t_f - t_a) / 3.0) * min(phi / SIGMA_BAR, 1.0) * 1.0  # eq. 12: 1/3
+    later = 0.3 * (t_f - t_a) * 2.2 / d_opp_goal  # eq. 13: 0.3882
+    own_after_own = now + (1 - now) * later  # eq. 9: 0.5922
+    opp_after_own = 0.3 * 2.2 / (t_f * d_own_goal)  # eq. 16: 0.1019
+    p_catch = t_co / (t_c + t_co)  # eq. 7: 0.7059
+    p_own = p_catch * own_after_own + (1 - p_catch) * 1.0  # eq. 6 (eq. 16, t'_f = 0)
+    p_opp = p_catch * opp_after_own  # the opponents' margin 0 − 1.5 s < 0: no score
+    np.testing.assert_allclose(b.t_align, [t_a], rtol=1e-12)
+    np.testing.assert_allclose(b.t_align_opp, [t_ao], rtol=1e-12)
+    np.testing.assert_allclose(b.t_free, [t_f], rtol=1e-12)
+    assert now == pytest.approx(1.0 / 3.0) and 0.0 < later < 1.0  # both terms count
+    np.testing.assert_allclose(b.own_after_own, [own_after_own], rtol=1e-12)
+    assert abs(b.own_after_own[0] - 0.5922) < 1e-4
+    np.testing.assert_allclose(b.opp_after_opp, [0.0], atol=1e-12)
+    np.testing.assert_allclose(b.opp_after_own, [opp_after_own], rtol=1e-12)
+    np.testing.assert_allclose(b.gss, [p_own - p_opp], rtol=1e-12)
+    assert abs(b.gss[0] - 0.6401) < 1e-4
+
+
+def test_eq12_13_the_opponents_aligning_time_mirrors_ours(ctx: ModelContext) -> None:
+    # The mirror image of the case above: the opponent (−1, 0.5) facing −y reaches the
+    # ball (−1, 0) in 1.25 s heading −90°, and turns 90° to face the own goal (−2.7, 0):
+    # t'_a = 0.75 s; own robot (0.2, 0) facing −x: 3.0 s. Its own_after_own is the
+    # opponents' opp_after_opp: 1/3 + 2/3 · 0.3 · 1.0 · 2.2 / 1.7.
+    b = gss(ctx, np.array([[-1.0, 0.0]]), np.array([[0.2, 0.0, math.pi]]),
+            np.array([[-1.0, 0.5, -math.pi / 2]]))
+    margin = 3.0 - 1.25 - 0.75
+    expected = margin / 3.0 + (1 - margin / 3.0) * (0.3 * margin * 2.2 / 1.7)
+    np.testing.assert_allclose(b.t_align_opp, [0.75], rtol=1e-12)
+    np.testing.assert_allclose(b.t_free_opp, [1.75], rtol=1e-12)
+    np.testing.assert_allclose(b.opp_after_opp, [expected], rtol=1e-12)
+
+
+def test_eq12_13_aligning_longer_than_free_time_gives_no_score(ctx: ModelContext) -> None:
+    # Own robot (1.5, 0) facing −x reaches the ball (1, 0) in 1.25 s facing away from
+    # the attacked goal: t_a = 180° / 120°/s = 1.5 s. Opponent (0.2, 0) facing +x: 2.0 s.
+    # t_f = 0.75 s < t_a, so neither an immediate shot (eq. 12) nor a later one
+    # (eq. 13) is possible.
+    b = gss(ctx, np.array([[1.0, 0.0]]), np.array([[1.5, 0.0, math.pi]]),
+            np.array([[0.2, 0.0, 0.0]]))
+    np.testing.assert_allclose(b.t_free, [0.75], rtol=1e-12)
+    np.testing.assert_allclose(b.t_align, [1.5], rtol=1e-12)
+    assert b.own_after_own[0] == 0.0
 
 
 def test_eq12_goal_out_of_reach_gives_no_immediate_shot(ctx: ModelContext) -> None:
