@@ -138,6 +138,42 @@ def test_detour_reaches_the_full_90_degrees(ctx: ModelContext) -> None:
     assert kick[0] == -1 and np.isinf(t_d[0])
 
 
+LEFT60 = KickArrays(("left60",), np.array([1.0]), np.array([math.radians(60)]),
+                    np.array([0.1]), np.array([0.1]))  # one kick, 60° to the LEFT only
+
+
+@pytest.mark.parametrize("theta0_deg, point_deg, turn_deg", [
+    (0, 60, 0),      # the kick's own direction: no turn
+    (0, -60, -120),  # to the right: turn 120° right so that +60° points there
+    (30, 60, -30),   # already turned 30° left: turn back 30°
+    (-90, 0, 30),
+])
+def test_eq20_kick_angle_sign_with_an_asymmetric_table(
+        ctx: ModelContext, theta0_deg: float, point_deg: float, turn_deg: float) -> None:
+    # Δθ = wrap(angle(p − b0) − μ_θ − θ0): heading + μ_θ must point at p (eq. 20).
+    a = math.radians(point_deg)
+    p = np.array([[math.cos(a), math.sin(a)]])  # 1 m away = μ_r: no walk
+    kick, t_d, axis, spot, rot = kick_per_point(
+        ctx, PARAMS, LEFT60, np.zeros(2), math.radians(theta0_deg), p, np.empty((0, 3)))
+    assert kick[0] == 0
+    assert rot[0] == pytest.approx(math.radians(turn_deg), abs=1e-12)
+    assert t_d[0] == pytest.approx(abs(turn_deg) / 120.0, abs=1e-12)
+    np.testing.assert_allclose(spot[0], [0.0, 0.0], atol=1e-12)
+
+
+def test_eq20_kick_angle_sign_on_a_detour(ctx: ModelContext) -> None:
+    # The 90° detour of test_detour_reaches_the_full_90_degrees with the +60° kick:
+    # the axis points +90°, so the robot turns 90° − 60° = 30° (not 150°).
+    one = KickArrays(("left60",), np.array([0.6]), np.array([math.radians(60)]),
+                     np.array([0.1]), np.array([0.1]))
+    opp = np.array([[1.0 - 0.1502, 0.0, math.pi]])
+    kick, t_d, axis, spot, rot = kick_per_point(ctx, PARAMS, one, np.zeros(2), 0.0,
+                                                np.array([[1.0, 0.0]]), opp)
+    assert kick[0] == 0 and axis[0] == pytest.approx(math.pi / 2)
+    assert rot[0] == pytest.approx(math.radians(30))
+    assert t_d[0] == pytest.approx(math.hypot(1.0, 0.6) / 0.4 + 30.0 / 120.0)
+
+
 def test_kernels_are_normalised_and_a_constant_map_stays_constant() -> None:
     kr = _radial_kernel(3.4, 24, 0.3)
     kt = _angular_kernel(48, math.radians(15))
