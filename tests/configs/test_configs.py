@@ -21,14 +21,14 @@ from gsscli.configs.models import (
 )
 from gsscli.configs.reader import load_yaml
 from gsscli.configs.validation import load_model
-from gsscli.errors import ConfigError
 
 ROOT = Path(__file__).resolve().parents[2]
 CONFIGS = ROOT / "configs"
 KICK_TABLES = ROOT / "kick_tables"
 SITUATIONS = CONFIGS / "situations"
 
-SHIPPED = sorted([*CONFIGS.rglob("*.yaml"), *CONFIGS.rglob("*.yml"), *KICK_TABLES.glob("*.yaml")])
+SHIPPED = sorted([*CONFIGS.rglob("*.yaml"), *CONFIGS.rglob("*.yml"), *KICK_TABLES.glob("*.yaml"),
+                  *(ROOT / "tournaments").glob("*.yaml")])
 
 # Folder names that say which kind their files are (plural folder → singular kind).
 FOLDER_KINDS = {"situations": "situation", "kick_tables": "kicks", "matches": "match",
@@ -39,25 +39,19 @@ def _rel(path: Path) -> str:
     return str(path.relative_to(ROOT))
 
 
-def expected_kind(path: Path) -> str | None:
-    """The kind a shipped file is meant to be, from its place and name, else from its keys.
+def expected_kind(path: Path) -> str:
+    """The kind a shipped file is meant to be: from its folder or name, else from its keys.
 
-    None means "a kind this checkout does not register yet" (e.g. a match config
-    shipped before its module): such a file is skipped, not failed.
+    A shipped file that is no registered kind, or whose keys name none, fails the test
+    (ConfigError); it is never skipped. A file detected from its keys must then pass
+    that kind's full validation, so a missing required key fails too.
     """
     if path.parent.name in FOLDER_KINDS:
         return FOLDER_KINDS[path.parent.name]
     if path.stem in KINDS:
         return path.stem
     data, _ = load_yaml(path)
-    if not isinstance(data, dict):
-        return None
-    try:
-        kind = detect_kind(path, data)
-    except ConfigError:  # none of its keys belongs to a registered kind
-        return None
-    # Only claim a file for a registered kind when all that kind's required keys are there.
-    return kind.name if kind.required <= set(data) else None
+    return detect_kind(path, data).name
 
 
 def test_there_are_shipped_configs_to_check() -> None:
@@ -71,8 +65,7 @@ def test_there_are_shipped_configs_to_check() -> None:
 @pytest.mark.parametrize("path", SHIPPED, ids=_rel)
 def test_shipped_file_validates_as_its_kind(path: Path) -> None:
     kind = expected_kind(path)
-    if kind is None or kind not in KINDS:
-        pytest.skip(f"{_rel(path)}: kind {kind or '?'} is not registered yet")
+    assert kind in KINDS, f"{_rel(path)}: kind {kind} is not registered"
     detected = validate_file(path)  # raises ConfigError, with file:line, if the file is bad
     assert detected.name == kind, f"{_rel(path)} detected as {detected.name}, meant {kind}"
     # The explicit --kind path must agree.

@@ -156,6 +156,7 @@ def test_eq20_kick_angle_sign_with_an_asymmetric_table(
     kick, t_d, axis, spot, rot = kick_per_point(
         ctx, PARAMS, LEFT60, np.zeros(2), math.radians(theta0_deg), p, np.empty((0, 3)))
     assert kick[0] == 0
+    assert axis[0] == pytest.approx(a)  # the straight axis: nothing in the way
     assert rot[0] == pytest.approx(math.radians(turn_deg), abs=1e-12)
     assert t_d[0] == pytest.approx(abs(turn_deg) / 120.0, abs=1e-12)
     np.testing.assert_allclose(spot[0], [0.0, 0.0], atol=1e-12)
@@ -170,6 +171,7 @@ def test_eq20_kick_angle_sign_on_a_detour(ctx: ModelContext) -> None:
     kick, t_d, axis, spot, rot = kick_per_point(ctx, PARAMS, one, np.zeros(2), 0.0,
                                                 np.array([[1.0, 0.0]]), opp)
     assert kick[0] == 0 and axis[0] == pytest.approx(math.pi / 2)
+    np.testing.assert_allclose(spot[0], [1.0, -0.6], atol=1e-12)
     assert rot[0] == pytest.approx(math.radians(30))
     assert t_d[0] == pytest.approx(math.hypot(1.0, 0.6) / 0.4 + 30.0 / 120.0)
 

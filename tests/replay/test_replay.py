@@ -380,8 +380,7 @@ def test_gss_kicks_show_reports_a_bad_table(tmp_path: Path) -> None:
 
 def test_gss_match_replay(tmp_path: Path) -> None:
     help_text = runner.invoke(app, ["match", "--help"]).output
-    if "--replay" not in help_text:
-        pytest.skip("`gss match --replay` is not wired into gsscli/cli/match.py yet")
+    assert "--replay" in help_text
     cfg = tmp_path / "match.yaml"
     cfg.write_text((ROOT / "configs" / "match.yaml").read_text(encoding="utf-8")
                    .replace("half_length_s: 600", "half_length_s: 20"), encoding="utf-8")

@@ -67,9 +67,9 @@ def _strategies_in(path: Path) -> set[str]:
 
 @pytest.mark.parametrize("path", SHIPPED, ids=lambda p: p.name)
 def test_shipped_tournaments_validate(path: Path) -> None:
+    # A shipped tournament naming an unknown strategy is a failure, not a skip.
     missing = _strategies_in(path) - set(BUILTIN)
-    if missing:
-        pytest.skip(f"strategies not registered in this checkout: {sorted(missing)}")
+    assert not missing, f"{path.name}: unknown strategies {sorted(missing)}"
     cfg = load_tournament_config(path)
     assert validate_file(path).name == "tournament"
     assert make_plan(cfg).total > 0
@@ -82,8 +82,7 @@ def test_shipped_set_is_the_issue_s() -> None:
 
 def test_paper_table1_is_ten_full_length_seeds() -> None:
     path = ROOT / "tournaments" / "paper-table1.yaml"
-    if "mc-priority" not in BUILTIN:
-        pytest.skip("mc-priority is not registered in this checkout")
+    assert "mc-priority" in BUILTIN
     cfg = load_tournament_config(path)
     plan = make_plan(cfg)
     assert [p.teams for p in plan.pairings] == [("GSS", "MC-priority")]
@@ -96,8 +95,7 @@ def test_paper_table1_is_ten_full_length_seeds() -> None:
 
 def test_ci_regression_has_expectations_on_every_pairing() -> None:
     path = ROOT / "tournaments" / "ci-regression.yaml"
-    if not _strategies_in(path) <= set(BUILTIN):
-        pytest.skip("a strategy of the CI tournament is not registered")
+    assert _strategies_in(path) <= set(BUILTIN)
     cfg = load_tournament_config(path)
     assert all(p.expect is not None and p.expect.max_p_value == 0.05
                for p in cfg.resolved_pairings())
