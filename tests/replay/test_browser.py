@@ -21,7 +21,7 @@ import shutil
 import subprocess
 import tempfile
 import time
-from collections.abc import Iterator
+from collections.abc import Callable, Iterator
 from pathlib import Path
 from typing import Any
 
@@ -131,6 +131,17 @@ class Browser:
         while (left := end - time.monotonic()) > 0:
             if select.select([self._r], [], [], left)[0]:
                 self.events.append(self._read(time.monotonic() + TIMEOUT_S))
+
+    def wait_state(self, ready: Callable[[dict[str, Any]], bool], what: str) -> dict[str, Any]:
+        """The player's state once ``ready(state)`` holds, however long the page takes
+        on a busy machine: nothing is asserted about speed. ``TIMEOUT_S`` only stops a
+        page that never gets there (a failure: ``what`` did not happen)."""
+        deadline = time.monotonic() + TIMEOUT_S
+        while not ready(s := self.state()):
+            if time.monotonic() > deadline:
+                raise AssertionError(f"{what} did not happen; state {s}")
+            self.pump(0.05)
+        return s
 
     # ---- the page --------------------------------------------------------------------
     def open(self, url: str) -> None:
@@ -266,17 +277,20 @@ def test_replay_plays_scrubs_and_explains_kicks(browser: Browser, replay: Path,
     assert b.js("document.getElementById('events').children.length") == s["events"]
     b.screenshot(artefacts / "replay_start.png")
 
-    # Play for a second of wall time at 4×, with the mouse on the button.
+    # Play at 4×, with the mouse on the button: the clock runs forwards until paused.
     b.js("document.getElementById('speed').value = '4';"
          "document.getElementById('speed').dispatchEvent(new Event('change'))")
+    assert b.state()["speed"] == 4
     b.click("#play")
-    b.pump(1.2)
-    s = b.state()
-    assert s["playing"] and s["time"] > 1.0, s
+    assert b.state()["playing"]
+    s = b.wait_state(lambda s: s["time"] > 1.0, "playing past 1 s of match time")
+    assert s["playing"] and s["idx"] > 0, s
     b.screenshot(artefacts / "replay_playing.png")
     b.key(" ", "Space")  # pause from the keyboard
     s = b.state()
     assert not s["playing"]
+    b.pump(0.2)
+    assert b.state()["time"] == s["time"], "a paused replay must not move"
 
     # The scrubber: a click at 3/4 of its width seeks to about 3/4 of the match.
     box = b.js("(() => { const r = document.getElementById('scrub').getBoundingClientRect();"
@@ -344,13 +358,14 @@ def test_replay_plays_scrubs_and_explains_kicks(browser: Browser, replay: Path,
     assert b.state()["overlayType"] == "something-new"
     assert "target" in b.js("document.getElementById('decision').innerText")
 
-    # Pause at kicks: playing stops on the next kick and shows its map.
+    # Pause at kicks: playing stops on the first kick and shows its map.
     b.js("window.gssReplay.seek(0)")
     b.click("#autopause")
     b.click("#play")
-    b.pump(1.5)
-    s = b.state()
-    assert not s["playing"] and s["overlay"] is not None, s
+    s = b.wait_state(lambda s: not s["playing"], "stopping at a kick")
+    first = b.js("window.gssReplay.events.findIndex(e => e.type === 'kick' && e.t > 0)")
+    assert s["event"] == first and s["overlay"] == first, s
+    assert s["idx"] == b.js(f"window.gssReplay.events[{first}].i"), s
 
     assert b.script_errors() == [] and s["errors"] == []
     assert all(u.startswith(("file://", "data:", "about:")) for u in b.requested()), \
@@ -377,8 +392,8 @@ def test_a_bare_log_replays_too(browser: Browser, artefacts: Path, tmp_path: Pat
         browser.click(f"#events li[data-k='{k}']")
         assert expect in browser.js("document.getElementById('decision').innerText")
     browser.click("#play")
-    browser.pump(0.5)
     assert browser.state()["playing"]
+    browser.wait_state(lambda s: s["time"] > 0.0, "the clock moving")
     browser.screenshot(artefacts / "replay_bare_log.png")
     assert browser.script_errors() == [] and browser.state()["errors"] == []
 
