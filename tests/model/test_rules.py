@@ -12,6 +12,7 @@ from gsscli.model.rules import (
     IN_PLAY,
     LINE_END_MINUS,
     LINE_END_PLUS,
+    LINE_NONE,
     LINE_SIDE,
     OUT,
     ball_path,
@@ -95,3 +96,32 @@ def test_ball_path_is_vectorised_over_targets() -> None:
     targets = np.array([[1.0, 1.0], [3.0, 0.1], [3.0, 1.0], [0.5, 2.5]])
     out = ball_path(GEO, np.array([0.5, 1.0]), targets)
     assert out.code.tolist() == [IN_PLAY, GOAL_FOR, OUT, OUT]
+
+
+def test_ball_path_reports_line_crossing_and_final_for_every_outcome() -> None:
+    # Integer input is fine: in play, a goal (final = the target), out over the
+    # attacked end line (the halfway point), out over a side line.
+    out = ball_path(GEO, (0, 0), [(1, 1), (3, 0), (3, 1), (1, 3)])
+    assert out.code.dtype == np.int8 and out.line.dtype == np.int8
+    assert out.code.tolist() == [IN_PLAY, GOAL_FOR, OUT, OUT]
+    assert out.line.tolist() == [LINE_NONE, LINE_END_PLUS, LINE_END_PLUS, LINE_SIDE]
+    np.testing.assert_allclose(out.crossing, [[1, 1], [2.7, 0], [2.7, 0.9], [0.6, 1.8]])
+    np.testing.assert_allclose(out.final, [[1, 1], [3, 0], [0, 1.4], [-0.4, 1.4]])
+    # All targets in the field: every row in play, on no line, where it was aimed.
+    inside = ball_path(GEO, (0, 0), [(1, 1), (-2, -1)])
+    assert inside.line.tolist() == [LINE_NONE, LINE_NONE]
+    np.testing.assert_array_equal(inside.final, [[1, 1], [-2, -1]])
+
+
+def test_first_crossing_of_a_target_in_the_field_is_none_at_the_target() -> None:
+    line, crossing = first_crossing(GEO, np.array([0.0, 0.0]),
+                                    np.array([[1.0, 1.0], [3.0, 1.0]]))
+    assert line.tolist() == [LINE_NONE, LINE_END_PLUS]
+    np.testing.assert_allclose(crossing, [[1.0, 1.0], [2.7, 0.9]])
+
+
+def test_replacement_clips_at_both_ends_and_leaves_rows_in_play() -> None:
+    # A toucher attacking −x: side-line replacement 1 m towards +x, clipped to +1.7.
+    lines = np.array([LINE_SIDE, LINE_NONE], dtype=np.int8)
+    out = replacement(GEO, lines, np.array([[1.5, -1.8], [0.3, 0.2]]), False)
+    np.testing.assert_allclose(out, [[1.7, -1.4], [0.3, 0.2]])
