@@ -14,7 +14,8 @@ from gsscli.model.decision import decide
 from gsscli.model.dribble import KickArrays, kick_per_point
 from gsscli.model.filters import _angular_kernel, _radial_kernel, gaussian_filter
 from gsscli.model.geometry import point_segment_distance
-from gsscli.model.scoring import ModelContext, make_context
+from gsscli.model.rules import GOAL_AGAINST, GOAL_FOR, IN_PLAY, OUT
+from gsscli.model.scoring import ModelContext, gss, make_context
 
 KICKS = KickArrays.from_table(default_kick_table())
 PARAMS = ModelParams()
@@ -296,3 +297,52 @@ def test_alternatives_are_distinct_options(ctx: ModelContext) -> None:
     assert dm.alternatives(0) == []
     assert dm.alternatives(1) == alts[:1]
     assert dm.alternatives(2) == alts[:2]
+
+
+def test_decision_map_grid_scores_and_every_action_field(ctx: ModelContext) -> None:
+    """Each array of the map against its definition, and ``action()`` against the
+    arrays, for points in play, out, in either goal and infeasible."""
+    ball, own, opp = _open_situation()
+    dm = decide(ctx, PARAMS, KICKS, ball, own, opp, holder=1)  # held_s defaults to 0
+    # Sec. 3.4 grid: radii up to μ_max + v_R T_hold = 2.2 + 0.4 · 3 = 3.4 m.
+    assert dm.heading == own[1, 2]
+    np.testing.assert_allclose(dm.radii, 3.4 * np.arange(1, 25) / 24)
+    np.testing.assert_allclose(dm.headings, 2 * math.pi * np.arange(48) / 48)
+    np.testing.assert_allclose(
+        dm.points, ball + dm.radii[:, None, None] * np.stack(
+            [np.cos(dm.headings), np.sin(dm.headings)], axis=-1)[None, :, :])
+    # Eq. 17: ±1 for a goal, GSS at rep(p) otherwise; and GSS at b0 itself.
+    codes = set(np.unique(dm.code).tolist())
+    assert {GOAL_FOR, GOAL_AGAINST, OUT, IN_PLAY} <= codes
+    assert np.all(dm.ideal[dm.code == GOAL_FOR] == 1.0)
+    assert np.all(dm.ideal[dm.code == GOAL_AGAINST] == -1.0)
+    play = (dm.code == IN_PLAY) | (dm.code == OUT)
+    np.testing.assert_allclose(dm.ideal[play], gss(ctx, dm.replaced[play], own, opp).gss)
+    assert dm.gss_now == gss(ctx, ball, own, opp).gss[0]
+    # Eq. 18 with the default (Gaussian) filter.
+    np.testing.assert_allclose(dm.filtered, gaussian_filter(dm.ideal, dm.kick, KICKS, 3.4))
+    picks = [dm.best, int(np.flatnonzero(dm.code.ravel() == GOAL_FOR)[0]),
+             int(np.flatnonzero(dm.code.ravel() == GOAL_AGAINST)[0]),
+             int(np.flatnonzero(dm.code.ravel() == OUT)[-1]),
+             int(np.flatnonzero(~dm.feasible.ravel())[0])]
+    for i in picks:
+        a = dm.action(i)
+        ir, it = divmod(i, 48)
+        k = int(dm.kick[ir, it])
+        assert a.flat_index == i and a.kick_index == k
+        assert a.kick == (KICKS.names[k] if k >= 0 else "")
+        assert a.target == tuple(dm.points[ir, it])
+        assert a.displacement == pytest.approx(tuple(dm.spot[ir, it] - ball), nan_ok=True)
+        assert a.replaced == tuple(dm.replaced[ir, it])
+        for name in ("rotation", "dribble_time", "score", "filtered", "ideal", "axis"):
+            value = getattr(a, name)
+            assert type(value) is float, name
+            np.testing.assert_equal(value, float(getattr(dm, name)[ir, it]), err_msg=name)
+        assert a.feasible is bool(dm.feasible[ir, it])
+        code = int(dm.code[ir, it])
+        assert (a.goal, a.own_goal, a.out_of_field) == (
+            code == GOAL_FOR, code == GOAL_AGAINST, code == OUT)
+    assert dm.action(picks[1]).goal and dm.action(picks[2]).own_goal
+    assert dm.action(picks[3]).out_of_field and not dm.action(picks[4]).feasible
+    # The holder's kick table has its "forward" kick first (index 0) somewhere.
+    assert 0 in set(dm.kick.ravel().tolist())
