@@ -225,3 +225,46 @@ def test_an_extra_opponent_next_to_the_ball_never_raises_p_catch(
     before = gss(c, b, np.array(own), np.array(opp)).p_catch[0]
     after = gss(c, b, np.array(own), np.array([*opp, extra])).p_catch[0]
     assert after <= before + 1e-15
+
+
+def test_eq12_factors_clip_at_one_and_the_opening_off_the_axis(ctx: ModelContext) -> None:
+    from gsscli.configs.models import (
+        FieldConfig,
+        ModelParams,
+        RefereeConfig,
+        RobotConfig,
+        default_kick_table,
+    )
+    from gsscli.model.scoring import make_context
+
+    # ν1 = 0.01 Hz keeps eq. 13's "later" term below 1, so that eq. 12 shows.
+    slow = make_context(FieldConfig(), RobotConfig(), ModelParams(nu1_hz=0.01),
+                        default_kick_table())
+
+    # Ball (2.5, 1.2), own robot at it facing the goal centre, opponent far away:
+    # the posts (2.7, ±0.4) seen from the ball span atan2(−0.8, 0.2) − atan2(−1.6, 0.2)
+    # = 6.9° < σ̄_θ, so eq. 12's opening factor is 6.9° / 13.8° (not clipped to 1),
+    # and the time factor (t_f − t_a) / T_hold > 1 is clipped to 1.
+    ball = np.array([[2.5, 1.2]])
+    face = math.atan2(-1.2, 0.2)
+    b = gss(slow, ball, np.array([[2.5, 1.2, face]]), np.array([[-2.5, -1.5, 0.0]]))
+    phi = math.atan2(-0.8, 0.2) - math.atan2(-1.6, 0.2)
+    np.testing.assert_allclose(b.opening, [phi], rtol=1e-12)
+    assert b.t_free[0] - b.t_align[0] > 3.0
+    d = math.hypot(0.2, 1.2)
+    now = 1.0 * (phi / SIGMA_BAR) * 1.0
+    later = 0.01 * (b.t_free[0] - b.t_align[0]) * 2.2 / d
+    assert 0.0 < later < 1.0 and 0.0 < now < 1.0
+    np.testing.assert_allclose(b.own_after_own, [now + (1 - now) * later], rtol=1e-12)
+    # Opponents' catcher and opening are reported too.
+    assert b.catcher_opp[0] == 0
+    np.testing.assert_allclose(b.opening_opp, [abs(math.atan2(0.4 - 1.2, -5.2)
+                                                   - math.atan2(-0.4 - 1.2, -5.2))])
+    # Both catchers close: t_c + t'_c = 0.25 + 0.5 s < 1 s, still p = t'_c / (t_c + t'_c).
+    b = gss(ctx, np.array([[0.0, 0.0]]), np.array([[-0.1, 0.0, 0.0]]),
+            np.array([[0.2, 0.0, math.pi]]))
+    np.testing.assert_allclose(b.p_catch, [2 / 3], rtol=1e-12)
+    # The referee config reaches the geometry (rep()'s out shift).
+    c = make_context(FieldConfig(), RobotConfig(), ModelParams(), default_kick_table(),
+                     referee=RefereeConfig(out_shift_m=0.5))
+    assert c.geo.out_shift == 0.5
