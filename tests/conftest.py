@@ -2,9 +2,11 @@
 
 from __future__ import annotations
 
+import os
 from pathlib import Path
 
 import pytest
+from hypothesis import settings
 
 from gsscli.configs.models import (
     FieldConfig,
@@ -14,6 +16,12 @@ from gsscli.configs.models import (
     default_kick_table,
 )
 from gsscli.model.scoring import ModelContext, make_context
+
+# CI runs a fixed set of hypothesis examples (a landing must not depend on luck);
+# locally each run draws new ones, and whatever they find becomes an @example.
+settings.register_profile("ci", derandomize=True, print_blob=True)
+if os.environ.get("CI"):
+    settings.load_profile("ci")
 
 ROOT = Path(__file__).resolve().parents[1]
 SITUATIONS = ROOT / "configs" / "situations"

@@ -160,6 +160,17 @@ def reach_times(
     return t, heading
 
 
+def _goal_bearing(ball: FloatArray, goal_x: float, attack: float) -> FloatArray:
+    """Direction (rad) from the ball to the goal centre (goal_x, 0), for eq. 11.
+
+    A ball exactly on the goal centre has no direction to it; it is then the attacking
+    direction ``attack`` (0 for the goal at +x, π for the one at −x), so that turning
+    the field and swapping the teams negates the GSS there too (docs/model.md).
+    """
+    dx, dy = goal_x - ball[:, 0], -ball[:, 1]
+    return np.where((dx == 0.0) & (dy == 0.0), attack, np.arctan2(dy, dx))
+
+
 def _opening(ball: FloatArray, goal_x: float, half_goal: float) -> FloatArray:
     """Angle between the two posts of the goal at x = goal_x seen from the ball."""
     a1 = np.arctan2(half_goal - ball[:, 1], goal_x - ball[:, 0])
@@ -233,8 +244,8 @@ def gss(
     t_fo = np.maximum(0.0, t_c - t_co)
 
     # eq. 11: aligning times towards the goal each team attacks.
-    ang_opp_goal = np.arctan2(-ball[:, 1], geo.half_length - ball[:, 0])
-    ang_own_goal = np.arctan2(-ball[:, 1], -geo.half_length - ball[:, 0])
+    ang_opp_goal = _goal_bearing(ball, geo.half_length, 0.0)
+    ang_own_goal = _goal_bearing(ball, -geo.half_length, np.pi)
     t_a = np.abs(wrap(head_own[i_c, rows] - ang_opp_goal)) / ctx.omega
     t_ao = np.abs(wrap(head_opp[j_c, rows] - ang_own_goal)) / ctx.omega
 

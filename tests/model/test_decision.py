@@ -15,7 +15,8 @@ from gsscli.model.dribble import KickArrays, kick_per_point
 from gsscli.model.filters import _angular_kernel, _radial_kernel, gaussian_filter
 from gsscli.model.geometry import point_segment_distance
 from gsscli.model.possession import Possession
-from gsscli.model.scoring import ModelContext, make_context
+from gsscli.model.rules import GOAL_AGAINST, GOAL_FOR, IN_PLAY, OUT
+from gsscli.model.scoring import ModelContext, gss, make_context
 from gsscli.model.team import TeamContext
 
 KICKS = KickArrays.from_table(default_kick_table())
@@ -123,6 +124,69 @@ def test_obstacle_avoiding_axis_agrees_with_brute_force(
             assert _blocked(s, p, opp, radius + 1e-9)
 
 
+def test_detour_reaches_the_full_90_degrees(ctx: ModelContext) -> None:
+    # One kick (μ_r = 0.6 m straight ahead). The point p = (1, 0) has an opponent
+    # 0.1502 m before it on the line to the ball: its disc (R = 0.15 m) covers every
+    # axis within asin(0.15 / 0.1502) = 87.0° of the straight one, so the first free
+    # axis of the search (±5°, ±10°, …) is +90° (+ wins the tie): the robot walks
+    # with the ball to the spot (1, −0.6) and turns 90° (eq. 20).
+    one = KickArrays(("k",), np.array([0.6]), np.array([0.0]), np.array([0.1]),
+                     np.array([0.1]))
+    p = np.array([[1.0, 0.0]])
+    opp = np.array([[1.0 - 0.1502, 0.0, math.pi]])
+    c = kick_per_point(ctx, PARAMS, one, np.zeros(2), 0.0, p, opp)
+    kick, t_d, axis, spot, rot = c.kick, c.dribble_time, c.axis, c.spot, c.rotation
+    assert kick[0] == 0
+    assert axis[0] == pytest.approx(math.pi / 2)
+    np.testing.assert_allclose(spot[0], [1.0, -0.6], atol=1e-12)
+    assert rot[0] == pytest.approx(math.pi / 2)
+    assert t_d[0] == pytest.approx(math.hypot(1.0, 0.6) / 0.4 + 90.0 / 120.0)
+    # The same point with the search cut to ±85°: no free axis, no kick.
+    cut = PARAMS.model_copy(update={"avoid_max_deg": 85.0})
+    c = kick_per_point(ctx, cut, one, np.zeros(2), 0.0, p, opp)
+    kick, t_d = c.kick, c.dribble_time
+    assert kick[0] == -1 and np.isinf(t_d[0])
+
+
+LEFT60 = KickArrays(("left60",), np.array([1.0]), np.array([math.radians(60)]),
+                    np.array([0.1]), np.array([0.1]))  # one kick, 60° to the LEFT only
+
+
+@pytest.mark.parametrize("theta0_deg, point_deg, turn_deg", [
+    (0, 60, 0),      # the kick's own direction: no turn
+    (0, -60, -120),  # to the right: turn 120° right so that +60° points there
+    (30, 60, -30),   # already turned 30° left: turn back 30°
+    (-90, 0, 30),
+])
+def test_eq20_kick_angle_sign_with_an_asymmetric_table(
+        ctx: ModelContext, theta0_deg: float, point_deg: float, turn_deg: float) -> None:
+    # Δθ = wrap(angle(p − b0) − μ_θ − θ0): heading + μ_θ must point at p (eq. 20).
+    a = math.radians(point_deg)
+    p = np.array([[math.cos(a), math.sin(a)]])  # 1 m away = μ_r: no walk
+    c = kick_per_point(
+        ctx, PARAMS, LEFT60, np.zeros(2), math.radians(theta0_deg), p, np.empty((0, 3)))
+    kick, t_d, axis, spot, rot = c.kick, c.dribble_time, c.axis, c.spot, c.rotation
+    assert kick[0] == 0
+    assert axis[0] == pytest.approx(a)  # the straight axis: nothing in the way
+    assert rot[0] == pytest.approx(math.radians(turn_deg), abs=1e-12)
+    assert t_d[0] == pytest.approx(abs(turn_deg) / 120.0, abs=1e-12)
+    np.testing.assert_allclose(spot[0], [0.0, 0.0], atol=1e-12)
+
+
+def test_eq20_kick_angle_sign_on_a_detour(ctx: ModelContext) -> None:
+    # The 90° detour of test_detour_reaches_the_full_90_degrees with the +60° kick:
+    # the axis points +90°, so the robot turns 90° − 60° = 30° (not 150°).
+    one = KickArrays(("left60",), np.array([0.6]), np.array([math.radians(60)]),
+                     np.array([0.1]), np.array([0.1]))
+    opp = np.array([[1.0 - 0.1502, 0.0, math.pi]])
+    c = kick_per_point(ctx, PARAMS, one, np.zeros(2), 0.0, np.array([[1.0, 0.0]]), opp)
+    kick, t_d, axis, spot, rot = c.kick, c.dribble_time, c.axis, c.spot, c.rotation
+    assert kick[0] == 0 and axis[0] == pytest.approx(math.pi / 2)
+    np.testing.assert_allclose(spot[0], [1.0, -0.6], atol=1e-12)
+    assert rot[0] == pytest.approx(math.radians(30))
+    assert t_d[0] == pytest.approx(math.hypot(1.0, 0.6) / 0.4 + 30.0 / 120.0)
+
+
 def test_kernels_are_normalised_and_a_constant_map_stays_constant() -> None:
     kr = _radial_kernel(3.4, 24, 0.3)
     kt = _angular_kernel(48, math.radians(15))
@@ -225,3 +289,69 @@ def test_alternatives_are_distinct_options() -> None:
     assert np.all(d[np.triu_indices(len(pts), 1)] >= 0.25)
     scores = [dm.action().score, *[a.score for a in alts]]
     assert scores == sorted(scores, reverse=True)
+    # Exactly the requested number, and each one the best-scoring point at least
+    # 0.25 m from every point listed before it (checked on the whole grid, not
+    # through ``order``).
+    assert len(alts) == 4
+    flat_pts = dm.points.reshape(-1, 2)
+    flat_score = dm.score.ravel()
+    listed = [dm.action().flat_index]
+    for alt in alts:
+        far = np.all(np.hypot(*(flat_pts[:, None, :] - flat_pts[listed][None, :, :])
+                              .transpose(2, 0, 1)) >= 0.25, axis=1)
+        assert far[alt.flat_index]
+        assert alt.score == flat_score[far].max()
+        assert alt == dm.action(alt.flat_index)
+        listed.append(alt.flat_index)
+    assert dm.alternatives(0) == []
+    assert dm.alternatives(1) == alts[:1]
+    assert dm.alternatives(2) == alts[:2]
+
+
+def test_decision_map_grid_scores_and_every_action_field(ctx: ModelContext) -> None:
+    """Each array of the map against its definition, and ``action()`` against the
+    arrays, for points in play, out, in either goal and infeasible."""
+    ball, own, opp = _open_situation()
+    dm = decide(TEAM, Possession(ball, own, opp, holder=1))  # held_s defaults to 0
+    # Sec. 3.4 grid: radii up to μ_max + v_R T_hold = 2.2 + 0.4 · 3 = 3.4 m.
+    assert dm.heading == own[1, 2]
+    np.testing.assert_allclose(dm.radii, 3.4 * np.arange(1, 25) / 24)
+    np.testing.assert_allclose(dm.headings, 2 * math.pi * np.arange(48) / 48)
+    np.testing.assert_allclose(
+        dm.points, ball + dm.radii[:, None, None] * np.stack(
+            [np.cos(dm.headings), np.sin(dm.headings)], axis=-1)[None, :, :])
+    # Eq. 17: ±1 for a goal, GSS at rep(p) otherwise; and GSS at b0 itself.
+    codes = set(np.unique(dm.code).tolist())
+    assert {GOAL_FOR, GOAL_AGAINST, OUT, IN_PLAY} <= codes
+    assert np.all(dm.ideal[dm.code == GOAL_FOR] == 1.0)
+    assert np.all(dm.ideal[dm.code == GOAL_AGAINST] == -1.0)
+    play = (dm.code == IN_PLAY) | (dm.code == OUT)
+    np.testing.assert_allclose(dm.ideal[play], gss(ctx, dm.replaced[play], own, opp).gss)
+    assert dm.gss_now == gss(ctx, ball, own, opp).gss[0]
+    # Eq. 18 with the default (Gaussian) filter.
+    np.testing.assert_allclose(dm.filtered, gaussian_filter(dm.ideal, dm.kick, KICKS, 3.4))
+    picks = [dm.best, int(np.flatnonzero(dm.code.ravel() == GOAL_FOR)[0]),
+             int(np.flatnonzero(dm.code.ravel() == GOAL_AGAINST)[0]),
+             int(np.flatnonzero(dm.code.ravel() == OUT)[-1]),
+             int(np.flatnonzero(~dm.feasible.ravel())[0])]
+    for i in picks:
+        a = dm.action(i)
+        ir, it = divmod(i, 48)
+        k = int(dm.kick[ir, it])
+        assert a.flat_index == i and a.kick_index == k
+        assert a.kick == (KICKS.names[k] if k >= 0 else "")
+        assert a.target == tuple(dm.points[ir, it])
+        assert a.displacement == pytest.approx(tuple(dm.spot[ir, it] - ball), nan_ok=True)
+        assert a.replaced == tuple(dm.replaced[ir, it])
+        for name in ("rotation", "dribble_time", "score", "filtered", "ideal", "axis"):
+            value = getattr(a, name)
+            assert type(value) is float, name
+            np.testing.assert_equal(value, float(getattr(dm, name)[ir, it]), err_msg=name)
+        assert a.feasible is bool(dm.feasible[ir, it])
+        code = int(dm.code[ir, it])
+        assert (a.goal, a.own_goal, a.out_of_field) == (
+            code == GOAL_FOR, code == GOAL_AGAINST, code == OUT)
+    assert dm.action(picks[1]).goal and dm.action(picks[2]).own_goal
+    assert dm.action(picks[3]).out_of_field and not dm.action(picks[4]).feasible
+    # The holder's kick table has its "forward" kick first (index 0) somewhere.
+    assert 0 in set(dm.kick.ravel().tolist())

@@ -5,7 +5,8 @@ from __future__ import annotations
 import math
 
 import numpy as np
-from hypothesis import given, settings
+import pytest
+from hypothesis import example, given, settings
 from hypothesis import strategies as st
 
 from gsscli.model.geometry import rotate_pi
@@ -70,6 +71,64 @@ def test_eq11_aligning_time_counts_the_turn_to_the_goal(ctx: ModelContext) -> No
     b = gss(ctx, np.array([[0.0, 0.0]]), np.array([[0.0, -1.0, math.pi / 2]]),
             np.array([[-2.0, 1.5, 0.0]]))
     np.testing.assert_allclose(b.t_align, [0.75], rtol=1e-12)
+
+
+def test_gss_worked_example_with_an_aligning_time(ctx: ModelContext) -> None:
+    # Own robot (1, −0.5) facing +y walks 0.5 m up to the ball (1, 0): 1.25 s, and
+    # arrives heading +90°; the attacked goal centre (2.7, 0) lies at 0°, so t_a =
+    # 90° / 120°/s = 0.75 s (eq. 11). Opponent (−0.2, 0) facing +x: 1.2 m, 3.0 s; it
+    # arrives heading 0° and must turn 180° to its goal (−2.7, 0): t'_a = 1.5 s.
+    own = np.array([[1.0, -0.5, math.pi / 2]])
+    opp = np.array([[-0.2, 0.0, 0.0]])
+    b = gss(ctx, np.array([[1.0, 0.0]]), own, opp)
+    t_c, t_co = 0.5 / V, 1.2 / V
+    t_f = t_co - t_c  # eq. 10: 1.75 s
+    t_a, t_ao = 0.75, 1.5
+    phi = 2 * math.atan(0.4 / 1.7)  # > σ̄_θ: the opening factor is 1
+    d_opp_goal, d_own_goal = 1.7, 3.7
+    now = ((t_f - t_a) / 3.0) * min(phi / SIGMA_BAR, 1.0) * 1.0  # eq. 12: 1/3
+    later = 0.3 * (t_f - t_a) * 2.2 / d_opp_goal  # eq. 13: 0.3882
+    own_after_own = now + (1 - now) * later  # eq. 9: 0.5922
+    opp_after_own = 0.3 * 2.2 / (t_f * d_own_goal)  # eq. 16: 0.1019
+    p_catch = t_co / (t_c + t_co)  # eq. 7: 0.7059
+    p_own = p_catch * own_after_own + (1 - p_catch) * 1.0  # eq. 6 (eq. 16, t'_f = 0)
+    p_opp = p_catch * opp_after_own  # the opponents' margin 0 − 1.5 s < 0: no score
+    np.testing.assert_allclose(b.t_align, [t_a], rtol=1e-12)
+    np.testing.assert_allclose(b.t_align_opp, [t_ao], rtol=1e-12)
+    np.testing.assert_allclose(b.t_free, [t_f], rtol=1e-12)
+    assert now == pytest.approx(1.0 / 3.0) and 0.0 < later < 1.0  # both terms count
+    np.testing.assert_allclose(b.own_after_own, [own_after_own], rtol=1e-12)
+    assert abs(b.own_after_own[0] - 0.5922) < 1e-4
+    np.testing.assert_allclose(b.opp_after_opp, [0.0], atol=1e-12)
+    np.testing.assert_allclose(b.opp_after_own, [opp_after_own], rtol=1e-12)
+    np.testing.assert_allclose(b.gss, [p_own - p_opp], rtol=1e-12)
+    assert abs(b.gss[0] - 0.6401) < 1e-4
+
+
+def test_eq12_13_the_opponents_aligning_time_mirrors_ours(ctx: ModelContext) -> None:
+    # The mirror image of the case above: the opponent (−1, 0.5) facing −y reaches the
+    # ball (−1, 0) in 1.25 s heading −90°, and turns 90° to face the own goal (−2.7, 0):
+    # t'_a = 0.75 s; own robot (0.2, 0) facing −x: 3.0 s. Its own_after_own is the
+    # opponents' opp_after_opp: 1/3 + 2/3 · 0.3 · 1.0 · 2.2 / 1.7.
+    b = gss(ctx, np.array([[-1.0, 0.0]]), np.array([[0.2, 0.0, math.pi]]),
+            np.array([[-1.0, 0.5, -math.pi / 2]]))
+    margin = 3.0 - 1.25 - 0.75
+    expected = margin / 3.0 + (1 - margin / 3.0) * (0.3 * margin * 2.2 / 1.7)
+    np.testing.assert_allclose(b.t_align_opp, [0.75], rtol=1e-12)
+    np.testing.assert_allclose(b.t_free_opp, [1.75], rtol=1e-12)
+    np.testing.assert_allclose(b.opp_after_opp, [expected], rtol=1e-12)
+
+
+def test_eq12_13_aligning_longer_than_free_time_gives_no_score(ctx: ModelContext) -> None:
+    # Own robot (1.5, 0) facing −x reaches the ball (1, 0) in 1.25 s facing away from
+    # the attacked goal: t_a = 180° / 120°/s = 1.5 s. Opponent (0.2, 0) facing +x: 2.0 s.
+    # t_f = 0.75 s < t_a, so neither an immediate shot (eq. 12) nor a later one
+    # (eq. 13) is possible.
+    b = gss(ctx, np.array([[1.0, 0.0]]), np.array([[1.5, 0.0, math.pi]]),
+            np.array([[0.2, 0.0, 0.0]]))
+    np.testing.assert_allclose(b.t_free, [0.75], rtol=1e-12)
+    np.testing.assert_allclose(b.t_align, [1.5], rtol=1e-12)
+    assert b.own_after_own[0] == 0.0
 
 
 def test_eq12_goal_out_of_reach_gives_no_immediate_shot(ctx: ModelContext) -> None:
@@ -137,6 +196,8 @@ def test_gss_is_a_finite_probability_difference(
 
 @settings(max_examples=200, deadline=None)
 @given(team, team, st.lists(st.tuples(coord_x, coord_y), min_size=1, max_size=20))
+# Found by hypothesis: the ball exactly on the own goal's centre has no bearing to it.
+@example(own=[(0.0, 1.0, 0.0)], opp=[(0.0, 0.0, 0.0)], balls=[(-2.7, 0.0)])
 def test_turning_the_field_and_swapping_teams_negates_gss(
     own: list[tuple[float, float, float]], opp: list[tuple[float, float, float]],
     balls: list[tuple[float, float]],
@@ -166,3 +227,46 @@ def test_an_extra_opponent_next_to_the_ball_never_raises_p_catch(
     before = gss(c, b, np.array(own), np.array(opp)).p_catch[0]
     after = gss(c, b, np.array(own), np.array([*opp, extra])).p_catch[0]
     assert after <= before + 1e-15
+
+
+def test_eq12_factors_clip_at_one_and_the_opening_off_the_axis(ctx: ModelContext) -> None:
+    from gsscli.configs.models import (
+        FieldConfig,
+        ModelParams,
+        RefereeConfig,
+        RobotConfig,
+        default_kick_table,
+    )
+    from gsscli.model.scoring import make_context
+
+    # ν1 = 0.01 Hz keeps eq. 13's "later" term below 1, so that eq. 12 shows.
+    slow = make_context(FieldConfig(), RobotConfig(), ModelParams(nu1_hz=0.01),
+                        default_kick_table())
+
+    # Ball (2.5, 1.2), own robot at it facing the goal centre, opponent far away:
+    # the posts (2.7, ±0.4) seen from the ball span atan2(−0.8, 0.2) − atan2(−1.6, 0.2)
+    # = 6.9° < σ̄_θ, so eq. 12's opening factor is 6.9° / 13.8° (not clipped to 1),
+    # and the time factor (t_f − t_a) / T_hold > 1 is clipped to 1.
+    ball = np.array([[2.5, 1.2]])
+    face = math.atan2(-1.2, 0.2)
+    b = gss(slow, ball, np.array([[2.5, 1.2, face]]), np.array([[-2.5, -1.5, 0.0]]))
+    phi = math.atan2(-0.8, 0.2) - math.atan2(-1.6, 0.2)
+    np.testing.assert_allclose(b.opening, [phi], rtol=1e-12)
+    assert b.t_free[0] - b.t_align[0] > 3.0
+    d = math.hypot(0.2, 1.2)
+    now = 1.0 * (phi / SIGMA_BAR) * 1.0
+    later = 0.01 * (b.t_free[0] - b.t_align[0]) * 2.2 / d
+    assert 0.0 < later < 1.0 and 0.0 < now < 1.0
+    np.testing.assert_allclose(b.own_after_own, [now + (1 - now) * later], rtol=1e-12)
+    # Opponents' catcher and opening are reported too.
+    assert b.catcher_opp[0] == 0
+    np.testing.assert_allclose(b.opening_opp, [abs(math.atan2(0.4 - 1.2, -5.2)
+                                                   - math.atan2(-0.4 - 1.2, -5.2))])
+    # Both catchers close: t_c + t'_c = 0.25 + 0.5 s < 1 s, still p = t'_c / (t_c + t'_c).
+    b = gss(ctx, np.array([[0.0, 0.0]]), np.array([[-0.1, 0.0, 0.0]]),
+            np.array([[0.2, 0.0, math.pi]]))
+    np.testing.assert_allclose(b.p_catch, [2 / 3], rtol=1e-12)
+    # The referee config reaches the geometry (rep()'s out shift).
+    c = make_context(FieldConfig(), RobotConfig(), ModelParams(), default_kick_table(),
+                     referee=RefereeConfig(out_shift_m=0.5))
+    assert c.geo.out_shift == 0.5
