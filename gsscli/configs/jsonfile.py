@@ -262,45 +262,62 @@ def iter_jsonl(path: str | Path, limits: Limits, *, missing_ok: bool = False
 
 
 def _lines(fh: IO[bytes], name: str, limits: Limits) -> Iterator[Line]:
-    def fail(no: int, message: str) -> LogFormatError:
-        return LogFormatError(f"{name}:{no}: {message}", path=name)
-
     total = 0
     for no in itertools.count(1):
-        try:
-            raw = fh.readline(limits.max_line_bytes + 1)
-        except OSError as exc:
-            raise LogFormatError(f"{name}: cannot read file ({exc.strerror or exc})",
-                                 path=name) from None
+        raw = _readline(fh, name, limits)
         if not raw:
             return
         total += len(raw)
         if total > limits.max_bytes:
             raise LogFormatError(f"{name}: file is too large for a {limits.what} (more than "
                                  f"{_size(limits.max_bytes)})", path=name)
-        torn = not raw.endswith(b"\n")
-        if torn and len(raw) > limits.max_line_bytes:
-            raise fail(no, f"line is longer than {_size(limits.max_line_bytes)}; not a "
-                       f"{limits.what} gsscli wrote")
-        if not raw.strip():
-            continue
-        if b"\0" in raw and not torn:
-            raise fail(no, f"not a text {limits.what} (NUL bytes)")
-        try:
-            text = raw.decode("utf-8").removesuffix("\n")
-        except UnicodeDecodeError as exc:
-            if not torn:
-                raise fail(no, f"not a text {limits.what} (invalid UTF-8 at column "
-                           f"{exc.start + 1})") from None
-            yield Line(no, None, "cut short (not UTF-8 text)",
-                       raw.decode("utf-8", errors="replace"), True)
-            continue
-        try:
-            value = _loads(text, limits.max_depth)
-        except _Invalid as exc:
-            yield Line(no, None, exc.msg, text, torn)
-            continue
-        except _TooDeep:
-            raise fail(no, f"nested deeper than {limits.max_depth} levels; not a "
-                       f"{limits.what} gsscli wrote") from None
-        yield Line(no, value, None, text, torn)
+        line = _parse_line(no, raw, name, limits)
+        if line is not None:
+            yield line
+
+
+def _readline(fh: IO[bytes], name: str, limits: Limits) -> bytes:
+    """Read one line of at most ``limits.max_line_bytes + 1`` bytes (``b""`` at the end)."""
+    try:
+        return fh.readline(limits.max_line_bytes + 1)
+    except OSError as exc:
+        raise LogFormatError(f"{name}: cannot read file ({exc.strerror or exc})",
+                             path=name) from None
+
+
+def _line_error(name: str, no: int, message: str) -> LogFormatError:
+    return LogFormatError(f"{name}:{no}: {message}", path=name)
+
+
+def _parse_line(no: int, raw: bytes, name: str, limits: Limits) -> Line | None:
+    """Parse line ``no`` as read, newline included; ``None`` for a blank line.
+
+    Raises
+    ------
+    LogFormatError
+        For a line gsscli cannot have written, unless it is the cut-short last line.
+    """
+    torn = not raw.endswith(b"\n")
+    if torn and len(raw) > limits.max_line_bytes:
+        raise _line_error(name, no, f"line is longer than {_size(limits.max_line_bytes)}; "
+                          f"not a {limits.what} gsscli wrote")
+    if not raw.strip():
+        return None
+    if b"\0" in raw and not torn:
+        raise _line_error(name, no, f"not a text {limits.what} (NUL bytes)")
+    try:
+        text = raw.decode("utf-8").removesuffix("\n")
+    except UnicodeDecodeError as exc:
+        if not torn:
+            raise _line_error(name, no, f"not a text {limits.what} (invalid UTF-8 at column "
+                              f"{exc.start + 1})") from None
+        return Line(no, None, "cut short (not UTF-8 text)",
+                    raw.decode("utf-8", errors="replace"), True)
+    try:
+        value = _loads(text, limits.max_depth)
+    except _Invalid as exc:
+        return Line(no, None, exc.msg, text, torn)
+    except _TooDeep:
+        raise _line_error(name, no, f"nested deeper than {limits.max_depth} levels; not a "
+                          f"{limits.what} gsscli wrote") from None
+    return Line(no, value, None, text, torn)

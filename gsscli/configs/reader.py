@@ -258,8 +258,26 @@ def _read_text(path: Path, name: str, max_bytes: int) -> str:
     The file is looked at (``stat``) before it is opened, so a FIFO or a device is
     refused instead of blocking or reading forever; what was opened is checked again.
     """
+    raw = _read_bytes(path, name, max_bytes)
+    if len(raw) > max_bytes:
+        raise _file_error(name, f"file is too large (more than {max_bytes} bytes)")
+    if b"\0" in raw:
+        raise _file_error(name, "not a text YAML file (it contains NUL bytes)")
+    try:
+        return raw.decode("utf-8-sig")  # a BOM from a Windows editor is harmless
+    except UnicodeDecodeError as exc:
+        raise _file_error(name, f"not a text YAML file (invalid UTF-8 at byte {exc.start})"
+                          ) from None
+
+
+def _file_error(name: str, message: str) -> ConfigError:
+    return ConfigError(f"{name}: {message}", path=name)
+
+
+def _read_bytes(path: Path, name: str, max_bytes: int) -> bytes:
+    """Read at most ``max_bytes + 1`` bytes of ``path`` if it is a regular file in the limit."""
     def fail(message: str) -> ConfigError:
-        return ConfigError(f"{name}: {message}", path=name)
+        return _file_error(name, message)
 
     try:
         if (why := _not_regular(path.stat().st_mode)) is not None:
@@ -270,7 +288,7 @@ def _read_text(path: Path, name: str, max_bytes: int) -> str:
                 raise fail(why)
             if info.st_size > max_bytes:
                 raise fail(f"file is too large ({info.st_size} bytes; the limit is {max_bytes})")
-            raw = fh.read(max_bytes + 1)  # bounded even for a growing file
+            return fh.read(max_bytes + 1)  # bounded even for a growing file
     except (FileNotFoundError, NotADirectoryError):
         raise fail("no such file") from None
     except IsADirectoryError:
@@ -281,14 +299,6 @@ def _read_text(path: Path, name: str, max_bytes: int) -> str:
         raise fail("not a valid file name") from None
     except OSError as exc:
         raise fail(f"cannot read file ({exc.strerror or exc})") from None
-    if len(raw) > max_bytes:
-        raise fail(f"file is too large (more than {max_bytes} bytes)")
-    if b"\0" in raw:
-        raise fail("not a text YAML file (it contains NUL bytes)")
-    try:
-        return raw.decode("utf-8-sig")  # a BOM from a Windows editor is harmless
-    except UnicodeDecodeError as exc:
-        raise fail(f"not a text YAML file (invalid UTF-8 at byte {exc.start})") from None
 
 
 def _yaml_error_line(name: str, text: str, exc: yaml.YAMLError) -> str:

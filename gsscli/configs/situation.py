@@ -9,6 +9,7 @@ given comes from the shipped defaults, which are the paper's values.
 from __future__ import annotations
 
 import math
+from collections.abc import Callable
 from dataclasses import dataclass
 from pathlib import Path
 from typing import Annotated, Any, TypeVar
@@ -116,12 +117,18 @@ def _poses(items: list[Pose]) -> FloatArray:
     return np.array([[p.x, p.y, math.radians(p.theta_deg)] for p in items], dtype=np.float64)
 
 
+_Robots = list[tuple[FieldPath, float, float]]
+_At = Callable[[FieldPath], str]
+
+
 def _check_placement(
     raw: SituationFile, fld: FieldConfig, robot: RobotConfig, params: ModelParams,
     path: str | None, index: NodeIndex | None,
 ) -> list[str]:
-    """Cross-file rules: everything on the carpet, a real holder, a sane hold time, no
-    two robots on one spot, no ball inside a robot; returns the warnings.
+    """Check the cross-file rules and return the warnings.
+
+    The rules: everything on the carpet, a real holder, a sane hold time, no two
+    robots on one spot, no ball inside a robot.
 
     Raises
     ------
@@ -134,23 +141,41 @@ def _check_placement(
     def at(loc: FieldPath) -> str:
         return where(path, index.nearest(loc) if index is not None else None, loc)
 
-    hx = fld.half_length + fld.border_end_m
-    hy = fld.half_width + fld.border_side_m
-    allowed = f"allowed: |x| ≤ {hx:g} m, |y| ≤ {hy:g} m (field plus carpet border)"
-    robots: list[tuple[FieldPath, float, float]] = [
+    robots: _Robots = [
         ((team, i), p.x, p.y) for team in ("own", "opponents")
         for i, p in enumerate(getattr(raw, team))]
-    for loc, x, y in [(("ball",), raw.ball.x, raw.ball.y), *robots]:
-        if not (abs(x) <= hx and abs(y) <= hy):
-            what = "the ball" if loc == ("ball",) else "robot"
-            errors.append(f"{at(loc)}{what} at ({x:g}, {y:g}) is off the carpet; {allowed}")
+    _check_on_carpet(raw, fld, robots, at, errors)
     if raw.holder is not None and raw.holder >= len(raw.own):
         errors.append(f"{at(('holder',))}index {raw.holder} does not exist; "
                       f"allowed: 0 to {len(raw.own) - 1} (an index into `own`)")
     if raw.held_s > params.hold_time_s:
         errors.append(f"{at(('held_s',))}{raw.held_s:g} s exceeds the holding "
                       f"limit T_hold = {params.hold_time_s:g} s")
-    r = robot.radius_m
+    _check_spacing(robots, robot.radius_m, at, errors, warnings)
+    _check_ball_contact(raw, fld, robots, robot.radius_m, at, errors, warnings)
+    if errors:
+        raise ConfigError(errors, path=path)
+    return warnings
+
+
+def _check_on_carpet(raw: SituationFile, fld: FieldConfig, robots: _Robots, at: _At,
+                     errors: list[str]) -> None:
+    """Append an error for the ball and each robot off the field plus its border (m)."""
+    hx = fld.half_length + fld.border_end_m
+    hy = fld.half_width + fld.border_side_m
+    allowed = f"allowed: |x| ≤ {hx:g} m, |y| ≤ {hy:g} m (field plus carpet border)"
+    for loc, x, y in [(("ball",), raw.ball.x, raw.ball.y), *robots]:
+        if not (abs(x) <= hx and abs(y) <= hy):
+            what = "the ball" if loc == ("ball",) else "robot"
+            errors.append(f"{at(loc)}{what} at ({x:g}, {y:g}) is off the carpet; {allowed}")
+
+
+def _check_spacing(robots: _Robots, r: float, at: _At, errors: list[str],
+                   warnings: list[str]) -> None:
+    """Append an error for two robots on one spot, a warning for two overlapping.
+
+    ``r`` is the robot radius (m).
+    """
     for j, (loc, x, y) in enumerate(robots):
         for other, ox, oy in robots[:j]:
             d = math.hypot(x - ox, y - oy)
@@ -162,6 +187,14 @@ def _check_placement(
                 warnings.append(f"{at(loc)}this robot overlaps "
                                 f"{field_path(other)} ({d:.3g} m apart, "
                                 f"less than 2 × radius_m = {2 * r:g} m)")
+
+
+def _check_ball_contact(raw: SituationFile, fld: FieldConfig, robots: _Robots, r: float,
+                        at: _At, errors: list[str], warnings: list[str]) -> None:
+    """Append an error for a ball inside a robot, a warning for a holder far from it.
+
+    ``r`` is the robot radius (m).
+    """
     # A ball in a goal decides the segment (eq. 4), whoever "holds" it.
     in_goal = abs(raw.ball.x) > fld.half_length and abs(raw.ball.y) < fld.half_goal
     holder = ("own", raw.holder) if raw.holder is not None and raw.holder < len(raw.own) \
@@ -176,9 +209,6 @@ def _check_placement(
             warnings.append(f"{at(('holder',))}the holder {field_path(loc)} is {d:.3g} m "
                             "from the ball; a robot holds the ball at its front (within "
                             f"2 × radius_m = {2 * r:g} m)")
-    if errors:
-        raise ConfigError(errors, path=path)
-    return warnings
 
 
 def situation_spec(

@@ -232,8 +232,15 @@ class _Encoder:
         return f"{self.teams[k]['name']} #{robot - k * self.per_team}"
 
     def text(self, rec: Mapping[str, Any], ev: dict[str, Any]) -> str:
-        kind, robot = rec["type"], ev.get("robot")
+        """Return the event's line in the replay's event list."""
+        robot = ev.get("robot")
         team = self.teams[ev["team"]]["name"] if ev["team"] is not None else ""
+        if rec["type"] in ("kick", "goal", "out", "take"):
+            return self._play_text(rec, robot, team)
+        return self._referee_text(rec, robot, team)
+
+    def _play_text(self, rec: Mapping[str, Any], robot: int | None, team: str) -> str:
+        kind = rec["type"]
         if kind == "kick":
             return f"{self.who(robot)} kicks: {rec['kick']}"
         if kind == "goal":
@@ -242,6 +249,12 @@ class _Encoder:
             return f"GOAL {team}{own}, {a}–{b}; last touch {self.who(robot)}"
         if kind == "out":
             return f"Out over the {rec['line']} line, off {self.who(robot)}"
+        how = (" (pass)" if "pass_from" in rec
+               else " (own kick)" if rec.get("self_pass") else "")
+        return f"{self.who(robot)} takes the ball{how}"
+
+    def _referee_text(self, rec: Mapping[str, Any], robot: int | None, team: str) -> str:
+        kind = rec["type"]
         if kind == "penalty":
             return (f"Penalty: {self.who(robot)} removed (illegal defender) until "
                     f"{clock(float(rec['until']))}")
@@ -256,10 +269,6 @@ class _Encoder:
         if kind == "end":
             a, b = rec["score"]
             return f"Full time {a}–{b}"
-        if kind == "take":
-            how = (" (pass)" if "pass_from" in rec
-                   else " (own kick)" if rec.get("self_pass") else "")
-            return f"{self.who(robot)} takes the ball{how}"
         return kind
 
     def kick_fields(self, ev: dict[str, Any], rec: Mapping[str, Any]) -> None:
@@ -326,31 +335,37 @@ def _describe_outcomes(events: list[dict[str, Any]], teams: list[dict[str, Any]]
             continue
         ev["outcome"] = "the match ended before the ball stopped"
         for nxt in events[p + 1:]:
-            kind = nxt["type"]
-            if kind == "take":
-                r = nxt["robot"]
-                k = min(r // per_team, 1)
-                who = f"{teams[k]['name']} #{r - k * per_team}"
-                if r == ev["robot"]:
-                    ev["outcome"] = "the kicker took it again" + (
-                        " (own pass)" if nxt.get("self_pass") else "")
-                elif k != ev["team"]:
-                    ev["outcome"] = f"lost: {who} took it"
-                elif nxt.get("pass_from") == ev["robot"]:
-                    ev["outcome"] = f"pass received by {who}"
-                else:
-                    ev["outcome"] = f"{who} took it after an opponent's touch"
-            elif kind == "goal":
-                ev["outcome"] = ("GOAL" if nxt["team"] == ev["team"] and not nxt.get("own_goal")
-                                 else "own goal" if nxt["team"] != ev["team"] else "goal")
-            elif kind == "out":
-                ev["outcome"] = f"out over the {nxt.get('line', '?')} line"
-            elif kind in ("half", "end", "kickoff", "hold"):
-                ev["outcome"] = "time ran out" if kind in ("half", "end") else kind
-            else:
+            outcome = _outcome(ev, nxt, teams, per_team)
+            if outcome is None:
                 continue
+            ev["outcome"] = outcome
             ev["outcome_t"], ev["outcome_i"] = nxt["t"], nxt["i"]
             break
+
+
+def _outcome(kick: dict[str, Any], nxt: dict[str, Any], teams: list[dict[str, Any]],
+             per_team: int) -> str | None:
+    """Say what event ``nxt`` makes of ``kick``, or None if it decides nothing."""
+    kind = nxt["type"]
+    if kind == "take":
+        r = nxt["robot"]
+        k = min(r // per_team, 1)
+        who = f"{teams[k]['name']} #{r - k * per_team}"
+        if r == kick["robot"]:
+            return "the kicker took it again" + (" (own pass)" if nxt.get("self_pass") else "")
+        if k != kick["team"]:
+            return f"lost: {who} took it"
+        if nxt.get("pass_from") == kick["robot"]:
+            return f"pass received by {who}"
+        return f"{who} took it after an opponent's touch"
+    if kind == "goal":
+        return ("GOAL" if nxt["team"] == kick["team"] and not nxt.get("own_goal")
+                else "own goal" if nxt["team"] != kick["team"] else "goal")
+    if kind == "out":
+        return f"out over the {nxt.get('line', '?')} line"
+    if kind in ("half", "end", "kickoff", "hold"):
+        return "time ran out" if kind in ("half", "end") else kind
+    return None
 
 
 def _deltas(a: np.ndarray) -> Any:

@@ -186,7 +186,11 @@ def _bounce(world: World, nx: float, ny: float, ovx: float, ovy: float, restitut
         world.bvy -= (1.0 + restitution) * vn * ny
 
 
-def _obstacles(world: World, consts: Consts) -> list[tuple[float, float, float, int]]:
+# (x, y, contact radius, robot index or -1 for a post), all in m but the index.
+_Obstacle = tuple[float, float, float, int]
+
+
+def _obstacles(world: World, consts: Consts) -> list[_Obstacle]:
     """Discs the ball can hit: (x, y, contact radius, robot index or −1 for a post)."""
     rb = consts.ball_r
     obs = [(world.x[j], world.y[j], consts.robot_r[j] + rb, j)
@@ -217,39 +221,36 @@ def push_ball(world: World, consts: Consts) -> None:
 
 def roll_ball(world: World, consts: Consts) -> None:
     """Advance the free ball by one step: constant deceleration, swept bounces."""
-    if world.immune >= 0:
-        j = world.immune
-        clear = consts.robot_r[j] + consts.ball_r + 1e-3
-        if (world.bx - world.x[j]) ** 2 + (world.by - world.y[j]) ** 2 > clear * clear:
-            world.immune = -1
+    _release_immune(world, consts)
     push_ball(world, consts)
     s = math.hypot(world.bvx, world.bvy)
     if s <= 0.0:
         return
     y_start = world.by
+    _roll(world, consts, s)
+    if abs(world.bx) > consts.half_length:
+        _goal_walls(world, consts, y_start)
+    _carpet_walls(world, consts)
+
+
+def _release_immune(world: World, consts: Consts) -> None:
+    """End the kicker's immunity once the ball is clear of its disc (by 1 mm)."""
+    if world.immune >= 0:
+        j = world.immune
+        clear = consts.robot_r[j] + consts.ball_r + 1e-3
+        if (world.bx - world.x[j]) ** 2 + (world.by - world.y[j]) ** 2 > clear * clear:
+            world.immune = -1
+
+
+def _roll(world: World, consts: Consts, s: float) -> None:
+    """Roll the ball at speed ``s`` (m/s) for one step, bouncing off what it hits."""
     a, tau = consts.decel, consts.dt
     obs = _obstacles(world, consts)
     for _ in range(4):  # at most a few bounces in one step
         ux, uy = world.bvx / s, world.bvy / s
         s_end = s - a * tau
         dist = (s + s_end) * 0.5 * tau if s_end > 0.0 else s * s / (2.0 * a)
-        hit_f, hit = 2.0, None
-        for ox, oy, rho, j in obs:
-            mx, my = world.bx - ox, world.by - oy
-            reach = dist + rho
-            mm = mx * mx + my * my
-            if mm > reach * reach:
-                continue
-            bq = mx * ux + my * uy  # half of the linear coefficient, per unit distance
-            if bq >= 0.0:
-                continue  # moving away
-            cq = mm - rho * rho
-            disc = bq * bq - cq
-            if disc < 0.0:
-                continue
-            f = (-bq - math.sqrt(disc)) / dist if cq > 0.0 else 0.0
-            if f < hit_f:
-                hit_f, hit = f, (ox, oy, rho, j)
+        hit_f, hit = _first_hit(world.bx, world.by, ux, uy, dist, obs)
         if hit is None or hit_f > 1.0:
             world.bx += ux * dist
             world.by += uy * dist
@@ -272,9 +273,33 @@ def roll_ball(world: World, consts: Consts) -> None:
         s = math.hypot(world.bvx, world.bvy)
         if s <= 1e-9 or tau <= 1e-9:
             break
-    if abs(world.bx) > consts.half_length:
-        _goal_walls(world, consts, y_start)
-    _carpet_walls(world, consts)
+
+
+def _first_hit(bx: float, by: float, ux: float, uy: float, dist: float,
+               obs: list[_Obstacle]) -> tuple[float, _Obstacle | None]:
+    """Find the first obstacle the ball at (bx, by) meets rolling ``dist`` m along (ux, uy).
+
+    Returns the fraction of ``dist`` travelled before the contact (2.0 and None
+    when none is in reach) and the obstacle hit (a swept-circle test).
+    """
+    hit_f, hit = 2.0, None
+    for ox, oy, rho, j in obs:
+        mx, my = bx - ox, by - oy
+        reach = dist + rho
+        mm = mx * mx + my * my
+        if mm > reach * reach:
+            continue
+        bq = mx * ux + my * uy  # half of the linear coefficient, per unit distance
+        if bq >= 0.0:
+            continue  # moving away
+        cq = mm - rho * rho
+        disc = bq * bq - cq
+        if disc < 0.0:
+            continue
+        f = (-bq - math.sqrt(disc)) / dist if cq > 0.0 else 0.0
+        if f < hit_f:
+            hit_f, hit = f, (ox, oy, rho, j)
+    return hit_f, hit
 
 
 def _goal_walls(world: World, consts: Consts, y_start: float) -> None:

@@ -12,6 +12,7 @@
 from __future__ import annotations
 
 import math
+from typing import NoReturn
 
 from gsscli.errors import InvariantError
 from gsscli.sim.config import MatchConfig
@@ -25,38 +26,54 @@ field player held at its penalty area's edge can be squeezed a little."""
 
 def check_world(world: World, consts: Consts, cfg: MatchConfig) -> None:
     """Raise :class:`InvariantError` naming the first broken invariant."""
+    _check_ball(world, consts)
+    _check_holder(world, consts)
+    _check_robots(world, consts, cfg)
 
-    def fail(msg: str) -> None:
-        raise InvariantError(f"t={world.t:.2f}s: {msg}")
 
+def _fail(world: World, msg: str) -> NoReturn:
+    raise InvariantError(f"t={world.t:.2f}s: {msg}")
+
+
+def _check_ball(world: World, consts: Consts) -> None:
+    """Check that every number is finite and the ball on the carpet or in a goal."""
     values = [world.bx, world.by, world.bvx, world.bvy, *world.x, *world.y, *world.th,
               *world.vx, *world.vy]
     if not all(math.isfinite(v) for v in values):
-        fail("a position or velocity is not finite")
+        _fail(world, "a position or velocity is not finite")
     in_goal = abs(world.bx) > consts.half_length and abs(world.by) < consts.half_goal
     on_carpet = abs(world.bx) <= consts.carpet_x + 1e-9 and abs(world.by) <= consts.carpet_y + 1e-9
     if not (on_carpet or in_goal):
-        fail(f"ball off the carpet at ({world.bx:.3f}, {world.by:.3f})")
-    if world.holder >= 0:
-        i = world.holder
-        if not world.active[i]:
-            fail(f"holder {i} is not on the field")
-        reach = consts.robot_r[i] + consts.ball_r
-        fx = world.x[i] + reach * math.cos(world.th[i])
-        fy = world.y[i] + reach * math.sin(world.th[i])
-        if math.hypot(fx - world.bx, fy - world.by) > 1e-6:
-            fail(f"held ball is not at holder {i}'s front")
-        if world.plan is None or world.plan.robot != i:
-            fail(f"holder {i} has no plan of its own")
+        _fail(world, f"ball off the carpet at ({world.bx:.3f}, {world.by:.3f})")
+
+
+def _check_holder(world: World, consts: Consts) -> None:
+    """Check that a holder is active, has the ball at its front (1 µm) and its own plan."""
+    if world.holder < 0:
+        return
+    i = world.holder
+    if not world.active[i]:
+        _fail(world, f"holder {i} is not on the field")
+    reach = consts.robot_r[i] + consts.ball_r
+    fx = world.x[i] + reach * math.cos(world.th[i])
+    fy = world.y[i] + reach * math.sin(world.th[i])
+    if math.hypot(fx - world.bx, fy - world.by) > 1e-6:
+        _fail(world, f"held ball is not at holder {i}'s front")
+    if world.plan is None or world.plan.robot != i:
+        _fail(world, f"holder {i} has no plan of its own")
+
+
+def _check_robots(world: World, consts: Consts, cfg: MatchConfig) -> None:
+    """Check that no active robots overlap and no field player is in its own area."""
     act = [i for i in range(N_ROBOTS) if world.active[i]]
     for a, i in enumerate(act):
         for j in act[a + 1:]:
             gap = (math.hypot(world.x[i] - world.x[j], world.y[i] - world.y[j])
                    - consts.robot_r[i] - consts.robot_r[j])
             if gap < -OVERLAP_TOL_M:
-                fail(f"robots {i} and {j} overlap by {-gap:.3f} m")
+                _fail(world, f"robots {i} and {j} overlap by {-gap:.3f} m")
     for i in act:
         if is_keeper(i) or not in_own_area(world, consts, i):
             continue
         if cfg.referee.illegal_defender or i != world.holder:
-            fail(f"field player {i} is in its own penalty area")
+            _fail(world, f"field player {i} is in its own penalty area")

@@ -265,40 +265,46 @@ class ProcessEngine:
                 while self._wake_r.poll():
                     self._wake_r.recv_bytes()
             for w in list(self._workers):
-                if w.job is not None and w.conn in ready:
-                    try:
-                        ok, value, tb = w.conn.recv()
-                    except (EOFError, OSError):
-                        pass  # it died: its sentinel says so below
-                    except Exception as exc:  # an outcome that does not unpickle here
-                        w.job[0].set_exception(RuntimeError(
-                            f"the outcome of {w.job[1]} could not be read: {exc!r}"))
-                        w.job = w.deadline = None
-                        continue
-                    else:
-                        fut, _ = w.job
-                        w.job = w.deadline = None
-                        if ok:
-                            fut.set_result(value)
-                        else:
-                            if tb:
-                                value.__cause__ = _RemoteTraceback(tb)
-                            fut.set_exception(value)
-                        continue
-                if w.proc.sentinel in ready or (w.conn in ready and not w.proc.is_alive()):
-                    w.proc.join(5)
-                    if w.job is not None:
-                        fut, what = w.job
-                        fut.set_exception(BrokenProcessPool(
-                            f"a worker process died (exit code {w.proc.exitcode}) while "
-                            f"playing {what}"))
-                    self._replace(w)
-                elif w.job is not None and w.deadline is not None \
-                        and time.monotonic() >= w.deadline:
-                    fut, _ = w.job
-                    assert self.match_timeout_s is not None
-                    fut.set_exception(MatchTimeout(self.match_timeout_s))
-                    self._replace(w)
+                if w.job is not None and w.conn in ready and self._receive(w, w.job):
+                    continue
+                self._check_worker(w, ready)
+
+    def _receive(self, w: _Worker, job: tuple[Future[Record], str]) -> bool:
+        """Settle ``job`` with the outcome ``w`` sent; False if ``w`` died instead."""
+        fut, what = job
+        try:
+            ok, value, tb = w.conn.recv()
+        except (EOFError, OSError):
+            return False  # it died: its sentinel says so (_check_worker)
+        except Exception as exc:  # an outcome that does not unpickle here
+            fut.set_exception(RuntimeError(f"the outcome of {what} could not be read: {exc!r}"))
+            w.job = w.deadline = None
+            return True
+        w.job = w.deadline = None
+        if ok:
+            fut.set_result(value)
+        else:
+            if tb:
+                value.__cause__ = _RemoteTraceback(tb)
+            fut.set_exception(value)
+        return True
+
+    def _check_worker(self, w: _Worker, ready: set[Any]) -> None:
+        """Replace ``w`` if it died or overran its match's deadline, failing its job."""
+        if w.proc.sentinel in ready or (w.conn in ready and not w.proc.is_alive()):
+            w.proc.join(5)
+            if w.job is not None:
+                fut, what = w.job
+                fut.set_exception(BrokenProcessPool(
+                    f"a worker process died (exit code {w.proc.exitcode}) while "
+                    f"playing {what}"))
+            self._replace(w)
+        elif w.job is not None and w.deadline is not None \
+                and time.monotonic() >= w.deadline:
+            fut, _ = w.job
+            assert self.match_timeout_s is not None
+            fut.set_exception(MatchTimeout(self.match_timeout_s))
+            self._replace(w)
 
     def _manage(self) -> None:
         while not self._stopping:

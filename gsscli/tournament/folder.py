@@ -137,20 +137,25 @@ def code_changes(old: dict[str, Any], cfg: TournamentConfig) -> list[str]:
     recorded = was_code.get("teams")
     was_teams: dict[str, Any] = recorded if isinstance(recorded, dict) else {}
     for name, info in code["teams"].items():
-        before = was_teams.get(name)
-        if not isinstance(before, dict):
-            changes.append(f"team {name}: no code hash recorded")
-            continue
-        listed = before.get("files")
-        old_files: dict[str, Any] = listed if isinstance(listed, dict) else {}
-        for path, digest in info["files"].items():
-            if path not in old_files:
-                changes.append(f"team {name} ({info['strategy']}): {path} is new")
-            elif old_files[path] != digest:
-                changes.append(f"team {name} ({info['strategy']}): {path} changed")
-        for path in old_files:
-            if path not in info["files"]:
-                changes.append(f"team {name} ({info['strategy']}): {path} is no longer used")
+        changes += _team_changes(name, info, was_teams.get(name))
+    return changes
+
+
+def _team_changes(name: str, info: dict[str, Any], before: Any) -> list[str]:
+    """List what differs in team ``name``'s source files from ``before`` (as recorded)."""
+    if not isinstance(before, dict):
+        return [f"team {name}: no code hash recorded"]
+    changes: list[str] = []
+    listed = before.get("files")
+    old_files: dict[str, Any] = listed if isinstance(listed, dict) else {}
+    for path, digest in info["files"].items():
+        if path not in old_files:
+            changes.append(f"team {name} ({info['strategy']}): {path} is new")
+        elif old_files[path] != digest:
+            changes.append(f"team {name} ({info['strategy']}): {path} changed")
+    for path in old_files:
+        if path not in info["files"]:
+            changes.append(f"team {name} ({info['strategy']}): {path} is no longer used")
     return changes
 
 

@@ -56,9 +56,17 @@ def _is_int(v: Any) -> bool:
 
 
 def _problem(rec: Any, plan: TournamentPlan | None) -> str | None:
-    """Why ``rec`` cannot be used, or None."""
+    """Say why ``rec`` cannot be used, or return None."""
     if not isinstance(rec, dict):
         return "not a JSON object"
+    problem = _shape_problem(rec)
+    if problem is not None or plan is None:
+        return problem
+    return _plan_problem(rec, plan)
+
+
+def _shape_problem(rec: dict[str, Any]) -> str | None:
+    """Say which field of ``rec`` is missing or of the wrong type, or return None."""
     for key in ("pairing", "match", "seed"):
         if not _is_int(rec.get(key)) or rec[key] < 0:
             return f"'{key}' is missing or not a non-negative integer"
@@ -72,15 +80,18 @@ def _problem(rec: Any, plan: TournamentPlan | None) -> str | None:
         return "'stats' is missing or not an object"
     if not isinstance(rec.get("swap_ends"), bool):
         return "'swap_ends' is missing or not true/false"
-    if plan is None:
-        return None
+    return None
+
+
+def _plan_problem(rec: dict[str, Any], plan: TournamentPlan) -> str | None:
+    """Say why the well-formed ``rec`` is not a match of ``plan``, or return None."""
     if rec["pairing"] >= len(plan.pairings):
         return f"pairing {rec['pairing']} does not exist (the plan has {len(plan.pairings)})"
     p = plan.pairings[rec["pairing"]]
     if rec["match"] >= p.matches:
         return f"match {rec['match']} does not exist (pairing {p.index} has {p.matches})"
-    if tuple(teams) != p.teams:
-        return f"teams {teams} are not pairing {p.index}'s {list(p.teams)}"
+    if tuple(rec["teams"]) != p.teams:
+        return f"teams {rec['teams']} are not pairing {p.index}'s {list(p.teams)}"
     spec = plan.spec(p.index, rec["match"])
     if rec["seed"] != spec.seed or rec["swap_ends"] != spec.swap_ends:
         return (f"seed {rec['seed']} / swap_ends {rec['swap_ends']} are not this "
