@@ -48,7 +48,7 @@ def load_situation(path: str | Path) -> Situation:
 def situation_from_data(data: Any, *, path: str | Path | None = None,
                         index: NodeIndex | None = None,
                         base_dir: Path | None = None) -> Situation:
-    """A situation from plain data (a parsed situation file); ConfigError if invalid."""
+    """Build a situation from plain data (a parsed situation file); ConfigError if invalid."""
     return Situation.from_spec(situation_spec(data, path=path, index=index, base_dir=base_dir))
 
 
@@ -82,7 +82,7 @@ def score(sit: Situation) -> dict[str, Any]:
 
 
 def decide(sit: Situation, rng: np.random.Generator | None = None) -> DecisionMap:
-    """The decision map for the situation's holder (ConfigError if it names none)."""
+    """Build the decision map for the situation's holder (ConfigError if it names none)."""
     if sit.holder is None:
         raise ConfigError(
             f"{sit.path or sit.name}: holder: no robot holds the ball; add `holder: <index "
@@ -118,7 +118,7 @@ def action_dict(a: BallControlAction) -> dict[str, Any]:
 
 
 def decision_dict(dm: DecisionMap, top: int = 3) -> dict[str, Any]:
-    """The chosen BCA and ``top`` alternatives, as the JSON contract's dict."""
+    """Return the chosen BCA and ``top`` alternatives, as the JSON contract's dict."""
     out = action_dict(dm.action())
     out["gss_now"] = dm.gss_now
     out["alternatives"] = [action_dict(a) for a in dm.alternatives(top)]

@@ -87,8 +87,10 @@ def bench_cli(path: Path, repeats: int = 7) -> dict[str, Any]:
 
 
 def bench_match() -> dict[str, Any]:
-    """Wall time and real-time factor of one full-length GSS-vs-greedy match
-    (the shipped ``configs/match.yaml``), from :mod:`gsscli.sim.bench`."""
+    """Measure wall time and real-time factor of one full-length GSS-vs-greedy match.
+
+    The match is the shipped ``configs/match.yaml``, played by :mod:`gsscli.sim.bench`.
+    """
     from gsscli.sim.bench import bench_match as run
 
     return run()

@@ -87,18 +87,23 @@ class InvariantError(GssError, AssertionError):
 
 
 class StopFromOutside(BaseException):
-    """A stop that comes from outside strategy code (a signal handler of gsscli, a match
-    timeout). The simulator's guard around strategy code lets it through; every other
-    BaseException raised there becomes :class:`StrategyCrash`."""
+    """A stop that comes from outside strategy code.
+
+    A signal handler of gsscli, or a match timeout. The simulator's guard around
+    strategy code lets it through; every other BaseException raised there becomes
+    :class:`StrategyCrash`.
+    """
 
 
 class UserInterrupt(StopFromOutside, KeyboardInterrupt):
-    """Ctrl-C, SIGTERM or SIGHUP delivered to gsscli (exit 130), as opposed to a
-    KeyboardInterrupt that strategy code raised itself."""
+    """Ctrl-C, SIGTERM or SIGHUP delivered to gsscli (exit 130).
+
+    As opposed to a KeyboardInterrupt that strategy code raised itself.
+    """
 
 
 def exit_code(err: BaseException) -> int:
-    """The process exit code for ``err`` (3 for anything not raised on purpose)."""
+    """Return the process exit code for ``err`` (3 for anything not raised on purpose)."""
     if isinstance(err, KeyboardInterrupt):
         return EXIT_INTERRUPTED
     return err.exit_code if isinstance(err, GssError) else EXIT_CRASH

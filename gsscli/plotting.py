@@ -86,6 +86,7 @@ def draw_robots(ax: Axes, poses: FloatArray, colour: str, radius: float, label: 
 
 
 def draw_ball(ax: Axes, xy: FloatArray, radius: float = 0.042) -> None:
+    """Draw the ball at ``xy`` (2,), radius in m (at least 0.04 m, so it shows)."""
     from matplotlib.patches import Circle
 
     ax.add_patch(Circle((float(xy[0]), float(xy[1])), max(radius, 0.04), fc="#ff8c00",
@@ -96,7 +97,7 @@ def decision_figure(
     dm: DecisionMap, fld: FieldConfig, own: FloatArray, opp: FloatArray, robot_radius: float,
     title: str, top: int = 0,
 ) -> Figure:
-    """The field with the polar decision map coloured by final score π̂ (Fig. 2)."""
+    """Draw the field with the polar decision map coloured by final score π̂ (Fig. 2)."""
     plt = _plt()
     fig, ax = plt.subplots(figsize=(10, 7), dpi=120)
     draw_field(ax, fld)
@@ -190,16 +191,18 @@ _SQRT_2PI = math.sqrt(2 * math.pi)
 
 def kicks_figure(table: KickTable, robot_radius: float = 0.12,
                  resolution_m: float = 0.02) -> Figure:
-    """A kick table around a robot (paper Fig. 1a): each kick's polar rectangle
-    μ ± σ, its mean stop point, over the density of where the ball stops.
+    r"""Draw a kick table around a robot (paper Fig. 1a).
+
+    Each kick's polar rectangle μ ± σ, its mean stop point, over the density of where
+    the ball stops.
 
     The robot sits at the origin facing +x; a kick stops the ball at polar
     coordinates (r, θ) from the ball, r ~ N(μ_r, σ_r²), θ ~ N(μ_θ, σ_θ²)
     independent (paper sec. 3.2). The background is, at each point, the largest
     stopping-point density over the kicks,
 
-    .. math:: p_l(x, y) = \\frac{1}{r}\\, \\mathcal N(r; \\mu_{r,l}, \\sigma_{r,l}^2)\\,
-              \\mathcal N(\\theta; \\mu_{\\theta,l}, \\sigma_{\\theta,l}^2)
+    .. math:: p_l(x, y) = \frac{1}{r}\, \mathcal N(r; \mu_{r,l}, \sigma_{r,l}^2)\,
+              \mathcal N(\theta; \mu_{\theta,l}, \sigma_{\theta,l}^2)
 
     (1/m²; the 1/r is the polar area element), so the picture shows how far each
     kick's outcome spreads as well as where it aims.

@@ -46,7 +46,7 @@ GROUPS: dict[str, tuple[str, dict[str, str]]] = {
 
 
 def resolve(ref: str) -> Any:
-    """The object a ``"module:attr"`` string names."""
+    """Return the object a ``"module:attr"`` string names."""
     module, _, attr = ref.partition(":")
     return getattr(importlib.import_module(module), attr)
 
@@ -61,7 +61,7 @@ def _register(target: typer.Typer, name: str, ref: str) -> None:
 
 @functools.cache
 def build_app() -> typer.Typer:
-    """The ``gss`` application with every command of :data:`COMMANDS` and :data:`GROUPS`."""
+    """Build the ``gss`` application with every command of :data:`COMMANDS` and :data:`GROUPS`."""
     for name, ref in COMMANDS.items():
         _register(_app, name, ref)
     for group, (help_text, commands) in GROUPS.items():
@@ -86,7 +86,7 @@ def _root(
                      is_eager=True),
     ] = False,
 ) -> None:
-    """gss — the Game Situation Score toolkit."""
+    """Gss — the Game Situation Score toolkit."""
 
 
 def main() -> None:

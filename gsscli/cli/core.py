@@ -28,8 +28,10 @@ def _console() -> Any:
 
 
 def _plain(*parts: str | tuple[str, str]) -> Any:
-    """A rich Text of literal parts (``(text, style)`` for a styled one): names and paths
-    in it are never read as markup or emoji codes."""
+    """Build a rich Text of literal parts (``(text, style)`` for a styled one).
+
+    Names and paths in it are never read as markup or emoji codes.
+    """
     from rich.text import Text
 
     return Text.assemble(*parts)
@@ -80,8 +82,10 @@ def _heatmap(sit: Any, out: Path) -> None:
 
 @contextmanager
 def literal_plot_text() -> Iterator[None]:
-    """Matplotlib text drawn inside is literal: a name with ``$`` is not math (mathtext
-    would misdraw it, or fail on ``$\\frac{$``)."""
+    r"""Make matplotlib text drawn inside literal.
+
+    A name with ``$`` is not math (mathtext would misdraw it, or fail on ``$\frac{$``).
+    """
     import matplotlib
 
     with matplotlib.rc_context({"text.parse_math": False}):

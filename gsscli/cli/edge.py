@@ -104,7 +104,7 @@ def last_resort(fn: F) -> F:
 
 
 def _typer_exits() -> tuple[type[BaseException], ...]:
-    """typer's and click's own ways out (typer ≥ 0.2x bundles its own click)."""
+    """Typer's and click's own ways out (typer ≥ 0.2x bundles its own click)."""
     kinds: set[type[BaseException]] = {typer.Exit, typer.Abort}
     kinds |= {c for c in typer.BadParameter.__mro__ if c.__name__ == "ClickException"}
     try:

@@ -69,7 +69,8 @@ def match(
     """Play one match between the config's two teams and print the score and stats.
 
     Exit codes: 0 played, 2 bad input, 3 strategy code crashed or called sys.exit (the
-    message names the strategy, its team and the match time), 130 interrupted."""
+    message names the strategy, its team and the match time), 130 interrupted.
+    """
     from gsscli.errors import EXIT_CRASH, EXIT_INTERRUPTED, StrategyCrash
     from gsscli.tournament.stops import user_signals
 

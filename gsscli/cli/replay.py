@@ -1,5 +1,8 @@
-"""`gss replay` (a match log → one self-contained HTML replay) and `gss kicks show`
-(a kick table as a table and, with ``--plot``, its μ ± σ regions, paper Fig. 1a)."""
+"""`gss replay` and `gss kicks show`.
+
+`gss replay` turns a match log into one self-contained HTML replay; `gss kicks show`
+shows a kick table as a table and, with ``--plot``, its μ ± σ regions (paper Fig. 1a).
+"""
 
 from __future__ import annotations
 

@@ -232,6 +232,8 @@ def tournament(
 
 
 class Format(StrEnum):
+    """Output formats of `gss report`."""
+
     table = "table"
     json = "json"
     md = "md"

@@ -1,0 +1,1 @@
+"""Configs: the pydantic models, the guarded YAML reader, references, kinds, situations."""

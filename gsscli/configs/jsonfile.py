@@ -46,8 +46,11 @@ MB = 1 << 20
 
 @dataclass(frozen=True)
 class Limits:
-    """How much of a file kind is read: ``what`` names the kind in messages;
-    ``max_line_bytes`` bounds a JSON Lines line, its newline not counted."""
+    """How much of a file kind is read.
+
+    ``what`` names the kind in messages; ``max_line_bytes`` bounds a JSON Lines line,
+    its newline not counted.
+    """
 
     what: str
     max_bytes: int
@@ -150,8 +153,11 @@ class _TooDeep(Exception):
 
 
 def _loads(text: str, max_depth: int) -> Any:
-    """Parse ``text``; :class:`_Invalid` if it is not JSON, :class:`_TooDeep` if it
-    nests deeper than ``max_depth``."""
+    """Parse ``text`` as JSON.
+
+    Raises :class:`_Invalid` if it is not JSON, :class:`_TooDeep` if it nests deeper
+    than ``max_depth``.
+    """
     try:
         value = _DECODER.decode(text)
     except RecursionError:  # json recurses once a level: far deeper than max_depth

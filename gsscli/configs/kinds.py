@@ -45,7 +45,7 @@ _TABLE: dict[str, tuple[str, str | None, str | None]] = {
 
 
 def resolve(ref: str) -> Any:
-    """The object a ``"module:attr"`` string names."""
+    """Return the object a ``"module:attr"`` string names."""
     module, _, attr = ref.partition(":")
     return getattr(importlib.import_module(module), attr)
 
@@ -92,7 +92,7 @@ KINDS: dict[str, Kind] = {name: Kind(name, *row) for name, row in _TABLE.items()
 
 
 def detect_kind(path: Path, data: Any) -> Kind:
-    """The kind whose schema shares the most top-level keys with ``data``.
+    """Return the kind whose schema shares the most top-level keys with ``data``.
 
     Required keys weigh double, so that a situation (``ball``) or a kick table
     (``kicks``) is recognised even with a misspelt key beside it.

@@ -44,14 +44,14 @@ def where(path: str | Path | None, pos: Position | None, loc: Sequence[str | int
 
 
 def kind_of(value: Any) -> str:
-    """What a YAML value is, in a user's words: ``a mapping``, ``a list``, ``a number`` …"""
+    """Say what a YAML value is, in a user's words: ``a mapping``, ``a list``, ``a number`` …."""
     kinds = {dict: "a mapping", list: "a list", str: "a string", bool: "true/false",
              int: "a number", float: "a number", type(None): "null"}
     return kinds.get(type(value), f"a {type(value).__name__}")
 
 
 def require_mapping(data: Any, path: str | Path | None, index: NodeIndex | None) -> dict[str, Any]:
-    """``data`` if it is a mapping, else the ConfigError every config kind gives.
+    """Return ``data`` if it is a mapping, else raise the ConfigError every config kind gives.
 
     Raises
     ------
@@ -90,6 +90,9 @@ class ReferencedFileError(ValueError):
         super().__init__("\n".join([self.head(), *self.lines]))
 
     def head(self) -> str:
-        """What the referencing line says: ``no such file 'x.yaml'`` or ``in the referenced …``."""
+        """Return what the referencing line says.
+
+        That is ``no such file 'x.yaml'`` or ``in the referenced …``.
+        """
         name = clip(self.value, MAX_NAME_CHARS)
         return f"no such file '{name}':" if self.missing else f"in the referenced file '{name}':"

@@ -63,8 +63,11 @@ DEFAULT_MAX_MEMORY_MB = 1024.0
 
 
 def _numeric(annotation: Any) -> bool:
-    """Whether ``annotation`` (a field's type, through Optional/Union/Annotated) is a
-    number (int or float) rather than bool, str or a model."""
+    """Tell whether ``annotation`` is a number (int or float).
+
+    ``annotation`` is a field's type, looked through Optional/Union/Annotated; a
+    number is neither bool, str nor a model.
+    """
     if annotation is bool:
         return False
     if annotation in (int, float):
@@ -79,7 +82,7 @@ def _numeric(annotation: Any) -> bool:
 
 
 def _element(annotation: Any) -> Any:
-    """The element type of ``list[X]``/``tuple[X, ...]``/``tuple[X, Y]`` (first), else None."""
+    """Return the element type of ``list[X]``/``tuple[X, ...]``/``tuple[X, Y]`` (first), or None."""
     origin = get_origin(annotation)
     if origin is Annotated:
         return _element(get_args(annotation)[0])
@@ -109,9 +112,11 @@ StrictNumber = Annotated[float, BeforeValidator(no_bool)]
 
 
 class NumbersOnly(BaseModel):
-    """Mixin: every int or float field (also inside ``list``/``tuple`` fields and
-    ``Optional``) refuses booleans — one rule for every config and strategy block,
-    subclasses included, so a new field cannot forget it."""
+    """Mixin: every int or float field refuses booleans.
+
+    Also inside ``list``/``tuple`` fields and ``Optional``: one rule for every config
+    and strategy block, subclasses included, so a new field cannot forget it.
+    """
 
     @field_validator("*", mode="before")
     @classmethod
@@ -129,8 +134,10 @@ class NumbersOnly(BaseModel):
 
 
 class Strict(NumbersOnly):
-    """Base: unknown keys are errors, NaN/inf and booleans-for-numbers rejected,
-    models immutable."""
+    """Base: unknown keys are errors, NaN/inf and booleans-for-numbers rejected.
+
+    Models are immutable.
+    """
 
     model_config = ConfigDict(extra="forbid", allow_inf_nan=False, frozen=True)
 
@@ -189,14 +196,17 @@ class FieldConfig(Strict):
 
     @property
     def half_length(self) -> float:
+        """Half the field length (m)."""
         return self.length_m / 2
 
     @property
     def half_width(self) -> float:
+        """Half the field width (m)."""
         return self.width_m / 2
 
     @property
     def half_goal(self) -> float:
+        """Half the goal width (m)."""
         return self.goal_width_m / 2
 
 class RefereeConfig(Strict):
@@ -226,6 +236,7 @@ class RobotConfig(Strict):
 
     @property
     def turn_rate_rad_s(self) -> float:
+        """The turn rate ω_R (rad/s)."""
         return math.radians(self.turn_rate_deg_s)
 
 
@@ -284,10 +295,12 @@ class Kick(Strict):
 
     @property
     def mu_theta(self) -> float:
+        """The mean kick angle μ_θ (rad)."""
         return math.radians(self.mu_theta_deg)
 
     @property
     def sigma_theta(self) -> float:
+        """The standard deviation of the kick angle σ_θ (rad)."""
         return math.radians(self.sigma_theta_deg)
 
 
@@ -319,6 +332,7 @@ class KickTable(Strict):
         return sum(k.sigma_theta for k in self.kicks) / len(self.kicks)
 
     def names(self) -> list[str]:
+        """Return the kick names in table order."""
         return [k.name for k in self.kicks]
 
 
@@ -342,7 +356,7 @@ class Budget(Strict):
 
 
 def default_kick_table() -> KickTable:
-    """The AIBO ERS-7 table of ``spec/kicks.md`` (= ``kick_tables/aibo_ers7.yaml``)."""
+    """Return the AIBO ERS-7 table of ``spec/kicks.md`` (= ``kick_tables/aibo_ers7.yaml``)."""
     rows = [
         ("forward", 2.20, 0, 0.78, 14.6, "measured"),
         ("soft-forward", 0.60, 0, 0.15, 8, "illustrative"),

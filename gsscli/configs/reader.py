@@ -42,7 +42,7 @@ MAX_SHOWN_CHARS = 60
 
 
 def shown(value: Any) -> str:
-    """A bounded repr of a user's value for an error message (at most 60 characters)."""
+    """Return a bounded repr of a user's value for an error message (at most 60 characters)."""
     text = short_repr.repr(value)
     return text if len(text) <= MAX_SHOWN_CHARS else text[: MAX_SHOWN_CHARS - 3] + "..."
 
@@ -93,8 +93,11 @@ if TYPE_CHECKING or not getattr(yaml, "__with_libyaml__", False):
     _Base = yaml.SafeLoader
 else:
     class _Base(Composer, yaml.CSafeLoader):
-        """libyaml's parser under PyYAML's Python composer: about 4x faster than
-        the pure-Python SafeLoader, and the composer stays overridable."""
+        """Use libyaml's parser under PyYAML's Python composer.
+
+        It is about 4x faster than the pure-Python SafeLoader, and the composer stays
+        overridable.
+        """
 
         def __init__(self, stream: str) -> None:
             yaml.CSafeLoader.__init__(self, stream)
@@ -102,8 +105,10 @@ else:
 
 
 class _GuardedLoader(_Base):
-    """A SafeLoader composing one document under limits, then building plain data
-    and a :class:`NodeIndex` from the node graph."""
+    """A SafeLoader composing one document under limits.
+
+    It then builds plain data and a :class:`NodeIndex` from the node graph.
+    """
 
     def __init__(self, text: str, name: str) -> None:
         super().__init__(text)

@@ -35,13 +35,13 @@ MAX_PATH_CHARS = 4096  # PATH_MAX on Linux; a longer string is not a file name
 
 
 def resolve_path(value: str, base_dir: str | Path | None) -> Path:
-    """The file ``value`` names: ``~`` expanded, relative to ``base_dir`` when given."""
+    """Return the file ``value`` names: ``~`` expanded, relative to ``base_dir`` when given."""
     target = Path(value).expanduser()
     return target if target.is_absolute() or base_dir is None else Path(base_dir) / target
 
 
 def base_context(path: str | Path | None) -> dict[str, Any]:
-    """The validation context under which file names in ``path`` resolve next to it."""
+    """Return the validation context under which file names in ``path`` resolve next to it."""
     return {"base_dir": str(Path(path).parent if path is not None else Path("."))}
 
 
@@ -53,7 +53,7 @@ def _exists(path: Path) -> bool:
 
 
 def _load(model: type[BaseModel], value: Any, info: ValidationInfo) -> Any:
-    """A string is the name of a YAML file holding ``model``; anything else is left to it."""
+    """Read a string as the name of a YAML file holding ``model``; leave anything else to it."""
     if not isinstance(value, str):
         return value
     if not value.strip():

@@ -54,11 +54,15 @@ StrictNumber = Annotated[float, BeforeValidator(_no_bool)]
 
 
 class Ball(Strict):
+    """The ball's position (m), in the own frame."""
+
     x: StrictNumber
     y: StrictNumber
 
 
 class Pose(Strict):
+    """A robot's position (m) and heading (degrees), in the own frame."""
+
     x: StrictNumber
     y: StrictNumber
     theta_deg: StrictNumber = 0.0

@@ -31,7 +31,7 @@ MAX_MESSAGE_CHARS = 400
 
 
 def _submodels(annotation: Any) -> list[type[BaseModel]]:
-    """The pydantic models an annotation can hold (through Optional, list, dict, ...)."""
+    """Return the pydantic models an annotation can hold (through Optional, list, dict, ...)."""
     if isinstance(annotation, type) and issubclass(annotation, BaseModel):
         return [annotation]
     return [m for arg in get_args(annotation) for m in _submodels(arg)]
@@ -88,7 +88,7 @@ def _value_at(data: Any, path: FieldPath) -> Any:
 
 def _error_lines(model: type[BaseModel], err: Any, data: Any, name: str | None,
                  index: NodeIndex | None) -> tuple[Position | None, list[str]]:
-    """The located line(s) of one pydantic error (several for a bad referenced file)."""
+    """Return the located line(s) of one pydantic error (several for a bad referenced file)."""
     loc, err_type, message = tuple(err["loc"]), err["type"], err["msg"]
     cause = (err.get("ctx") or {}).get("error")
     keep_from = len(loc) - 1 if err_type == "missing" else len(loc)

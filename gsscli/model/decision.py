@@ -85,7 +85,7 @@ class DecisionMap:
     order: NDArray[np.intp] = field(repr=False)  # flat indices, best first
 
     def action(self, flat_index: int | None = None) -> BallControlAction:
-        """The ball control action for a grid point (default: the chosen one)."""
+        """Return the ball control action for a grid point (default: the chosen one)."""
         i = self.best if flat_index is None else int(flat_index)
         ir, it = np.unravel_index(i, self.score.shape)
         k = int(self.kick[ir, it])
@@ -111,7 +111,7 @@ class DecisionMap:
         )
 
     def best_of(self, mask: NDArray[np.bool_]) -> BallControlAction | None:
-        """The best feasible point among ``mask`` (grid-shaped), or None."""
+        """Return the best feasible point among ``mask`` (grid-shaped), or None."""
         sel = (mask & self.feasible).ravel()
         if not sel.any():
             return None
@@ -121,9 +121,11 @@ class DecisionMap:
         return None  # pragma: no cover - sel.any() guarantees a hit
 
     def alternatives(self, k: int, min_separation_m: float = 0.25) -> list[BallControlAction]:
-        """The next ``k`` best points after the choice, each at least
-        ``min_separation_m`` from the ones listed before it, so that the list shows
-        different options rather than the chosen point's neighbours."""
+        """Return the next ``k`` best points after the choice.
+
+        Each is at least ``min_separation_m`` from the ones listed before it, so that
+        the list shows different options rather than the chosen point's neighbours.
+        """
         flat_pts = self.points.reshape(-1, 2)
         chosen: list[int] = [self.best]
         for i in self.order[1:]:
@@ -183,8 +185,10 @@ def ideal_scores(
 def _ideal_and_now(
     ctx: ModelContext, b0: FloatArray, points: FloatArray, own: FloatArray, opp: FloatArray
 ) -> tuple[FloatArray, NDArray[np.int8], FloatArray, float]:
-    """:func:`ideal_scores` plus GSS at b0 itself, in one scorer call (it has a fixed
-    cost of a few hundred numpy calls, worth sharing)."""
+    """Return :func:`ideal_scores` plus GSS at b0 itself, in one scorer call.
+
+    The scorer has a fixed cost of a few hundred numpy calls, worth sharing.
+    """
     path = ball_path(ctx.geo, b0, points)
     val = np.empty(len(points))
     goal = path.code == GOAL_FOR

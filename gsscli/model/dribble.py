@@ -37,6 +37,7 @@ class KickArrays:
 
     @classmethod
     def from_table(cls, table: KickTable) -> KickArrays:
+        """Build the arrays of ``table`` (angles in rad)."""
         return cls(
             names=tuple(k.name for k in table.kicks),
             mu_r=np.array([k.mu_r for k in table.kicks]),
@@ -113,9 +114,12 @@ class _Targets:
 
 @dataclass(frozen=True)
 class _Detours:
-    """What the obstacle search found: the blocked straight axes, (P, K), and for some
-    of them (point ``point[j]``, kick ``kick[j]``) a free axis ``axis[j]`` with its Δθ
-    ``rotation[j]`` and dribbling time ``dribble_time[j]``."""
+    """What the obstacle search found.
+
+    The blocked straight axes, (P, K), and for some of them (point ``point[j]``, kick
+    ``kick[j]``) a free axis ``axis[j]`` with its Δθ ``rotation[j]`` and dribbling time
+    ``dribble_time[j]``.
+    """
 
     blocked: NDArray[np.bool_]
     point: NDArray[np.intp]
@@ -181,8 +185,10 @@ def _avoid_obstacles(
     ctx: ModelContext, params: ModelParams, kicks: KickArrays, theta0: float,
     targets: _Targets, opp: FloatArray, t_straight: FloatArray,
 ) -> _Detours | None:
-    """Which straight axes (dribbling times ``t_straight``, (P, K)) an opponent blocks,
-    and the nearest free axis for those that need one; None when nothing is blocked.
+    """Find the straight axes an opponent blocks, and the nearest free axis of each.
+
+    The straight axes have dribbling times ``t_straight``, (P, K); the result is None
+    when nothing is blocked.
 
     The loops run over the few opponents and offset chunks, never over points: each
     step is one array operation over all points (kept innermost and below a few

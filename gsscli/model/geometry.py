@@ -32,8 +32,11 @@ def wrap_scalar(a: float) -> float:
 
 
 def norm2(x: FloatArray, y: FloatArray) -> FloatArray:
-    """√(x² + y²): np.hypot guards against overflow and is several times slower,
-    which the hot paths cannot afford for field-sized numbers."""
+    """Return √(x² + y²).
+
+    np.hypot guards against overflow and is several times slower, which the hot paths
+    cannot afford for field-sized numbers.
+    """
     r: FloatArray = np.sqrt(x * x + y * y)
     return r
 
@@ -82,6 +85,7 @@ class Geometry:
         return (xy[..., 0] > self.half_length) & (np.abs(xy[..., 1]) < self.half_goal)
 
     def in_own_goal(self, xy: FloatArray) -> NDArray[np.bool_]:
+        """Ball beyond the own goal line between the posts (eq. 4)."""
         return (xy[..., 0] < -self.half_length) & (np.abs(xy[..., 1]) < self.half_goal)
 
     def in_field(self, xy: FloatArray) -> NDArray[np.bool_]:

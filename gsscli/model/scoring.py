@@ -48,6 +48,7 @@ class ModelContext:
 
 
 def make_geometry(field: FieldConfig, referee: RefereeConfig | None = None) -> Geometry:
+    """Build the scorer's :class:`Geometry` of ``field`` under ``referee``'s rules."""
     referee = referee or RefereeConfig()
     return Geometry(
         half_length=field.half_length,
@@ -88,7 +89,7 @@ def make_context(
 
 
 def swapped(ctx: ModelContext) -> ModelContext:
-    """The same context seen by the other team (its kick table becomes 'own')."""
+    """Return the same context seen by the other team (its kick table becomes 'own')."""
     return ModelContext(
         **{
             **asdict(ctx),

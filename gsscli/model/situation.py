@@ -32,7 +32,7 @@ class Situation:
 
     @classmethod
     def from_spec(cls, spec: SituationSpec) -> Situation:
-        """The model's view of a validated situation file."""
+        """Build the model's view of a validated situation file."""
         team = TeamContext(field=spec.field, referee=spec.referee, robot=spec.robot,
                            params=spec.params, kicks=spec.kicks, kicks_opp=spec.kicks_opp)
         return cls(ball=spec.ball, own=spec.own, opponents=spec.opponents,

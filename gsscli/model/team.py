@@ -1,5 +1,8 @@
-"""What a team knows about the game it plays: the configs of its side, and the model
-context (eqs. 3–16) and kick arrays (eqs. 18–20) derived from them once."""
+"""What a team knows about the game it plays.
+
+The configs of its side, and the model context (eqs. 3–16) and kick arrays
+(eqs. 18–20) derived from them once.
+"""
 
 from __future__ import annotations
 
@@ -38,12 +41,14 @@ class TeamContext:
 
     @cached_property
     def model(self) -> ModelContext:
+        """The model context (eqs. 3–16) of this side, built once."""
         return make_context(
             self.field, self.robot, self.params, self.kicks, self.kicks_opp, self.referee
         )
 
     @cached_property
     def kick_arrays(self) -> KickArrays:
+        """The own kick table as arrays (eqs. 18–20), built once."""
         return KickArrays.from_table(self.kicks)
 
 

@@ -1,5 +1,7 @@
-"""Self-contained HTML match replays: the field, the robots, and at every kick the
-decision the kicker's strategy evaluated.
+"""Self-contained HTML match replays.
+
+They show the field, the robots, and at every kick the decision the kicker's strategy
+evaluated.
 
 :mod:`~gsscli.replay.encode` turns a match event log (:mod:`gsscli.sim.log`) into a
 compact replay document (plain JSON data), asking each kick's strategy how its

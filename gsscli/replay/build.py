@@ -27,7 +27,7 @@ def _asset(name: str) -> str:
 
 
 def _json_for_script(doc: Mapping[str, Any]) -> str:
-    """JSON that cannot end its ``<script>`` element early (``<`` → ``\\u003c``)."""
+    r"""Return JSON that cannot end its ``<script>`` element early (``<`` → ``\u003c``)."""
     text = json.dumps(doc, separators=(",", ":"), allow_nan=False, ensure_ascii=False)
     return text.replace("<", "\\u003c").replace("\u2028", "\\u2028").replace("\u2029", "\\u2029")
 
@@ -37,7 +37,7 @@ def _html_text(s: str) -> str:
 
 
 def render_html(doc: Mapping[str, Any]) -> str:
-    """The replay page for a replay document (:func:`~gsscli.replay.encode.encode_replay`)."""
+    """Build the replay page for a replay document (:func:`~gsscli.replay.encode.encode_replay`)."""
     page = _asset("template.html")
     css, js = _asset("viewer.css"), _asset("viewer.js")
     # A broken template or asset is a bug, not a user error.
@@ -109,8 +109,9 @@ def build_replay(log: str | Path | Iterable[Mapping[str, Any]], out: str | Path,
 
 
 class ReplayRecorder:
-    """An event sink that keeps a match's records for a replay, passing each one on
-    to another sink (e.g. the ``--log`` file writer) if given.
+    """An event sink that keeps a match's records for a replay.
+
+    It passes each one on to another sink (e.g. the ``--log`` file writer) if given.
 
     ``play_match(cfg, log=rec, record_decisions=True)`` then ``rec.write(path)``.
     """
@@ -120,6 +121,7 @@ class ReplayRecorder:
         self._then = then
 
     def emit(self, record: dict[str, Any]) -> None:
+        """Keep ``record`` and pass it on."""
         self.records.append(record)
         if self._then is not None:
             self._then.emit(record)

@@ -57,6 +57,7 @@ class StrategyFinder:
         self._dirs: list[str | Path | None] = [*base_dirs, None]
 
     def __call__(self, name: str) -> type[Strategy] | None:
+        """Return the strategy class called ``name`` (looked up once), or None."""
         if name not in self._found:
             self._found[name] = self._lookup(name)
         return self._found[name]
@@ -77,7 +78,7 @@ def world_decision(info: Mapping[str, Any], s: float,
                    kicks: Sequence[Mapping[str, Any]] | None = None,
                    strategy: str | type[Strategy] | None = None,
                    find: StrategyFinder | None = None) -> dict[str, Any]:
-    """A strategy's decision record (its team's frame) as the viewer's world-frame view.
+    """Return a strategy's decision record (its team's frame) as the viewer's world-frame view.
 
     Parameters
     ----------

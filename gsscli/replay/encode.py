@@ -286,7 +286,7 @@ class _Encoder:
 
 
     def timeline(self) -> dict[str, Any]:
-        """The states as delta-coded columns (see the module docstring)."""
+        """Return the states as delta-coded columns (see the module docstring)."""
         t = np.asarray(self.t, dtype=np.int64)
         ball = np.asarray(self.ball, dtype=np.int64).reshape(-1, 2)
         poses = np.asarray(self.poses, dtype=np.int64).reshape(-1, self.n_robots, 3)
@@ -369,8 +369,10 @@ def _outcome(kick: dict[str, Any], nxt: dict[str, Any], teams: list[dict[str, An
 
 
 def _deltas(a: np.ndarray) -> Any:
-    """First value, then successive differences along axis 0 (ints); a 2-D ``a`` gives
-    one list per column."""
+    """Return the first value, then successive differences along axis 0 (ints).
+
+    A 2-D ``a`` gives one list per column.
+    """
     d = np.diff(a, axis=0, prepend=np.zeros((1, *a.shape[1:]), dtype=a.dtype))
     return d.T.tolist()
 

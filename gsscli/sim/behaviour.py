@@ -93,8 +93,10 @@ def intercept(world: World, consts: Consts, robot: int) -> tuple[float, float, f
 
 def choose_attacker(world: World, consts: Consts, behaviour: BehaviourConfig,
                     team: int) -> tuple[int, float, float]:
-    """The team's attacker (global index; −1 when its goalkeeper holds the ball) and
-    where it will meet the ball."""
+    """Return the team's attacker and where it will meet the ball.
+
+    The attacker is a global index; −1 when its goalkeeper holds the ball.
+    """
     h = world.holder
     if h >= 0 and team_of(h) == team:
         return (-1 if is_keeper(h) else h), world.bx, world.by
@@ -144,7 +146,7 @@ def go_to(world: World, consts: Consts, behaviour: BehaviourConfig, robot: int, 
 
 def _outside_area(consts: Consts, behaviour: BehaviourConfig, x: float, y: float,
                   r: float) -> tuple[float, float]:
-    """A team-frame target moved out of the own penalty area (with the robot's radius)."""
+    """Move a team-frame target out of the own penalty area (with the robot's radius)."""
     if x < -consts.area_x + r + behaviour.area_margin_m and abs(y) < consts.area_y + r:
         x = -consts.area_x + r + behaviour.area_margin_m
     return x, y
@@ -167,7 +169,7 @@ def support_spots(consts: Consts, behaviour: BehaviourConfig, bx: float,
 
 
 def keeper_wants_ball(world: World, consts: Consts, behaviour: BehaviourConfig, robot: int) -> bool:
-    """The ball is free (or an opponent's) and inside the keeper's area plus a margin."""
+    """Tell whether the ball is free (or an opponent's) and in the keeper's area plus a margin."""
     if world.holder >= 0 and team_of(world.holder) == team_of(robot):
         return False
     s = world.sign[team_of(robot)]
@@ -195,9 +197,11 @@ def keeper(world: World, consts: Consts, behaviour: BehaviourConfig, robot: int)
 
 
 def behave(world: World, consts: Consts, behaviour: BehaviourConfig, team: int) -> None:
-    """One step of the base behaviour for every active robot of ``team`` except the
-    ball holder (whose plan :func:`execute_plan` runs). Keeping field players out of
-    their own penalty area is done after contacts, by the match loop."""
+    """Run one step of the base behaviour for every active robot of ``team`` but the holder.
+
+    The ball holder's plan is run by :func:`execute_plan`. Keeping field players out
+    of their own penalty area is done after contacts, by the match loop.
+    """
     att, px, py = choose_attacker(world, consts, behaviour, team)
     world.attacker[team] = att
     s = world.sign[team]
@@ -239,7 +243,7 @@ def make_plan(world: World, robot: int, action: Action, kicks: KickTable) -> Pla
 
 
 def clearance(world: World, consts: Consts, robot: int, kicks: KickTable) -> Action:
-    """The keeper's plain clearance: turn away from the own goal, longest kick."""
+    """Return the keeper's plain clearance: turn away from the own goal, longest kick."""
     s = world.sign[team_of(robot)]
     longest = max(kicks.kicks, key=lambda k: k.mu_r)
     # From the own goal's centre to the ball:

@@ -21,7 +21,7 @@ from gsscli.sim.match import _Match
 
 
 def default_config() -> MatchConfig:
-    """The shipped example's match: GSS against greedy, 2 × 600 s, seed 1."""
+    """Build the shipped example's match: GSS against greedy, 2 × 600 s, seed 1."""
     return MatchConfig(teams=[{"name": "GSS", "strategy": "gss"},
                               {"name": "Greedy", "strategy": "greedy"}], seed=1)
 

@@ -55,43 +55,56 @@ class TeamLike(Protocol):
     """A team of a config (:class:`gsscli.sim.config.TeamConfig`)."""
 
     @property
-    def name(self) -> str: ...
+    def name(self) -> str:
+        """The team's name."""
 
     @property
-    def strategy(self) -> Any: ...
+    def strategy(self) -> Any:
+        """The team's strategy block (its decision memory depends on it)."""
 
     @property
-    def kicks(self) -> KickTable: ...
+    def kicks(self) -> KickTable:
+        """The team's kick table."""
 
 
 class MatchLike(Protocol):
-    """The settings of a match (:class:`gsscli.sim.config.MatchConfig`, and the
-    tournament's ``match:`` block, which has no teams)."""
+    """The settings of a match.
+
+    These are :class:`gsscli.sim.config.MatchConfig`, and the tournament's ``match:``
+    block, which has no teams.
+    """
 
     @property
-    def half_length_s(self) -> float: ...
+    def half_length_s(self) -> float:
+        """The length of a half (s)."""
 
     @property
-    def halves(self) -> int: ...
+    def halves(self) -> int:
+        """The number of halves."""
 
     @property
-    def dt_s(self) -> float: ...
+    def dt_s(self) -> float:
+        """The simulator's time step (s)."""
 
     @property
-    def model(self) -> ModelParams: ...
+    def model(self) -> ModelParams:
+        """The model parameters the strategies score with."""
 
 
 class MatchWithTeams(MatchLike, Protocol):
     """A match config with its two teams."""
 
     @property
-    def teams(self) -> Sequence[TeamLike]: ...
+    def teams(self) -> Sequence[TeamLike]:
+        """The two teams, team A first."""
 
 
 @dataclass(frozen=True)
 class Estimate:
-    """Estimated work: ``steps`` in all and the ``memory_bytes`` peak of one process,
-    each with the reason (``steps_why``, ``memory_why``) a message shows."""
+    """Estimated work: ``steps`` in all and the ``memory_bytes`` peak of one process.
+
+    Each comes with the reason (``steps_why``, ``memory_why``) a message shows.
+    """
 
     steps: float
     memory_bytes: float
@@ -132,7 +145,7 @@ def decision_bytes(team: TeamLike, model: ModelParams) -> tuple[float, str]:
 
 
 def match_estimate(cfg: MatchWithTeams, matches: int = 1) -> Estimate:
-    """The work of ``matches`` matches of ``cfg``."""
+    """Estimate the work of ``matches`` matches of ``cfg``."""
     steps = matches * match_steps(cfg.half_length_s, cfg.halves, cfg.dt_s)
     per_team = [decision_bytes(t, cfg.model) for t in cfg.teams]
     memory, why = max(per_team, key=lambda item: item[0])
@@ -196,8 +209,11 @@ def check_budget(est: Estimate, budget: Budget, *, what: str, path: str | Path |
 
 def with_budget(budget: Budget, max_steps: float | None = None,
                 max_memory_mb: float | None = None) -> Budget:
-    """``budget`` with the limits given (``--budget-steps``, ``--budget-memory-mb``)
-    replacing the config's; ConfigError if a value is out of range."""
+    """Return ``budget`` with the limits given replacing the config's.
+
+    The limits come from ``--budget-steps`` and ``--budget-memory-mb``; ConfigError if
+    a value is out of range.
+    """
     changes = {k: v for k, v in (("max_steps", max_steps), ("max_memory_mb", max_memory_mb))
                if v is not None}
     if not changes:

@@ -138,8 +138,11 @@ class LogConfig(Strict):
 
 
 class MatchConfig(Strict):
-    """A whole match. Team A is ``teams[0]``; it attacks +x in the first half unless
-    ``swap_ends``. Ends swap at half time when ``swap_at_half``."""
+    """A whole match.
+
+    Team A is ``teams[0]``; it attacks +x in the first half unless ``swap_ends``. Ends
+    swap at half time when ``swap_at_half``.
+    """
 
     name: Annotated[str, Field(max_length=200)] | None = None
     teams: Annotated[list[TeamConfig], Field(min_length=2, max_length=2)]
@@ -177,13 +180,15 @@ class MatchConfig(Strict):
 
     @property
     def duration_s(self) -> float:
+        """The match's length (s), all halves."""
         return self.half_length_s * self.halves
 
 
 def load_match_config(path: str | Path, *, max_steps: float | None = None,
                       max_memory_mb: float | None = None) -> MatchConfig:
-    """Load and validate a match config; relative sub-config paths are resolved
-    against the config file's directory.
+    """Load and validate a match config.
+
+    Relative sub-config paths are resolved against the config file's directory.
 
     The match's work is checked against its ``budget:`` block, whose limits
     ``max_steps`` / ``max_memory_mb`` replace when given (``--budget-steps``,

@@ -53,8 +53,11 @@ def drive(world: World, consts: Consts, robot: int, tx: float, ty: float, headin
 @functools.lru_cache(maxsize=64)
 def _pairs(active: tuple[bool, ...], radius: tuple[float, ...]
            ) -> tuple[list[int], list[tuple[int, int, float]]]:
-    """Active robots and their pairs with contact distances (cached: the set rarely
-    changes, and rebuilding it every step was a tenth of the step's cost)."""
+    """Return the active robots and their pairs with contact distances (m).
+
+    Cached: the set rarely changes, and rebuilding it every step was a tenth of the
+    step's cost.
+    """
     act = [i for i in range(N_ROBOTS) if active[i]]
     return act, [(i, j, radius[i] + radius[j]) for a, i in enumerate(act) for j in act[a + 1:]]
 
@@ -106,9 +109,11 @@ def separate(world: World, consts: Consts) -> bool:
 
 
 def constrain(world: World, consts: Consts, margin: float) -> bool:
-    """After contacts: every robot on the carpet and out of the goals, the held ball
-    on the carpet too, every field player but the ball holder out of its own penalty
-    area. True if a robot was moved."""
+    """Put every robot back where it may stand, after contacts; True if one was moved.
+
+    Every robot on the carpet and out of the goals, the held ball on the carpet too,
+    every field player but the ball holder out of its own penalty area.
+    """
     moved = False
     xs, ys, hl, holder = world.x, world.y, consts.half_length, world.holder
     for i in range(N_ROBOTS):
@@ -128,8 +133,10 @@ def constrain(world: World, consts: Consts, margin: float) -> bool:
 
 
 def _ball_on_carpet(world: World, consts: Consts, robot: int) -> None:
-    """Shift the holder ``robot`` so that the ball at its front stays on the carpet (matters
-    only with the out rule off: otherwise the ball is out long before)."""
+    """Shift the holder ``robot`` so that the ball at its front stays on the carpet.
+
+    This matters only with the out rule off: otherwise the ball is out long before.
+    """
     reach = consts.robot_r[robot] + consts.ball_r
     fx = world.x[robot] + reach * math.cos(world.th[robot])
     fy = world.y[robot] + reach * math.sin(world.th[robot])
@@ -200,8 +207,10 @@ def _obstacles(world: World, consts: Consts) -> list[_Obstacle]:
 
 
 def push_ball(world: World, consts: Consts) -> None:
-    """Robots that walked into the free ball push it out of their disc (and kick it
-    along with their own velocity); each contact is a touch."""
+    """Let robots that walked into the free ball push it out of their disc.
+
+    They kick it along with their own velocity; each contact is a touch.
+    """
     for j in range(N_ROBOTS):
         if not world.active[j] or j == world.immune:
             continue
@@ -303,9 +312,11 @@ def _first_hit(bx: float, by: float, ux: float, uy: float, dist: float,
 
 
 def _goal_walls(world: World, consts: Consts, y_start: float) -> None:
-    """Behind a goal line, the goal's side walls (y = ±w/2) reflect the ball, from
-    inside and outside (reached only with goal/out rules off: otherwise play stops
-    when the ball crosses the line)."""
+    """Reflect the ball off a goal's side walls (y = ±w/2) behind its goal line.
+
+    From inside and outside (reached only with goal/out rules off: otherwise play
+    stops when the ball crosses the line).
+    """
     inside = consts.half_goal - consts.ball_r
     outside = consts.half_goal + consts.ball_r
     was_in = abs(y_start) < consts.half_goal

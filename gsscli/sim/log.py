@@ -60,7 +60,8 @@ SCHEMA_VERSION = 1
 class EventSink(Protocol):
     """Where the match loop sends records (dicts of plain JSON data)."""
 
-    def emit(self, record: dict[str, Any]) -> None: ...
+    def emit(self, record: dict[str, Any]) -> None:
+        """Take one record."""
 
 
 class MemoryLog:
@@ -70,10 +71,11 @@ class MemoryLog:
         self.records: list[dict[str, Any]] = []
 
     def emit(self, record: dict[str, Any]) -> None:
+        """Keep ``record``."""
         self.records.append(record)
 
     def lines(self) -> list[str]:
-        """The records as they would be written, one JSON string each."""
+        """Return the records as they would be written, one JSON string each."""
         return [dumps(r) for r in self.records]
 
 
@@ -88,10 +90,12 @@ class JsonlWriter:
             self._fh, self._owned = target, False
 
     def emit(self, record: dict[str, Any]) -> None:
+        """Write ``record`` as one line."""
         self._fh.write(dumps(record))
         self._fh.write("\n")
 
     def close(self) -> None:
+        """Close the file this writer opened, or flush a stream it was given."""
         if self._owned:
             self._fh.close()
         else:
@@ -160,7 +164,7 @@ def header_problem(header: dict[str, Any]) -> str | None:
 
 
 def read_log(path: str | Path) -> tuple[dict[str, Any], list[dict[str, Any]]]:
-    """The header and the other records of a log file.
+    """Return the header and the other records of a log file.
 
     Raises
     ------

@@ -51,7 +51,10 @@ def _r(v: float) -> float:
 
 
 def _what_it_did(exc: BaseException) -> str:
-    """``called sys.exit(0)``, ``raised ValueError: boom (plugin.py:12)``."""
+    """Say what strategy code did.
+
+    For example ``called sys.exit(0)``, ``raised ValueError: boom (plugin.py:12)``.
+    """
     if isinstance(exc, SystemExit):
         return "called sys.exit()" if exc.code is None else f"called sys.exit({exc.code!r})"
     text = str(exc).strip().splitlines()
@@ -302,9 +305,11 @@ class _Match:
             self.tally[self.pos_team].possession_s += c.dt
 
     def settle(self) -> None:
-        """Contacts and the field's limits, alternately until nothing moves (a robot
-        held by a limit — the carpet, its own penalty area — pushes its neighbour);
-        the held ball follows its holder."""
+        """Resolve contacts and the field's limits, alternately until nothing moves.
+
+        A robot held by a limit — the carpet, its own penalty area — pushes its
+        neighbour; the held ball follows its holder.
+        """
         w, c = self.w, self.c
         for _ in range(8):
             moved = separate(w, c)

@@ -24,8 +24,11 @@ from gsscli.sim.state import N_ROBOTS, N_TEAM, Consts, World, is_keeper, team_of
 
 @dataclass(frozen=True)
 class Call:
-    """A referee decision. ``team`` is the team it is for (goal) or against (the
-    rest); ``robot`` a global index or −1; ``data`` extra fields for the log."""
+    """A referee decision.
+
+    ``team`` is the team it is for (goal) or against (the rest); ``robot`` a global
+    index or −1; ``data`` extra fields for the log.
+    """
 
     kind: str  # "goal", "out", "hold", "penalty", "return"
     team: int
@@ -173,8 +176,11 @@ def remove(world: World, consts: Consts, robot: int, until: float) -> None:
 
 
 def return_robots(world: World, consts: Consts) -> list[Call]:
-    """Bring back removed robots whose time is up: on the halfway line, at the side
-    line farther from the ball, in their own half, facing into the field."""
+    """Bring back removed robots whose time is up.
+
+    They return on the halfway line, at the side line farther from the ball, in their
+    own half, facing into the field.
+    """
     calls = []
     for i in range(N_ROBOTS):
         if world.active[i] or world.t < world.penalised_until[i]:

@@ -33,6 +33,7 @@ class TeamTally:
     decisions: int = 0
 
     def as_dict(self, possession_total: float) -> dict[str, Any]:
+        """Return the stats as plain data, possession as a share of ``possession_total`` (s)."""
         share = self.possession_s / possession_total if possession_total > 0 else 0.0
         return {
             "goals": self.goals,

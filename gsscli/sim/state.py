@@ -35,10 +35,12 @@ def wrap(a: float) -> float:
 
 
 def team_of(robot: int) -> int:
+    """Return the team (0 or 1) of global robot index ``robot``."""
     return robot // N_TEAM
 
 
 def is_keeper(robot: int) -> bool:
+    """Tell whether global robot index ``robot`` is its team's goalkeeper."""
     return robot % N_TEAM == 0
 
 
@@ -72,6 +74,7 @@ class Consts:
 
 
 def make_consts(cfg: MatchConfig) -> Consts:
+    """Build the step loop's constants from ``cfg``."""
     f, ph = cfg.field, cfg.physics
     robots = [cfg.teams[team_of(i)].robot for i in range(N_ROBOTS)]
     return Consts(
@@ -157,6 +160,7 @@ class World:
     score: list[int] = field(default_factory=lambda: [0, 0])
 
     def pose(self, robot: int) -> tuple[float, float, float]:
+        """Return (x, y, θ) of ``robot`` (m, m, rad)."""
         return self.x[robot], self.y[robot], self.th[robot]
 
     def attach_ball(self, consts: Consts) -> None:
@@ -169,16 +173,18 @@ class World:
 
 
 def new_world() -> World:
+    """Return a world with every robot and the ball at the origin, at rest."""
     z = [0.0] * N_ROBOTS
     return World(x=list(z), y=list(z), th=list(z))
 
 
 def team_robots(team: int) -> range:
+    """Return the global indices of ``team``'s robots, the goalkeeper first."""
     return range(team * N_TEAM, (team + 1) * N_TEAM)
 
 
 def view_for(world: World, team: int) -> tuple[WorldView, list[int]]:
-    """The team's :class:`WorldView` (own frame) and the global index of each ``own`` row.
+    """Return the team's :class:`WorldView` (own frame) and the global index of each ``own`` row.
 
     Only active robots are shown; the goalkeeper is always ``own[0]``.
     """

@@ -21,8 +21,11 @@ from gsscli.model.team import TeamContext
 
 
 class StrategyParams(NumbersOnly):
-    """Base of every strategy's parameter block (strict, like all configs: unknown
-    keys, NaN/inf and booleans for numbers are refused)."""
+    """Base of every strategy's parameter block.
+
+    Strict, like all configs: unknown keys, NaN/inf and booleans for numbers are
+    refused.
+    """
 
     model_config = ConfigDict(extra="forbid", allow_inf_nan=False, frozen=True)
 

@@ -43,7 +43,7 @@ def _type_name(annotation: Any) -> str:
 
 
 def describe_params(params: type[BaseModel]) -> tuple[ParamInfo, ...]:
-    """The fields of a strategy's ``Params`` model as :class:`ParamInfo` rows."""
+    """Return the fields of a strategy's ``Params`` model as :class:`ParamInfo` rows."""
     ops: list[tuple[str, Callable[[Any], Any]]] = [
         ("ge", lambda v: f"≥ {v}"), ("gt", lambda v: f"> {v}"),
         ("le", lambda v: f"≤ {v}"), ("lt", lambda v: f"< {v}")]
@@ -64,8 +64,10 @@ def _summary(cls: type[Strategy]) -> str:
 
 
 def available_strategies() -> list[StrategyInfo]:
-    """Built-ins, then installed entry-point plug-ins (a plug-in that fails to load is
-    listed with its error instead of its parameters)."""
+    """List the built-ins, then the installed entry-point plug-ins.
+
+    A plug-in that fails to load is listed with its error instead of its parameters.
+    """
     out = [StrategyInfo(name, _summary(cls), "built-in", describe_params(cls.Params))
            for name, cls in BUILTIN.items()]
     for name, ep in sorted(installed_entry_points().items()):

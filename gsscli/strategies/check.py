@@ -51,7 +51,7 @@ def _robot(x: float, y: float, heading_deg: float) -> list[float]:
 
 
 def _holding(ball: tuple[float, float], heading_deg: float, gap: float) -> list[float]:
-    """A robot holding ``ball``: behind it by ``gap`` along ``heading_deg``."""
+    """Return a robot holding ``ball``: behind it by ``gap`` along ``heading_deg``."""
     h = math.radians(heading_deg)
     return [ball[0] - gap * math.cos(h), ball[1] - gap * math.sin(h), h]
 
@@ -65,7 +65,7 @@ def _view(ball: tuple[float, float], own: list[list[float]], opponents: list[lis
 
 
 def sample_views(team: TeamContext) -> list[SampleView]:
-    """The views :func:`check_strategy` uses, on ``team``'s field (own frame, +x attacks).
+    """Return the views :func:`check_strategy` uses, on ``team``'s field (own frame, +x attacks).
 
     The goalkeeper is ``own[0]`` (and ``opponents[0]``) in every view; the holder stands
     one robot radius plus the ball's behind the ball, facing it.
@@ -135,7 +135,7 @@ def _real_pair(v: Any) -> bool:
 
 
 def action_problem(action: Any, team: TeamContext) -> str | None:
-    """What is wrong with ``action`` as ``team``'s decision (None if nothing).
+    """Say what is wrong with ``action`` as ``team``'s decision (None if nothing).
 
     A valid :class:`Action` has a finite (Δx, Δy) of two real numbers, a finite real
     Δθ, a ``kick`` that names a kick of the team's table (or ``None``/``""``: hold the
@@ -163,7 +163,7 @@ def action_problem(action: Any, team: TeamContext) -> str | None:
 
 
 def _info_problem(info: Any) -> str | None:
-    """The decision record goes into match logs as JSON: it must be standard JSON."""
+    """Check the decision record is standard JSON: it goes into match logs as JSON."""
     if info is None:
         return None
     try:
@@ -185,7 +185,7 @@ def _same(a: tuple[Any, ...], b: tuple[Any, ...]) -> bool:
 
 
 def _key(action: Action) -> str:
-    """An action's content, for comparing two runs (info included, NaN-safe: no JSON)."""
+    """Return an action's content, for comparing two runs (info included, NaN-safe: no JSON)."""
     return repr((tuple(action.displacement), action.rotation, action.kick, action.target,
                  action.info))
 

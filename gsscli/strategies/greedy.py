@@ -14,6 +14,8 @@ class GreedyParams(StrategyParams):
 
 
 class GreedyStrategy(Strategy):
+    """Turn to the opposite goal's centre and use the longest kick (a baseline)."""
+
     name = "greedy"
     description = "Turn to the opposite goal's centre and use the longest kick"
     Params = GreedyParams
@@ -21,6 +23,7 @@ class GreedyStrategy(Strategy):
     def decide(
         self, view: WorldView, rng: np.random.Generator, *, record: bool = False
     ) -> Action:
+        """Turn in place so that the longest kick aims at the goal's centre."""
         kicks = self.team.kicks.kicks
         longest = max(kicks, key=lambda k: k.mu_r)
         goal_x = self.team.field.half_length

@@ -22,8 +22,9 @@ from gsscli.strategies.base import (
 
 
 class GSSParams(StrategyParams):
-    """Parameters of the GSS strategy; the model's constants come from the team's
-    ``ModelParams`` (``configs/model.yaml``).
+    """Parameters of the GSS strategy.
+
+    The model's constants come from the team's ``ModelParams`` (``configs/model.yaml``).
 
     ``shoot_margin`` is a remedy for a quirk of the model, off by default (0, the
     paper's rule: always the point of largest π̂). Near the goal a free ball that the
@@ -40,16 +41,20 @@ class GSSParams(StrategyParams):
 
 
 class GSSStrategy(Strategy):
+    """The paper's strategy: the kick of largest expected GSS on the decision map (eq. 21)."""
+
     name = "gss"
     description = "Decision map maximising the expected Game Situation Score (the paper's method)"
     Params = GSSParams
 
     def decision_map(self, view: WorldView, rng: np.random.Generator) -> DecisionMap:
+        """Build the decision map of ``view`` (:func:`gsscli.model.decision.decide`)."""
         return decide(self.team, view, rng)
 
     def decide(
         self, view: WorldView, rng: np.random.Generator, *, record: bool = False
     ) -> Action:
+        """Choose the best point of the decision map (or a shot, with ``shoot_margin``)."""
         dm = self.decision_map(view, rng)
         a = dm.action()
         margin = self.params.shoot_margin if isinstance(self.params, GSSParams) else 0.0
@@ -71,12 +76,12 @@ class GSSStrategy(Strategy):
     def replay_view(
         cls, record: Mapping[str, Any], kicks: Sequence[Mapping[str, Any]] | None = None
     ) -> ReplayView | None:
-        """The decision map (:func:`compact_map`) as a polar layer of π̂, the chosen point."""
+        """Draw the decision map (:func:`compact_map`) as a polar layer of π̂, the chosen point."""
         return map_view(record)
 
 
 def map_view(record: Mapping[str, Any]) -> ReplayView:
-    """A logged :func:`compact_map` as a replay view: π̂ over the polar grid."""
+    """Return a logged :func:`compact_map` as a replay view: π̂ over the polar grid."""
     ball = [float(v) for v in record["ball"]]
     radii = [float(r) for r in record["radii"]]
     headings = [float(h) for h in record["headings"]]
@@ -115,7 +120,7 @@ def map_view(record: Mapping[str, Any]) -> ReplayView:
 
 
 def compact_map(dm: DecisionMap) -> dict[str, Any]:
-    """A decision map small enough to log per kick: grid, final scores (3 decimals)."""
+    """Return a decision map small enough to log per kick: grid, final scores (3 decimals)."""
     return {
         "type": "gss",
         "ball": [round(float(v), 4) for v in dm.ball],

@@ -99,9 +99,11 @@ BYTES_PER_SAMPLE = 330
 
 
 def decision_bytes(params: MCPriorityParams, n_kicks: int) -> int:
-    """Upper estimate of the peak memory of one decision (bytes): every one of the
-    ``n_dir × n_kicks`` candidates feasible, ``n_samples`` draws each, all at once
-    (:meth:`MCPriorityStrategy.evaluate` holds them as (C, N) arrays)."""
+    """Estimate the peak memory of one decision from above (bytes).
+
+    Every one of the ``n_dir × n_kicks`` candidates feasible, ``n_samples`` draws each,
+    all at once (:meth:`MCPriorityStrategy.evaluate` holds them as (C, N) arrays).
+    """
     return params.n_dir * n_kicks * params.n_samples * BYTES_PER_SAMPLE
 
 
@@ -143,6 +145,7 @@ class MCPriorityStrategy(Strategy):
 
     @property
     def p(self) -> MCPriorityParams:
+        """The strategy's parameters, typed."""
         assert isinstance(self.params, MCPriorityParams)
         return self.params
 
@@ -209,6 +212,7 @@ class MCPriorityStrategy(Strategy):
     def decide(
         self, view: WorldView, rng: np.random.Generator, *, record: bool = False
     ) -> Action:
+        """Turn and kick as the chosen candidate says (steps 1-4 of the module doc)."""
         ev = self.evaluate(view, rng)
         ch = self.choose(ev)
         i = ch.index
@@ -225,7 +229,7 @@ class MCPriorityStrategy(Strategy):
     def replay_view(
         cls, record: Mapping[str, Any], kicks: Sequence[Mapping[str, Any]] | None = None
     ) -> ReplayView | None:
-        """The candidates (:func:`compact`) at their mean stop points, by P(objective)."""
+        """Draw the candidates (:func:`compact`) at their mean stop points, by P(objective)."""
         return candidates_view(record, kicks)
 
 
@@ -273,7 +277,7 @@ def compact(ev: Evaluation, ch: Choice, kick_names: tuple[str, ...],
 
 def candidates_view(record: Mapping[str, Any],
                     kicks: Sequence[Mapping[str, Any]] | None) -> ReplayView:
-    """A logged :func:`compact` record as a replay view.
+    """Return a logged :func:`compact` record as a replay view.
 
     Each candidate is drawn at its mean stop point b0 + μ_r,l (cos, sin)(h + μ_θ,l),
     coloured by the probability of the chosen objective; that needs the kick table's

@@ -1,7 +1,9 @@
-"""Finding a strategy class by name: the built-ins, installed plug-ins (entry points of
-the group ``gsscli.strategies``) and references ``package.module:Class`` or
-``path/to/file.py:Class``. Whatever a user can get wrong raises :class:`StrategyError`
-(a :class:`~gsscli.configs.reader.ConfigError`): one line, no traceback.
+"""Finding a strategy class by name.
+
+The built-ins, installed plug-ins (entry points of the group ``gsscli.strategies``) and
+references ``package.module:Class`` or ``path/to/file.py:Class``. Whatever a user can
+get wrong raises :class:`StrategyError` (a :class:`~gsscli.configs.reader.ConfigError`):
+one line, no traceback.
 """
 
 from __future__ import annotations
@@ -118,7 +120,7 @@ def _import_module(name: str, ref: str, base_dir: Path | None) -> types.ModuleTy
 
 
 def _load_ref(ref: str, base_dir: Path | None) -> Any:
-    """The object named by ``module:attr`` or ``file.py:attr`` (attr may be dotted)."""
+    """Return the object named by ``module:attr`` or ``file.py:attr`` (attr may be dotted)."""
     where, _, attr = ref.rpartition(":")
     if not where or not attr:
         raise StrategyError(f"strategy '{ref}': expected 'module:Class' or 'file.py:Class'")
@@ -180,7 +182,7 @@ _CACHE: dict[tuple[str, str | None], type[Strategy]] = {}
 
 
 def get_strategy(name_or_ref: str, *, base_dir: str | Path | None = None) -> type[Strategy]:
-    """The strategy class for a built-in name, an entry-point name or a reference.
+    """Return the strategy class for a built-in name, an entry-point name or a reference.
 
     Parameters
     ----------

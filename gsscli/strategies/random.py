@@ -29,6 +29,7 @@ class RandomStrategy(Strategy):
     def decide(
         self, view: WorldView, rng: np.random.Generator, *, record: bool = False
     ) -> Action:
+        """Draw a kick and a heading reachable in the holding time left, uniformly."""
         kicks = self.team.kicks.kicks
         model = self.team.model
         remaining = max(model.t_hold - view.held_s, 0.0)

@@ -102,18 +102,19 @@ class StrategyBlock(BaseModel):
         return self.strategy
 
     def strategy_class(self) -> type[Strategy]:
+        """Return the strategy class the block names."""
         return BUILTIN[self.strategy]
 
     def params_dict(self) -> dict[str, Any]:
-        """The strategy's parameters as given (without ``strategy``)."""
+        """Return the strategy's parameters as given (without ``strategy``)."""
         return {k: getattr(self, k) for k in type(self).model_fields if k != "strategy"}
 
     def build_params(self) -> StrategyParams:
-        """The validated parameter model to construct the strategy with."""
+        """Build the validated parameter model to construct the strategy with."""
         return self.strategy_class().Params.model_validate(self.params_dict())
 
     def build(self, team: TeamContext) -> Strategy:
-        """The strategy instance for a :class:`~gsscli.strategies.base.TeamContext`."""
+        """Build the strategy instance for a :class:`~gsscli.strategies.base.TeamContext`."""
         return self.strategy_class()(team, self.build_params())
 
 
@@ -148,8 +149,10 @@ assert set(_BUILTIN_SPECS) == set(BUILTIN), "every built-in needs its spec varia
 
 
 def _nested_errors(exc: ValidationError, fields: list[str]) -> ValidationError:
-    """A plug-in's parameter errors as a ValidationError that pydantic nests under the
-    strategy block's location (a ValueError would lose the parameter's name).
+    """Wrap a plug-in's parameter errors in a ValidationError.
+
+    Pydantic nests it under the strategy block's location (a ValueError would lose
+    the parameter's name).
 
     ``fields``: the parameter names the plug-in accepts, to word its unknown keys (the
     config loader only knows the fields of the spec models).
@@ -202,9 +205,11 @@ class PluginSpec(StrategyBlock):
         return spec
 
     def strategy_class(self) -> type[Strategy]:
+        """Load the plug-in's class (a path is relative to the config's folder)."""
         return get_strategy(self.strategy, base_dir=self._base_dir)
 
     def params_dict(self) -> dict[str, Any]:
+        """Return the plug-in's parameters as given (the block's other keys)."""
         return dict(self.__pydantic_extra__ or {})
 
 
@@ -214,8 +219,10 @@ def _context_dir(info: ValidationInfo) -> Path | None:
 
 
 def _tag(value: Any) -> str:
-    """Discriminator: the variant class name for a block (a plain union's tag, so the
-    config loader can tell which model's keys to suggest)."""
+    """Return the variant class name for a block: the discriminator.
+
+    A plain union's tag, so the config loader can tell which model's keys to suggest.
+    """
     name = value.get("strategy") if isinstance(value, dict) else getattr(value, "strategy", None)
     spec = _BUILTIN_SPECS.get(name) if isinstance(name, str) else None
     return (spec or PluginSpec).__name__
@@ -314,8 +321,11 @@ type checker, :class:`StrategyBlock`). Use it as a field's type;
 
 
 class _FileBlock(BaseModel):
-    """Wrapper to validate a strategy block read from its own file: a model field of
-    type :data:`StrategySpec`, so that the loader's messages know the variants' keys."""
+    """Wrapper to validate a strategy block read from its own file.
+
+    A model field of type :data:`StrategySpec`, so that the loader's messages know the
+    variants' keys.
+    """
 
     model_config = ConfigDict(extra="forbid")
 

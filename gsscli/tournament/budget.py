@@ -41,24 +41,32 @@ class _PairingLike(Protocol):
 
 
 class TournamentLike(Protocol):
-    """What the estimate reads of a :class:`gsscli.tournament.config.TournamentConfig`
-    (which checks what it loads with this module, so it is not imported here)."""
+    """What the estimate reads of a :class:`gsscli.tournament.config.TournamentConfig`.
+
+    That config checks what it loads with this module, so it is not imported here.
+    """
 
     @property
-    def teams(self) -> Sequence[TeamLike]: ...
+    def teams(self) -> Sequence[TeamLike]:
+        """The teams."""
 
     @property
-    def match(self) -> MatchLike: ...
+    def match(self) -> MatchLike:
+        """The settings every match shares."""
 
     @property
-    def paired(self) -> bool: ...
+    def paired(self) -> bool:
+        """Whether matches are played in pairs of swapped ends."""
 
     @property
-    def budget(self) -> Budget: ...
+    def budget(self) -> Budget:
+        """The limits of the work."""
 
-    def resolved_pairings(self) -> Sequence[_PairingLike]: ...
+    def resolved_pairings(self) -> Sequence[_PairingLike]:
+        """Return the pairings in play order."""
 
-    def matches_of(self, pairing: Any, /) -> int: ...
+    def matches_of(self, pairing: Any, /) -> int:
+        """Return the matches to play in ``pairing``."""
 
 
 #: Resamples of the pairing's bootstrap interval (the default of
@@ -70,7 +78,7 @@ PAIRING_BYTES = 8 * 1024
 
 
 def tournament_estimate(cfg: TournamentLike) -> Estimate:
-    """The work of every match of ``cfg`` (see the module doc)."""
+    """Estimate the work of every match of ``cfg`` (see the module doc)."""
     m = cfg.match
     counts = [cfg.matches_of(p) for p in cfg.resolved_pairings()]
     total = sum(counts)

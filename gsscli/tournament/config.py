@@ -72,15 +72,20 @@ GoalDiff = Annotated[float, Field(ge=-1000, le=1000)]
 
 
 def _like_match(name: str) -> Any:
-    """The field ``name`` of :class:`MatchConfig` — type bounds, default, description —
-    so that match settings in a tournament cannot drift from a match config's."""
+    """Return the field ``name`` of :class:`MatchConfig`: type bounds, default, description.
+
+    So match settings in a tournament cannot drift from a match config's.
+    """
     return copy.copy(MatchConfig.model_fields[name])
 
 
 class MatchSettings(Strict):
-    """What every match of the tournament shares: a match config without its teams,
-    seed, ends and log. Field, referee and model may be paths to YAML files (each
-    field is copied from the match config's, its ``Ref`` marker with it)."""
+    """What every match of the tournament shares.
+
+    A match config without its teams, seed, ends and log. Field, referee and model
+    may be paths to YAML files (each field is copied from the match config's, its
+    ``Ref`` marker with it).
+    """
 
     field: FieldConfig = _like_match("field")  # a Ref, like the match config's
     referee: RefereeConfig = _like_match("referee")
@@ -94,14 +99,16 @@ class MatchSettings(Strict):
 
 
     def match_config(self, a: TeamConfig, b: TeamConfig, name: str | None = None) -> MatchConfig:
-        """The match of ``a`` (team A, listed first) against ``b`` under these settings."""
+        """Build the match of ``a`` (team A, listed first) against ``b`` under these settings."""
         shared = {k: getattr(self, k) for k in type(self).model_fields}
         return MatchConfig(name=name, teams=[a, b], **shared)
 
 
 class Expect(Strict):
-    """What a pairing must show for the tournament to pass (exit code 0), from the
-    first team's point of view; every bound is optional, at least one is required.
+    """What a pairing must show for the tournament to pass (exit code 0).
+
+    From the first team's point of view; every bound is optional, at least one is
+    required.
 
     ``min_goal_diff_ci_low`` bounds the lower end of the 95% interval of the mean
     goal difference (``interval``: Student t or percentile bootstrap). The p-value
@@ -127,7 +134,9 @@ class Expect(Strict):
 
 class Pairing(Strict):
     """Team A against team B (names from ``teams``); A's score is listed first.
-    ``[A, B]`` is shorthand for ``{teams: [A, B]}``."""
+
+    ``[A, B]`` is shorthand for ``{teams: [A, B]}``.
+    """
 
     teams: tuple[str, str]
     matches: Annotated[int, Field(ge=1, le=100_000)] | None = Field(
@@ -224,19 +233,22 @@ class TournamentConfig(Strict):
         return ("match",)
 
     def matches_of(self, pairing: Pairing) -> int:
-        """Matches to play in ``pairing`` (its own count, else the tournament's)."""
+        """Return the matches to play in ``pairing`` (its own count, else the tournament's)."""
         return self.matches if pairing.matches is None else pairing.matches
 
     def resolved_pairings(self) -> list[Pairing]:
-        """The pairings in play order; a round robin pairs ``teams[i]`` with
-        ``teams[j]`` for every ``i < j``, the earlier-listed team first."""
+        """Return the pairings in play order.
+
+        A round robin pairs ``teams[i]`` with ``teams[j]`` for every ``i < j``, the
+        earlier-listed team first.
+        """
         if self.pairings is not None:
             return list(self.pairings)
         names = [t.name for t in self.teams]
         return [Pairing(teams=(a, b)) for i, a in enumerate(names) for b in names[i + 1:]]
 
     def team(self, name: str) -> TeamConfig:
-        """The team called ``name``."""
+        """Return the team called ``name``."""
         return next(t for t in self.teams if t.name == name)
 
     def team_pairs(self) -> list[tuple[TeamConfig, TeamConfig]]:
@@ -244,7 +256,7 @@ class TournamentConfig(Strict):
         return [(self.team(p.teams[0]), self.team(p.teams[1])) for p in self.resolved_pairings()]
 
     def match_config(self, a: TeamConfig, b: TeamConfig) -> MatchConfig:
-        """The match config of ``a`` vs ``b`` in this tournament."""
+        """Build the match config of ``a`` vs ``b`` in this tournament."""
         return self.match.match_config(a, b, name=f"{self.name or 'tournament'}: "
                                        f"{a.name} vs {b.name}")
 

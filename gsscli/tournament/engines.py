@@ -90,6 +90,7 @@ class SerialEngine:
         self.match_timeout_s = match_timeout_s
 
     def submit(self, fn: TaskFn, task: MatchTask, /) -> Future[Record]:
+        """Play ``fn(task)`` now; return its future, already settled."""
         fut: Future[Record] = Future()
         try:
             with alarm(self.match_timeout_s):
@@ -103,10 +104,10 @@ class SerialEngine:
         return fut
 
     def close(self) -> None:
-        pass
+        """Do nothing: no worker runs."""
 
     def abort(self) -> None:
-        pass
+        """Do nothing: no worker runs."""
 
 
 
@@ -120,9 +121,12 @@ class _RemoteTraceback(Exception):
 
 
 def _watch_parent(lifeline: Connection) -> None:
-    """Exit this worker the moment the parent is gone: nothing is ever sent on the
-    lifeline, so ``recv`` returns only by EOF, when the parent's end is closed — by the
-    parent closing the engine or by the parent dying (kill -9 included)."""
+    """Exit this worker the moment the parent is gone.
+
+    Nothing is ever sent on the lifeline, so ``recv`` returns only by EOF, when the
+    parent's end is closed — by the parent closing the engine or by the parent dying
+    (kill -9 included).
+    """
     try:
         lifeline.recv()
     except BaseException:  # EOF is the expected way out
@@ -131,7 +135,7 @@ def _watch_parent(lifeline: Connection) -> None:
 
 
 def _worker_main(conn: Connection, lifeline: Connection) -> None:
-    """A worker: play the tasks that come down ``conn`` and send back each outcome."""
+    """Run a worker: play the tasks that come down ``conn`` and send back each outcome."""
     for sig in (signal.SIGINT, signal.SIGHUP):  # only the parent decides about these
         signal.signal(sig, signal.SIG_IGN)
     threading.Thread(target=_watch_parent, args=(lifeline,), daemon=True).start()
@@ -211,6 +215,7 @@ class ProcessEngine:
         return _Worker(proc, parent)
 
     def submit(self, fn: TaskFn, task: MatchTask, /) -> Future[Record]:
+        """Queue ``fn(task)`` for the next free worker; return its future."""
         fut: Future[Record] = Future()
         with self._lock:
             if self._stopping:
@@ -340,6 +345,7 @@ class ProcessEngine:
             conn.close()
 
     def close(self) -> None:
+        """Tell each worker to stop, wait for it (killing it after 10 s), close the pipes."""
         self._stop_manager()
         for w in self._workers:
             try:
@@ -355,6 +361,7 @@ class ProcessEngine:
         self._release()
 
     def abort(self) -> None:
+        """Kill the workers at once."""
         # Finished matches are on disk already; the running ones are lost and
         # --resume replays them.
         self._stop_manager()
@@ -372,7 +379,7 @@ class ProcessEngine:
 
 
 def default_workers() -> int:
-    """The cores this process may use."""
+    """Return the number of cores this process may use."""
     try:
         return max(1, len(os.sched_getaffinity(0)))
     except AttributeError:  # not on Linux

@@ -49,6 +49,7 @@ class Check:
         return f"{self.teams[0]} vs {self.teams[1]}: {head} ({self.bound}{tail})"
 
     def to_dict(self) -> dict[str, Any]:
+        """Return the check as plain data, with its :meth:`message`."""
         d = asdict(self)
         d["teams"] = list(self.teams)
         d["message"] = self.message()
@@ -61,8 +62,10 @@ def _finite(v: float) -> float | None:
 
 def check_expect(expect: Expect, summary: PairingSummary | None, pairing: int,
                  teams: tuple[str, str]) -> list[Check]:
-    """Every bound ``expect`` sets, checked against ``summary`` (None: no match played,
-    so every bound fails as undefined)."""
+    """Check every bound ``expect`` sets against ``summary``.
+
+    ``summary`` None means no match was played, so every bound fails as undefined.
+    """
     checks: list[Check] = []
 
     def add(bound: str, limit: float | None, measured: float | None, ok: bool,

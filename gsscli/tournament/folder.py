@@ -47,12 +47,12 @@ MANIFEST_FORMAT = "gsscli-tournament/1"
 
 
 def now_iso() -> str:
-    """The current UTC time, ISO 8601 to the second."""
+    """Return the current UTC time, ISO 8601 to the second."""
     return datetime.now(UTC).isoformat(timespec="seconds")
 
 
 def versions() -> dict[str, str]:
-    """The versions a result may depend on."""
+    """Return the versions a result may depend on."""
     import scipy
 
     return {"gsscli": __version__, "python": platform.python_version(),
@@ -90,8 +90,11 @@ def _gsscli_source_hash() -> str:
 
 
 def _strategy_files(cls: type) -> list[Path]:
-    """The source files of ``cls`` and of its bases that are not gsscli's or Python's:
-    a plug-in file, or the module(s) of a ``module:Class`` (not what they import)."""
+    """Return the source files of ``cls`` and of its bases not gsscli's or Python's.
+
+    These are a plug-in file, or the module(s) of a ``module:Class`` (not what they
+    import).
+    """
     files: list[Path] = []
     for klass in cls.__mro__:
         top = klass.__module__.split(".")[0]
@@ -107,9 +110,12 @@ def _strategy_files(cls: type) -> list[Path]:
 
 
 def code_fingerprint(cfg: TournamentConfig) -> dict[str, Any]:
-    """What the results depend on besides the config: the gsscli sources (simulator and
-    built-in strategies, one hash) and, per team with a plug-in strategy, a hash of each
-    source file of its class (the plug-in file, or the module of ``module:Class``)."""
+    """Return what the results depend on besides the config.
+
+    That is the gsscli sources (simulator and built-in strategies, one hash) and, per
+    team with a plug-in strategy, a hash of each source file of its class (the plug-in
+    file, or the module of ``module:Class``).
+    """
     teams: dict[str, Any] = {}
     for team in cfg.teams:
         cls = team.strategy.strategy_class()
@@ -120,8 +126,11 @@ def code_fingerprint(cfg: TournamentConfig) -> dict[str, Any]:
 
 
 def code_changes(old: dict[str, Any], cfg: TournamentConfig) -> list[str]:
-    """What differs between the manifest ``old`` and this process: the gsscli, numpy and
-    Python versions and :func:`code_fingerprint`; empty when nothing did."""
+    """List what differs between the manifest ``old`` and this process.
+
+    Compared are the gsscli, numpy and Python versions and :func:`code_fingerprint`;
+    the list is empty when nothing did.
+    """
     changes: list[str] = []
     now = versions()
     for key in ("gsscli", "numpy", "python"):
@@ -174,8 +183,11 @@ class Folder:
 
     @contextlib.contextmanager
     def lock(self) -> Iterator[None]:
-        """Hold the folder for one run: a second `gss tournament` on the same folder
-        would interleave its lines with ours, so it is refused (ConfigError)."""
+        """Hold the folder for one run.
+
+        A second `gss tournament` on the same folder would interleave its lines with
+        ours, so it is refused (ConfigError).
+        """
         lock_path = self.path / LOCK
         try:
             self.path.mkdir(parents=True, exist_ok=True)
@@ -202,16 +214,19 @@ class Folder:
             os.close(fd)  # closing releases the lock
 
     def read_manifest(self) -> dict[str, Any] | None:
-        """The manifest, None if there is none; LogFormatError (a ConfigError) if it is
-        unreadable, beyond :data:`~gsscli.configs.jsonfile.MANIFEST`'s limits or its
-        fields are damaged (:func:`~gsscli.tournament.manifest.check_manifest`)."""
+        """Return the manifest, None if there is none.
+
+        Raises LogFormatError (a ConfigError) if it is unreadable, beyond
+        :data:`~gsscli.configs.jsonfile.MANIFEST`'s limits or its fields are damaged
+        (:func:`~gsscli.tournament.manifest.check_manifest`).
+        """
         data = read_json(self.manifest_path, MANIFEST_LIMITS, missing_ok=True)
         if data is not None:
             check_manifest(data, str(self.manifest_path), MANIFEST_FORMAT)
         return data
 
     def plan(self) -> tuple[TournamentPlan, dict[str, Any]]:
-        """The plan and manifest of an existing folder (for ``gss report``)."""
+        """Return the plan and manifest of an existing folder (for ``gss report``)."""
         if not self.path.is_dir():
             raise ConfigError(f"{self.path}: no such folder", path=self.path)
         manifest = self.read_manifest()
@@ -227,8 +242,9 @@ class Folder:
     def prepare(self, cfg: TournamentConfig, plan: TournamentPlan, *, resume: bool,
                 workers: int | None, config_file: str | None, force: bool = False,
                 notes: list[str] | None = None) -> dict[str, Any]:
-        """Create (or, with ``resume``, check and reopen) the folder; return the manifest
-        with a new run entry, already written.
+        """Create (or, with ``resume``, check and reopen) the folder.
+
+        Return the manifest with a new run entry, already written.
 
         Raises
         ------
@@ -308,4 +324,5 @@ class Folder:
         write_json(self.manifest_path, manifest)
 
     def write_summary(self, summary: dict[str, Any]) -> None:
+        """Write ``summary.json`` atomically (:func:`write_json`)."""
         write_json(self.summary_path, summary)

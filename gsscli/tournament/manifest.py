@@ -87,8 +87,9 @@ class _Manifest(_Open):
 
 
 def check_manifest(data: dict[str, Any], path: str, fmt: str) -> None:
-    """Refuse a manifest not of format ``fmt``, or whose read-back fields are missing,
-    mistyped or out of bounds.
+    """Refuse a manifest not of format ``fmt``, or with bad read-back fields.
+
+    Bad fields are missing, mistyped or out of bounds.
 
     Raises
     ------

@@ -56,14 +56,14 @@ def _name_key(name: str) -> int:
 
 
 def match_seed(base_seed: int, team_a: str, team_b: str, unit: int) -> int:
-    """The seed of unit ``unit`` of the pairing ``team_a`` vs ``team_b`` (see module doc)."""
+    """Return the seed of unit ``unit`` of the pairing ``team_a`` vs ``team_b`` (module doc)."""
     ss = np.random.SeedSequence(
         base_seed, spawn_key=(_MATCH_DOMAIN, _name_key(team_a), _name_key(team_b), unit))
     return int(ss.generate_state(1, np.uint64)[0]) >> 11
 
 
 def bootstrap_rng(base_seed: int, team_a: str, team_b: str) -> np.random.Generator:
-    """The Generator for the bootstrap interval of the pairing ``team_a`` vs ``team_b``."""
+    """Return the Generator for the bootstrap interval of pairing ``team_a`` vs ``team_b``."""
     ss = np.random.SeedSequence(
         base_seed, spawn_key=(_BOOTSTRAP_DOMAIN, _name_key(team_a), _name_key(team_b)))
     return np.random.default_rng(ss)
@@ -91,12 +91,14 @@ class PairingPlan:
     expect: Expect | None
 
     def to_dict(self) -> dict[str, Any]:
+        """Return the pairing as plain JSON data (:meth:`from_dict` reads it back)."""
         return {"index": self.index, "teams": list(self.teams),
                 "strategies": list(self.strategies), "matches": self.matches,
                 "expect": None if self.expect is None else self.expect.model_dump(mode="json")}
 
     @classmethod
     def from_dict(cls, d: dict[str, Any]) -> PairingPlan:
+        """Build a pairing from the data of :meth:`to_dict`."""
         exp = d.get("expect")
         return cls(int(d["index"]), (str(d["teams"][0]), str(d["teams"][1])),
                    (str(d["strategies"][0]), str(d["strategies"][1])), int(d["matches"]),
@@ -141,8 +143,10 @@ class MatchSpecs(Sequence[MatchSpec]):
 
 @dataclass(frozen=True)
 class TournamentPlan:
-    """Everything needed to derive, check and summarise the matches, without the
-    simulator: what ``manifest.json`` keeps, so ``gss report`` needs no strategy code."""
+    """Everything needed to derive, check and summarise the matches, without the simulator.
+
+    It is what ``manifest.json`` keeps, so ``gss report`` needs no strategy code.
+    """
 
     name: str | None
     seed: int
@@ -170,9 +174,11 @@ class TournamentPlan:
 
     @property
     def total(self) -> int:
+        """Return the number of matches of all pairings."""
         return sum(p.matches for p in self.pairings)
 
     def to_dict(self) -> dict[str, Any]:
+        """Return the plan as plain JSON data, ``starts`` left out (it is derived)."""
         d = asdict(self)
         del d["starts"]
         d["teams"] = list(self.teams)
@@ -181,6 +187,7 @@ class TournamentPlan:
 
     @classmethod
     def from_dict(cls, d: dict[str, Any]) -> TournamentPlan:
+        """Build a plan from the data of :meth:`to_dict`."""
         return cls(d.get("name"), int(d["seed"]), bool(d["paired"]), bool(d["round_robin"]),
                    tuple(str(t) for t in d["teams"]),
                    tuple(PairingPlan.from_dict(p) for p in d["pairings"]))
@@ -195,7 +202,7 @@ def _strategy_name(cfg: TournamentConfig, team: str) -> str:
 
 
 def make_plan(cfg: TournamentConfig) -> TournamentPlan:
-    """The plan of ``cfg``: its pairings in play order with their match counts."""
+    """Return the plan of ``cfg``: its pairings in play order with their match counts."""
     pairings = tuple(
         PairingPlan(i, p.teams, (_strategy_name(cfg, p.teams[0]), _strategy_name(cfg, p.teams[1])),
                     cfg.matches_of(p), p.expect)

@@ -41,7 +41,7 @@ MAX_SKIPPED = 100
 
 
 def make_record(spec: MatchSpec, result: dict[str, Any], timing: dict[str, Any]) -> dict[str, Any]:
-    """The line for ``spec``: its indices, then the match result, then ``timing``."""
+    """Build the line for ``spec``: its indices, then the match result, then ``timing``."""
     return {"pairing": spec.pairing, "match": spec.match, "unit": spec.unit,
             **result, "timing": timing}
 
@@ -160,8 +160,10 @@ def _sync(fh: IO[bytes]) -> None:
 
 
 class ResultsWriter:
-    """Appends records to ``results.jsonl``, each flushed and fsynced before returning,
-    so a finished match survives a crash of this process the moment it is written."""
+    """Appends records to ``results.jsonl``, each flushed and fsynced before returning.
+
+    So a finished match survives a crash of this process the moment it is written.
+    """
 
     def __init__(self, path: str | Path) -> None:
         self.path = Path(path)
@@ -182,6 +184,7 @@ class ResultsWriter:
         _sync(self._fh)
 
     def close(self) -> None:
+        """Close the file (every record is on disk already)."""
         self._fh.close()
 
     def __enter__(self) -> ResultsWriter:

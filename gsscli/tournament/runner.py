@@ -60,11 +60,14 @@ class Observer(Protocol):
     """Progress callbacks (the CLI's progress bar); all optional in effect."""
 
     def start(self, plan: TournamentPlan, records: Mapping[tuple[int, int], Record],
-              todo: int) -> None: ...
+              todo: int) -> None:
+        """Begin: ``records`` are the matches already played, ``todo`` those to play."""
 
-    def match_done(self, record: Record) -> None: ...
+    def match_done(self, record: Record) -> None:
+        """Take the record of a match just finished."""
 
-    def stop(self) -> None: ...
+    def stop(self) -> None:
+        """End the progress display (the run is over or stopped)."""
 
 
 class _Quiet:
@@ -81,10 +84,13 @@ class _Quiet:
 
 @dataclass
 class RunOutcome:
-    """How a run ended. ``status``: ``complete``, ``interrupted`` (Ctrl-C, SIGTERM,
+    """How a run ended.
+
+    ``status``: ``complete``, ``interrupted`` (Ctrl-C, SIGTERM,
     SIGHUP), ``broken`` (a worker died) or ``errors`` (some match raised, strategy code
     crashed or a match timed out; see ``errors``). ``notes``: what the run adjusted
-    (workers capped at the cores or the matches, a forced resume)."""
+    (workers capped at the cores or the matches, a forced resume).
+    """
 
     status: str
     summary: dict[str, Any]
@@ -145,8 +151,11 @@ def _play(todo: Iterable[MatchSpec], configs: Mapping[int, MatchConfig], engine:
 
 def _workers(asked: int | None, cfg: TournamentConfig, todo: int, oversubscribe: bool,
              notes: list[str]) -> int:
-    """How many workers to start: as asked (else the config's, else all cores), but no
-    more than the cores unless ``oversubscribe``, and no more than the matches to play."""
+    """Return how many workers to start.
+
+    As asked (else the config's, else all cores), but no more than the cores unless
+    ``oversubscribe``, and no more than the matches to play.
+    """
     cores = default_workers()
     n = asked or cfg.workers or cores
     where = "--workers" if asked else "the config's workers:"

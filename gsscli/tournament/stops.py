@@ -1,5 +1,7 @@
-"""Ways a match or a run is stopped from outside strategy code: the user's signals
-(Ctrl-C, SIGTERM, SIGHUP) and the wall-time limit of a match.
+"""Ways a match or a run is stopped from outside strategy code.
+
+They are the user's signals (Ctrl-C, SIGTERM, SIGHUP) and the wall-time limit of a
+match.
 
 Both raise a :class:`~gsscli.errors.StopFromOutside`, which the simulator's guard
 around strategy code lets through (everything else raised there is a StrategyCrash).
@@ -33,8 +35,11 @@ class MatchTimeout(StopFromOutside):
 
 
 def match_timeout(cfg: TournamentConfig) -> float:
-    """The wall-time limit of one match: ``match_timeout_s``, else the match's simulated
-    length (a strategy slower than real time could not play a real match), at least 60 s."""
+    """Return the wall-time limit of one match (s).
+
+    That is ``match_timeout_s``, else the match's simulated length (a strategy slower
+    than real time could not play a real match), at least 60 s.
+    """
     if cfg.match_timeout_s is not None:
         return float(cfg.match_timeout_s)
     return max(60.0, cfg.match.halves * cfg.match.half_length_s)
@@ -46,10 +51,12 @@ def _raise_interrupt(signum: int, frame: FrameType | None) -> None:
 
 @contextmanager
 def user_signals() -> Iterator[None]:
-    """Ctrl-C, SIGTERM (CI cancelling a job) and SIGHUP (the terminal closing) raise
-    :class:`~gsscli.errors.UserInterrupt` here, so the run stops as for Ctrl-C and strategy
-    code cannot be blamed for it. A signal that is ignored (``nohup``) stays ignored; off
-    the main thread nothing changes."""
+    """Make the user's signals raise :class:`~gsscli.errors.UserInterrupt` here.
+
+    Ctrl-C, SIGTERM (CI cancelling a job) and SIGHUP (the terminal closing) raise it,
+    so the run stops as for Ctrl-C and strategy code cannot be blamed for it. A signal
+    that is ignored (``nohup``) stays ignored; off the main thread nothing changes.
+    """
     if threading.current_thread() is not threading.main_thread():
         yield
         return

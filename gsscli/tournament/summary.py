@@ -72,11 +72,13 @@ def _ratings(plan: TournamentPlan, records: Mapping[Key, dict[str, Any]]) -> dic
 
 
 def summarize(plan: TournamentPlan, records: Mapping[Key, dict[str, Any]]) -> dict[str, Any]:
-    """The tournament's summary: per pairing W/D/L, goals, the mean goal difference
-    with t and bootstrap intervals, the win rate with its Wilson interval, the paired
-    test, the Elo difference, and each expectation's check; for a round robin also
-    the cross table and Bradley–Terry ratings (one game per independent unit: a
-    match, or in the paired design a seed's two matches together).
+    """Summarise the tournament.
+
+    Per pairing W/D/L, goals, the mean goal difference with t and bootstrap
+    intervals, the win rate with its Wilson interval, the paired test, the Elo
+    difference, and each expectation's check; for a round robin also the cross table
+    and Bradley–Terry ratings (one game per independent unit: a match, or in the
+    paired design a seed's two matches together).
 
     ``records`` are valid records keyed by (pairing, match) (see
     :func:`gsscli.tournament.results.read_results`); missing matches are simply not
@@ -110,5 +112,5 @@ def summarize(plan: TournamentPlan, records: Mapping[Key, dict[str, Any]]) -> di
 
 
 def failures(summary: Mapping[str, Any]) -> list[str]:
-    """The failed expectations of a summary, one message each."""
+    """Return the failed expectations of a summary, one message each."""
     return list(summary["expectations"]["failures"])

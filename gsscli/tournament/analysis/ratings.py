@@ -147,6 +147,7 @@ class CrossTable(_ToDict):
         return self.wins + 0.5 * self.draws
 
     def to_dict(self) -> dict[str, Any]:
+        """Return the table as plain data, with ``goal_diff``."""
         return {**super().to_dict(), "goal_diff": self.goal_diff.tolist()}
 
 

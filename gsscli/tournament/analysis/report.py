@@ -127,8 +127,11 @@ def _status(summary: Summary) -> str:
 # ---- rich -----------------------------------------------------------------------------
 
 def _text(text: str, style: str = "") -> Text:
-    """Literal text for rich: team, strategy and tournament names are the user's, so
-    never markup (``[/]`` would crash rich, ``[red]X`` print as ``X``) nor emoji codes."""
+    """Literal text for rich, neither markup nor emoji codes.
+
+    Team, strategy and tournament names are the user's, so never markup (``[/]``
+    would crash rich, ``[red]X`` print as ``X``) nor emoji codes.
+    """
     from rich.text import Text
 
     return Text(text, style=style)
@@ -188,8 +191,11 @@ def render(summary: Summary, console: Console, *, max_match_rows: int = MAX_MATC
 
 
 def running_table(rows: Sequence[dict[str, Any]]) -> Table:
-    """The live score during a run: one row a pairing with keys ``title``, ``done``,
-    ``planned``, ``wins``, ``draws``, ``losses``, ``goals_for``, ``goals_against``."""
+    """Render the live score during a run.
+
+    One row a pairing with keys ``title``, ``done``, ``planned``, ``wins``, ``draws``,
+    ``losses``, ``goals_for``, ``goals_against``.
+    """
     body = []
     for r in rows:
         n = r["done"]
@@ -203,7 +209,7 @@ def running_table(rows: Sequence[dict[str, Any]]) -> Table:
 # ---- plain formats ----------------------------------------------------------------------
 
 def to_json(summary: Summary) -> str:
-    """The summary as one JSON object."""
+    """Return the summary as one JSON object."""
     return json.dumps(summary, indent=2, allow_nan=False)
 
 
@@ -218,7 +224,7 @@ def _md_table(header: Sequence[str], rows: Sequence[Sequence[str]]) -> list[str]
 
 
 def to_markdown(summary: Summary, *, max_match_rows: int = MAX_MATCH_ROWS) -> str:
-    """The report as Markdown (headings and pipe tables)."""
+    """Return the report as Markdown (headings and pipe tables)."""
     out = [f"# {summary.get('name') or 'Tournament'}", "",
            f"{_status(summary).capitalize()}; base seed {summary['seed']}."]
     for p in summary["pairings"]:
