@@ -51,10 +51,7 @@ def _r(v: float) -> float:
 
 
 def _what_it_did(exc: BaseException) -> str:
-    """Say what strategy code did.
-
-    For example ``called sys.exit(0)``, ``raised ValueError: boom (plugin.py:12)``.
-    """
+    """Describe ``exc``: ``called sys.exit(0)``, ``raised ValueError: boom (plugin.py:12)``."""
     if isinstance(exc, SystemExit):
         return "called sys.exit()" if exc.code is None else f"called sys.exit({exc.code!r})"
     text = str(exc).strip().splitlines()
