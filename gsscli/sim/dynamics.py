@@ -53,8 +53,11 @@ def drive(world: World, consts: Consts, robot: int, tx: float, ty: float, headin
 @functools.lru_cache(maxsize=64)
 def _pairs(active: tuple[bool, ...], radius: tuple[float, ...]
            ) -> tuple[list[int], list[tuple[int, int, float]]]:
-    """Active robots and their pairs with contact distances (cached: the set rarely
-    changes, and rebuilding it every step was a tenth of the step's cost)."""
+    """Return the active robots and their pairs with contact distances (m).
+
+    Cached: the set rarely changes, and rebuilding it every step was a tenth of the
+    step's cost.
+    """
     act = [i for i in range(N_ROBOTS) if active[i]]
     return act, [(i, j, radius[i] + radius[j]) for a, i in enumerate(act) for j in act[a + 1:]]
 
@@ -106,9 +109,11 @@ def separate(world: World, consts: Consts) -> bool:
 
 
 def constrain(world: World, consts: Consts, margin: float) -> bool:
-    """After contacts: every robot on the carpet and out of the goals, the held ball
-    on the carpet too, every field player but the ball holder out of its own penalty
-    area. True if a robot was moved."""
+    """Put every robot back where it may stand, after contacts; True if one was moved.
+
+    Every robot on the carpet and out of the goals, the held ball on the carpet too,
+    every field player but the ball holder out of its own penalty area.
+    """
     moved = False
     xs, ys, hl, holder = world.x, world.y, consts.half_length, world.holder
     for i in range(N_ROBOTS):
@@ -128,8 +133,10 @@ def constrain(world: World, consts: Consts, margin: float) -> bool:
 
 
 def _ball_on_carpet(world: World, consts: Consts, robot: int) -> None:
-    """Shift the holder ``robot`` so that the ball at its front stays on the carpet (matters
-    only with the out rule off: otherwise the ball is out long before)."""
+    """Shift the holder ``robot`` so that the ball at its front stays on the carpet.
+
+    This matters only with the out rule off: otherwise the ball is out long before.
+    """
     reach = consts.robot_r[robot] + consts.ball_r
     fx = world.x[robot] + reach * math.cos(world.th[robot])
     fy = world.y[robot] + reach * math.sin(world.th[robot])
@@ -186,7 +193,11 @@ def _bounce(world: World, nx: float, ny: float, ovx: float, ovy: float, restitut
         world.bvy -= (1.0 + restitution) * vn * ny
 
 
-def _obstacles(world: World, consts: Consts) -> list[tuple[float, float, float, int]]:
+# (x, y, contact radius, robot index or -1 for a post), all in m but the index.
+_Obstacle = tuple[float, float, float, int]
+
+
+def _obstacles(world: World, consts: Consts) -> list[_Obstacle]:
     """Discs the ball can hit: (x, y, contact radius, robot index or −1 for a post)."""
     rb = consts.ball_r
     obs = [(world.x[j], world.y[j], consts.robot_r[j] + rb, j)
@@ -196,8 +207,10 @@ def _obstacles(world: World, consts: Consts) -> list[tuple[float, float, float, 
 
 
 def push_ball(world: World, consts: Consts) -> None:
-    """Robots that walked into the free ball push it out of their disc (and kick it
-    along with their own velocity); each contact is a touch."""
+    """Let robots that walked into the free ball push it out of their disc.
+
+    They kick it along with their own velocity; each contact is a touch.
+    """
     for j in range(N_ROBOTS):
         if not world.active[j] or j == world.immune:
             continue
@@ -217,39 +230,36 @@ def push_ball(world: World, consts: Consts) -> None:
 
 def roll_ball(world: World, consts: Consts) -> None:
     """Advance the free ball by one step: constant deceleration, swept bounces."""
-    if world.immune >= 0:
-        j = world.immune
-        clear = consts.robot_r[j] + consts.ball_r + 1e-3
-        if (world.bx - world.x[j]) ** 2 + (world.by - world.y[j]) ** 2 > clear * clear:
-            world.immune = -1
+    _release_immune(world, consts)
     push_ball(world, consts)
     s = math.hypot(world.bvx, world.bvy)
     if s <= 0.0:
         return
     y_start = world.by
+    _roll(world, consts, s)
+    if abs(world.bx) > consts.half_length:
+        _goal_walls(world, consts, y_start)
+    _carpet_walls(world, consts)
+
+
+def _release_immune(world: World, consts: Consts) -> None:
+    """End the kicker's immunity once the ball is clear of its disc (by 1 mm)."""
+    if world.immune >= 0:
+        j = world.immune
+        clear = consts.robot_r[j] + consts.ball_r + 1e-3
+        if (world.bx - world.x[j]) ** 2 + (world.by - world.y[j]) ** 2 > clear * clear:
+            world.immune = -1
+
+
+def _roll(world: World, consts: Consts, s: float) -> None:
+    """Roll the ball at speed ``s`` (m/s) for one step, bouncing off what it hits."""
     a, tau = consts.decel, consts.dt
     obs = _obstacles(world, consts)
     for _ in range(4):  # at most a few bounces in one step
         ux, uy = world.bvx / s, world.bvy / s
         s_end = s - a * tau
         dist = (s + s_end) * 0.5 * tau if s_end > 0.0 else s * s / (2.0 * a)
-        hit_f, hit = 2.0, None
-        for ox, oy, rho, j in obs:
-            mx, my = world.bx - ox, world.by - oy
-            reach = dist + rho
-            mm = mx * mx + my * my
-            if mm > reach * reach:
-                continue
-            bq = mx * ux + my * uy  # half of the linear coefficient, per unit distance
-            if bq >= 0.0:
-                continue  # moving away
-            cq = mm - rho * rho
-            disc = bq * bq - cq
-            if disc < 0.0:
-                continue
-            f = (-bq - math.sqrt(disc)) / dist if cq > 0.0 else 0.0
-            if f < hit_f:
-                hit_f, hit = f, (ox, oy, rho, j)
+        hit_f, hit = _first_hit(world.bx, world.by, ux, uy, dist, obs)
         if hit is None or hit_f > 1.0:
             world.bx += ux * dist
             world.by += uy * dist
@@ -272,15 +282,41 @@ def roll_ball(world: World, consts: Consts) -> None:
         s = math.hypot(world.bvx, world.bvy)
         if s <= 1e-9 or tau <= 1e-9:
             break
-    if abs(world.bx) > consts.half_length:
-        _goal_walls(world, consts, y_start)
-    _carpet_walls(world, consts)
+
+
+def _first_hit(bx: float, by: float, ux: float, uy: float, dist: float,
+               obs: list[_Obstacle]) -> tuple[float, _Obstacle | None]:
+    """Find the first obstacle the ball at (bx, by) meets rolling ``dist`` m along (ux, uy).
+
+    Returns the fraction of ``dist`` travelled before the contact (2.0 and None
+    when none is in reach) and the obstacle hit (a swept-circle test).
+    """
+    hit_f, hit = 2.0, None
+    for ox, oy, rho, j in obs:
+        mx, my = bx - ox, by - oy
+        reach = dist + rho
+        mm = mx * mx + my * my
+        if mm > reach * reach:
+            continue
+        bq = mx * ux + my * uy  # half of the linear coefficient, per unit distance
+        if bq >= 0.0:
+            continue  # moving away
+        cq = mm - rho * rho
+        disc = bq * bq - cq
+        if disc < 0.0:
+            continue
+        f = (-bq - math.sqrt(disc)) / dist if cq > 0.0 else 0.0
+        if f < hit_f:
+            hit_f, hit = f, (ox, oy, rho, j)
+    return hit_f, hit
 
 
 def _goal_walls(world: World, consts: Consts, y_start: float) -> None:
-    """Behind a goal line, the goal's side walls (y = ±w/2) reflect the ball, from
-    inside and outside (reached only with goal/out rules off: otherwise play stops
-    when the ball crosses the line)."""
+    """Reflect the ball off a goal's side walls (y = ±w/2) behind its goal line.
+
+    From inside and outside (reached only with goal/out rules off: otherwise play
+    stops when the ball crosses the line).
+    """
     inside = consts.half_goal - consts.ball_r
     outside = consts.half_goal + consts.ball_r
     was_in = abs(y_start) < consts.half_goal

@@ -41,7 +41,7 @@ MAX_SKIPPED = 100
 
 
 def make_record(spec: MatchSpec, result: dict[str, Any], timing: dict[str, Any]) -> dict[str, Any]:
-    """The line for ``spec``: its indices, then the match result, then ``timing``."""
+    """Build the line for ``spec``: its indices, then the match result, then ``timing``."""
     return {"pairing": spec.pairing, "match": spec.match, "unit": spec.unit,
             **result, "timing": timing}
 
@@ -56,9 +56,17 @@ def _is_int(v: Any) -> bool:
 
 
 def _problem(rec: Any, plan: TournamentPlan | None) -> str | None:
-    """Why ``rec`` cannot be used, or None."""
+    """Say why ``rec`` cannot be used, or return None."""
     if not isinstance(rec, dict):
         return "not a JSON object"
+    problem = _shape_problem(rec)
+    if problem is not None or plan is None:
+        return problem
+    return _plan_problem(rec, plan)
+
+
+def _shape_problem(rec: dict[str, Any]) -> str | None:
+    """Say which field of ``rec`` is missing or of the wrong type, or return None."""
     for key in ("pairing", "match", "seed"):
         if not _is_int(rec.get(key)) or rec[key] < 0:
             return f"'{key}' is missing or not a non-negative integer"
@@ -72,15 +80,18 @@ def _problem(rec: Any, plan: TournamentPlan | None) -> str | None:
         return "'stats' is missing or not an object"
     if not isinstance(rec.get("swap_ends"), bool):
         return "'swap_ends' is missing or not true/false"
-    if plan is None:
-        return None
+    return None
+
+
+def _plan_problem(rec: dict[str, Any], plan: TournamentPlan) -> str | None:
+    """Say why the well-formed ``rec`` is not a match of ``plan``, or return None."""
     if rec["pairing"] >= len(plan.pairings):
         return f"pairing {rec['pairing']} does not exist (the plan has {len(plan.pairings)})"
     p = plan.pairings[rec["pairing"]]
     if rec["match"] >= p.matches:
         return f"match {rec['match']} does not exist (pairing {p.index} has {p.matches})"
-    if tuple(teams) != p.teams:
-        return f"teams {teams} are not pairing {p.index}'s {list(p.teams)}"
+    if tuple(rec["teams"]) != p.teams:
+        return f"teams {rec['teams']} are not pairing {p.index}'s {list(p.teams)}"
     spec = plan.spec(p.index, rec["match"])
     if rec["seed"] != spec.seed or rec["swap_ends"] != spec.swap_ends:
         return (f"seed {rec['seed']} / swap_ends {rec['swap_ends']} are not this "
@@ -149,8 +160,10 @@ def _sync(fh: IO[bytes]) -> None:
 
 
 class ResultsWriter:
-    """Appends records to ``results.jsonl``, each flushed and fsynced before returning,
-    so a finished match survives a crash of this process the moment it is written."""
+    """Appends records to ``results.jsonl``, each flushed and fsynced before returning.
+
+    So a finished match survives a crash of this process the moment it is written.
+    """
 
     def __init__(self, path: str | Path) -> None:
         self.path = Path(path)
@@ -171,6 +184,7 @@ class ResultsWriter:
         _sync(self._fh)
 
     def close(self) -> None:
+        """Close the file (every record is on disk already)."""
         self._fh.close()
 
     def __enter__(self) -> ResultsWriter:
