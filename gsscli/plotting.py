@@ -7,10 +7,12 @@ Every figure has a title, axes in metres and a colour bar that says what it show
 from __future__ import annotations
 
 import math
+from collections.abc import Mapping
 from pathlib import Path
 from typing import TYPE_CHECKING, Any
 
 import numpy as np
+import numpy.typing as npt
 
 from gsscli.configs.models import FieldConfig, KickTable
 from gsscli.model.geometry import FloatArray
@@ -188,8 +190,31 @@ def heatmap_figure(sit: Any, resolution_m: float = 0.04) -> Figure:
 _SQRT_2PI = math.sqrt(2 * math.pi)
 
 
+#: Trials to overlay on :func:`kicks_figure`: kick name → (x, y, outlier) arrays of
+#: shape (n,), the stop points in the kicker's frame (m; +x its heading).
+KickTrials = Mapping[str, tuple[FloatArray, FloatArray, "npt.NDArray[np.bool_]"]]
+
+
+def _draw_trials(ax: Axes, table: KickTable, trials: KickTrials, colours: Any) -> None:
+    """Each trial's stop point, coloured as its kick's region; outliers as crosses."""
+    names = table.names()
+    for name, (x, y, out) in trials.items():
+        c = colours(names.index(name) % 10) if name in names else "#777777"
+        ax.scatter(x[~out], y[~out], s=14, color=c, edgecolors="black", linewidths=0.4,
+                   zorder=4.5)
+        if out.any():
+            ax.scatter(x[out], y[out], s=40, marker="x", color=c, linewidths=1.8, zorder=4.6)
+    n = sum(len(x) for x, _, _ in trials.values())
+    k = sum(int(o.sum()) for _, _, o in trials.values())
+    ax.scatter([], [], s=14, color="white", edgecolors="black", linewidths=0.4,
+               label=f"{n} trials (where the ball stopped)")
+    if k:
+        ax.scatter([], [], s=40, marker="x", color="black",
+                   label=f"{k} flagged outlier(s): |modified z| > 3.5")
+
+
 def kicks_figure(table: KickTable, robot_radius: float = 0.12,
-                 resolution_m: float = 0.02) -> Figure:
+                 resolution_m: float = 0.02, trials: KickTrials | None = None) -> Figure:
     """A kick table around a robot (paper Fig. 1a): each kick's polar rectangle
     μ ± σ, its mean stop point, over the density of where the ball stops.
 
@@ -202,7 +227,8 @@ def kicks_figure(table: KickTable, robot_radius: float = 0.12,
               \\mathcal N(\\theta; \\mu_{\\theta,l}, \\sigma_{\\theta,l}^2)
 
     (1/m²; the 1/r is the polar area element), so the picture shows how far each
-    kick's outcome spreads as well as where it aims.
+    kick's outcome spreads as well as where it aims. ``trials`` (:data:`KickTrials`)
+    overlays measured stop points, e.g. those a table was fitted from.
     """
     from matplotlib.colors import LogNorm
     from matplotlib.patches import Circle, Wedge
@@ -213,7 +239,9 @@ def kicks_figure(table: KickTable, robot_radius: float = 0.12,
     edge = np.array([((k.mu_r + s_r * 2 * k.sigma_r) * math.cos(k.mu_theta + s_t * k.sigma_theta),
                       (k.mu_r + s_r * 2 * k.sigma_r) * math.sin(k.mu_theta + s_t * k.sigma_theta))
                      for k in table.kicks for s_r in (-1, 0, 1) for s_t in (-2, -1, 0, 1, 2)]
-                    + [(-0.5, -0.5), (0.5, 0.5)])
+                    + [(-0.5, -0.5), (0.5, 0.5)]
+                    + [(float(x), float(y)) for xs_, ys_, _ in (trials or {}).values()
+                       for x, y in zip(xs_, ys_, strict=True)])
     (x0, y0), (x1, y1) = edge.min(axis=0) - 0.35, edge.max(axis=0) + 0.35
     xs = np.arange(x0, x1 + 1e-9, resolution_m)
     ys = np.arange(y0, y1 + 1e-9, resolution_m)
@@ -250,6 +278,8 @@ def kicks_figure(table: KickTable, robot_radius: float = 0.12,
         ax.text((hi + 0.08) * cos, (hi + 0.08) * sin, k.name, ha=ha, va=va, fontsize=9, zorder=5,
                 fontweight="bold", color="black",
                 bbox={"boxstyle": "round,pad=0.2", "fc": "white", "ec": c, "alpha": 0.9})
+    if trials:
+        _draw_trials(ax, table, trials, colours)
     ax.add_patch(Circle((0, 0), robot_radius, fc=OWN_COLOUR, ec="black", lw=0.8, zorder=6))
     ax.plot([0, 1.6 * robot_radius], [0, 0], color="black", lw=2, zorder=7)
     ax.set_xlim(x0, x1)
@@ -262,6 +292,11 @@ def kicks_figure(table: KickTable, robot_radius: float = 0.12,
     ax.set_title(title)
     cb = fig.colorbar(im, ax=ax, shrink=0.7, pad=0.02)
     cb.set_label("stopping-point density of the likeliest kick there (1/m², log scale)")
+    # Plain tick labels: the default ones are mathtext, drawn raw when math is off.
+    from matplotlib.ticker import FuncFormatter, NullFormatter
+
+    cb.ax.yaxis.set_major_formatter(FuncFormatter(lambda v, _: f"{v:g}"))
+    cb.ax.yaxis.set_minor_formatter(NullFormatter())
     leg = ax.legend(loc="upper left", fontsize=8, framealpha=0.9, bbox_to_anchor=(0.0, -0.1),
                     ncol=2, title=f"source: {table.source}" if table.source else None,
                     title_fontsize=8)

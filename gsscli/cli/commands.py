@@ -41,7 +41,7 @@ COMMANDS: dict[str, str] = {
 # Command groups: name -> (help, {sub-command: "module:function"}).
 GROUPS: dict[str, tuple[str, dict[str, str]]] = {
     "kicks": ("Kick tables: where a kick stops the ball (μ, σ in polar coordinates).",
-              {"show": "gsscli.cli.replay:show"}),
+              {"show": "gsscli.cli.kicks:show", "fit": "gsscli.cli.kicks:fit"}),
 }
 
 

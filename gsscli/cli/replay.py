@@ -1,5 +1,5 @@
-"""`gss replay` (a match log → one self-contained HTML replay) and `gss kicks show`
-(a kick table as a table and, with ``--plot``, its μ ± σ regions, paper Fig. 1a)."""
+"""`gss replay`: a match log → one self-contained HTML replay (`gss kicks show` lives
+in :mod:`gsscli.cli.kicks`)."""
 
 from __future__ import annotations
 
@@ -45,46 +45,3 @@ def replay(
     size = path.stat().st_size
     typer.echo(f"replay: {path} ({size / 1e6:.1f} MB) — open it in a browser")
 
-
-@command(
-    "show",
-    epilog="Examples:\n\n  gss kicks show kick_tables/aibo_ers7.yaml\n\n"
-    "  gss kicks show kick_tables/aibo_ers7.yaml --plot kicks.png",
-)
-@guarded
-def show(
-    table: Annotated[Path, typer.Argument(help="Kick table YAML (see kick_tables/).",
-                                          show_default=False)],
-    plot: Annotated[Path | None, typer.Option(
-        "--plot", help="Draw each kick's μ ± σ region around a robot (Fig. 1a) to this PNG.")]
-        = None,
-) -> None:
-    """Show a kick table, and optionally draw where each kick stops the ball."""
-    from rich.console import Console
-    from rich.table import Table
-    from rich.text import Text
-
-    from gsscli.configs.models import KickTable
-    from gsscli.configs.validation import load_model
-
-    kt = load_model(KickTable, table)
-    # Names, notes and the source are the user's text: literal (Text), never markup.
-    t = Table(title=Text(f"Kick table {kt.name}", style="bold"),
-              caption=None if kt.source is None else Text(kt.source, style="table.caption"))
-    for col in ("kick", "μ_r (m)", "μ_θ (°)", "σ_r (m)", "σ_θ (°)", "status", "note"):
-        t.add_column(col, justify="left" if col in ("kick", "status", "note") else "right")
-    for k in kt.kicks:
-        t.add_row(Text(k.name), f"{k.mu_r:.2f}", f"{k.mu_theta_deg:+.1f}", f"{k.sigma_r:.2f}",
-                  f"{k.sigma_theta_deg:.1f}", Text(k.status), Text(k.note or ""))
-    con = Console()
-    con.print(t)
-    if plot is not None:
-        from gsscli.cli.core import literal_plot_text
-        from gsscli.plotting import kicks_figure, save
-
-        try:
-            with literal_plot_text():
-                save(kicks_figure(kt), plot)
-        except OSError as exc:
-            raise fail(f"{plot}: cannot write the picture ({exc.strerror or exc})") from None
-        con.print(Text(f"picture: {plot}"))

@@ -22,8 +22,11 @@ from pydantic import (
     BeforeValidator,
     ConfigDict,
     Field,
+    SerializationInfo,
+    SerializerFunctionWrapHandler,
     ValidationInfo,
     field_validator,
+    model_serializer,
     model_validator,
 )
 from pydantic_core import PydanticCustomError
@@ -280,7 +283,19 @@ class Kick(Strict):
     sigma_r: Annotated[Length, Field(description="spread of the distance, at most 120 m")]
     sigma_theta_deg: Annotated[float, Field(ge=0.1, le=180, description="0.1 to 180°")]
     status: Literal["measured", "illustrative", "fitted"] = "illustrative"
+    n: Annotated[int, Field(ge=1, le=10_000_000, strict=True, description=(
+        "how many trials the row was fitted from (``gss kicks fit``); optional"))] | None = None
     note: Annotated[str, Field(max_length=2000)] | None = None
+
+    @model_serializer(mode="wrap")
+    def _without_unset_n(self, handler: SerializerFunctionWrapHandler,
+                         info: SerializationInfo) -> dict[str, Any]:
+        # A table without trial counts dumps as it did before ``n`` existed, so that
+        # tournament config hashes (and resumable result folders) do not change.
+        data: dict[str, Any] = handler(self)
+        if self.n is None:
+            data.pop("n", None)
+        return data
 
     @property
     def mu_theta(self) -> float:

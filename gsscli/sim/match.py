@@ -28,6 +28,7 @@ from gsscli.sim import referee as rf
 from gsscli.sim.config import MatchConfig
 from gsscli.sim.dynamics import constrain, launch, roll_ball, separate
 from gsscli.sim.invariants import check_world
+from gsscli.sim.kickmodel import kick_stop
 from gsscli.sim.log import SCHEMA_VERSION, EventSink, JsonlWriter
 from gsscli.sim.result import MatchResult, TeamTally
 from gsscli.sim.state import (
@@ -200,10 +201,8 @@ class _Match:
         assert plan is not None
         i, team = plan.robot, team_of(plan.robot)
         k = self.kicks[team].kicks[plan.kick]
-        r = max(0.0, float(self.rng.normal(k.mu_r, k.sigma_r)))
-        ang = w.th[i] + float(self.rng.normal(k.mu_theta, k.sigma_theta))
+        r, ang, ex, ey = kick_stop(self.rng, k, w.bx, w.by, w.th[i])
         s = w.sign[team]
-        ex, ey = w.bx + r * math.cos(ang), w.by + r * math.sin(ang)
         path = ball_path(c.geo, np.array([s * w.bx, s * w.by]), np.array([[s * ex, s * ey]]))
         on_target = bool(path.code[0] == GOAL_FOR)
         tally = self.tally[team]
