@@ -111,20 +111,22 @@ def show(
     # Names, notes and the source are the user's text: literal (Text), never markup.
     t = Table(title=Text(f"Kick table {kt.name}", style="bold"),
               caption=None if kt.source is None else Text(kt.source, style="table.caption"))
-    with_n = any(k.n is not None for k in kt.kicks)
-    cols = ("kick", "μ_r (m)", "μ_θ (°)", "σ_r (m)", "σ_θ (°)", *(("n",) if with_n else ()),
-            "status", "note")
+    # A fitted table's notes (its intervals) are long: printed under the table instead.
+    fitted = any(k.n is not None for k in kt.kicks)
+    cols = ("kick", "μ_r (m)", "μ_θ (°)", "σ_r (m)", "σ_θ (°)", *(("n",) if fitted else ()),
+            "status", *(() if fitted else ("note",)))
     for col in cols:
-        # A fitted row's note (its intervals) is long: one line of it, the file has the rest.
-        t.add_column(col, justify="left" if col in ("kick", "status", "note") else "right",
-                     **({"no_wrap": True, "overflow": "ellipsis", "max_width": 60}
-                        if col == "note" and with_n else {}))
+        t.add_column(col, justify="left" if col in ("kick", "status", "note") else "right")
     for k in kt.kicks:
-        n = (("" if k.n is None else str(k.n)),) if with_n else ()
+        n = ("" if k.n is None else str(k.n),) if fitted else ()
+        note = () if fitted else (Text(k.note or ""),)
         t.add_row(Text(k.name), f"{k.mu_r:.2f}", f"{k.mu_theta_deg:+.1f}", f"{k.sigma_r:.2f}",
-                  f"{k.sigma_theta_deg:.1f}", *n, Text(k.status), Text(k.note or ""))
+                  f"{k.sigma_theta_deg:.1f}", *n, Text(k.status), *note)
     con = Console()
     con.print(t)
+    for k in kt.kicks if fitted else ():
+        if k.note:
+            con.print(Text(f"{k.name}: {k.note}"))
     if plot is not None:
         _plot(kt, plot, points)
         con.print(Text(f"picture: {plot}"))
