@@ -22,7 +22,6 @@ from pydantic import (
     BeforeValidator,
     ConfigDict,
     Field,
-    SerializationInfo,
     SerializerFunctionWrapHandler,
     ValidationInfo,
     field_validator,
@@ -288,8 +287,7 @@ class Kick(Strict):
     note: Annotated[str, Field(max_length=2000)] | None = None
 
     @model_serializer(mode="wrap")
-    def _without_unset_n(self, handler: SerializerFunctionWrapHandler,
-                         info: SerializationInfo) -> dict[str, Any]:
+    def _without_unset_n(self, handler: SerializerFunctionWrapHandler) -> dict[str, Any]:
         # A table without trial counts dumps as it did before ``n`` existed, so that
         # tournament config hashes (and resumable result folders) do not change.
         data: dict[str, Any] = handler(self)

@@ -33,9 +33,9 @@ discriminated union on ``strategy``: a built-in with its parameters beside the n
 from __future__ import annotations
 
 from pathlib import Path
-from typing import Annotated, Literal
+from typing import Annotated, Any, Literal
 
-from pydantic import Field, model_validator
+from pydantic import Field, SerializerFunctionWrapHandler, model_serializer, model_validator
 
 from gsscli.configs.located import LocatedError, require_mapping
 from gsscli.configs.models import (
@@ -53,6 +53,7 @@ from gsscli.configs.models import (
     Wait,
     default_kick_table,
 )
+from gsscli.configs.perception import Perception
 from gsscli.configs.reader import load_yaml
 from gsscli.configs.references import Ref, base_context
 from gsscli.configs.validation import validate_model
@@ -80,7 +81,9 @@ class TeamConfig(Strict):
     ``kicks`` and ``robot`` may be given inline or as a path to a YAML file
     (relative to the match config); the defaults are the shipped AIBO ERS-7 table
     (:func:`gsscli.configs.models.default_kick_table`) and :class:`RobotConfig`'s defaults.
-    ``colour`` is only for replays.
+    ``colour`` is only for replays. ``perception`` (:class:`~gsscli.configs.perception.
+    Perception`) makes the strategy decide on noisy views; the base behaviour and the
+    goalkeeper's clearance stay exact.
     """
 
     name: Annotated[str, Field(min_length=1, max_length=40)]
@@ -88,6 +91,19 @@ class TeamConfig(Strict):
     kicks: Ref[KickTable] = Field(default_factory=default_kick_table)
     robot: Ref[RobotConfig] = Field(default_factory=RobotConfig)
     colour: Annotated[str, Field(max_length=40)] | None = None
+    perception: Perception | None = Field(None, description=(
+        "perception noise of the team's strategy: {ball_sigma_m, position_sigma_m, "
+        "heading_sigma_deg}; default exact"))
+
+    @model_serializer(mode="wrap")
+    def _without_exact_perception(self, handler: SerializerFunctionWrapHandler
+                                  ) -> dict[str, Any]:
+        # A team without `perception:` dumps as it did before the key existed, so that
+        # tournament config hashes (and resumable result folders) do not change.
+        data: dict[str, Any] = handler(self)
+        if self.perception is None:
+            data.pop("perception", None)
+        return data
 
 
 class PhysicsConfig(Strict):

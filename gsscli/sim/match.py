@@ -22,6 +22,7 @@ from typing import Any
 import numpy as np
 
 from gsscli.errors import StopFromOutside, StrategyCrash, StrategyError
+from gsscli.model.perception import noisy_view
 from gsscli.model.rules import GOAL_FOR, ball_path
 from gsscli.sim import behaviour as bh
 from gsscli.sim import referee as rf
@@ -81,6 +82,7 @@ class _Match:
         self.c: Consts = make_consts(cfg)
         self.w: World = new_world()
         self.kicks = [t.kicks for t in cfg.teams]
+        self.perception = [t.perception for t in cfg.teams]
         self.strategies: list[Strategy] = []
         for k, team in enumerate(cfg.teams):
             ctx = TeamContext(field=cfg.field, referee=cfg.referee, robot=team.robot,
@@ -181,6 +183,7 @@ class _Match:
             action = bh.clearance(w, self.c, i, self.kicks[team])
         else:
             view, _ = view_for(w, team)
+            view = noisy_view(view, self.perception[team], self.rng)  # exact: the same view
             try:  # strategy code (see __init__)
                 action = self.strategies[team].decide(view, self.rng, record=self.record)
             except StopFromOutside:
