@@ -17,6 +17,7 @@ from typing import Any
 
 import numpy as np
 
+from gsscli.configs.perception import Uncertainty
 from gsscli.configs.reader import NodeIndex
 from gsscli.configs.situation import read_situation, situation_spec
 from gsscli.errors import ConfigError
@@ -26,16 +27,20 @@ from gsscli.model.possession import Possession
 from gsscli.model.rules import GOAL_FOR
 from gsscli.model.scoring import GSSBreakdown, gss
 from gsscli.model.situation import Situation
+from gsscli.model.uncertainty import ExpectedDecision, expected_decision, sampled_scores
 
 __all__ = [
     "DecisionMap",
     "Situation",
     "breakdown",
     "decide",
+    "decide_uncertain",
     "decision_dict",
+    "expected_score",
     "load_situation",
     "score",
     "situation_from_data",
+    "uncertain_decision_dict",
 ]
 
 
@@ -65,8 +70,18 @@ def breakdown(sit: Situation) -> GSSBreakdown:
 
 
 def score(sit: Situation) -> dict[str, Any]:
-    """GSS of the situation and its breakdown, as the JSON contract's dict."""
-    b = breakdown(sit)
+    """GSS of the situation and its breakdown, as the JSON contract's dict.
+
+    With ``uncertainty:`` every number is the expectation over the noisy views (the
+    terms over the views whose ball is in play) and ``uncertainty`` holds the spread
+    and the noise-free score (:func:`expected_score`).
+    """
+    if sit.uncertainty is not None:
+        return expected_score(sit)
+    return _score_of(breakdown(sit))
+
+
+def _score_of(b: GSSBreakdown) -> dict[str, Any]:
     out: dict[str, Any] = {
         "gss": float(b.gss[0]),
         "p_own": float(b.p_own[0]),
@@ -81,16 +96,63 @@ def score(sit: Situation) -> dict[str, Any]:
     return out
 
 
-def decide(sit: Situation, rng: np.random.Generator | None = None) -> DecisionMap:
-    """The decision map for the situation's holder (ConfigError if it names none)."""
+def expected_score(sit: Situation) -> dict[str, Any]:
+    """:func:`score` as expectations over ``sit.uncertainty``'s noisy views.
+
+    ``uncertainty``: the σ's, samples and seed; ``std`` (standard deviation over the
+    views) and ``range_5_95`` of gss, p_own and p_opp; ``in_goal_fraction``; and
+    ``noise_free``, the score of the situation as written.
+    """
+    unc = sit.uncertainty
+    assert unc is not None
+    runs = [_score_of(b) for b in sampled_scores(sit.team, unc, sit.ball, sit.own,
+                                                 sit.opponents)]
+    exact = _score_of(breakdown(sit))
+    out: dict[str, Any] = dict(exact)
+    spread: dict[str, float] = {}
+    span: dict[str, list[float]] = {}
+    for k in ("gss", "p_own", "p_opp"):
+        v = np.array([r[k] for r in runs])
+        out[k], spread[k] = float(v.mean()), float(v.std())
+        span[k] = [float(np.quantile(v, 0.05)), float(np.quantile(v, 0.95))]
+    in_play = [r for r in runs if not r["in_goal"]]
+    if not exact["in_goal"]:
+        for k in _TERMS:  # over the views with the ball in play (none in play: as written)
+            out[k] = float(np.mean([r[k] for r in in_play])) if in_play else exact[k]
+    out["uncertainty"] = {**unc.sigmas(), "samples": unc.samples, "seed": unc.seed,
+                          "std": spread, "range_5_95": span,
+                          "in_goal_fraction": 1.0 - len(in_play) / len(runs),
+                          "noise_free": exact}
+    return out
+
+
+def _possession(sit: Situation) -> Possession:
     if sit.holder is None:
         raise ConfigError(
             f"{sit.path or sit.name}: holder: no robot holds the ball; add `holder: <index "
             "into own>` to decide", path=sit.path,
         )
-    view = Possession(ball=sit.ball, own=sit.own, opponents=sit.opponents,
+    return Possession(ball=sit.ball, own=sit.own, opponents=sit.opponents,
                       holder=sit.holder, held_s=sit.held_s)
-    return _decide(sit.team, view, rng)
+
+
+def decide(sit: Situation, rng: np.random.Generator | None = None) -> DecisionMap:
+    """The decision map for the situation's holder (ConfigError if it names none).
+
+    The situation as written, noise-free; :func:`decide_uncertain` averages over its
+    ``uncertainty:``.
+    """
+    return _decide(sit.team, _possession(sit), rng)
+
+
+def decide_uncertain(sit: Situation, rng: np.random.Generator | None = None
+                     ) -> ExpectedDecision:
+    """The decision map averaged over the situation's ``uncertainty:`` (ConfigError if
+    it has none or names no holder); see :mod:`gsscli.model.uncertainty`."""
+    if sit.uncertainty is None:
+        raise ConfigError(f"{sit.path or sit.name}: uncertainty: the situation has no "
+                          "`uncertainty:` block", path=sit.path)
+    return expected_decision(sit.team, _possession(sit), sit.uncertainty, rng)
 
 
 def _num(v: float) -> float | None:
@@ -115,6 +177,31 @@ def action_dict(a: BallControlAction) -> dict[str, Any]:
         "feasible": a.feasible,
         "axis": a.axis,
     }
+
+
+def uncertain_decision_dict(ed: ExpectedDecision, unc: Uncertainty, top: int = 3
+                            ) -> dict[str, Any]:
+    """:func:`decision_dict` of the choice under uncertainty (its ``score``,
+    ``filtered`` and ``ideal`` are expectations over the views), with
+    ``uncertainty``: the σ's, the spread of π̂ at the choice, the noise-free choice
+    (``noise_free``, as in :func:`action_dict`) and how the two compare."""
+    out = decision_dict(ed.expected, top)
+    e, n = ed.expected, ed.noise_free
+    exp_score, std = e.score.ravel(), ed.score_std.ravel()
+    a, b = e.points.reshape(-1, 2)[e.best], n.points.reshape(-1, 2)[n.best]
+    out["uncertainty"] = {
+        **unc.sigmas(), "samples": unc.samples, "seed": unc.seed,
+        "score_std": float(std[e.best]),
+        "noise_free": action_dict(n.action()),
+        "noise_free_expected_score": float(exp_score[n.best]),
+        "noise_free_score_std": float(std[n.best]),
+        "choice_noise_free_score": float(n.score.ravel()[e.best]),
+        "same_choice": e.best == n.best,
+        "same_kick": e.action().kick == n.action().kick,
+        "target_distance_m": float(np.hypot(*(a - b))),
+        "expected_gain": float(exp_score[e.best] - exp_score[n.best]),
+    }
+    return out
 
 
 def decision_dict(dm: DecisionMap, top: int = 3) -> dict[str, Any]:

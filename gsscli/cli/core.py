@@ -94,8 +94,20 @@ def _render_score(sit: Any, res: dict[str, Any]) -> None:
     con = _console()
     con.print(_plain((sit.name, "bold"),
                      f"  ball at ({sit.ball[0]:.2f}, {sit.ball[1]:.2f}) m"))
-    con.print(f"GSS = [bold]{res['gss']:+.4f}[/bold]   P(we score next) = {res['p_own']:.4f}   "
-              f"P(they score next) = {res['p_opp']:.4f}")
+    unc = res.get("uncertainty")
+    if unc is not None:
+        con.print(_uncertainty_line(unc, "situation"))
+        sd, nf = unc["std"], unc["noise_free"]
+        lo, hi = unc["range_5_95"]["gss"]
+        con.print(f"E[GSS] = [bold]{res['gss']:+.4f}[/bold] ± {sd['gss']:.4f} (5–95%: "
+                  f"{lo:+.4f} to {hi:+.4f})   E[P(we score next)] = {res['p_own']:.4f}   "
+                  f"E[P(they score next)] = {res['p_opp']:.4f}")
+        con.print(f"noise-free: GSS = {nf['gss']:+.4f}, P(we) = {nf['p_own']:.4f}, "
+                  f"P(they) = {nf['p_opp']:.4f}; the breakdown below is averaged over the "
+                  "views with the ball in play")
+    else:
+        con.print(f"GSS = [bold]{res['gss']:+.4f}[/bold]   P(we score next) = "
+                  f"{res['p_own']:.4f}   P(they score next) = {res['p_opp']:.4f}")
     if res["in_goal"]:
         con.print("The ball is in a goal (eq. 4): the segment is decided.")
         return
@@ -140,14 +152,20 @@ def decide(
 
     sit = api.load_situation(situation)
     _warn(sit.warnings)
-    dm = api.decide(sit)
-    res = api.decision_dict(dm, top=top)
+    if sit.uncertainty is not None:
+        ed = api.decide_uncertain(sit)
+        dm = ed.expected
+        res = api.uncertain_decision_dict(ed, sit.uncertainty, top=top)
+    else:
+        dm = api.decide(sit)
+        res = api.decision_dict(dm, top=top)
     if plot is not None:
         from gsscli.plotting import decision_figure, save
 
         a = dm.action()
-        title = (f"{sit.name}: decision map of own robot {sit.holder} — "
-                 f"{a.kick} to ({a.target[0]:.2f}, {a.target[1]:.2f})")
+        title = (f"{sit.name}: {'expected ' if 'uncertainty' in res else ''}decision map "
+                 f"of own robot {sit.holder} — {a.kick} to ({a.target[0]:.2f}, "
+                 f"{a.target[1]:.2f})")
         with literal_plot_text():
             save(decision_figure(dm, sit.team.field, sit.own, sit.opponents,
                                  sit.team.robot.radius_m, title, top=top), plot)
@@ -178,15 +196,24 @@ def _render_decision(sit: Any, res: dict[str, Any], plot: Path | None) -> None:
     con.print(f"GSS now {res['gss_now']:+.4f}")
     dx, dy = res["displacement"]
     td = res["dribble_time"]
-    con.print(_plain("Choice: ", (str(res["kick"]), "bold"), " to "
+    unc = "uncertainty" in res
+    if unc:
+        con.print(_uncertainty_line(res["uncertainty"], "situation"))
+    con.print(_plain("Choice under uncertainty: " if unc else "Choice: ",
+                     (str(res["kick"]), "bold"), " to "
                      f"({res['target'][0]:.2f}, {res['target'][1]:.2f}) — {_what(res)}"))
     con.print(
         f"  dribble Δx = ({dx:+.2f}, {dy:+.2f}) m, turn Δθ = {_deg(res['rotation'])}, "
         f"t_d = {'∞' if td is None else f'{td:.2f} s'} (eq. 20)\n"
-        f"  ideal π = {res['ideal']:+.4f} (eq. 17), filtered π̃ = {res['filtered']:+.4f} "
-        f"(eq. 18)\n"
-        f"  final π̂ = π̃ − ν₂·t_d = [bold]{res['score']:+.4f}[/bold] (eq. 21)"
+        + (f"  ideal E[π] = {res['ideal']:+.4f} (eq. 17), filtered E[π̃] = "
+           f"{res['filtered']:+.4f} (eq. 18)\n  final E[π̂] = E[π̃ − ν₂·t_d] = "
+           f"[bold]{res['score']:+.4f}[/bold] (eq. 21)" if unc else
+           f"  ideal π = {res['ideal']:+.4f} (eq. 17), filtered π̃ = {res['filtered']:+.4f} "
+           f"(eq. 18)\n"
+           f"  final π̂ = π̃ − ν₂·t_d = [bold]{res['score']:+.4f}[/bold] (eq. 21)")
     )
+    if "uncertainty" in res:
+        _render_uncertain_choice(res)
     if res["alternatives"]:
         from rich import box
 
@@ -214,6 +241,33 @@ def _render_decision(sit: Any, res: dict[str, Any], plot: Path | None) -> None:
               f"{g['r_max']:.2f} m, {g['feasible_points']} feasible[/dim]")
     if plot is not None:
         con.print(_plain(f"picture: {plot}"))
+
+
+def _uncertainty_line(u: dict[str, Any], what: str) -> str:
+    return (f"[dim]under uncertainty: expectations over {u['samples']} noisy views of the "
+            f"{what} (σ ball {u['ball_sigma_m']:g} m, position {u['position_sigma_m']:g} m, "
+            f"heading {u['heading_sigma_deg']:g}°; seed {u['seed']})[/dim]")
+
+
+def _render_uncertain_choice(res: dict[str, Any]) -> None:
+    """The choice under uncertainty against the noise-free one."""
+    u = res["uncertainty"]
+    nf = u["noise_free"]
+    con = _console()
+    con.print(f"  E[π̂] = {res['score']:+.4f} ± {u['score_std']:.4f} at the choice; "
+              f"noise-free π̂ there {u['choice_noise_free_score']:+.4f}")
+    nf_what = _plain("Noise-free choice: ", (str(nf["kick"]), "bold"),
+                     f" to ({nf['target'][0]:.2f}, {nf['target'][1]:.2f}) — {_what(nf)}, "
+                     f"π̂ = {nf['score']:+.4f}")
+    con.print(nf_what)
+    if u["same_choice"]:
+        con.print("  the same point: the noise does not change the decision")
+    else:
+        con.print(f"  under the noise it scores E[π̂] = {u['noise_free_expected_score']:+.4f} "
+                  f"± {u['noise_free_score_std']:.4f}: the choice under uncertainty is "
+                  f"{u['expected_gain']:.4f} better in expectation, "
+                  f"{u['target_distance_m']:.2f} m away"
+                  + ("" if u["same_kick"] else ", with another kick"))
 
 
 @command(

@@ -27,6 +27,7 @@ from gsscli.configs.models import (
     Strict,
     default_kick_table,
 )
+from gsscli.configs.perception import Uncertainty
 from gsscli.configs.reader import FieldPath, NodeIndex, load_yaml
 from gsscli.configs.references import Ref, base_context
 from gsscli.configs.validation import validate_model
@@ -79,6 +80,7 @@ class SituationFile(Strict):
     model: Ref[ModelParams] | None = None
     kicks: Ref[KickTable] | None = None
     kicks_opp: Ref[KickTable] | None = None
+    uncertainty: Uncertainty | None = None
 
 
 @dataclass(frozen=True)
@@ -89,6 +91,7 @@ class SituationSpec:
     index into ``own`` or None. :class:`gsscli.model.situation.Situation` turns it
     into the model's view (the team's model context). ``warnings`` are located lines
     about a placement the model accepts but that is physically doubtful.
+    ``uncertainty``: the perception noise to average scores and decisions over.
     """
 
     ball: FloatArray
@@ -106,6 +109,7 @@ class SituationSpec:
     description: str | None = None
     path: str | None = None
     warnings: tuple[str, ...] = ()
+    uncertainty: Uncertainty | None = None
 
 
 def _given(value: M | None, default: M) -> M:
@@ -212,6 +216,7 @@ def situation_spec(
         description=raw.description,
         path=spath,
         warnings=tuple(warnings),
+        uncertainty=raw.uncertainty,
     )
 
 

@@ -130,8 +130,8 @@ def read_trials(path: str | Path) -> TrialSet:
     for row in reader:
         try:
             if None in row:  # more fields than the header has names: extra, ignored
-                row.pop(None)  # type: ignore[call-overload]
-            kick, values = _row(row)  # type: ignore[arg-type]
+                row.pop(None)
+            kick, values = _row(row)
         except ValueError as exc:
             problems.append(f"{p}:{reader.line_num}: {exc}")
             continue

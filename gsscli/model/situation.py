@@ -4,6 +4,7 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 
+from gsscli.configs.perception import Uncertainty
 from gsscli.configs.situation import SituationSpec
 from gsscli.model.geometry import FloatArray
 from gsscli.model.team import TeamContext
@@ -29,6 +30,7 @@ class Situation:
     description: str | None = None
     path: str | None = None
     warnings: tuple[str, ...] = ()
+    uncertainty: Uncertainty | None = None  # perception noise (gsscli.model.uncertainty)
 
     @classmethod
     def from_spec(cls, spec: SituationSpec) -> Situation:
@@ -37,4 +39,5 @@ class Situation:
                            params=spec.params, kicks=spec.kicks, kicks_opp=spec.kicks_opp)
         return cls(ball=spec.ball, own=spec.own, opponents=spec.opponents,
                    holder=spec.holder, held_s=spec.held_s, team=team, name=spec.name,
-                   description=spec.description, path=spec.path, warnings=spec.warnings)
+                   description=spec.description, path=spec.path, warnings=spec.warnings,
+                   uncertainty=spec.uncertainty)

@@ -59,7 +59,7 @@ def test_a_file_without_good_rows_is_an_error(tmp_path: Path) -> None:
 
 def test_a_missing_column_is_named(tmp_path: Path) -> None:
     p = write(tmp_path, "kick,x0_m,y0_m,x1_m,y1_m\nforward,0,0,1,1\n")
-    with pytest.raises(ConfigError, match="missing column.*heading_deg"):
+    with pytest.raises(ConfigError, match=r"missing column.*heading_deg"):
         read_trials(p)
 
 
