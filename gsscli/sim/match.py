@@ -15,19 +15,21 @@ the robots. A strategy decision costs milliseconds but happens only on a take.
 from __future__ import annotations
 
 import math
-import traceback
 from pathlib import Path
 from typing import Any
 
 import numpy as np
 
-from gsscli.errors import StopFromOutside, StrategyCrash, StrategyError
+from gsscli.errors import StopFromOutside, StrategyError
+from gsscli.model.perception import noisy_view
 from gsscli.model.rules import GOAL_FOR, ball_path
 from gsscli.sim import behaviour as bh
 from gsscli.sim import referee as rf
 from gsscli.sim.config import MatchConfig
+from gsscli.sim.crash import crash as _crash
 from gsscli.sim.dynamics import constrain, launch, roll_ball, separate
 from gsscli.sim.invariants import check_world
+from gsscli.sim.kickmodel import kick_stop
 from gsscli.sim.log import SCHEMA_VERSION, EventSink, JsonlWriter
 from gsscli.sim.result import MatchResult, TeamTally
 from gsscli.sim.state import (
@@ -50,26 +52,6 @@ def _r(v: float) -> float:
     return round(v, 3)
 
 
-def _what_it_did(exc: BaseException) -> str:
-    """Describe ``exc``: ``called sys.exit(0)``, ``raised ValueError: boom (plugin.py:12)``."""
-    if isinstance(exc, SystemExit):
-        return "called sys.exit()" if exc.code is None else f"called sys.exit({exc.code!r})"
-    text = str(exc).strip().splitlines()
-    what = f"raised {type(exc).__name__}" + (f": {text[0][:200]}" if text else "")
-    frames = traceback.extract_tb(exc.__traceback__)
-    if frames:
-        where = frames[-1]
-        what += f" ({Path(where.filename).name}:{where.lineno})"
-    return what
-
-
-def _crash(cfg: MatchConfig, team: int, when: str, exc: BaseException | str) -> StrategyCrash:
-    """Strategy code of ``team`` raised ``exc`` (or tried to exit): one line saying so."""
-    t = cfg.teams[team]
-    what = exc if isinstance(exc, str) else _what_it_did(exc)
-    return StrategyCrash(f"strategy '{t.strategy.name}' (team {t.name}) {what} {when}")
-
-
 class _Match:
     """One match in progress (internal; use :func:`play_match`)."""
 
@@ -80,6 +62,7 @@ class _Match:
         self.c: Consts = make_consts(cfg)
         self.w: World = new_world()
         self.kicks = [t.kicks for t in cfg.teams]
+        self.perception = [t.perception for t in cfg.teams]
         self.strategies: list[Strategy] = []
         for k, team in enumerate(cfg.teams):
             ctx = TeamContext(field=cfg.field, referee=cfg.referee, robot=team.robot,
@@ -180,6 +163,7 @@ class _Match:
             action = bh.clearance(w, self.c, i, self.kicks[team])
         else:
             view, _ = view_for(w, team)
+            view = noisy_view(view, self.perception[team], self.rng)  # exact: the same view
             try:  # strategy code (see __init__)
                 action = self.strategies[team].decide(view, self.rng, record=self.record)
             except StopFromOutside:
@@ -200,10 +184,8 @@ class _Match:
         assert plan is not None
         i, team = plan.robot, team_of(plan.robot)
         k = self.kicks[team].kicks[plan.kick]
-        r = max(0.0, float(self.rng.normal(k.mu_r, k.sigma_r)))
-        ang = w.th[i] + float(self.rng.normal(k.mu_theta, k.sigma_theta))
+        r, ang, ex, ey = kick_stop(self.rng, k, w.bx, w.by, w.th[i])
         s = w.sign[team]
-        ex, ey = w.bx + r * math.cos(ang), w.by + r * math.sin(ang)
         path = ball_path(c.geo, np.array([s * w.bx, s * w.by]), np.array([[s * ex, s * ey]]))
         on_target = bool(path.code[0] == GOAL_FOR)
         tally = self.tally[team]
