@@ -19,6 +19,8 @@ A tournament config is one YAML file (``tournaments/*.yaml`` are the shipped one
                                  # length (halves × half_length_s), at least 60 s
     out: results/my-tournament   # default: results/<file name without .yaml>
     budget: {max_steps: 2e8}     # default 1e8 steps, 1024 MB a process (docs/simulator.md)
+    log: {decisions: true}       # keep each match's event log with its decision records
+                                 # in <out>/logs/<pairing>-<match>.jsonl (default: none)
 
 Teams are :class:`gsscli.sim.config.TeamConfig` — the same block as in a match
 config — so a team's strategy and its parameters are written exactly as there; a
@@ -62,6 +64,7 @@ __all__ = [
     "MatchSettings",
     "Pairing",
     "TournamentConfig",
+    "TournamentLog",
     "config_hash",
     "load_tournament_config",
 ]
@@ -140,6 +143,22 @@ class Pairing(Strict):
         return {"teams": data} if isinstance(data, list) else data
 
 
+class TournamentLog(Strict):
+    """Which match logs a tournament keeps (``log:``); nothing by default.
+
+    ``decisions: true`` writes every match's event log (events only, no frames) with
+    the strategies' decision records in ``<out>/logs/<pairing>-<match>.jsonl``: the
+    data of ``gss calibrate`` and ``gss fit-model`` (docs/calibration.md). Logging
+    changes no result.
+    """
+
+    decisions: bool = False
+
+    def wanted(self) -> bool:
+        """Whether any log is kept."""
+        return self.decisions
+
+
 class TournamentConfig(Strict):
     """A tournament: seeded matches between strategies, and what they must show."""
 
@@ -159,6 +178,8 @@ class TournamentConfig(Strict):
     budget: Budget = Field(default_factory=Budget, description=(
         "the work the tournament may ask for (max_steps over all matches, max_memory_mb "
         "a process); checked before anything is played"))
+    log: TournamentLog = Field(default_factory=TournamentLog, description=(
+        "match logs to keep in <out>/logs/ (decisions: true); results are the same"))
 
     @field_validator("teams")
     @classmethod
@@ -252,11 +273,12 @@ class TournamentConfig(Strict):
 def config_hash(cfg: TournamentConfig) -> str:
     """SHA-256 of the resolved config, over everything that can change a result.
 
-    ``workers``, ``match_timeout_s``, ``out`` and ``budget`` are left out: they change
-    where, how fast and whether it may run, not what. Kick tables and other files are
-    hashed by content (they are loaded by now).
+    ``workers``, ``match_timeout_s``, ``out``, ``budget`` and ``log`` are left out:
+    they change where, how fast, whether it may run and what is kept, not what is
+    played. Kick tables and other files are hashed by content (they are loaded by now).
     """
-    data = cfg.model_dump(mode="json", exclude={"workers", "match_timeout_s", "out", "budget"})
+    data = cfg.model_dump(mode="json", exclude={"workers", "match_timeout_s", "out", "budget",
+                                                     "log"})
     text = json.dumps(data, sort_keys=True, separators=(",", ":"), allow_nan=False)
     return "sha256:" + hashlib.sha256(text.encode()).hexdigest()
 

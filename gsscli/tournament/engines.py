@@ -21,6 +21,7 @@ from concurrent.futures.process import BrokenProcessPool
 from dataclasses import dataclass
 from multiprocessing.connection import Connection
 from multiprocessing.connection import wait as wait_ready
+from pathlib import Path
 from typing import Any, Protocol
 
 from gsscli.sim.config import MatchConfig
@@ -37,10 +38,16 @@ Record = dict[str, Any]
 
 @dataclass(frozen=True)
 class MatchTask:
-    """What a worker needs to play one match (picklable)."""
+    """What a worker needs to play one match (picklable).
+
+    ``log``: where to write the match's event log (None: no log); ``decisions``: put
+    the strategies' decision records into it.
+    """
 
     spec: MatchSpec
     config: MatchConfig
+    log: str | None = None
+    decisions: bool = False
 
 
 def play_task(task: MatchTask) -> Record:
@@ -48,10 +55,29 @@ def play_task(task: MatchTask) -> Record:
     from gsscli.sim.match import play_match
 
     start = time.perf_counter()
-    result = play_match(task.config, task.spec.seed, swap_ends=task.spec.swap_ends)
+    if task.log is None:
+        result = play_match(task.config, task.spec.seed, swap_ends=task.spec.swap_ends)
+    else:
+        result = _play_logged(task, play_match)
     timing = {"wall_s": round(time.perf_counter() - start, 3), "worker": os.getpid(),
               "finished": now_iso()}
     return make_record(task.spec, result.to_dict(), timing)
+
+
+def _play_logged(task: MatchTask, play_match: Any) -> Any:
+    """Play with an events-only log, written beside and renamed into place when the
+    match is over: a log in ``logs/`` is always a whole match."""
+    from gsscli.sim.config import LogConfig
+
+    assert task.log is not None
+    path = Path(task.log)
+    path.parent.mkdir(parents=True, exist_ok=True)
+    part = path.with_name(path.name + ".part")
+    config = task.config.model_copy(update={"log": LogConfig(frame_interval_s=0.0)})
+    result = play_match(config, task.spec.seed, swap_ends=task.spec.swap_ends, log=part,
+                        record_decisions=task.decisions)
+    os.replace(part, path)
+    return result
 
 
 TaskFn = Callable[[MatchTask], Record]

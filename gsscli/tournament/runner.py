@@ -34,7 +34,7 @@ from typing import Any, Protocol
 from gsscli.errors import StrategyCrash, UserInterrupt
 from gsscli.sim.config import MatchConfig
 from gsscli.tournament.budget import check_tournament
-from gsscli.tournament.config import TournamentConfig
+from gsscli.tournament.config import TournamentConfig, TournamentLog
 from gsscli.tournament.engines import (
     Engine,
     MatchTask,
@@ -110,14 +110,16 @@ def _error_text(spec: MatchSpec, exc: BaseException, teams: str = "") -> str:
 
 def _play(todo: Iterable[MatchSpec], configs: Mapping[int, MatchConfig], engine: Engine,
           writer: ResultsWriter, observer: Observer, errors: list[str],
-          task_fn: TaskFn) -> str:
-    """Keep ``engine`` fed until ``todo`` is done; write each result as it arrives."""
+          task_fn: TaskFn, logs: TournamentLog | None = None, log_dir: Path | None = None) -> str:
+    """Keep ``engine`` fed until ``todo`` is done; write each result as it arrives.
+    With ``logs`` wanted, each match logs to ``log_dir/<pairing>-<match>.jsonl``."""
     pending: dict[Future[Record], MatchSpec] = {}
     queue = iter(todo)
     broken = False
     while True:
         while len(pending) < engine.slots and (spec := next(queue, None)) is not None:
-            pending[engine.submit(task_fn, MatchTask(spec, configs[spec.pairing]))] = spec
+            task = _task(spec, configs[spec.pairing], logs, log_dir)
+            pending[engine.submit(task_fn, task)] = spec
         if not pending:
             break
         done, _ = wait(pending, return_when=FIRST_COMPLETED)
@@ -141,6 +143,14 @@ def _play(todo: Iterable[MatchSpec], configs: Mapping[int, MatchConfig], engine:
             engine.abort()
             return "broken"
     return "errors" if errors else "complete"
+
+
+def _task(spec: MatchSpec, config: MatchConfig, logs: TournamentLog | None,
+          log_dir: Path | None) -> MatchTask:
+    if logs is None or log_dir is None or not logs.wanted():
+        return MatchTask(spec, config)
+    return MatchTask(spec, config, log=str(log_dir / f"{spec.pairing}-{spec.match}.jsonl"),
+                     decisions=logs.decisions)
 
 
 def _workers(asked: int | None, cfg: TournamentConfig, todo: int, oversubscribe: bool,
@@ -226,7 +236,7 @@ def run_tournament(cfg: TournamentConfig, out: str | Path, *, workers: int | Non
         errors: list[str] = []
         try:
             return _run(plan, folder, manifest, loaded, todo, n_todo, configs, n_workers, timeout,
-                        engine, observer, task_fn, errors, notes, start)
+                        engine, observer, task_fn, errors, notes, start, cfg.log)
         except BaseException:  # a second Ctrl-C while summarising, a full disk, a bug
             folder.finish(manifest, "interrupted", 0)
             raise
@@ -236,7 +246,8 @@ def _run(plan: TournamentPlan, folder: Folder, manifest: dict[str, Any], loaded:
          todo: Iterable[MatchSpec], n_todo: int, configs: Mapping[int, MatchConfig],
          n_workers: int,
          timeout: float, engine: Engine | None, observer: Observer, task_fn: TaskFn,
-         errors: list[str], notes: list[str], start: float) -> RunOutcome:
+         errors: list[str], notes: list[str], start: float,
+         logs: TournamentLog | None = None) -> RunOutcome:
     status = "complete"
     observer.start(plan, loaded.records, n_todo)
     try:
@@ -246,7 +257,8 @@ def _run(plan: TournamentPlan, folder: Folder, manifest: dict[str, Any], loaded:
                     if engine is None:
                         engine = (SerialEngine(timeout) if n_workers == 1
                                   else ProcessEngine(n_workers, timeout))
-                    status = _play(todo, configs, engine, writer, observer, errors, task_fn)
+                    status = _play(todo, configs, engine, writer, observer, errors, task_fn,
+                                   logs, folder.path / "logs")
                     engine.close()
                 except KeyboardInterrupt:
                     status = "interrupted"
