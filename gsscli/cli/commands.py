@@ -34,6 +34,8 @@ COMMANDS: dict[str, str] = {
     "match": "gsscli.cli.match:match",
     "tournament": "gsscli.cli.tournament:tournament",
     "report": "gsscli.cli.tournament:report",
+    "calibrate": "gsscli.cli.calibrate:calibrate",
+    "fit-model": "gsscli.cli.calibrate:fit_model",
     "replay": "gsscli.cli.replay:replay",
     "strategies": "gsscli.cli.strategies:strategies",
     "bench": "gsscli.cli.bench:bench",

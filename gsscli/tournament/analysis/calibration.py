@@ -198,7 +198,8 @@ def calibrate(table: DecisionTable, *, bins: int = 10, n_boot: int = 200,
     test = np.asarray(data["split"]) == "test"
     train, held = data.select(~test), data.select(test)
     if not len(train) or not len(held):
-        raise ValueError("no uncensored decisions in the training or the test matches")
+        raise ValueError("no uncensored decisions in the training or the test matches "
+                         "(a held-out split needs logs of at least two seeds)")
     rng = np.random.default_rng(seed)
     xt, mean, sd = _features(train)
     xh, _, _ = _features(held, mean, sd)

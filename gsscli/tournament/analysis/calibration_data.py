@@ -320,7 +320,9 @@ def _cell(v: Any) -> Any:
 def read_decisions(sources: Iterable[str | Path], *, horizon_s: float = DEFAULT_HORIZON_S,
                    params: ModelParams | None = None) -> DecisionTable:
     """Every decision record of the logs in ``sources`` (:func:`collect_logs`), with a
-    ``split`` column ("train" / "test", :func:`gsscli.tournament.analysis.calibration.split_units`).
+    ``split`` column ("train" / "test" by
+    :func:`gsscli.tournament.analysis.calibration.split_units`; all "train" when the
+    logs hold a single unit).
     """
     from gsscli.tournament.analysis.calibration import split_units
 
@@ -331,7 +333,10 @@ def read_decisions(sources: Iterable[str | Path], *, horizon_s: float = DEFAULT_
                                      params=params))
     table = DecisionTable.from_rows(rows)
     if len(table):
-        test = split_units(table["unit"])
+        units = table["unit"]
+        # one unit cannot be split: all "train" (calibrate then says it needs two)
+        test = (split_units(units) if len(set(units.tolist())) > 1
+                else np.zeros(len(units), dtype=bool))
         table.columns["split"] = np.where(test, "test", "train")
     return table
 
