@@ -304,7 +304,7 @@ class DecisionTable:
 
     def to_dataframe(self) -> Any:
         """A pandas DataFrame (pandas is optional: ImportError when it is missing)."""
-        import pandas as pd  # type: ignore[import-untyped]
+        import pandas as pd
 
         return pd.DataFrame(self.columns)
 

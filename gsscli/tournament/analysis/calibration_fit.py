@@ -208,7 +208,7 @@ def fit_model(table: DecisionTable, *, folds: int = 5, n_boot: int = 50, seed: i
         raise ValueError("no uncensored decisions in the training or the test matches")
     best = fit_constants(train, paper_p, fit_nu2)
     fold_of = _folds(train.unit, max(2, min(folds, len(set(train.unit.tolist())))))
-    cv = []
+    cv: list[dict[str, Any]] = []
     for f in sorted(set(fold_of.tolist())):
         inner = fit_constants(train.take(fold_of != f), paper_p, fit_nu2)
         left = train.take(fold_of == f)
@@ -228,10 +228,9 @@ def fit_model(table: DecisionTable, *, folds: int = 5, n_boot: int = 50, seed: i
         vals = np.array([b[n] for b in boots]) if boots else np.array([best[n]])
         constants[n] = {"value": best[n], "paper": paper[n],
                         "ci": [float(np.quantile(vals, 0.025)), float(np.quantile(vals, 0.975))]}
-    mean = {k: float(np.mean([c[k] for c in (c[side] for c in cv)]))
-            for side in ("paper",) for k in ("log_loss", "brier_own", "brier_opp")}
-    mean_after = {k: float(np.mean([c["after"][k] for c in cv]))
-                  for k in ("log_loss", "brier_own", "brier_opp")}
+    keys = ("log_loss", "brier_own", "brier_opp")
+    mean = {k: float(np.mean([c["paper"][k] for c in cv])) for k in keys}
+    mean_after = {k: float(np.mean([c["after"][k] for c in cv])) for k in keys}
     return {
         "constants": constants, "nll_train": best["nll"], "n_train": len(train.y),
         "n_test": len(test.y), "units_train": len(units), "bootstrap": n_boot,
@@ -246,7 +245,7 @@ def model_yaml(fit: dict[str, Any], sources: list[str], horizon_s: float) -> str
     """A model config (``ModelParams``) with the fitted constants and, as comments,
     their intervals and the held-out scores."""
     c = fit["constants"]
-    values = {k: round(v["value"], 6) for k, v in c.items()}
+    values = {k: float(f"{v['value']:.6g}") for k, v in c.items()}
     ModelParams(**values)  # a valid model config, or a bug here
     before, after = fit["test"]["before"], fit["test"]["after"]
     lines = [
