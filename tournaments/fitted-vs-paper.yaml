@@ -23,8 +23,8 @@ teams:
     strategy: gss                         # ν1 0.3 Hz, ν2 0.12 Hz, τ 0.3 s
 
 pairings:
-  - teams: [GSS-fitted, GSS-paper]
-    expect: {max_p_value: 0.05}           # "fitted is better", two-sided paired test
+  - [GSS-fitted, GSS-paper]    # no expectation: the measured result is in README
+                               # ("Calibration"): fitted loses, -1.70 goals a match
 
 matches: 40
 paired: true

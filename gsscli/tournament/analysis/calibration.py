@@ -25,13 +25,12 @@ Applied Statistics 26(1), 1977.
 from __future__ import annotations
 
 import math
-from collections.abc import Sequence
 from typing import Any
 
 import numpy as np
 from scipy import optimize, stats
 
-from gsscli.tournament.analysis.calibration_data import DecisionTable, unit_hash
+from gsscli.tournament.analysis.calibration_data import DecisionTable, split_units
 
 __all__ = [
     "BASELINE_FEATURES",
@@ -45,7 +44,6 @@ __all__ = [
 ]
 
 EPS = 1e-6
-TEST_FRACTION = 1.0 / 3.0
 BASELINE_FEATURES = ("d_goal_opp", "a_goal_opp", "d_goal_own", "a_goal_own")
 
 
@@ -61,34 +59,6 @@ def log_loss(p: np.ndarray, y: np.ndarray, eps: float = EPS) -> float:
     p = np.clip(np.asarray(p, dtype=np.float64), eps, 1.0 - eps)
     y = np.asarray(y, dtype=np.float64)
     return float(-np.mean(y * np.log(p) + (1.0 - y) * np.log1p(-p)))
-
-
-def split_units(units: Sequence[str] | np.ndarray,
-                test_fraction: float = TEST_FRACTION) -> np.ndarray:
-    """Which rows are held out: a deterministic split by match.
-
-    The distinct units (a log's teams and seed: both ends of a paired seed are one
-    unit) are ordered by :func:`~.calibration_data.unit_hash` (SHA-256 of the name);
-    the last ``max(1, round(n · test_fraction))`` of that order are the test units.
-    The same logs always give the same split, whatever their order or location.
-
-    Returns
-    -------
-    (N,) bool, True for a row of a test unit.
-
-    Raises
-    ------
-    ValueError
-        Fewer than two units: nothing to train on.
-    """
-    arr = np.asarray(units).astype(str)
-    distinct = sorted(set(arr.tolist()), key=lambda u: (unit_hash(u), u))
-    if len(distinct) < 2:
-        raise ValueError(f"the logs hold {len(distinct)} match unit(s) (teams and seed); "
-                         "a held-out split needs at least 2")
-    n_test = min(len(distinct) - 1, max(1, round(len(distinct) * test_fraction)))
-    test = set(distinct[len(distinct) - n_test:])
-    return np.array([u in test for u in arr.tolist()], dtype=bool)
 
 
 def reliability(p: np.ndarray, y: np.ndarray, groups: np.ndarray, *, bins: int = 10,

@@ -52,9 +52,11 @@ __all__ = [
     "decision_records",
     "label_outcomes",
     "read_decisions",
+    "split_units",
 ]
 
 DEFAULT_HORIZON_S = 30.0
+TEST_FRACTION = 1.0 / 3.0
 N_TEAM = 4  # robots a team in the simulator's logs
 TERMS = ("gss", "p_own", "p_opp", "p_catch", "t_catch", "t_catch_opp", "t_free",
          "t_free_opp", "t_align", "t_align_opp", "opening", "opening_opp", "own_after_own",
@@ -321,11 +323,9 @@ def read_decisions(sources: Iterable[str | Path], *, horizon_s: float = DEFAULT_
                    params: ModelParams | None = None) -> DecisionTable:
     """Every decision record of the logs in ``sources`` (:func:`collect_logs`), with a
     ``split`` column ("train" / "test" by
-    :func:`gsscli.tournament.analysis.calibration.split_units`; all "train" when the
+    :func:`split_units`; all "train" when the
     logs hold a single unit).
     """
-    from gsscli.tournament.analysis.calibration import split_units
-
     rows: list[dict[str, Any]] = []
     for path in collect_logs(sources):
         header, records = read_log(path)
@@ -344,3 +344,31 @@ def read_decisions(sources: Iterable[str | Path], *, horizon_s: float = DEFAULT_
 def unit_hash(unit: str) -> int:
     """A stable order of split units: the first 8 bytes of SHA-256 of the unit's name."""
     return int.from_bytes(hashlib.sha256(unit.encode()).digest()[:8], "big")
+
+
+def split_units(units: Sequence[str] | np.ndarray,
+                test_fraction: float = TEST_FRACTION) -> np.ndarray:
+    """Which rows are held out: a deterministic split by match.
+
+    The distinct units (a log's teams and seed: both ends of a paired seed are one
+    unit) are ordered by :func:`~.calibration_data.unit_hash` (SHA-256 of the name);
+    the last ``max(1, round(n · test_fraction))`` of that order are the test units.
+    The same logs always give the same split, whatever their order or location.
+
+    Returns
+    -------
+    (N,) bool, True for a row of a test unit.
+
+    Raises
+    ------
+    ValueError
+        Fewer than two units: nothing to train on.
+    """
+    arr = np.asarray(units).astype(str)
+    distinct = sorted(set(arr.tolist()), key=lambda u: (unit_hash(u), u))
+    if len(distinct) < 2:
+        raise ValueError(f"the logs hold {len(distinct)} match unit(s) (teams and seed); "
+                         "a held-out split needs at least 2")
+    n_test = min(len(distinct) - 1, max(1, round(len(distinct) * test_fraction)))
+    test = set(distinct[len(distinct) - n_test:])
+    return np.array([u in test for u in arr.tolist()], dtype=bool)
