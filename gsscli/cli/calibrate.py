@@ -60,9 +60,11 @@ def calibrate(
     bootstrap: Annotated[int, typer.Option(
         min=10, max=100_000, help="Bootstrap draws (whole matches) for the bands.")] = 200,
 ) -> None:
-    """p_own and p_opp against the next goal within H, on held-out matches: Brier score
-    and log loss beside climatology and a logistic baseline, reliability bins with
-    bootstrap bands, and the rank correlation of GSS with the goal difference."""
+    """Check p_own and p_opp against the next goal within H, on held-out matches.
+
+    Brier score and log loss beside climatology and a logistic baseline, reliability
+    bins with bootstrap bands, and the rank correlation of GSS with the goal difference.
+    """
     from gsscli.cli.jsonout import dumps
     from gsscli.tournament.analysis.calibration import calibrate as run
 
@@ -109,9 +111,11 @@ def fit_model(
     json_out: Annotated[bool, typer.Option("--json", help="Print the fit as JSON.")] = False,
     table: TableOpt = None,
 ) -> None:
-    """Fit ν1, τ (and ν2) by maximum likelihood of the next goal within H on the
-    training matches; cross-validate by match; score the held-out matches before and
-    after; write a model config (ModelParams) with the fitted constants."""
+    """Fit ν1, τ (and ν2) by maximum likelihood of the next goal within H.
+
+    On the training matches; cross-validate by match; score the held-out matches
+    before and after; write a model config (ModelParams) with the fitted constants.
+    """
     from gsscli.cli.jsonout import dumps
     from gsscli.tournament.analysis.calibration_fit import fit_model as run
     from gsscli.tournament.analysis.calibration_fit import model_yaml

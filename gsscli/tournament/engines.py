@@ -65,8 +65,10 @@ def play_task(task: MatchTask) -> Record:
 
 
 def _play_logged(task: MatchTask, play_match: Any) -> Any:
-    """Play with an events-only log, written beside and renamed into place when the
-    match is over: a log in ``logs/`` is always a whole match."""
+    """Play with an events-only log, written beside and renamed into place at the end.
+
+    A log in ``logs/`` is always a whole match.
+    """
     from gsscli.sim.config import LogConfig
 
     assert task.log is not None

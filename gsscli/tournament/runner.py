@@ -118,7 +118,9 @@ def _play(todo: Iterable[MatchSpec], configs: Mapping[int, MatchConfig], engine:
           writer: ResultsWriter, observer: Observer, errors: list[str],
           task_fn: TaskFn, logs: TournamentLog | None = None, log_dir: Path | None = None) -> str:
     """Keep ``engine`` fed until ``todo`` is done; write each result as it arrives.
-    With ``logs`` wanted, each match logs to ``log_dir/<pairing>-<match>.jsonl``."""
+
+    With ``logs`` wanted, each match logs to ``log_dir/<pairing>-<match>.jsonl``.
+    """
     pending: dict[Future[Record], MatchSpec] = {}
     queue = iter(todo)
     broken = False

@@ -54,8 +54,10 @@ def brier(p: np.ndarray, y: np.ndarray) -> float:
 
 
 def log_loss(p: np.ndarray, y: np.ndarray, eps: float = EPS) -> float:
-    """Mean negative log-likelihood (nats) of outcomes ``y`` under forecasts ``p``,
-    clipped into [eps, 1 − eps]."""
+    """Return the mean negative log-likelihood (nats) of outcomes ``y`` under ``p``.
+
+    The forecasts ``p`` are clipped into [eps, 1 − eps].
+    """
     p = np.clip(np.asarray(p, dtype=np.float64), eps, 1.0 - eps)
     y = np.asarray(y, dtype=np.float64)
     return float(-np.mean(y * np.log(p) + (1.0 - y) * np.log1p(-p)))
@@ -111,9 +113,11 @@ def _features(table: DecisionTable, mean: np.ndarray | None = None,
 
 
 def fit_logistic(x: np.ndarray, y: np.ndarray, l2: float = 1e-4) -> np.ndarray:
-    """Coefficients of a logistic model P(y = 1) = σ(x · w), by maximum likelihood
-    with a small ridge penalty ``l2`` on the non-intercept weights (it keeps a
-    separable training set finite). ``x`` (N, k) includes the intercept column."""
+    """Fit a logistic model P(y = 1) = σ(x · w) and return its coefficients w.
+
+    By maximum likelihood with a small ridge penalty ``l2`` on the non-intercept weights (it keeps a
+    separable training set finite). ``x`` (N, k) includes the intercept column.
+    """
     y = np.asarray(y, dtype=np.float64)
     pen = np.full(x.shape[1], l2)
     pen[0] = 0.0
@@ -148,7 +152,7 @@ def _scores(p: np.ndarray, y: np.ndarray, base: float, p_base: np.ndarray) -> di
 
 def calibrate(table: DecisionTable, *, bins: int = 10, n_boot: int = 200,
               seed: int = 0) -> dict[str, Any]:
-    """The calibration report of a decision table with a ``split`` column.
+    """Build the calibration report of a decision table with a ``split`` column.
 
     Returns
     -------

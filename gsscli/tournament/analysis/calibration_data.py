@@ -33,6 +33,7 @@ import hashlib
 import math
 from collections.abc import Iterable, Iterator, Sequence
 from dataclasses import dataclass
+from dataclasses import field as dc_field
 from pathlib import Path
 from typing import Any
 
@@ -65,8 +66,10 @@ _ENDS = ("kick", "hold", "take", "out", "goal", "kickoff", "half", "end")
 
 
 def collect_logs(sources: Iterable[str | Path]) -> list[Path]:
-    """The match logs of ``sources``: log files as given, and for a folder (a tournament's
-    results folder or any folder of logs) its ``logs/*.jsonl``, else its ``*.jsonl``.
+    """Find the match logs of ``sources``.
+
+    Log files as given, and for a folder (a tournament's results folder or any folder
+    of logs) its ``logs/*.jsonl``, else its ``*.jsonl``.
 
     Raises
     ------
@@ -94,7 +97,7 @@ def collect_logs(sources: Iterable[str | Path]) -> list[Path]:
 def label_outcomes(times: Sequence[float], half_ends: Sequence[float],
                    goals: Sequence[tuple[float, int]], team: Sequence[int],
                    horizon_s: float) -> dict[str, np.ndarray]:
-    """The next-goal outcome of decisions at ``times`` by ``team`` (0 or 1).
+    """Label the next-goal outcome of decisions at ``times`` by ``team`` (0 or 1).
 
     Parameters
     ----------
@@ -152,7 +155,7 @@ def decision_records(header: dict[str, Any], records: list[dict[str, Any]],
                      *, path: Path, horizon_s: float = DEFAULT_HORIZON_S,
                      params: ModelParams | None = None, robot: RobotConfig | None = None,
                      kicks: KickTable | None = None) -> list[dict[str, Any]]:
-    """The decision records (module docstring) of one parsed match log."""
+    """Return the decision records (module docstring) of one parsed match log."""
     try:
         field = FieldConfig(**header["field"]) if "field" in header else FieldConfig()
     except Exception as exc:  # a header of another shape
@@ -170,46 +173,67 @@ def decision_records(header: dict[str, Any], records: list[dict[str, Any]],
                              path=str(path)) from None
 
 
+@dataclass
+class _Scan:
+    """What a pass over a log knows at each record: ends, halves, goals, sent-off robots."""
+
+    sign: list[float] = dc_field(default_factory=lambda: [1.0, -1.0])
+    half: int = -1
+    off: set[int] = dc_field(default_factory=set)
+    rows: list[dict[str, Any]] = dc_field(default_factory=list)
+    open_take: dict[str, Any] | None = None
+    goals: list[tuple[float, int]] = dc_field(default_factory=list)
+    half_of: list[int] = dc_field(default_factory=list)
+    half_end: dict[int, float] = dc_field(default_factory=dict)
+
+    def close_take(self, kind: str, rec: dict[str, Any], t: float) -> None:
+        """End the open take at an event that ends a possession (a kick records it)."""
+        take = self.open_take
+        if kind not in _ENDS or take is None:
+            return
+        take["held_s"] = round(t - take["t"], 4)
+        if kind == "kick" and int(rec["robot"]) == take["robot"]:
+            _action(take, rec, self.sign[take["team_index"]])
+        self.open_take = None
+
+    def track(self, kind: str, rec: dict[str, Any], t: float, names: list[str]) -> None:
+        """Follow halves (and which team attacks +x), goals and sendings-off."""
+        if kind == "half":
+            if self.half >= 0:
+                self.half_end[self.half] = t
+            self.half = int(rec["half"])
+            plus = names.index(rec["attacks_plus"])
+            self.sign = [1.0 if k == plus else -1.0 for k in (0, 1)]
+        elif kind == "end":
+            self.half_end[self.half] = t
+        elif kind == "goal":
+            self.goals.append((t, int(rec["team_index"])))
+        elif kind == "penalty":
+            self.off.add(int(rec["robot"]))
+        elif kind == "return":
+            self.off.discard(int(rec["robot"]))
+
+
 def _scan(records: list[dict[str, Any]], ctx: ModelContext, names: list[str],
           strategies: list[str], match: str, unit: str,
           horizon_s: float) -> list[dict[str, Any]]:
-    sign = [1.0, -1.0]
-    half = -1
-    off: set[int] = set()
-    rows: list[dict[str, Any]] = []
-    open_take: dict[str, Any] | None = None
-    goals: list[tuple[float, int]] = []
-    half_of: list[int] = []
-    half_end: dict[int, float] = {}
+    """Return one row per take of the ball in ``records``, labelled with its outcome."""
+    st = _Scan()
     for rec in records:
         kind, t = rec["type"], float(rec.get("t", 0.0))
-        if kind in _ENDS and open_take is not None:
-            open_take["held_s"] = round(t - open_take["t"], 4)
-            if kind == "kick" and int(rec["robot"]) == open_take["robot"]:
-                _action(open_take, rec, sign[open_take["team_index"]])
-            open_take = None
-        if kind == "half":
-            if half >= 0:
-                half_end[half] = t
-            half = int(rec["half"])
-            plus = names.index(rec["attacks_plus"])
-            sign = [1.0 if k == plus else -1.0 for k in (0, 1)]
-        elif kind == "end":
-            half_end[half] = t
-        elif kind == "goal":
-            goals.append((t, int(rec["team_index"])))
-        elif kind == "penalty":
-            off.add(int(rec["robot"]))
-        elif kind == "return":
-            off.discard(int(rec["robot"]))
-        elif kind == "take":
-            row = _situation(rec, ctx, sign, off, names, strategies, match, unit, half)
-            rows.append(row)
-            half_of.append(half)
-            open_take = row
-    last = max(half_end.values(), default=math.inf)
-    ends = [half_end.get(h, last) for h in half_of]
-    out = label_outcomes([r["t"] for r in rows], ends, goals,
+        st.close_take(kind, rec, t)
+        if kind == "take":
+            row = _situation(rec, ctx, st.sign, st.off, names, strategies, match, unit,
+                             st.half)
+            st.rows.append(row)
+            st.half_of.append(st.half)
+            st.open_take = row
+        else:
+            st.track(kind, rec, t, names)
+    rows = st.rows
+    last = max(st.half_end.values(), default=math.inf)
+    ends = [st.half_end.get(h, last) for h in st.half_of]
+    out = label_outcomes([r["t"] for r in rows], ends, st.goals,
                          [r["team_index"] for r in rows], horizon_s)
     for k, row in enumerate(rows):
         for key, col in out.items():
@@ -254,7 +278,7 @@ def _situation(rec: dict[str, Any], ctx: ModelContext, sign: list[float], off: s
 
 
 def _action(row: dict[str, Any], kick: dict[str, Any], s: float) -> None:
-    """The kick that ended the take: its name, target (own frame), π̂ of the choice."""
+    """Record the kick that ended the take: its name, target (own frame), π̂ of the choice."""
     row["kick"] = str(kick["kick"])
     tgt = kick.get("target")
     if tgt is not None:
@@ -280,16 +304,18 @@ class DecisionTable:
         return self.columns[name]
 
     def select(self, mask: np.ndarray) -> DecisionTable:
-        """The rows where ``mask`` is true."""
+        """Return the rows where ``mask`` is true."""
         return DecisionTable({k: v[mask] for k, v in self.columns.items()})
 
     @classmethod
     def from_rows(cls, rows: Sequence[dict[str, Any]]) -> DecisionTable:
+        """Build a table from records of the same keys."""
         if not rows:
             return cls({})
         return cls({k: np.array([r[k] for r in rows]) for k in rows[0]})
 
     def rows(self) -> Iterator[dict[str, Any]]:
+        """Yield the table row by row, as records."""
         names = list(self.columns)
         for k in range(len(self)):
             yield {n: self.columns[n][k] for n in names}
@@ -305,7 +331,7 @@ class DecisionTable:
         return path
 
     def to_dataframe(self) -> Any:
-        """A pandas DataFrame (pandas is optional: ImportError when it is missing)."""
+        """Return a pandas DataFrame (pandas is optional: ImportError when it is missing)."""
         import pandas as pd
 
         return pd.DataFrame(self.columns)
@@ -321,10 +347,10 @@ def _cell(v: Any) -> Any:
 
 def read_decisions(sources: Iterable[str | Path], *, horizon_s: float = DEFAULT_HORIZON_S,
                    params: ModelParams | None = None) -> DecisionTable:
-    """Every decision record of the logs in ``sources`` (:func:`collect_logs`), with a
-    ``split`` column ("train" / "test" by
-    :func:`split_units`; all "train" when the
-    logs hold a single unit).
+    """Read every decision record of the logs in ``sources`` (:func:`collect_logs`).
+
+    With a ``split`` column ("train" / "test" by :func:`split_units`; all "train" when
+    the logs hold a single unit).
     """
     rows: list[dict[str, Any]] = []
     for path in collect_logs(sources):
@@ -342,7 +368,7 @@ def read_decisions(sources: Iterable[str | Path], *, horizon_s: float = DEFAULT_
 
 
 def unit_hash(unit: str) -> int:
-    """A stable order of split units: the first 8 bytes of SHA-256 of the unit's name."""
+    """Order split units stably: the first 8 bytes of SHA-256 of the unit's name."""
     return int.from_bytes(hashlib.sha256(unit.encode()).digest()[:8], "big")
 
 

@@ -97,6 +97,7 @@ class Terms:
             mu_max=kicks.mu_max, sigma_theta=kicks.mean_sigma_theta, t_hold=t_hold)
 
     def take(self, mask: np.ndarray) -> Terms:
+        """Return the decisions where ``mask`` is true."""
         arrays = {k: getattr(self, k)[mask] for k in (*_FIELDS, "y", "unit")}
         return Terms(**arrays, mu_max=self.mu_max, sigma_theta=self.sigma_theta,
                      t_hold=self.t_hold)
@@ -123,8 +124,10 @@ def _after_rival(t_free_rival: np.ndarray, d: np.ndarray, tau: float,
 
 def probabilities(terms: Terms, nu1: float, tau: float,
                   nu2: float = 0.0) -> tuple[np.ndarray, np.ndarray]:
-    """p_own and p_opp (eqs. 6–16) of every decision under (ν1, τ), with the ν2·t_d
-    shift of the module docstring (ν2 = 0: none, the GSS of the situation)."""
+    """Return p_own and p_opp (eqs. 6–16) of every decision under (ν1, τ).
+
+    With the ν2·t_d shift of the module docstring (ν2 = 0: none, the GSS of the situation).
+    """
     c = terms
     own_own = _given_catch(c.t_free - c.t_align, c.opening, c.d_opp_goal, nu1, c.mu_max,
                            c.sigma_theta, c.t_hold)
@@ -189,8 +192,10 @@ def _folds(units: np.ndarray, k: int) -> np.ndarray:
 
 def fit_model(table: DecisionTable, *, folds: int = 5, n_boot: int = 50, seed: int = 0,
               fit_nu2: bool = True) -> dict[str, Any]:
-    """Fit on the training rows of ``table`` (its ``split``), cross-validate by unit,
-    bootstrap intervals, and score the test rows before and after.
+    """Fit on the training rows of ``table`` (its ``split``).
+
+    Cross-validate by unit, bootstrap intervals, and score the test rows before and
+    after.
 
     Returns
     -------
@@ -242,8 +247,10 @@ def fit_model(table: DecisionTable, *, folds: int = 5, n_boot: int = 50, seed: i
 
 
 def model_yaml(fit: dict[str, Any], sources: list[str], horizon_s: float) -> str:
-    """A model config (``ModelParams``) with the fitted constants and, as comments,
-    their intervals and the held-out scores."""
+    """Write a model config (``ModelParams``) with the fitted constants.
+
+    As comments: their intervals and the held-out scores.
+    """
     c = fit["constants"]
     values = {k: float(f"{v['value']:.6g}") for k, v in c.items()}
     ModelParams(**values)  # a valid model config, or a bug here
