@@ -23,6 +23,7 @@ from gsscli.cli.match import BudgetMemoryOpt, BudgetStepsOpt
 if TYPE_CHECKING:
     from rich.console import Console, RenderableType
 
+    from gsscli.tournament.config import TournamentConfig
     from gsscli.tournament.plan import TournamentPlan
     from gsscli.tournament.runner import RunOutcome
 
@@ -37,6 +38,8 @@ Examples:
     gss tournament tournaments/paper-table1.yaml
 
     gss tournament tournaments/ci-regression.yaml --out /tmp/ci --json
+
+    gss tournament tournaments/paper-table1.yaml --executor dask --scheduler tcp://head:8786
 
 Writes results.jsonl (a match a line, as it ends), manifest.json and summary.json
 into the output folder (default: the config's `out`, else results/<config name>).
@@ -117,6 +120,32 @@ class _Score:
         return running_table(self.live.rows)
 
 
+class ExecutorKind(StrEnum):
+    local = "local"
+    dask = "dask"
+
+
+def _with_executor(cfg: TournamentConfig, kind: ExecutorKind | None,
+                   scheduler: str | None) -> TournamentConfig:
+    """``cfg`` with ``--executor`` / ``--scheduler`` applied (``--scheduler`` means dask;
+    ``--executor`` without ``--scheduler`` keeps the config's address only for dask)."""
+    from pydantic import ValidationError
+
+    from gsscli.tournament.config import Executor
+
+    if kind is None and scheduler is None:
+        return cfg
+    chosen = kind.value if kind is not None else "dask"
+    address = scheduler if scheduler is not None else (
+        cfg.executor.address if chosen == "dask" else None)
+    try:
+        block = Executor(kind=chosen, address=address)
+    except ValidationError as exc:  # a bad --scheduler
+        raise fail(f"--scheduler {scheduler!r}: {exc.errors()[0]['msg']}; expected a "
+                   "scheduler address such as tcp://host:8786") from None
+    return cfg.model_copy(update={"executor": block})
+
+
 def _default_out(config: Path, configured: str | None) -> Path:
     return Path(configured) if configured else Path("results") / config.stem
 
@@ -193,6 +222,14 @@ def tournament(
         "--json", help="No progress; print the summary as one JSON object.")] = False,
     budget_steps: BudgetStepsOpt = None,
     budget_memory_mb: BudgetMemoryOpt = None,
+    executor: Annotated[ExecutorKind | None, typer.Option(
+        help="Where matches run (default: the config's executor:, else local): local "
+             "processes, or a Dask cluster (pip install 'gsscli[dask]'; docs/scale-out.md)."
+    )] = None,
+    scheduler: Annotated[str | None, typer.Option(
+        help="With --executor dask: the Dask scheduler's address (tcp://host:8786); "
+             "without it a LocalCluster of --workers processes is started and closed.",
+        metavar="ADDRESS")] = None,
 ) -> None:
     """Play every match of a tournament, in parallel, and report the statistics."""
     from rich.console import Console
@@ -203,11 +240,14 @@ def tournament(
 
     if force and not resume:
         raise fail("--force only applies with --resume")
+    if scheduler is not None and executor is ExecutorKind.local:
+        raise fail("--scheduler is a Dask scheduler's address; it needs --executor dask")
     folder = out
     try:
         with user_signals():
             cfg = load_tournament_config(config, seed=seed, max_steps=budget_steps,
                                          max_memory_mb=budget_memory_mb)
+            cfg = _with_executor(cfg, executor, scheduler)
             console = Console(highlight=False)
             observer = _Live(console) if console.is_terminal and not json_out else None
             folder = out if out is not None else _default_out(config, cfg.out)

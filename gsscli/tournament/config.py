@@ -18,6 +18,8 @@ A tournament config is one YAML file (``tournaments/*.yaml`` are the shipped one
     match_timeout_s: 120         # wall time a match may take; default: its simulated
                                  # length (halves × half_length_s), at least 60 s
     out: results/my-tournament   # default: results/<file name without .yaml>
+    executor: {kind: dask, address: "tcp://10.0.0.5:8786"}   # default {kind: local};
+                                 # dask without an address: a LocalCluster of `workers`
     budget: {max_steps: 2e8}     # default 1e8 steps, 1024 MB a process (docs/simulator.md)
 
 Teams are :class:`gsscli.sim.config.TeamConfig` — the same block as in a match
@@ -58,6 +60,7 @@ from gsscli.sim.config import (
 from gsscli.tournament.budget import check_tournament
 
 __all__ = [
+    "Executor",
     "Expect",
     "MatchSettings",
     "Pairing",
@@ -125,6 +128,24 @@ class Expect(Strict):
         return self
 
 
+class Executor(Strict):
+    """Where the matches run: ``local`` (this machine's processes, the default) or
+    ``dask`` — a Dask scheduler at ``address`` (``tcp://host:8786``; docs/scale-out.md),
+    or without one a ``distributed.LocalCluster`` of ``workers`` processes."""
+
+    kind: Literal["local", "dask"] = "local"
+    address: Annotated[str, Field(min_length=1, max_length=1024,
+                                  pattern=r"^([a-z][a-z0-9+]*://)?[^\s/]+(:[0-9]+)?/?$")
+                       ] | None = Field(None, description="the Dask scheduler (kind: dask)")
+
+    @model_validator(mode="after")
+    def _address_needs_dask(self) -> Executor:
+        if self.address is not None and self.kind != "dask":
+            raise LocatedError("`address` is a Dask scheduler's; it needs `kind: dask`",
+                               ("address",))
+        return self
+
+
 class Pairing(Strict):
     """Team A against team B (names from ``teams``); A's score is listed first.
     ``[A, B]`` is shorthand for ``{teams: [A, B]}``."""
@@ -156,6 +177,8 @@ class TournamentConfig(Strict):
         None, description="wall-clock seconds a match may run before it is stopped and "
         "reported (default: the match's simulated length, at least 60 s)")
     out: Annotated[str, Field(min_length=1, max_length=4096)] | None = None
+    executor: Executor = Field(default_factory=Executor, description=(
+        "where the matches run: {kind: local} (the default) or {kind: dask, address: ...}"))
     budget: Budget = Field(default_factory=Budget, description=(
         "the work the tournament may ask for (max_steps over all matches, max_memory_mb "
         "a process); checked before anything is played"))
@@ -252,11 +275,12 @@ class TournamentConfig(Strict):
 def config_hash(cfg: TournamentConfig) -> str:
     """SHA-256 of the resolved config, over everything that can change a result.
 
-    ``workers``, ``match_timeout_s``, ``out`` and ``budget`` are left out: they change
-    where, how fast and whether it may run, not what. Kick tables and other files are
+    ``workers``, ``match_timeout_s``, ``out``, ``executor`` and ``budget`` are left out:
+    they change where, how fast and whether it may run, not what. Kick tables and other files are
     hashed by content (they are loaded by now).
     """
-    data = cfg.model_dump(mode="json", exclude={"workers", "match_timeout_s", "out", "budget"})
+    data = cfg.model_dump(mode="json", exclude={"workers", "match_timeout_s", "out", "executor",
+                                            "budget"})
     text = json.dumps(data, sort_keys=True, separators=(",", ":"), allow_nan=False)
     return "sha256:" + hashlib.sha256(text.encode()).hexdigest()
 

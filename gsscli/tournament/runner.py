@@ -31,10 +31,10 @@ from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any, Protocol
 
-from gsscli.errors import StrategyCrash, UserInterrupt
+from gsscli.errors import ConfigError, StrategyCrash, UserInterrupt
 from gsscli.sim.config import MatchConfig
 from gsscli.tournament.budget import check_tournament
-from gsscli.tournament.config import TournamentConfig
+from gsscli.tournament.config import Executor, TournamentConfig
 from gsscli.tournament.engines import (
     Engine,
     MatchTask,
@@ -161,6 +161,29 @@ def _workers(asked: int | None, cfg: TournamentConfig, todo: int, oversubscribe:
     return max(1, n)
 
 
+def _check_dask(executor: Executor) -> None:
+    from gsscli.tournament.dask_engine import dask_available, install_hint
+
+    if not dask_available():
+        raise ConfigError(f"executor: dask needs the distributed package; {install_hint()}")
+
+
+def _make_engine(cfg: TournamentConfig, n_workers: int, timeout: float) -> Engine:
+    """The engine of ``cfg.executor``: local (serial or processes) or Dask."""
+    if cfg.executor.kind == "dask":
+        from gsscli.tournament.dask_engine import DaskEngine, plugin_teams
+
+        shipped, teams = plugin_teams(cfg)
+        return DaskEngine(address=cfg.executor.address, workers=max(1, n_workers),
+                          match_timeout_s=timeout, shipped=shipped, teams=teams)
+    return SerialEngine(timeout) if n_workers == 1 else ProcessEngine(n_workers, timeout)
+
+
+def _describe(engine: Engine, executor: Executor) -> str:
+    describe = getattr(engine, "describe", None)
+    return describe() if callable(describe) else "local"
+
+
 def run_tournament(cfg: TournamentConfig, out: str | Path, *, workers: int | None = None,
                    resume: bool = False, engine: Engine | None = None,
                    observer: Observer | None = None, config_file: str | None = None,
@@ -213,6 +236,8 @@ def run_tournament(cfg: TournamentConfig, out: str | Path, *, workers: int | Non
     folder = Folder(out)
     notes: list[str] = []
     timeout = match_timeout(cfg)
+    if cfg.executor.kind == "dask":
+        _check_dask(cfg.executor)
     with folder.lock():
         manifest = folder.prepare(cfg, plan, resume=resume, workers=workers or cfg.workers,
                                   config_file=config_file, force=force, notes=notes)
@@ -220,13 +245,19 @@ def run_tournament(cfg: TournamentConfig, out: str | Path, *, workers: int | Non
         # Lazily: a plan of millions of matches is never held as a list.
         todo = (s for s in plan.specs() if (s.pairing, s.match) not in loaded.records)
         n_todo = plan.total - len(loaded.records)  # read_results keeps only planned matches
-        n_workers = _workers(workers, cfg, n_todo, oversubscribe, notes)
+        if cfg.executor.address is None:
+            n_workers = _workers(workers, cfg, n_todo, oversubscribe, notes)
+        else:  # the cluster's workers play; counted when connected
+            n_workers = 0
+            if workers or cfg.workers:
+                notes.append(f"workers {workers or cfg.workers} not used: the workers of "
+                             f"the Dask scheduler {cfg.executor.address} play")
         manifest["runs"][-1]["workers"] = n_workers
         configs = {i: cfg.match_config(a, b) for i, (a, b) in enumerate(cfg.team_pairs())}
         errors: list[str] = []
         try:
             return _run(plan, folder, manifest, loaded, todo, n_todo, configs, n_workers, timeout,
-                        engine, observer, task_fn, errors, notes, start)
+                        engine, observer, task_fn, errors, notes, start, cfg)
         except BaseException:  # a second Ctrl-C while summarising, a full disk, a bug
             folder.finish(manifest, "interrupted", 0)
             raise
@@ -236,7 +267,8 @@ def _run(plan: TournamentPlan, folder: Folder, manifest: dict[str, Any], loaded:
          todo: Iterable[MatchSpec], n_todo: int, configs: Mapping[int, MatchConfig],
          n_workers: int,
          timeout: float, engine: Engine | None, observer: Observer, task_fn: TaskFn,
-         errors: list[str], notes: list[str], start: float) -> RunOutcome:
+         errors: list[str], notes: list[str], start: float,
+         cfg: TournamentConfig) -> RunOutcome:
     status = "complete"
     observer.start(plan, loaded.records, n_todo)
     try:
@@ -244,8 +276,10 @@ def _run(plan: TournamentPlan, folder: Folder, manifest: dict[str, Any], loaded:
             with ResultsWriter(folder.results_path) as writer, user_signals():
                 try:
                     if engine is None:
-                        engine = (SerialEngine(timeout) if n_workers == 1
-                                  else ProcessEngine(n_workers, timeout))
+                        engine = _make_engine(cfg, n_workers, timeout)
+                        n_workers = getattr(engine, "workers", n_workers)
+                        manifest["runs"][-1].update(
+                            workers=n_workers, executor=_describe(engine, cfg.executor))
                     status = _play(todo, configs, engine, writer, observer, errors, task_fn)
                     engine.close()
                 except KeyboardInterrupt:

@@ -1,0 +1,441 @@
+"""The Dask engine: a tournament's matches on a ``distributed`` cluster (``--executor dask``).
+
+The client (``gss tournament``) submits one task per match to a Dask scheduler — one it
+is given (``--scheduler tcp://host:8786``, workers on any hosts) or a
+``distributed.LocalCluster`` it starts and closes itself — and hands the runner
+ordinary :class:`concurrent.futures.Future` objects, so the runner writes results,
+drives the progress bar and handles Ctrl-C exactly as with the local engines. Workers
+return records; they write nothing, so they need no shared disk.
+
+Guarantees, as for the local engines:
+
+- **Same results.** A match's seed comes from the plan and the client writes what
+  workers return; before the first match every worker is checked to run the same
+  gsscli sources and numpy, scipy and Python versions as the client (else refused).
+- **A lost worker loses nothing.** Dask reschedules the tasks of a worker that dies;
+  each of our futures is completed once, by the first outcome, so a re-run match is
+  written once. A match that kills ``distributed.scheduler.allowed-failures`` + 1
+  workers (default 4) ends the run as ``broken``, like a dying local worker.
+- **Plug-in strategies are shipped.** The source of a ``file.py:Class`` strategy (and
+  of the plug-in files its bases come from) travels with each task and is installed on
+  the worker as the module the client loaded, so workers need not see the file. A
+  ``module:Class`` or entry-point strategy must be installed on every worker; a worker
+  that cannot load a team's strategy is found before play and the run is refused
+  (ConfigError) naming the worker and the reason.
+- **match_timeout_s.** A match runs in its own thread on the worker; at the deadline a
+  :class:`MatchTimeout` is raised in it (the stop strategy code cannot catch as a crash,
+  as SIGALRM does in a serial run). Code that does not return to Python (a C call, a
+  long ``time.sleep``) or swallows the stop is abandoned :data:`GRACE_S` later: the
+  match is reported as timed out and the worker is restarted through its nanny.
+"""
+
+from __future__ import annotations
+
+import ctypes
+import functools
+import linecache
+import logging
+import sys
+import threading
+import time
+import types
+import uuid
+from collections.abc import Iterable
+from concurrent.futures import Future
+from concurrent.futures.process import BrokenProcessPool
+from pathlib import Path
+from typing import Any
+
+from gsscli.errors import ConfigError, StopFromOutside
+from gsscli.strategies.plugins import BUILTIN
+from gsscli.tournament.config import TournamentConfig
+from gsscli.tournament.engines import MatchTask, Record, TaskFn
+from gsscli.tournament.stops import MatchTimeout, signals_ignored
+
+__all__ = ["GRACE_S", "DaskEngine", "Shipped", "StuckMatch", "dask_available",
+           "install_hint", "plugin_teams", "run_remote", "shipped_sources"]
+
+#: Seconds a match may go on after its stop before it is abandoned (and its worker
+#: restarted).
+GRACE_S = 5.0
+
+#: Plug-in modules to install on workers: (module name, file, source), bases first.
+Shipped = tuple[tuple[str, str, str], ...]
+
+_INSTALL = ("pip install 'gsscli[dask]' (or: pip install 'distributed>=2024.1') to use "
+            "--executor dask")
+
+
+def install_hint() -> str:
+    """How to get ``distributed``."""
+    return _INSTALL
+
+
+def dask_available() -> bool:
+    """Whether ``distributed`` can be imported here."""
+    try:
+        import distributed  # noqa: F401
+    except ImportError:
+        return False
+    return True
+
+
+class _Stop(StopFromOutside):
+    """Raised asynchronously in a match's thread at its deadline (argument-free, as
+    ``PyThreadState_SetAsyncExc`` instantiates it)."""
+
+
+class StuckMatch(MatchTimeout):
+    """A match that did not stop within :data:`GRACE_S` of its deadline: its thread is
+    abandoned and ``worker`` (an address) must be restarted."""
+
+    def __init__(self, seconds: float, worker: str | None) -> None:
+        super().__init__(seconds)
+        self.args = (seconds, worker)
+        self.worker = worker
+
+
+# ------------------------------------------------------------------ on the workers
+
+_installed: set[str] = set()
+_install_lock = threading.Lock()
+
+
+def _install(shipped: Shipped) -> None:
+    """Make the shipped plug-in modules importable in this worker under the names the
+    client gave them (the strategy loader finds a plug-in file's module by that name)."""
+    with _install_lock:
+        for name, file, source in shipped:
+            if name in _installed or name in sys.modules:
+                continue
+            module = types.ModuleType(name)
+            module.__file__ = file
+            linecache.cache[file] = (len(source), None, source.splitlines(True), file)
+            sys.modules[name] = module  # before exec, as the loader does
+            folder = str(Path(file).parent)
+            # As the loader does: its folder is searched while it is imported (where
+            # the worker has that folder: on the client's machine).
+            added = Path(folder).is_dir() and folder not in sys.path
+            if added:
+                sys.path.insert(0, folder)
+            try:
+                exec(compile(source, file, "exec"), module.__dict__)
+            except BaseException:
+                del sys.modules[name]
+                raise
+            finally:
+                if added and folder in sys.path:
+                    sys.path.remove(folder)
+            _installed.add(name)
+
+
+def _worker_address() -> str | None:
+    try:
+        from distributed import get_worker
+
+        return str(get_worker().address)
+    except Exception:  # not on a worker (a test calling the task directly)
+        return None
+
+
+def _raise_in(thread: threading.Thread, exc: type[BaseException]) -> None:
+    if thread.ident is not None:
+        ctypes.pythonapi.PyThreadState_SetAsyncExc(ctypes.c_ulong(thread.ident),
+                                                   ctypes.py_object(exc))
+
+
+def run_remote(fn: TaskFn, shipped: Shipped, timeout_s: float | None,
+               task: MatchTask) -> Record:
+    """What a Dask worker runs per match: install the shipped plug-ins, then play the
+    match in a thread of its own under ``timeout_s`` (see the module doc)."""
+    _install(shipped)
+    box: dict[str, Any] = {}
+
+    def play() -> None:
+        try:
+            box["record"] = fn(task)
+        except BaseException as exc:  # handed to the task thread below
+            box["error"] = exc
+
+    thread = threading.Thread(target=play, name="gss-match", daemon=True)
+    thread.start()
+    thread.join(timeout_s)
+    if thread.is_alive():
+        assert timeout_s is not None
+        _raise_in(thread, _Stop)
+        thread.join(GRACE_S)
+        if thread.is_alive():
+            raise StuckMatch(timeout_s, _worker_address())
+    if "error" in box:
+        if isinstance(box["error"], _Stop):
+            assert timeout_s is not None
+            raise MatchTimeout(timeout_s) from None
+        raise box["error"]
+    record: Record = box["record"]
+    return record
+
+
+def _probe(shipped: Shipped, teams: tuple[tuple[str, str, str | None], ...]) -> dict[str, Any]:
+    """On a worker: its versions and whether it can load each team's strategy."""
+    from gsscli.strategies import get_strategy
+    from gsscli.tournament.folder import _gsscli_source_hash, versions
+
+    out: dict[str, Any] = {"versions": versions(), "gsscli_source": _gsscli_source_hash(),
+                           "problems": []}
+    try:
+        _install(shipped)
+    except BaseException as exc:
+        out["problems"].append(f"installing the shipped plug-in sources failed: "
+                               f"{type(exc).__name__}: {exc}")
+        return out
+    for team, ref, base in teams:
+        try:
+            get_strategy(ref, base_dir=base)
+        except BaseException as exc:
+            out["problems"].append(f"team {team}: {exc}")
+    return out
+
+
+# ------------------------------------------------------------------ on the client
+
+def _is_file_module(module: types.ModuleType) -> bool:
+    """A plug-in's own module (not gsscli's, Python's or an installed package's)."""
+    top = module.__name__.split(".")[0]
+    file = getattr(module, "__file__", None)
+    if top == "gsscli" or top in sys.stdlib_module_names or file is None:
+        return False
+    return "site-packages" not in Path(file).parts and "dist-packages" not in Path(file).parts
+
+
+def shipped_sources(classes: Iterable[type]) -> Shipped:
+    """The plug-in modules to send to workers for these strategy classes: the module of
+    each class in their MROs loaded from a file outside gsscli, Python and installed
+    packages, bases first (``module:Class`` references to modules of the working
+    directory included; their packages' ``__init__`` is not — those must be installed)."""
+    seen: dict[str, tuple[str, str, str]] = {}
+    for cls in classes:
+        for klass in reversed(cls.__mro__):
+            module = sys.modules.get(klass.__module__)
+            if module is None or module.__name__ in seen or not _is_file_module(module):
+                continue
+            if "." in module.__name__:
+                continue  # part of a package: must be installed on the workers
+            file = str(module.__file__)
+            try:
+                source = Path(file).read_text(encoding="utf-8")
+            except (OSError, UnicodeDecodeError):
+                continue  # the workers' own check reports it
+            seen[module.__name__] = (module.__name__, file, source)
+    return tuple(seen.values())
+
+
+def plugin_teams(cfg: TournamentConfig) -> tuple[Shipped, tuple[tuple[str, str, str | None],
+                                                                 ...]]:
+    """What to ship for ``cfg``'s plug-in strategies, and each plug-in team as (name,
+    reference, base directory) for the workers' check."""
+    classes, teams = [], []
+    for team in cfg.teams:
+        if team.strategy.name in BUILTIN:
+            continue
+        classes.append(team.strategy.strategy_class())
+        teams.append((team.name, team.strategy.name, getattr(team.strategy, "_base_dir", None)))
+    return shipped_sources(classes), tuple(teams)
+
+
+class DaskEngine:
+    """Runs match tasks on a Dask cluster: ``address`` (a running scheduler), or a
+    ``LocalCluster`` of ``workers`` single-threaded processes started here.
+
+    ``slots`` (tasks kept submitted) is twice the cluster's worker threads, refreshed
+    as workers come and go; ``workers`` is that thread count at the start.
+    """
+
+    def __init__(self, *, address: str | None = None, workers: int = 1,
+                 match_timeout_s: float | None = None, shipped: Shipped = (),
+                 teams: tuple[tuple[str, str, str | None], ...] = (),
+                 start_timeout_s: float = 60.0) -> None:
+        try:
+            from distributed import Client, LocalCluster
+        except ImportError:
+            raise ConfigError(f"executor: dask needs the distributed package; "
+                              f"{_INSTALL}") from None
+        self.match_timeout_s = match_timeout_s
+        self.address = address
+        self._shipped = shipped
+        self._cluster: Any = None
+        self._lock = threading.Lock()
+        self._pending: dict[Any, Future[Record]] = {}
+        self._closed = False
+        try:
+            if address is None:
+                # Workers inherit SIGINT/SIGHUP ignored: Ctrl-C is the client's to handle.
+                with signals_ignored():
+                    self._cluster = LocalCluster(
+                        n_workers=workers, threads_per_worker=1, processes=True,
+                        dashboard_address=None, silence_logs=logging.ERROR)
+                self.client: Any = Client(self._cluster, timeout=start_timeout_s)
+            else:
+                try:
+                    self.client = Client(address, timeout=start_timeout_s)
+                except (OSError, TimeoutError) as exc:
+                    raise ConfigError(f"cannot reach the Dask scheduler at {address}: "
+                                      f"{exc}") from None
+            self._check_workers(teams, start_timeout_s)
+        except BaseException:
+            self._shutdown()
+            raise
+        self.workers = self._threads()
+        self._slots_at = time.monotonic()
+        self._slots = max(2, 2 * self.workers)
+
+    # ---- set-up
+
+    def _threads(self) -> int:
+        return int(sum(self.client.nthreads().values()))
+
+    def _check_workers(self, teams: tuple[tuple[str, str, str | None], ...],
+                       wait_s: float) -> None:
+        """Refuse to play on workers that would give other results or cannot load a
+        team's strategy."""
+        from gsscli.tournament.folder import _gsscli_source_hash, versions
+
+        self.client.wait_for_workers(1, timeout=wait_s)
+        reports = self.client.run(_probe, self._shipped, teams)
+        mine = versions()
+        source = _gsscli_source_hash()
+        problems: list[str] = []
+        for worker, rep in sorted(reports.items()):
+            theirs = rep["versions"]
+            for key in ("gsscli", "python", "numpy", "scipy"):
+                if theirs.get(key) != mine[key]:
+                    problems.append(f"worker {worker}: {key} {theirs.get(key)}, "
+                                    f"here {mine[key]}")
+            if rep["gsscli_source"] != source:
+                problems.append(f"worker {worker}: its gsscli sources differ from this "
+                                "client's (install the same gsscli on every worker)")
+            problems.extend(f"worker {worker}: {p}" for p in rep["problems"])
+        if problems:
+            shown = problems[:10] + ([f"... and {len(problems) - 10} more"]
+                                     if len(problems) > 10 else [])
+            raise ConfigError(["the Dask workers cannot play this tournament as this "
+                               "machine would:", *shown,
+                               "a file.py:Class strategy is shipped with the tasks, but "
+                               "what it imports (and module:Class or installed strategies) "
+                               "must be installed on every worker"])
+
+    # ---- the Engine protocol
+
+    @property
+    def slots(self) -> int:
+        now = time.monotonic()
+        if now - self._slots_at > 2.0:
+            self._slots_at = now
+            try:
+                self._slots = max(2, 2 * self._threads())
+            except Exception:  # the scheduler is busy or gone: keep the last count
+                pass
+        return self._slots
+
+    @slots.setter
+    def slots(self, value: int) -> None:
+        self._slots = value
+        self._slots_at = float("inf")  # fixed from now on
+
+    def submit(self, fn: TaskFn, task: MatchTask, /) -> Future[Record]:
+        fut: Future[Record] = Future()
+        fut.set_running_or_notify_cancel()
+        key = f"gss-match-p{task.spec.pairing}-m{task.spec.match}-{uuid.uuid4().hex[:8]}"
+        remote = functools.partial(run_remote, fn, self._shipped, self.match_timeout_s)
+        with self._lock:
+            if self._closed:
+                raise RuntimeError("the engine is closed")
+            dfut = self.client.submit(remote, task, key=key, pure=False, retries=0)
+            self._pending[dfut] = fut
+        dfut.add_done_callback(self._done)
+        return fut
+
+    def _done(self, dfut: Any) -> None:
+        """A Dask future ended (in a thread of the client): complete ours, once."""
+        with self._lock:
+            fut = self._pending.pop(dfut, None)
+        if fut is None or fut.done():
+            return
+        try:
+            if dfut.status == "cancelled":
+                fut.set_exception(BrokenProcessPool(f"{dfut.key} was cancelled"))
+                return
+            if dfut.status == "error":
+                exc = dfut.exception()
+                fut.set_exception(self._translate(exc, dfut))
+                return
+            fut.set_result(dfut.result())
+        except BaseException as exc:  # the result could not be fetched
+            if not fut.done():
+                fut.set_exception(BrokenProcessPool(f"the outcome of {dfut.key} could not "
+                                                    f"be read: {exc!r}"))
+        finally:
+            dfut.release()
+
+    def _translate(self, exc: BaseException, dfut: Any) -> BaseException:
+        from distributed import KilledWorker
+
+        if isinstance(exc, StuckMatch):
+            if exc.worker is not None:
+                threading.Thread(target=self._restart, args=(exc.worker,),
+                                 daemon=True).start()
+            return MatchTimeout(exc.seconds)
+        if isinstance(exc, KilledWorker):
+            return BrokenProcessPool(f"workers kept dying while playing {dfut.key}: {exc}")
+        tb = dfut.traceback()
+        if tb is not None:
+            import traceback
+
+            from gsscli.tournament.engines import _RemoteTraceback
+
+            text = "".join(traceback.format_exception(type(exc), exc, tb))
+            exc.__cause__ = _RemoteTraceback(text)
+        return exc
+
+    def _restart(self, worker: str) -> None:
+        try:
+            self.client.restart_workers([worker], raise_for_error=False)
+        except Exception:  # no nanny, or the worker is gone already
+            pass
+
+    def close(self) -> None:
+        self._shutdown()
+
+    def abort(self) -> None:
+        # Finished matches are on disk; the running ones are dropped (--resume replays).
+        with self._lock:
+            self._closed = True
+            pending = dict(self._pending)
+            self._pending.clear()
+        for fut in pending.values():
+            if not fut.done():
+                fut.set_exception(BrokenProcessPool("the run was stopped"))
+        try:
+            self.client.cancel(list(pending), force=True)
+        except Exception:  # the scheduler is gone
+            pass
+        self._shutdown()
+
+    def _shutdown(self) -> None:
+        self._closed = True
+        client = getattr(self, "client", None)
+        if client is not None:
+            try:
+                client.close(timeout=10)
+            except Exception:
+                pass
+        if self._cluster is not None:
+            try:
+                self._cluster.close(timeout=20)
+            except Exception:
+                pass
+            self._cluster = None
+
+    def describe(self) -> str:
+        """For the manifest: where the matches ran."""
+        where = self.address or "a LocalCluster"
+        return f"dask ({where}, {self.workers} worker thread(s))"
