@@ -185,7 +185,8 @@ def _probe(shipped: Shipped, teams: tuple[tuple[str, str, str | None], ...]) -> 
     try:
         _install(shipped)
     except BaseException as exc:
-        out["problems"].append(f"installing the shipped plug-in sources failed: "
+        names = ", ".join(f"{team} ({ref})" for team, ref, _ in teams)
+        out["problems"].append(f"team {names}: importing the shipped plug-in source failed: "
                                f"{type(exc).__name__}: {exc}")
         return out
     for team, ref, base in teams:
@@ -272,7 +273,10 @@ class DaskEngine:
                 with signals_ignored():
                     self._cluster = LocalCluster(
                         n_workers=workers, threads_per_worker=1, processes=True,
-                        dashboard_address=None, silence_logs=logging.ERROR)
+                        # Its HTTP server on any free port, no dashboard (a second
+                        # run on the machine would warn about port 8787).
+                        dashboard_address=":0", scheduler_kwargs={"dashboard": False},
+                        silence_logs=logging.ERROR)
                 self.client: Any = Client(self._cluster, timeout=start_timeout_s)
             else:
                 try:
