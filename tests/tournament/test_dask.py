@@ -177,15 +177,15 @@ def test_a_plugin_file_is_shipped_to_workers(cluster: Any, tmp_path: Path,
     local = run_tournament(load_tournament_config(cfg_path), tmp_path / "local", workers=1)
     assert local.status == "complete"
     cfg = load_tournament_config(cfg_path)
-    real = dask_engine.shipped_sources
+    real = dask_engine.plugin_teams
 
-    def then_hide(classes: Any) -> Any:
+    def then_hide(cfg: Any) -> Any:
         """The client has read the file; from now on no worker can (another host's)."""
-        shipped = real(classes)
+        shipped = real(cfg)
         (tmp_path / "plugin.py").rename(tmp_path / "elsewhere.py")
         return shipped
 
-    monkeypatch.setattr(dask_engine, "shipped_sources", then_hide)
+    monkeypatch.setattr(dask_engine, "plugin_teams", then_hide)
     outcome = run_tournament(dask(cfg, cluster.scheduler_address), tmp_path / "d")
     assert outcome.status == "complete", outcome.errors
     assert lines(tmp_path / "d") == lines(tmp_path / "local")
@@ -212,12 +212,21 @@ def test_a_hanging_match_times_out_on_a_worker_and_the_run_goes_on(
     (tmp_path / "plugin.py").write_text(PLUGIN, encoding="utf-8")
     cfg = load_tournament_config(config(tmp_path, matches=2, other="plugin.py:Hang",
                                         extra="match_timeout_s: 1.5\n"))
-    outcome = run_tournament(dask(cfg, cluster.scheduler_address), tmp_path / "d")
-    assert outcome.status == "errors"
-    assert len(outcome.errors) == 2
-    assert all("still running after 1.5 s" in e for e in outcome.errors), outcome.errors
-    with Client(cluster.scheduler_address) as client:  # the stuck worker was restarted
-        client.wait_for_workers(2, timeout=60)
+    with Client(cluster.scheduler_address) as client:
+        before = set(client.run(os.getpid).values())
+        outcome = run_tournament(dask(cfg, cluster.scheduler_address), tmp_path / "d")
+        assert outcome.status == "errors"
+        assert len(outcome.errors) == 2
+        assert all("still running after 1.5 s" in e for e in outcome.errors), outcome.errors
+        # The workers left with a stuck thread are restarted (new processes).
+        deadline = time.monotonic() + 60
+        while time.monotonic() < deadline:
+            client.wait_for_workers(2, timeout=60)
+            now = set(client.run(os.getpid).values())
+            if len(now) == 2 and not now & before:
+                break
+            time.sleep(0.2)
+        assert not now & before, (before, now)
 
 
 def test_executor_block_is_validated_and_not_part_of_the_config_hash(tmp_path: Path) -> None:
