@@ -303,7 +303,12 @@ class DaskEngine:
         team's strategy."""
         from gsscli.tournament.folder import _gsscli_source_hash, versions
 
-        self.client.wait_for_workers(1, timeout=wait_s)
+        try:
+            self.client.wait_for_workers(1, timeout=wait_s)
+        except TimeoutError:
+            raise ConfigError(f"no Dask worker joined the scheduler at "
+                              f"{self.address or 'the LocalCluster'} within {wait_s:g} s; "
+                              "start workers (`dask worker tcp://...`)") from None
         reports = self.client.run(_probe, self._shipped, teams)
         mine = versions()
         source = _gsscli_source_hash()
