@@ -22,14 +22,17 @@ from typer.testing import CliRunner
 
 pytest.importorskip("distributed")
 
-from distributed import Client, LocalCluster  # noqa: E402
+from distributed import Client, LocalCluster
 
-from gsscli.cli import app  # noqa: E402
-from gsscli.errors import ConfigError  # noqa: E402
-from gsscli.tournament import load_tournament_config, run_tournament  # noqa: E402
-from gsscli.tournament.config import Executor, config_hash  # noqa: E402
-from gsscli.tournament import dask_engine  # noqa: E402
-from gsscli.tournament.dask_engine import DaskEngine  # noqa: E402
+from gsscli.cli import app
+from gsscli.errors import ConfigError
+from gsscli.tournament import (
+    dask_engine,
+    load_tournament_config,
+    run_tournament,
+)
+from gsscli.tournament.config import Executor, config_hash
+from gsscli.tournament.dask_engine import DaskEngine
 
 CONFIG = """\
 name: tiny
