@@ -179,7 +179,8 @@ def _make_engine(cfg: TournamentConfig, n_workers: int, timeout: float) -> Engin
     return SerialEngine(timeout) if n_workers == 1 else ProcessEngine(n_workers, timeout)
 
 
-def _describe(engine: Engine, executor: Executor) -> str:
+def _describe(engine: Engine) -> str:
+    """Where the matches ran, for the manifest."""
     describe = getattr(engine, "describe", None)
     return describe() if callable(describe) else "local"
 
@@ -279,7 +280,7 @@ def _run(plan: TournamentPlan, folder: Folder, manifest: dict[str, Any], loaded:
                         engine = _make_engine(cfg, n_workers, timeout)
                         n_workers = getattr(engine, "workers", n_workers)
                         manifest["runs"][-1].update(
-                            workers=n_workers, executor=_describe(engine, cfg.executor))
+                            workers=n_workers, executor=_describe(engine))
                     status = _play(todo, configs, engine, writer, observer, errors, task_fn)
                     engine.close()
                 except KeyboardInterrupt:
