@@ -26,14 +26,13 @@ Guarantees, as for the local engines:
   :class:`MatchTimeout` is raised in it (the stop strategy code cannot catch as a crash,
   as SIGALRM does in a serial run). Code that does not return to Python (a C call, a
   long ``time.sleep``) or swallows the stop is abandoned :data:`GRACE_S` later: the
-  match is reported as timed out and the worker is restarted through its nanny.
+  match is reported as timed out and the worker is restarted through its nanny
+  (the worker side is :mod:`gsscli.tournament.dask_worker`).
 """
 
 from __future__ import annotations
 
-import ctypes
 import functools
-import linecache
 import logging
 import sys
 import threading
@@ -46,21 +45,15 @@ from concurrent.futures.process import BrokenProcessPool
 from pathlib import Path
 from typing import Any
 
-from gsscli.errors import ConfigError, StopFromOutside
+from gsscli.errors import ConfigError
 from gsscli.strategies.plugins import BUILTIN
 from gsscli.tournament.config import TournamentConfig
+from gsscli.tournament.dask_worker import GRACE_S, Shipped, StuckMatch, probe, run_remote
 from gsscli.tournament.engines import MatchTask, Record, TaskFn
 from gsscli.tournament.stops import MatchTimeout, signals_ignored
 
 __all__ = ["GRACE_S", "DaskEngine", "Shipped", "StuckMatch", "dask_available",
            "install_hint", "plugin_teams", "run_remote", "shipped_sources"]
-
-#: Seconds a match may go on after its stop before it is abandoned (and its worker
-#: restarted).
-GRACE_S = 5.0
-
-#: Plug-in modules to install on workers: (module name, file, source), bases first.
-Shipped = tuple[tuple[str, str, str], ...]
 
 _INSTALL = ("pip install 'gsscli[dask]' (or: pip install 'distributed>=2024.1') to use "
             "--executor dask")
@@ -78,123 +71,6 @@ def dask_available() -> bool:
     except ImportError:
         return False
     return True
-
-
-class _Stop(StopFromOutside):
-    """Raised asynchronously in a match's thread at its deadline (argument-free, as
-    ``PyThreadState_SetAsyncExc`` instantiates it)."""
-
-
-class StuckMatch(MatchTimeout):
-    """A match that did not stop within :data:`GRACE_S` of its deadline: its thread is
-    abandoned and ``worker`` (an address) must be restarted."""
-
-    def __init__(self, seconds: float, worker: str | None) -> None:
-        super().__init__(seconds)
-        self.args = (seconds, worker)
-        self.worker = worker
-
-
-# ------------------------------------------------------------------ on the workers
-
-_installed: set[str] = set()
-_install_lock = threading.Lock()
-
-
-def _install(shipped: Shipped) -> None:
-    """Make the shipped plug-in modules importable in this worker under the names the
-    client gave them (the strategy loader finds a plug-in file's module by that name)."""
-    with _install_lock:
-        for name, file, source in shipped:
-            if name in _installed or name in sys.modules:
-                continue
-            module = types.ModuleType(name)
-            module.__file__ = file
-            linecache.cache[file] = (len(source), None, source.splitlines(True), file)
-            sys.modules[name] = module  # before exec, as the loader does
-            folder = str(Path(file).parent)
-            # As the loader does: its folder is searched while it is imported (where
-            # the worker has that folder: on the client's machine).
-            added = Path(folder).is_dir() and folder not in sys.path
-            if added:
-                sys.path.insert(0, folder)
-            try:
-                exec(compile(source, file, "exec"), module.__dict__)
-            except BaseException:
-                del sys.modules[name]
-                raise
-            finally:
-                if added and folder in sys.path:
-                    sys.path.remove(folder)
-            _installed.add(name)
-
-
-def _worker_address() -> str | None:
-    try:
-        from distributed import get_worker
-
-        return str(get_worker().address)
-    except Exception:  # not on a worker (a test calling the task directly)
-        return None
-
-
-def _raise_in(thread: threading.Thread, exc: type[BaseException]) -> None:
-    if thread.ident is not None:
-        ctypes.pythonapi.PyThreadState_SetAsyncExc(ctypes.c_ulong(thread.ident),
-                                                   ctypes.py_object(exc))
-
-
-def run_remote(fn: TaskFn, shipped: Shipped, timeout_s: float | None,
-               task: MatchTask) -> Record:
-    """What a Dask worker runs per match: install the shipped plug-ins, then play the
-    match in a thread of its own under ``timeout_s`` (see the module doc)."""
-    _install(shipped)
-    box: dict[str, Any] = {}
-
-    def play() -> None:
-        try:
-            box["record"] = fn(task)
-        except BaseException as exc:  # handed to the task thread below
-            box["error"] = exc
-
-    thread = threading.Thread(target=play, name="gss-match", daemon=True)
-    thread.start()
-    thread.join(timeout_s)
-    if thread.is_alive():
-        assert timeout_s is not None
-        _raise_in(thread, _Stop)
-        thread.join(GRACE_S)
-        if thread.is_alive():
-            raise StuckMatch(timeout_s, _worker_address())
-    if "error" in box:
-        if isinstance(box["error"], _Stop):
-            assert timeout_s is not None
-            raise MatchTimeout(timeout_s) from None
-        raise box["error"]
-    record: Record = box["record"]
-    return record
-
-
-def _probe(shipped: Shipped, teams: tuple[tuple[str, str, str | None], ...]) -> dict[str, Any]:
-    """On a worker: its versions and whether it can load each team's strategy."""
-    from gsscli.strategies import get_strategy
-    from gsscli.tournament.folder import _gsscli_source_hash, versions
-
-    out: dict[str, Any] = {"versions": versions(), "gsscli_source": _gsscli_source_hash(),
-                           "problems": []}
-    try:
-        _install(shipped)
-    except BaseException as exc:
-        names = ", ".join(f"{team} ({ref})" for team, ref, _ in teams)
-        out["problems"].append(f"team {names}: importing the shipped plug-in source failed: "
-                               f"{type(exc).__name__}: {exc}")
-        return out
-    for team, ref, base in teams:
-        try:
-            get_strategy(ref, base_dir=base)
-        except BaseException as exc:
-            out["problems"].append(f"team {team}: {exc}")
-    return out
 
 
 # ------------------------------------------------------------------ on the client
@@ -309,7 +185,7 @@ class DaskEngine:
             raise ConfigError(f"no Dask worker joined the scheduler at "
                               f"{self.address or 'the LocalCluster'} within {wait_s:g} s; "
                               "start workers (`dask worker tcp://...`)") from None
-        reports = self.client.run(_probe, self._shipped, teams)
+        reports = self.client.run(probe, self._shipped, teams)
         mine = versions()
         source = _gsscli_source_hash()
         problems: list[str] = []
