@@ -67,8 +67,9 @@ def _strategies_in(path: Path) -> set[str]:
 
 @pytest.mark.parametrize("path", SHIPPED, ids=lambda p: p.name)
 def test_shipped_tournaments_validate(path: Path) -> None:
-    # A shipped tournament naming an unknown strategy is a failure, not a skip.
-    missing = _strategies_in(path) - set(BUILTIN)
+    # A shipped tournament naming an unknown strategy is a failure, not a skip. A
+    # plug-in reference (`file.py:Class`) must load: load_tournament_config checks it.
+    missing = {s for s in _strategies_in(path) - set(BUILTIN) if ":" not in s}
     assert not missing, f"{path.name}: unknown strategies {sorted(missing)}"
     cfg = load_tournament_config(path)
     assert validate_file(path).name == "tournament"
