@@ -60,7 +60,8 @@ _install_lock = threading.Lock()
 def _install(shipped: Shipped) -> None:
     """Make the shipped plug-in modules importable in this worker.
 
-    Under the names the client gave them (the strategy loader finds a plug-in file's module by that name).
+    Under the names the client gave them (the strategy loader finds a plug-in file's
+    module by that name).
     """
     with _install_lock:
         for name, file, source in shipped:
@@ -106,7 +107,8 @@ def run_remote(fn: TaskFn, shipped: Shipped, timeout_s: float | None,
                task: MatchTask) -> Record:
     """Run one match on a Dask worker.
 
-    Install the shipped plug-ins, then play the match in a thread of its own under ``timeout_s`` (see the module doc).
+    Install the shipped plug-ins, then play the match in a thread of its own under
+    ``timeout_s`` (see the module doc).
     """
     _install(shipped)
     box: dict[str, Any] = {}
