@@ -15,7 +15,10 @@ the robots. A strategy decision costs milliseconds but happens only on a take.
 from __future__ import annotations
 
 import math
+import numbers
+import sys
 import traceback
+from contextlib import redirect_stdout
 from pathlib import Path
 from typing import Any
 
@@ -41,7 +44,7 @@ from gsscli.sim.state import (
     view_for,
 )
 from gsscli.strategies import TeamContext
-from gsscli.strategies.base import Action, Strategy
+from gsscli.strategies.base import NO_KICK, Action, Strategy
 
 __all__ = ["MatchResult", "play_match"]
 
@@ -70,6 +73,43 @@ def _crash(cfg: MatchConfig, team: int, when: str, exc: BaseException | str) -> 
     return StrategyCrash(f"strategy '{t.strategy.name}' (team {t.name}) {what} {when}")
 
 
+def _real(v: Any) -> bool:
+    """A finite real number (bool is not one)."""
+    return isinstance(v, numbers.Real) and not isinstance(v, bool) and math.isfinite(float(v))
+
+
+def _bad_action(action: Any, kick_names: list[str]) -> str | None:
+    """What is wrong with a strategy's return value as an :class:`Action`, or None.
+
+    The kick must be one of the team's table or ``""`` (hold, no kick; displacement
+    and rotation are then ignored); otherwise displacement must be two finite
+    numbers, rotation a finite number; target None or two finite numbers.
+    """
+    if not isinstance(action, Action):
+        return f"returned {type(action).__name__}, not an Action,"
+    kick = action.kick
+    if not isinstance(kick, str):
+        return f"returned an Action whose kick is {kick!r} ({type(kick).__name__}, not a name),"
+    if kick != NO_KICK:
+        if kick not in kick_names:
+            return (f"returned an Action whose kick {kick!r} is not in the team's kick table "
+                    f"({', '.join(kick_names)}; \"\" holds the ball),")
+        d = action.displacement
+        if not (isinstance(d, tuple | list | np.ndarray) and len(d) == 2
+                and all(_real(v) for v in d)):
+            return f"returned an Action whose displacement is {d!r}, not two finite numbers (m),"
+        if not _real(action.rotation):
+            return (f"returned an Action whose rotation is {action.rotation!r}, not a finite "
+                    "number (rad),")
+    t = action.target
+    if t is not None and not (isinstance(t, tuple | list | np.ndarray) and len(t) == 2
+                              and all(_real(v) for v in t)):
+        return f"returned an Action whose target is {t!r}, not None or two finite numbers (m),"
+    if action.info is not None and not isinstance(action.info, dict):
+        return f"returned an Action whose info is {type(action.info).__name__}, not a dict,"
+    return None
+
+
 class _Match:
     """One match in progress (internal; use :func:`play_match`)."""
 
@@ -80,13 +120,16 @@ class _Match:
         self.c: Consts = make_consts(cfg)
         self.w: World = new_world()
         self.kicks = [t.kicks for t in cfg.teams]
+        self.kick_names = [t.kicks.names() for t in cfg.teams]
+        self.seed: int | None = None
         self.strategies: list[Strategy] = []
         for k, team in enumerate(cfg.teams):
             ctx = TeamContext(field=cfg.field, referee=cfg.referee, robot=team.robot,
                               params=cfg.model, kicks=team.kicks, kicks_opp=self.kicks[1 - k])
             try:  # strategy code: whatever it raises, even SystemExit, is a StrategyCrash
                 cls = team.strategy.strategy_class()
-                self.strategies.append(cls(ctx, team.strategy.build_params()))
+                with redirect_stdout(sys.stderr):  # a plug-in's print never reaches stdout
+                    self.strategies.append(cls(ctx, team.strategy.build_params()))
             except (StopFromOutside, StrategyError):
                 raise
             except BaseException as exc:
@@ -180,15 +223,18 @@ class _Match:
             action = bh.clearance(w, self.c, i, self.kicks[team])
         else:
             view, _ = view_for(w, team)
+            when = f"during decide at t={w.t:.2f} s" + (
+                "" if self.seed is None else f" of the match with seed {self.seed}")
             try:  # strategy code (see __init__)
-                action = self.strategies[team].decide(view, self.rng, record=self.record)
+                with redirect_stdout(sys.stderr):  # a plug-in's print never reaches stdout
+                    action = self.strategies[team].decide(view, self.rng, record=self.record)
             except StopFromOutside:
                 raise
             except BaseException as exc:
-                raise _crash(self.cfg, team, f"during decide at t={w.t:.2f} s", exc) from exc
-            if not isinstance(action, Action):
-                raise _crash(self.cfg, team, f"during decide at t={w.t:.2f} s",
-                             f"returned {type(action).__name__}, not an Action,")
+                raise _crash(self.cfg, team, when, exc) from exc
+            bad = _bad_action(action, self.kick_names[team])
+            if bad is not None:
+                raise _crash(self.cfg, team, when, bad)
         self.tally[team].decisions += 1
         w.plan = bh.make_plan(w, i, action, self.kicks[team])
         if w.plan.kick < 0:

@@ -180,12 +180,14 @@ def team_robots(team: int) -> range:
 def view_for(world: World, team: int) -> tuple[WorldView, list[int]]:
     """The team's :class:`WorldView` (own frame) and the global index of each ``own`` row.
 
-    Only active robots are shown; the goalkeeper is always ``own[0]``.
+    Every robot keeps its row for the whole match (``own[k]`` is the team's robot k,
+    the goalkeeper ``own[0]``); a robot sent off stays, marked False in
+    ``own_active`` / ``opponents_active``.
     """
     s = world.sign[team]
     flip = math.pi if s < 0 else 0.0
-    own_idx = [i for i in team_robots(team) if world.active[i]]
-    opp_idx = [i for i in team_robots(1 - team) if world.active[i]]
+    own_idx = list(team_robots(team))
+    opp_idx = list(team_robots(1 - team))
 
     def rows(idx: list[int]) -> np.ndarray:
         return np.array([[s * world.x[i], s * world.y[i], wrap(world.th[i] + flip)] for i in idx],
@@ -199,5 +201,7 @@ def view_for(world: World, team: int) -> tuple[WorldView, list[int]]:
         holder=holder,
         held_s=max(0.0, world.t - world.hold_start) if holder >= 0 else 0.0,
         time_s=world.t,
+        own_active=np.array([world.active[i] for i in own_idx], dtype=bool),
+        opponents_active=np.array([world.active[i] for i in opp_idx], dtype=bool),
     )
     return view, own_idx

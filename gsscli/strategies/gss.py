@@ -44,8 +44,9 @@ class GSSStrategy(Strategy):
     description = "Decision map maximising the expected Game Situation Score (the paper's method)"
     Params = GSSParams
 
-    def decision_map(self, view: WorldView, rng: np.random.Generator) -> DecisionMap:
-        return decide(self.team, view, rng)
+    def decision_map(self, view: WorldView, rng: np.random.Generator | None = None
+                     ) -> DecisionMap:
+        return decide(self.team, view.active_only(), rng)  # sent-off robots left out
 
     def decide(
         self, view: WorldView, rng: np.random.Generator, *, record: bool = False

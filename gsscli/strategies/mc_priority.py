@@ -166,6 +166,7 @@ class MCPriorityStrategy(Strategy):
 
     def evaluate(self, view: WorldView, rng: np.random.Generator) -> Evaluation:
         """Sample every candidate ``n_samples`` times and score the four objectives."""
+        view = view.active_only()  # sent-off robots neither pass nor intercept
         ctx, ka = self.team.model, self.team.kick_arrays
         b0 = np.asarray(view.ball, dtype=np.float64).reshape(2)
         kick, heading, rotation = self.candidates(view)

@@ -202,9 +202,13 @@ def test_views_are_in_each_teams_own_frame():
     view_a, _ = view_for(w, 0)
     assert view_a.ball == pytest.approx([0.7, -0.3]) and view_a.holder == -1
     assert view_a.opponents[1] == pytest.approx([1.0, 0.5, 0.25])
-    w.active[6] = False
+    w.active[6] = False  # sent off: keeps its row, marked inactive (issue 15)
     view_b, idx_b = view_for(w, 1)
-    assert idx_b == [4, 5, 7] and len(view_b.own) == 3
+    assert idx_b == [4, 5, 6, 7] and len(view_b.own) == 4
+    assert view_b.own_active.tolist() == [True, True, False, True]
+    assert view_a.opponents_active is not None and view_b.holder == 1
+    on = view_b.active_only()
+    assert len(on.own) == 3 and on.own[2] == pytest.approx(view_b.own[3]) and on.holder == 1
 
 
 def test_kick_outcomes_follow_the_kick_gaussians():
