@@ -1,17 +1,25 @@
-"""The Python API: load a situation, score it, decide it, get the map back as arrays.
+"""The Python API: situations, matches, tournaments, and their data for analysis.
 
 >>> from gsscli.api import load_situation, score, decide
 >>> sit = load_situation("configs/situations/open_goal.yaml")
 >>> score(sit)["gss"]                                          # doctest: +SKIP
 >>> dm = decide(sit); dm.action().kick, dm.score.shape         # doctest: +SKIP
 
+>>> from gsscli.api import play_match, run_tournament, load_results, load_log
+>>> play_match("configs/match.yaml", seed=7, log="m.jsonl")["score"]   # doctest: +SKIP
+>>> load_log("m.jsonl", frame=True).actions                # doctest: +SKIP (pandas)
+
 The dictionaries returned by :func:`score` and :func:`decision_dict` are the JSON
-output contract of ``spec/gss.md`` (plain floats, radians, field frame).
+output contract of ``spec/gss.md`` (plain floats, radians, field frame);
+:func:`play_match` returns what ``gss match --json`` prints, :func:`run_tournament`
+what ``gss tournament --json`` prints. DataFrames (``frame=True``) need pandas, the
+optional extra ``gsscli[analysis]``.
 """
 
 from __future__ import annotations
 
 import math
+from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
 
@@ -28,12 +36,18 @@ from gsscli.model.scoring import GSSBreakdown, gss
 from gsscli.model.situation import Situation
 
 __all__ = [
+    "ACTION_COLUMNS",
     "DecisionMap",
+    "MatchLog",
     "Situation",
     "breakdown",
     "decide",
     "decision_dict",
+    "load_log",
+    "load_results",
     "load_situation",
+    "play_match",
+    "run_tournament",
     "score",
     "situation_from_data",
 ]
@@ -128,3 +142,236 @@ def decision_dict(dm: DecisionMap, top: int = 3) -> dict[str, Any]:
                    "r_max": float(dm.radii[-1]),
                    "feasible_points": int(dm.feasible.sum())}
     return out
+
+
+# ---- matches, tournaments, results and logs ------------------------------------------
+
+def _plain_json(obj: Any) -> Any:
+    """``obj`` as JSON would give it back: tuples as lists, non-finite floats as None."""
+    if isinstance(obj, float):
+        return obj if math.isfinite(obj) else None
+    if isinstance(obj, dict):
+        return {k: _plain_json(v) for k, v in obj.items()}
+    if isinstance(obj, list | tuple):
+        return [_plain_json(v) for v in obj]
+    return obj
+
+
+def play_match(config: Any, seed: int | None = None, *, swap_ends: bool | None = None,
+               log: str | Path | Any = None, record_decisions: bool = False) -> dict[str, Any]:
+    """Play one match; return what ``gss match CONFIG --seed SEED --json`` prints.
+
+    Parameters
+    ----------
+    config : a match config file (path) or a :class:`gsscli.sim.MatchConfig`.
+    seed : the match seed (default: the config's).
+    swap_ends : team A attacks −x in the first half (default: the config's).
+    log : a path for the JSON Lines event log (``gss match --log``), or an
+        :class:`~gsscli.sim.log.EventSink` such as ``MemoryLog()``; None logs nothing.
+    record_decisions : put each kick's decision data into the log (``--decisions``).
+
+    Raises
+    ------
+    ConfigError, BudgetError
+        A bad config, or one over its budget (exit 2 on the command line).
+    StrategyCrash
+        Strategy code raised, exited or returned a bad action (exit 3).
+    """
+    from gsscli.sim import load_match_config
+    from gsscli.sim import play_match as _play
+    from gsscli.sim.config import MatchConfig
+
+    cfg = config if isinstance(config, MatchConfig) else load_match_config(config)
+    result = _play(cfg, seed, log=log, record_decisions=record_decisions,
+                   swap_ends=swap_ends)
+    out: dict[str, Any] = _plain_json(result.to_dict())
+    return out
+
+
+def run_tournament(config: Any, out: str | Path | None = None, *, workers: int | None = None,
+                   resume: bool = False, seed: int | None = None) -> dict[str, Any]:
+    """Play a tournament; return what ``gss tournament CONFIG --json`` prints: ``status``
+    ("complete", "errors", ...), ``folder`` and the summary (pairings, statistics).
+
+    Parameters
+    ----------
+    config : a tournament config file (path) or a
+        :class:`gsscli.tournament.TournamentConfig`.
+    out : the results folder (default: the config's ``out``, else
+        ``results/<file name>``; required for a config object without ``out``).
+    workers : processes (default: the config's, else all cores); 1 plays here.
+    resume : play only what the folder is missing (``--resume``).
+    seed : replaces the config's base seed (a path only).
+    """
+    from gsscli.tournament import load_tournament_config
+    from gsscli.tournament import run_tournament as _run
+    from gsscli.tournament.config import TournamentConfig
+
+    if isinstance(config, TournamentConfig):
+        cfg, config_file = config, None
+        folder = out if out is not None else cfg.out
+        if folder is None:
+            raise ConfigError("run_tournament: give `out` (the config has no `out:`)")
+    else:
+        cfg, config_file = load_tournament_config(config, seed=seed), str(config)
+        folder = out if out is not None else (cfg.out or Path("results") / Path(config).stem)
+    outcome = _run(cfg, folder, workers=workers, resume=resume, config_file=config_file)
+    res: dict[str, Any] = _plain_json({"status": outcome.status, "folder": str(outcome.folder),
+                                       **outcome.summary})
+    return res
+
+
+def _frame(rows: list[dict[str, Any]], columns: list[str] | None = None) -> Any:
+    try:
+        import pandas as pd
+    except ImportError:
+        raise ImportError("frame=True needs pandas: pip install 'gsscli[analysis]'") from None
+    return pd.DataFrame(rows, columns=columns)
+
+
+def _flat_result(rec: dict[str, Any]) -> dict[str, Any]:
+    """One results.jsonl record as one flat row: ``a_*`` team A's stats, ``b_*`` B's."""
+    a, b = rec["teams"]
+    row: dict[str, Any] = {
+        "pairing": rec["pairing"], "match": rec["match"], "unit": rec.get("unit"),
+        "seed": rec["seed"], "swap_ends": rec["swap_ends"],
+        "team_a": a, "team_b": b,
+        "strategy_a": (rec.get("strategies") or [None, None])[0],
+        "strategy_b": (rec.get("strategies") or [None, None])[1],
+        "goals_a": rec["score"][0], "goals_b": rec["score"][1],
+        "goal_diff": rec["score"][0] - rec["score"][1],
+        "duration_s": rec.get("duration_s"), "events_count": rec.get("events_count"),
+    }
+    for side, name in (("a", a), ("b", b)):
+        for key, value in (rec["stats"].get(name) or {}).items():
+            if isinstance(value, dict):  # kicks_by_type
+                for kick, n in value.items():
+                    row[f"{side}_kicks_{kick}"] = n
+            else:
+                row[f"{side}_{key}"] = value
+    return row
+
+
+def load_results(folder: str | Path, *, frame: bool = False) -> Any:
+    """The matches of a tournament's results folder, one flat record a match.
+
+    Each record: ``pairing``, ``match``, ``unit``, ``seed``, ``swap_ends``, ``team_a``,
+    ``team_b``, ``strategy_a``, ``strategy_b``, ``goals_a``, ``goals_b``, ``goal_diff``
+    (A − B), ``duration_s``, ``events_count``, then each team's stats as ``a_<stat>``
+    and ``b_<stat>`` (``a_kicks_<kick name>`` per kick type) — the fields of
+    ``gss match --json``'s ``stats``. Lines the plan does not account for are skipped
+    (as ``gss report`` does). ``frame``: a pandas DataFrame instead (``[analysis]``).
+    """
+    from gsscli.tournament.folder import Folder
+    from gsscli.tournament.results import read_results
+
+    f = Folder(folder)
+    plan, _ = f.plan()
+    loaded = read_results(f.results_path, plan)
+    rows = [_flat_result(loaded.records[k]) for k in sorted(loaded.records)]
+    return _frame(rows) if frame else rows
+
+
+#: The columns of :attr:`MatchLog.actions`, one row per kick (in the spirit of SPADL).
+ACTION_COLUMNS = ["time_s", "half", "team", "team_index", "robot", "kick", "start_x",
+                  "start_y", "target_x", "target_y", "end_x", "end_y", "on_target",
+                  "outcome", "outcome_robot"]
+
+
+@dataclass
+class MatchLog:
+    """A match event log read by :func:`load_log`.
+
+    header : the log's header (teams, field, seed, ...; :mod:`gsscli.sim.log`).
+    events : every record but the header and frames (kicks, takes, goals, outs,
+        penalties, ...), world frame, as logged.
+    actions : one row per kick (:data:`ACTION_COLUMNS`): the match clock ``time_s``,
+        ``half`` (0-based), the kicker's ``team`` (name) and ``team_index`` (0 = A),
+        ``robot`` (global index 0–7), ``kick`` (name), where the ball started
+        (``start_x/y``, m, world frame), the strategy's intended stop (``target_x/y``,
+        None if it gave none), where the drawn free roll would stop (``end_x/y``),
+        ``on_target`` (that roll enters the attacked goal) and ``outcome``: what ended
+        the kick — ``goal``, ``own_goal``, ``out``, ``pass`` (a team-mate took it),
+        ``self_pass``, ``lost`` (an opponent took it), ``penalty`` (the kicker's team
+        was penalised first) or ``none`` (the half ended); ``outcome_robot`` the robot
+        that took it or scored (None otherwise).
+    frames : the ``frame`` records (positions over time), if any.
+
+    With ``frame=True`` the three lists are pandas DataFrames.
+    """
+
+    header: dict[str, Any]
+    events: Any
+    actions: Any
+    frames: Any
+
+
+def _actions(events: list[dict[str, Any]]) -> list[dict[str, Any]]:
+    rows: list[dict[str, Any]] = []
+    open_kick: dict[str, Any] | None = None
+    half = 0
+
+    def close(outcome: str, robot: Any = None) -> None:
+        nonlocal open_kick
+        if open_kick is not None:
+            open_kick["outcome"], open_kick["outcome_robot"] = outcome, robot
+            rows.append(open_kick)
+            open_kick = None
+
+    for ev in events:
+        kind = ev.get("type")
+        if kind == "half":
+            close("none")
+            half = int(ev.get("half", half))
+        elif kind == "kick":
+            close("none")
+            ball, target, end = ev.get("ball") or [None, None], ev.get("target"), \
+                ev.get("end") or [None, None]
+            open_kick = {
+                "time_s": ev.get("t"), "half": half, "team": ev.get("team"),
+                "team_index": ev.get("team_index"), "robot": ev.get("robot"),
+                "kick": ev.get("kick"), "start_x": ball[0], "start_y": ball[1],
+                "target_x": None if target is None else target[0],
+                "target_y": None if target is None else target[1],
+                "end_x": end[0], "end_y": end[1], "on_target": ev.get("on_target"),
+            }
+        elif open_kick is not None:
+            own = ev.get("team_index") == open_kick["team_index"]
+            if kind == "take":
+                robot = ev.get("robot")
+                close("self_pass" if robot == open_kick["robot"] else "pass" if own
+                      else "lost", robot)
+            elif kind == "goal":
+                close("goal" if own else "own_goal", ev.get("robot"))
+            elif kind == "out":
+                close("out")
+            elif kind == "penalty" and own:
+                close("penalty")
+            elif kind in ("kickoff", "end"):
+                close("none")
+    close("none")
+    return rows
+
+
+def load_log(path: str | Path, *, frame: bool = False) -> MatchLog:
+    """Read a match event log (``gss match --log``, or a tournament's kept log).
+
+    Returns a :class:`MatchLog` of plain records (``frame=True``: DataFrames, which
+    need pandas, ``gsscli[analysis]``). LogFormatError if it is not a match log.
+    """
+    from gsscli.sim.log import read_log
+
+    header, records = read_log(path)
+    events = [r for r in records if r.get("type") != "frame"]
+    frames = [r for r in records if r.get("type") == "frame"]
+    actions = _actions(events)
+    if frame:
+        flat_frames = [{"t": r.get("t"), "ball_x": r["ball"][0], "ball_y": r["ball"][1],
+                        "holder": r.get("holder"),
+                        **{f"r{i}_{c}": v for i, pose in enumerate(r.get("robots") or [])
+                           for c, v in zip(("x", "y", "theta"), pose, strict=False)}}
+                       for r in frames]
+        return MatchLog(header, _frame([{k: v for k, v in e.items()
+                                         if k not in ("robots", "decision")} for e in events]),
+                        _frame(actions, ACTION_COLUMNS), _frame(flat_frames))
+    return MatchLog(header, events, actions, frames)

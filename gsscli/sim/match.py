@@ -19,6 +19,7 @@ import numbers
 import sys
 import traceback
 from contextlib import redirect_stdout
+from collections.abc import Iterator
 from pathlib import Path
 from typing import Any
 
@@ -46,7 +47,7 @@ from gsscli.sim.state import (
 from gsscli.strategies import TeamContext
 from gsscli.strategies.base import NO_KICK, Action, Strategy
 
-__all__ = ["MatchResult", "play_match"]
+__all__ = ["Match", "MatchResult", "play_match"]
 
 
 def _r(v: float) -> float:
@@ -361,6 +362,12 @@ class _Match:
             w.attach_ball(c)
 
     def run(self, seed: int | None) -> MatchResult:
+        for _ in self.steps(seed):
+            pass
+        return self.result()
+
+    def steps(self, seed: int | None) -> Iterator[None]:
+        """Play the match, yielding after every step (:class:`gsscli.env` steps it)."""
         cfg, w = self.cfg, self.w
         self.seed = seed
         self.header()
@@ -384,8 +391,14 @@ class _Match:
                     self.frame()
                 if self.debug:
                     check_world(w, self.c, cfg)
+                yield
             self.half_scores.append((w.score[0] - before[0], w.score[1] - before[1]))
         self.event("end", None, score=list(w.score))
+
+    def result(self) -> MatchResult:
+        """The result of the match played by :meth:`steps`."""
+        cfg, w = self.cfg, self.w
+        steps_half = round(cfg.half_length_s / cfg.dt_s)
         total = self.tally[0].possession_s + self.tally[1].possession_s
         return MatchResult(
             teams=self.names,
@@ -394,10 +407,16 @@ class _Match:
             half_scores=tuple(self.half_scores),
             duration_s=round(steps_half * cfg.halves * cfg.dt_s, 6),
             stats={self.names[j]: self.tally[j].as_dict(total) for j in (0, 1)},
-            seed=seed,
+            seed=self.seed,
             events_count=self.events,
             swap_ends=self.swap_ends,
         )
+
+
+#: A match to step through (``Match(config, rng, sink, record, debug, swap_ends)``,
+#: then ``steps(seed)`` and ``result()``): for :mod:`gsscli.env`; else use
+#: :func:`play_match`.
+Match = _Match
 
 
 def play_match(

@@ -13,7 +13,7 @@ import inspect
 import sys
 import types
 from collections.abc import Iterator
-from contextlib import contextmanager
+from contextlib import contextmanager, redirect_stdout
 from importlib import metadata
 from pathlib import Path
 from typing import Any
@@ -126,9 +126,11 @@ def _load_ref(ref: str, base_dir: Path | None) -> Any:
         path = Path(where).expanduser()
         if not path.is_absolute():
             path = (base_dir or Path.cwd()) / path
-        module = _import_file(path.resolve(), ref)
+        with redirect_stdout(sys.stderr):  # a plug-in's print never reaches stdout
+            module = _import_file(path.resolve(), ref)
     else:
-        module = _import_module(where, ref, base_dir)
+        with redirect_stdout(sys.stderr):
+            module = _import_module(where, ref, base_dir)
     obj: Any = module
     for part in attr.split("."):
         try:
