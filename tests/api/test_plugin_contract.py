@@ -136,9 +136,9 @@ def test_api_play_match_raises_strategy_crash(tmp_path):
 TEAM = TeamContext()
 VIEW = WorldView(ball=np.array([0.5, 0.2]),
                  own=np.array([[-2.6, 0.0, 0.0], [0.38, 0.2, 0.0], [1.2, -0.8, 0.3],
-                               [9.0, 9.0, 0.0]]),
+                               [1.9, 0.4, math.pi]]),
                  opponents=np.array([[2.6, 0.0, math.pi], [1.5, 0.6, math.pi],
-                                     [9.0, -9.0, 0.0], [0.0, -1.0, 0.0]]),
+                                     [0.95, 0.05, math.pi], [0.0, -1.0, 0.0]]),
                  holder=1, held_s=0.5, time_s=10.0,
                  own_active=np.array([True, True, True, False]),
                  opponents_active=np.array([True, True, False, True]))
@@ -205,3 +205,17 @@ def test_worked_example_plays_and_uses_the_helpers():
              and r["team_index"] == 0]
     assert "leading-pass" in kinds and None in kinds  # both branches were taken
     assert res["stats"]["LeadingPass"]["passes_received"] > 0
+
+
+def test_builtin_strategies_ignore_sent_off_robots():
+    from gsscli.strategies import get_strategy
+
+    for name in ("gss", "mc-priority", "greedy", "random"):
+        s = get_strategy(name)(TEAM)
+        full = s.decide(VIEW, np.random.default_rng(3))
+        on = s.decide(VIEW.active_only(), np.random.default_rng(3))
+        assert full == on, name
+    mc = get_strategy("mc-priority")(TEAM)
+    full_ev = mc.evaluate(VIEW, np.random.default_rng(3))  # type: ignore[attr-defined]
+    on_ev = mc.evaluate(VIEW.active_only(), np.random.default_rng(3))  # type: ignore[attr-defined]
+    assert np.array_equal(full_ev.prob, on_ev.prob)
