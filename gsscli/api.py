@@ -375,3 +375,78 @@ def load_log(path: str | Path, *, frame: bool = False) -> MatchLog:
                                          if k not in ("robots", "decision")} for e in events]),
                         _frame(actions, ACTION_COLUMNS), _frame(flat_frames))
     return MatchLog(header, events, actions, frames)
+
+
+# ---- one match of a tournament's results folder ------------------------------------
+
+def tournament_match(folder: str | Path, n: int) -> dict[str, Any]:
+    """Match ``n`` of a results folder (0-based, in plan order: pairing by pairing, as
+    ``gss report FOLDER --matches`` lists them).
+
+    Returns ``index``, ``pairing``, ``match`` (its index within the pairing), ``seed``,
+    ``swap_ends``, ``teams``, ``result`` (its ``results.jsonl`` record, None if not
+    played yet) and ``log`` (the kept event log's path, None if none was kept).
+    ConfigError if the folder is not a tournament's or ``n`` is out of range.
+    """
+    from gsscli.tournament.engines import log_name
+    from gsscli.tournament.folder import Folder
+    from gsscli.tournament.results import read_results
+
+    f = Folder(folder)
+    plan, _ = f.plan()
+    if not 0 <= n < plan.total:
+        raise ConfigError(f"{folder}: no match {n}: the tournament has {plan.total} "
+                          f"(0 to {plan.total - 1})", path=folder)
+    spec = plan.specs()[n]
+    loaded = read_results(f.results_path, plan)
+    log = f.path / log_name(spec.pairing, spec.match)
+    return {"index": n, "pairing": spec.pairing, "match": spec.match, "seed": spec.seed,
+            "swap_ends": spec.swap_ends, "teams": list(plan.pairings[spec.pairing].teams),
+            "result": loaded.records.get((spec.pairing, spec.match)),
+            "log": str(log) if log.is_file() else None}
+
+
+def replay_tournament_match(folder: str | Path, n: int, out: str | Path, *,
+                            title: str | None = None) -> tuple[Path, str]:
+    """Write the HTML replay of match ``n`` of a results folder (see
+    :func:`tournament_match`); returns the file and how it was made.
+
+    From the match's kept event log (``log: {events: true}``) when there is one;
+    otherwise the match is re-played from its plan seed and ends, with the config
+    recorded in ``manifest.json`` (deterministic: the same result as in
+    ``results.jsonl``, which is checked — a difference, e.g. from changed code, is said).
+    """
+    from gsscli.configs.references import base_context
+    from gsscli.configs.validation import validate_model
+    from gsscli.replay import ReplayRecorder, build_replay
+    from gsscli.sim import play_match as _play
+    from gsscli.tournament.config import TournamentConfig, config_hash
+    from gsscli.tournament.folder import Folder
+
+    info = tournament_match(folder, n)
+    where = f"match {n} (pairing {info['pairing']} match {info['match']}, seed {info['seed']})"
+    if info["log"] is not None:
+        return build_replay(info["log"], out, title=title), f"{where}, from its kept log"
+    f = Folder(folder)
+    _, manifest = f.plan()
+    cfg = validate_model(TournamentConfig, manifest.get("config"), path=f.manifest_path,
+                         index=None, context=base_context(manifest.get("config_file")))
+    if config_hash(cfg) != manifest.get("config_hash"):
+        raise ConfigError(f"{f.manifest_path}: the recorded config does not give the "
+                          "recorded hash; cannot re-play the match", path=f.manifest_path)
+    a, b = cfg.team_pairs()[info["pairing"]]
+    match_cfg = cfg.match_config(a, b)
+    rec = ReplayRecorder()
+    result = _play(match_cfg, info["seed"], swap_ends=info["swap_ends"], log=rec,
+                   record_decisions=True)
+    path = rec.write(out, title=title,
+                     strategies={t.name: t.strategy.strategy_class() for t in match_cfg.teams})
+    how = f"{where}, re-played from its seed (no event log was kept)"
+    if info["result"] is not None:
+        kept = {k: v for k, v in info["result"].items()
+                if k not in ("pairing", "match", "unit", "timing")}
+        if _plain_json(result.to_dict()) != kept:
+            how += "; WARNING: the re-played result differs from results.jsonl (changed code?)"
+        else:
+            how += "; the same result as in results.jsonl"
+    return path, how

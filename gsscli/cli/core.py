@@ -16,6 +16,10 @@ from gsscli.cli.edge import command, guarded
 SituationArg = Annotated[
     Path, typer.Argument(help="Situation YAML file (see configs/situations/).", show_default=False)
 ]
+SituationsArg = Annotated[
+    list[Path], typer.Argument(help="Situation YAML file(s) (see configs/situations/).",
+                               show_default=False)
+]
 JsonOpt = Annotated[
     bool, typer.Option("--json", help="Print one JSON object (the spec's contract).")
 ]
@@ -41,29 +45,64 @@ def _deg(rad: float) -> str:
 
 @command(
     epilog="Examples:\n\n  gss score configs/situations/open_goal.yaml\n\n"
-    "  gss score configs/situations/fig2a_out_of_field.yaml --json",
+    "  gss score configs/situations/fig2a_out_of_field.yaml --json\n\n"
+    "  gss score configs/situations/*.yaml --plot field.png   (one PNG a file: "
+    "field-<name>.png)",
 )
 @guarded
 def score(
-    situation: SituationArg,
+    situations: SituationsArg,
     as_json: JsonOpt = False,
-    heatmap: Annotated[
+    plot: Annotated[
         Path | None,
-        typer.Option("--heatmap", help="Also draw GSS over the whole field to this PNG."),
+        typer.Option("--plot", "--heatmap",
+                     help="Also draw GSS over the whole field to this PNG (--heatmap is "
+                          "the old name)."),
     ] = None,
 ) -> None:
-    """Score a game situation: GSS = P(we score next) − P(they score next), with its terms."""
+    """Score game situations: GSS = P(we score next) − P(they score next), with its terms.
+
+    Several files are scored in turn; with --json that is a JSON array of the objects
+    (each with its "file"), in the order given."""
     from gsscli import api
 
-    sit = api.load_situation(situation)
-    _warn(sit.warnings)
-    res = api.score(sit)
-    if heatmap is not None:
-        _heatmap(sit, heatmap)
+    results: list[dict[str, Any]] = []
+    for n, situation in enumerate(situations):
+        sit = api.load_situation(situation)
+        _warn(sit.warnings)
+        res = api.score(sit)
+        if plot is not None:
+            out = _nth_plot(plot, situation, len(situations))
+            _heatmap(sit, out)
+        if as_json:
+            results.append(res if len(situations) == 1 else {"file": str(situation), **res})
+        else:
+            if n:
+                typer.echo("")
+            _render_score(sit, res)
+        if plot is not None:
+            picture(out, as_json)
     if as_json:
-        typer.echo(jsonout.dumps(res))
-        return
-    _render_score(sit, res)
+        typer.echo(jsonout.dumps(results[0] if len(situations) == 1 else results))
+
+
+def _nth_plot(plot: Path, situation: Path, count: int) -> Path:
+    """The picture of ``situation``: ``plot`` itself for one file, else
+    ``<plot stem>-<situation stem><plot suffix>`` beside it."""
+    if count == 1:
+        return plot
+    return plot.with_name(f"{plot.stem}-{situation.stem}{plot.suffix or '.png'}")
+
+
+def picture(path: Path, quiet: bool = False) -> None:
+    """The line every command prints for a figure it wrote (to stderr when stdout is
+    JSON)."""
+    from rich.text import Text  # a path is literal text
+
+    if quiet:
+        typer.echo(f"picture: {path}", err=True)
+    else:
+        _console().print(Text(f"picture: {path}"))
 
 
 def _warn(lines: Any) -> None:
@@ -127,34 +166,47 @@ def _render_score(sit: Any, res: dict[str, Any]) -> None:
 )
 @guarded
 def decide(
-    situation: SituationArg,
+    situations: SituationsArg,
     as_json: JsonOpt = False,
     plot: Annotated[
-        Path | None, typer.Option("--plot", help="Draw the field and decision map to this PNG.")
+        Path | None, typer.Option("--plot", help="Draw the field and decision map to this "
+                                  "PNG (several files: <stem>-<situation>.png).")
     ] = None,
     top: Annotated[int, typer.Option("--top", min=0, max=50,
                                      help="How many alternatives to list.")] = 3,
 ) -> None:
-    """Decide one ball control action for the robot holding the ball, and explain it."""
+    """Decide one ball control action for the robot holding the ball, and explain it.
+
+    Several files are decided in turn; with --json that is a JSON array of the
+    objects (each with its "file"), in the order given."""
     from gsscli import api
 
-    sit = api.load_situation(situation)
-    _warn(sit.warnings)
-    dm = api.decide(sit)
-    res = api.decision_dict(dm, top=top)
-    if plot is not None:
-        from gsscli.plotting import decision_figure, save
+    results: list[dict[str, Any]] = []
+    for n, situation in enumerate(situations):
+        sit = api.load_situation(situation)
+        _warn(sit.warnings)
+        dm = api.decide(sit)
+        res = api.decision_dict(dm, top=top)
+        out = None if plot is None else _nth_plot(plot, situation, len(situations))
+        if out is not None:
+            from gsscli.plotting import decision_figure, save
 
-        a = dm.action()
-        title = (f"{sit.name}: decision map of own robot {sit.holder} — "
-                 f"{a.kick} to ({a.target[0]:.2f}, {a.target[1]:.2f})")
-        with literal_plot_text():
-            save(decision_figure(dm, sit.team.field, sit.own, sit.opponents,
-                                 sit.team.robot.radius_m, title, top=top), plot)
+            a = dm.action()
+            title = (f"{sit.name}: decision map of own robot {sit.holder} — "
+                     f"{a.kick} to ({a.target[0]:.2f}, {a.target[1]:.2f})")
+            with literal_plot_text():
+                save(decision_figure(dm, sit.team.field, sit.own, sit.opponents,
+                                     sit.team.robot.radius_m, title, top=top), out)
+        if as_json:
+            results.append(res if len(situations) == 1 else {"file": str(situation), **res})
+            if out is not None:
+                picture(out, quiet=True)
+            continue
+        if n:
+            typer.echo("")
+        _render_decision(sit, res, out)
     if as_json:
-        typer.echo(jsonout.dumps(res))
-        return
-    _render_decision(sit, res, plot)
+        typer.echo(jsonout.dumps(results[0] if len(situations) == 1 else results))
 
 
 def _what(a: dict[str, Any], short: bool = False) -> str:
@@ -213,7 +265,7 @@ def _render_decision(sit: Any, res: dict[str, Any], plot: Path | None) -> None:
     con.print(f"[dim]decision map: {g['radii']} × {g['headings']} points out to "
               f"{g['r_max']:.2f} m, {g['feasible_points']} feasible[/dim]")
     if plot is not None:
-        con.print(_plain(f"picture: {plot}"))
+        picture(plot)
 
 
 @command(

@@ -19,6 +19,10 @@ Examples:
 writes match.html: open it in any browser (it needs no network). Click a kick in
 the event list to see the decision map its robot evaluated. Without --decisions the
 log has no decision data and the replay shows each kick's target only.
+
+    gss replay results/ci-regression --match 3 -o m3.html
+
+replays match 3 of a tournament (from its kept log, or by re-playing it).
 """
 
 
@@ -26,16 +30,43 @@ log has no decision data and the replay shows each kick's target only.
 @guarded
 def replay(
     log: Annotated[Path, typer.Argument(help="Match event log (JSON Lines) from "
-                                        "`gss match --log`.", show_default=False)],
+                                        "`gss match --log`, or a tournament's results "
+                                        "folder (with --match).", show_default=False)],
     out: Annotated[Path, typer.Option("--out", "-o", help="The HTML file to write.",
                                       show_default=False)],
     title: Annotated[str | None, typer.Option(
         help="Page title (default: teams, strategies and seed).")] = None,
+    match: Annotated[int | None, typer.Option(
+        "--match", min=0, help="With a results folder: the match to replay, counting from "
+        "0 over all matches, pairing by pairing (as `gss report FOLDER --match N`).")
+    ] = None,
 ) -> None:
-    """Turn a match log into one self-contained HTML replay, with the decision behind every kick."""
+    """Turn a match log into one self-contained HTML replay, with the decision behind every kick.
+
+    Given a tournament's results folder and --match N, it replays match N from its
+    kept event log (`log: {events: true}` in the tournament config), or else by
+    playing the match again from its seed (deterministic: the same match) and says
+    which."""
     from gsscli.errors import LogFormatError
     from gsscli.replay import build_replay
 
+    if log.is_dir():
+        if match is None:
+            raise fail(f"{log}: a folder; give --match N to replay one of its matches")
+        from gsscli import api
+
+        try:
+            path, how = api.replay_tournament_match(log, match, out, title=title)
+        except LogFormatError as exc:
+            raise fail(str(exc)) from None
+        except OSError as exc:
+            raise fail(f"{out}: cannot write the replay ({exc.strerror or exc})") from None
+        typer.echo(f"{how}")
+        typer.echo(f"replay: {path} ({path.stat().st_size / 1e6:.1f} MB) — open it in a "
+                   "browser")
+        return
+    if match is not None:
+        raise fail("--match needs a tournament's results folder, not a log file")
     try:
         path = build_replay(log, out, title=title)
     except LogFormatError as exc:  # not a readable match log

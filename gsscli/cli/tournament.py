@@ -246,8 +246,15 @@ def report(
     plot: Annotated[Path | None, typer.Option(
         help="Also draw the goal differences per pairing to this image (PNG, SVG, PDF).")
     ] = None,
+    match: Annotated[int | None, typer.Option(
+        "--match", min=0, help="Instead, list one match's stats: N counts from 0 over "
+        "all matches, pairing by pairing (replay it: gss replay FOLDER --match N).")
+    ] = None,
 ) -> None:
     """Render a finished or partial tournament again from its output folder."""
+    if match is not None:
+        _report_match(folder, match, fmt)
+        return
     from rich.console import Console
 
     from gsscli.tournament.analysis import report as rp
@@ -275,4 +282,43 @@ def report(
             raise fail(str(exc)) from None
         except OSError as exc:
             raise fail(f"{plot}: cannot write the plot ({exc.strerror or exc})") from None
-        typer.echo(f"plot: {plot}", err=True)
+        typer.echo(f"picture: {plot}", err=True)
+
+
+def _report_match(folder: Path, n: int, fmt: Format) -> None:
+    """``gss report FOLDER --match N``: one match's seed, ends, score and stats."""
+    from rich.console import Console
+    from rich.table import Table
+    from rich.text import Text
+
+    from gsscli import api
+    from gsscli.cli.match import _ROWS, _cell
+
+    info = api.tournament_match(folder, n)
+    if fmt is Format.json:
+        typer.echo(json.dumps(info, allow_nan=False))
+        return
+    if fmt is not Format.table:
+        raise fail("--match prints a table or --format json")
+    con = Console(highlight=False)
+    a, b = info["teams"]
+    con.print(Text(f"match {n}: pairing {info['pairing']} match {info['match']} — {a} vs {b}, "
+                   f"seed {info['seed']}, swap_ends {str(info['swap_ends']).lower()}"))
+    con.print(Text(f"event log: {info['log'] or 'not kept (gss replay re-plays the match)'}"))
+    res = info["result"]
+    if res is None:
+        con.print("not played yet (gss tournament ... --resume plays it)")
+        return
+    sa, sb = res["stats"][a], res["stats"][b]
+    halves = ", ".join(f"{x}–{y}" for x, y in res["half_scores"])
+    table = Table(title=Text(f"{a} {res['score'][0]} – {res['score'][1]} {b}", style="bold"),
+                  caption=f"halves: {halves}")
+    table.add_column("")
+    table.add_column(Text(f"{a} ({res['strategies'][0]})"), justify="right")
+    table.add_column(Text(f"{b} ({res['strategies'][1]})"), justify="right")
+    for key, label in _ROWS:
+        table.add_row(label, _cell(key, sa[key]), _cell(key, sb[key]))
+    for kick in sorted(set(sa["kicks_by_type"]) | set(sb["kicks_by_type"])):
+        table.add_row(Text(f"  kicks: {kick}"), str(sa["kicks_by_type"].get(kick, 0)),
+                      str(sb["kicks_by_type"].get(kick, 0)))
+    con.print(table)

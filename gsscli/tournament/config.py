@@ -19,6 +19,7 @@ A tournament config is one YAML file (``tournaments/*.yaml`` are the shipped one
                                  # length (halves × half_length_s), at least 60 s
     out: results/my-tournament   # default: results/<file name without .yaml>
     budget: {max_steps: 2e8}     # default 1e8 steps, 1024 MB a process (docs/simulator.md)
+    log: {events: true}          # keep each match's event log in <out>/logs/ (default false)
 
 Teams are :class:`gsscli.sim.config.TeamConfig` — the same block as in a match
 config — so a team's strategy and its parameters are written exactly as there; a
@@ -59,6 +60,7 @@ from gsscli.tournament.budget import check_tournament
 
 __all__ = [
     "Expect",
+    "LogSettings",
     "MatchSettings",
     "Pairing",
     "TournamentConfig",
@@ -140,6 +142,16 @@ class Pairing(Strict):
         return {"teams": data} if isinstance(data, list) else data
 
 
+class LogSettings(Strict):
+    """What the results folder keeps besides ``results.jsonl`` (``log:``)."""
+
+    events: bool = Field(False, description="keep each match's event log (JSON Lines, as "
+                         "`gss match --log` writes) in logs/ of the results folder, for "
+                         "`gss replay FOLDER --match N` and gsscli.api.load_log")
+    decisions: bool = Field(False, description="record each kick's decision data (as "
+                            "`gss match --decisions`)")
+
+
 class TournamentConfig(Strict):
     """A tournament: seeded matches between strategies, and what they must show."""
 
@@ -156,6 +168,9 @@ class TournamentConfig(Strict):
         None, description="wall-clock seconds a match may run before it is stopped and "
         "reported (default: the match's simulated length, at least 60 s)")
     out: Annotated[str, Field(min_length=1, max_length=4096)] | None = None
+    log: LogSettings = Field(default_factory=LogSettings, description=(
+        "what to keep per match besides results.jsonl: `events` (event logs), "
+        "`decisions` (decision data); both false by default"))
     budget: Budget = Field(default_factory=Budget, description=(
         "the work the tournament may ask for (max_steps over all matches, max_memory_mb "
         "a process); checked before anything is played"))
@@ -252,11 +267,12 @@ class TournamentConfig(Strict):
 def config_hash(cfg: TournamentConfig) -> str:
     """SHA-256 of the resolved config, over everything that can change a result.
 
-    ``workers``, ``match_timeout_s``, ``out`` and ``budget`` are left out: they change
-    where, how fast and whether it may run, not what. Kick tables and other files are
+    ``workers``, ``match_timeout_s``, ``out``, ``budget`` and ``log`` are left out:
+    they change where, how fast, whether it may run and what is kept, not what. Kick tables and other files are
     hashed by content (they are loaded by now).
     """
-    data = cfg.model_dump(mode="json", exclude={"workers", "match_timeout_s", "out", "budget"})
+    data = cfg.model_dump(mode="json", exclude={"workers", "match_timeout_s", "out", "budget",
+                                                "log"})
     text = json.dumps(data, sort_keys=True, separators=(",", ":"), allow_nan=False)
     return "sha256:" + hashlib.sha256(text.encode()).hexdigest()
 

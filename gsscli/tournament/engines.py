@@ -29,8 +29,8 @@ from gsscli.tournament.plan import MatchSpec
 from gsscli.tournament.results import make_record
 from gsscli.tournament.stops import MatchTimeout, alarm, signals_ignored
 
-__all__ = ["Engine", "MatchTask", "ProcessEngine", "Record", "SerialEngine", "TaskFn",
-           "default_workers", "play_task"]
+__all__ = ["LOGS_DIR", "Engine", "MatchTask", "ProcessEngine", "Record", "SerialEngine", "TaskFn",
+           "default_workers", "log_name", "play_task"]
 
 Record = dict[str, Any]
 
@@ -41,6 +41,17 @@ class MatchTask:
 
     spec: MatchSpec
     config: MatchConfig
+    log: str | None = None  # keep the match's event log at this path (``log: {events}``)
+    decisions: bool = False  # with the log: record the decision data in it
+
+
+#: Where a results folder keeps match event logs (``log: {events: true}``).
+LOGS_DIR = "logs"
+
+
+def log_name(pairing: int, match: int) -> str:
+    """The kept event log of match ``match`` of pairing ``pairing``, within the folder."""
+    return f"{LOGS_DIR}/pairing{pairing}-match{match}.jsonl"
 
 
 def play_task(task: MatchTask) -> Record:
@@ -48,7 +59,14 @@ def play_task(task: MatchTask) -> Record:
     from gsscli.sim.match import play_match
 
     start = time.perf_counter()
-    result = play_match(task.config, task.spec.seed, swap_ends=task.spec.swap_ends)
+    if task.log is None:
+        result = play_match(task.config, task.spec.seed, swap_ends=task.spec.swap_ends)
+    else:  # written aside and renamed: a kept log is always a whole match
+        tmp = f"{task.log}.tmp"
+        os.makedirs(os.path.dirname(task.log) or ".", exist_ok=True)
+        result = play_match(task.config, task.spec.seed, swap_ends=task.spec.swap_ends,
+                            log=tmp, record_decisions=task.decisions)
+        os.replace(tmp, task.log)
     timing = {"wall_s": round(time.perf_counter() - start, 3), "worker": os.getpid(),
               "finished": now_iso()}
     return make_record(task.spec, result.to_dict(), timing)

@@ -43,6 +43,7 @@ from gsscli.tournament.engines import (
     SerialEngine,
     TaskFn,
     default_workers,
+    log_name,
     play_task,
 )
 from gsscli.tournament.folder import Folder
@@ -110,14 +111,16 @@ def _error_text(spec: MatchSpec, exc: BaseException, teams: str = "") -> str:
 
 def _play(todo: Iterable[MatchSpec], configs: Mapping[int, MatchConfig], engine: Engine,
           writer: ResultsWriter, observer: Observer, errors: list[str],
-          task_fn: TaskFn) -> str:
+          task_fn: TaskFn, log_dir: Path | None = None, decisions: bool = False) -> str:
     """Keep ``engine`` fed until ``todo`` is done; write each result as it arrives."""
     pending: dict[Future[Record], MatchSpec] = {}
     queue = iter(todo)
     broken = False
     while True:
         while len(pending) < engine.slots and (spec := next(queue, None)) is not None:
-            pending[engine.submit(task_fn, MatchTask(spec, configs[spec.pairing]))] = spec
+            log = None if log_dir is None else str(log_dir / log_name(spec.pairing, spec.match))
+            task = MatchTask(spec, configs[spec.pairing], log=log, decisions=decisions)
+            pending[engine.submit(task_fn, task)] = spec
         if not pending:
             break
         done, _ = wait(pending, return_when=FIRST_COMPLETED)
@@ -226,7 +229,8 @@ def run_tournament(cfg: TournamentConfig, out: str | Path, *, workers: int | Non
         errors: list[str] = []
         try:
             return _run(plan, folder, manifest, loaded, todo, n_todo, configs, n_workers, timeout,
-                        engine, observer, task_fn, errors, notes, start)
+                        engine, observer, task_fn, errors, notes, start,
+                        folder.path.resolve() if cfg.log.events else None, cfg.log.decisions)
         except BaseException:  # a second Ctrl-C while summarising, a full disk, a bug
             folder.finish(manifest, "interrupted", 0)
             raise
@@ -236,7 +240,8 @@ def _run(plan: TournamentPlan, folder: Folder, manifest: dict[str, Any], loaded:
          todo: Iterable[MatchSpec], n_todo: int, configs: Mapping[int, MatchConfig],
          n_workers: int,
          timeout: float, engine: Engine | None, observer: Observer, task_fn: TaskFn,
-         errors: list[str], notes: list[str], start: float) -> RunOutcome:
+         errors: list[str], notes: list[str], start: float,
+         log_dir: Path | None = None, decisions: bool = False) -> RunOutcome:
     status = "complete"
     observer.start(plan, loaded.records, n_todo)
     try:
@@ -246,7 +251,8 @@ def _run(plan: TournamentPlan, folder: Folder, manifest: dict[str, Any], loaded:
                     if engine is None:
                         engine = (SerialEngine(timeout) if n_workers == 1
                                   else ProcessEngine(n_workers, timeout))
-                    status = _play(todo, configs, engine, writer, observer, errors, task_fn)
+                    status = _play(todo, configs, engine, writer, observer, errors, task_fn,
+                                   log_dir, decisions)
                     engine.close()
                 except KeyboardInterrupt:
                     status = "interrupted"

@@ -127,7 +127,7 @@ def test_plot_draws_a_png(tmp_path: Path) -> None:
     png = tmp_path / "gd.png"
     result = report(table1_folder(tmp_path), "--plot", png)
     assert png.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n" and png.stat().st_size > 10_000
-    assert "plot:" in result.stderr
+    assert "picture:" in result.stderr
 
 
 def test_plot_axes_and_interval(tmp_path: Path) -> None:
