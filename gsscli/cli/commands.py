@@ -36,6 +36,7 @@ COMMANDS: dict[str, str] = {
     "report": "gsscli.cli.tournament:report",
     "replay": "gsscli.cli.replay:replay",
     "strategies": "gsscli.cli.strategies:strategies",
+    "schema": "gsscli.cli.schema:schema",
     "bench": "gsscli.cli.bench:bench",
 }
 # Command groups: name -> (help, {sub-command: "module:function"}).

@@ -16,6 +16,8 @@ Examples:
 
     gss strategies --json
 
+    gss strategies examples/plugin_helpers.py:LeadingPass   # a plug-in's parameters
+
     gss strategies --check my_strategy.py:MyStrategy
 
 A team's strategy in a match or tournament config is one of these names, or a
@@ -42,6 +44,10 @@ def _param_line(p: Any) -> str:
 @command("strategies", epilog=_EXAMPLE)
 @guarded
 def strategies(
+    refs: Annotated[list[str] | None, typer.Argument(
+        metavar="[STRATEGY]...", help="Show only these: names, 'file.py:Class' or "
+        "'module:Class' plug-ins (imported, so their code runs).", show_default=False)
+    ] = None,
     as_json: Annotated[bool, typer.Option("--json", help="Print the list as JSON.")] = False,
     check: Annotated[list[str] | None, typer.Option(
         "--check", metavar="STRATEGY",
@@ -58,7 +64,7 @@ def strategies(
         _check(check)
         return
 
-    infos = available_strategies()
+    infos = _named(refs) if refs else available_strategies()
     if as_json:
         typer.echo(json.dumps([asdict(i) for i in infos], default=str, allow_nan=False))
         return
@@ -80,6 +86,20 @@ def strategies(
         params = "\n".join(_param_line(p) for p in info.params) or "—"
         table.add_row(Text(info.name), Text.assemble(info.description, source), Text(params))
     Console().print(table)
+
+
+def _named(refs: list[str]) -> list[Any]:
+    """The listing of the strategies ``refs`` names (StrategyError: `guarded` prints it)."""
+    from gsscli.strategies import get_strategy
+    from gsscli.strategies.catalog import StrategyInfo, _summary, describe_params
+    from gsscli.strategies.plugins import BUILTIN
+
+    out = []
+    for ref in refs:
+        cls = get_strategy(ref)
+        source = "built-in" if ref in BUILTIN else f"plug-in {ref}"
+        out.append(StrategyInfo(ref, _summary(cls), source, describe_params(cls.Params)))
+    return out
 
 
 def _check(refs: list[str]) -> None:
