@@ -117,6 +117,7 @@ class Soccer4v4Env(gym.Env[np.ndarray, dict[str, Any]]):
                        + [-hx, -hy] + [0.0] * N_TEAM + [0.0, 0.0], dtype=np.float32)
         high = np.array(pose_hi * N_TEAM + [1.0] * N_TEAM + pose_hi * N_TEAM + [1.0] * N_TEAM
                         + [hx, hy] + [1.0] * N_TEAM + [total, total], dtype=np.float32)
+        self._low, self._high = low, high
         self.observation_space = spaces.Box(low, high, dtype=np.float32)
         self._match: Any = None
         self._steps: Any = None
@@ -141,8 +142,7 @@ class Soccer4v4Env(gym.Env[np.ndarray, dict[str, Any]]):
         if 0 <= view.holder < N_TEAM:
             obs[34 + view.holder] = 1.0
         obs[38], obs[39] = view.held_s, view.time_s
-        low, high = self.observation_space.low, self.observation_space.high
-        return np.clip(obs, low, high).astype(np.float32)
+        return np.clip(obs, self._low, self._high).astype(np.float32)
 
     def _view_now(self) -> WorldView:
         from gsscli.sim.state import view_for

@@ -18,8 +18,8 @@ import math
 import numbers
 import sys
 import traceback
-from contextlib import redirect_stdout
 from collections.abc import Iterator
+from contextlib import redirect_stdout
 from pathlib import Path
 from typing import Any
 

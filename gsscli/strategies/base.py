@@ -15,9 +15,8 @@ from dataclasses import dataclass
 from typing import Any, ClassVar, Literal, TypedDict
 
 import numpy as np
-from pydantic import ConfigDict
-
 from numpy.typing import NDArray
+from pydantic import ConfigDict
 
 from gsscli.configs.models import NumbersOnly
 from gsscli.model.possession import Possession

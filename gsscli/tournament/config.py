@@ -268,8 +268,8 @@ def config_hash(cfg: TournamentConfig) -> str:
     """SHA-256 of the resolved config, over everything that can change a result.
 
     ``workers``, ``match_timeout_s``, ``out``, ``budget`` and ``log`` are left out:
-    they change where, how fast, whether it may run and what is kept, not what. Kick tables and other files are
-    hashed by content (they are loaded by now).
+    they change where, how fast, whether it may run and what is kept, not what. Kick
+    tables and other files are hashed by content (they are loaded by now).
     """
     data = cfg.model_dump(mode="json", exclude={"workers", "match_timeout_s", "out", "budget",
                                                 "log"})

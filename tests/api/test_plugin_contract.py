@@ -38,9 +38,9 @@ class Recorder(GreedyStrategy):
 
 def test_robots_keep_their_index_across_a_sending_off():
     Recorder.seen = []
+    rec = "tests.api.test_plugin_contract:Recorder"
     cfg = MatchConfig(teams=[{"name": "GSS", "strategy": "gss"},
-                             {"name": "Rec", "strategy": "tests.api.test_plugin_contract:Recorder"}],
-                      seed=7)
+                             {"name": "Rec", "strategy": rec}], seed=7)
     log = MemoryLog()
     api.play_match(cfg, log=log)
     events = [r for r in log.records if r["type"] not in ("header", "frame")]

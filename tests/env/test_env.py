@@ -63,7 +63,7 @@ def test_an_agent_acting_as_greedy_plays_the_simulators_match(team):
     """Deciding through the environment is deciding in the match: an agent that returns
     what `greedy` would gives exactly the match greedy vs greedy of the same seed."""
     env = Soccer4v4Env(opponent="greedy", half_length_s=120.0, team=team)
-    obs, _ = env.reset(seed=11)
+    env.reset(seed=11)
     inner = env.unwrapped
     greedy = GreedyStrategy(inner._slot.team)
     done, goals = False, 0.0
@@ -73,7 +73,7 @@ def test_an_agent_acting_as_greedy_plays_the_simulators_match(team):
         # float64 (step takes any array-like): the match is then the same to the bit
         action = {"displacement": np.array(a.displacement),
                   "rotation": np.array([a.rotation]), "kick": inner.kick_names.index(a.kick)}
-        obs, r, done, _, info = env.step(action)
+        _, r, done, _, _ = env.step(action)
         goals += r
     got = inner._match.result()
     seed = inner._match.seed
