@@ -291,10 +291,12 @@ class MatchLog:
         (``start_x/y``, m, world frame), the strategy's intended stop (``target_x/y``,
         None if it gave none), where the drawn free roll would stop (``end_x/y``),
         ``on_target`` (that roll enters the attacked goal) and ``outcome``: what ended
-        the kick — ``goal``, ``own_goal``, ``out``, ``pass`` (a team-mate took it),
-        ``self_pass``, ``lost`` (an opponent took it), ``penalty`` (the kicker's team
-        was penalised first) or ``none`` (the half ended); ``outcome_robot`` the robot
-        that took it or scored (None otherwise).
+        the kick — ``goal``, ``own_goal``, ``out``, ``pass`` (a team-mate took it, no
+        opponent touched it on the way), ``self_pass`` (the kicker took it again,
+        likewise), ``recovered`` (the own team took it after an opponent touched it),
+        ``lost`` (an opponent took it), ``penalty`` (the kicker's team was penalised
+        first) or ``none`` (the half ended); ``outcome_robot`` the robot that took it
+        or scored (None otherwise).
     frames : the ``frame`` records (positions over time), if any.
 
     With ``frame=True`` the three lists are pandas DataFrames.
@@ -339,8 +341,8 @@ def _actions(events: list[dict[str, Any]]) -> list[dict[str, Any]]:
             own = ev.get("team_index") == open_kick["team_index"]
             if kind == "take":
                 robot = ev.get("robot")
-                close("self_pass" if robot == open_kick["robot"] else "pass" if own
-                      else "lost", robot)
+                close("self_pass" if ev.get("self_pass") else "pass" if "pass_from" in ev
+                      else "recovered" if own else "lost", robot)
             elif kind == "goal":
                 close("goal" if own else "own_goal", ev.get("robot"))
             elif kind == "out":
