@@ -52,7 +52,8 @@ def replay(
 
     if log.is_dir():
         if match is None:
-            raise fail(f"{log}: a folder; give --match N to replay one of its matches")
+            raise fail(f"{log}: is a directory; for a tournament's results folder give "
+                       "--match N to replay one of its matches")
         from gsscli import api
 
         try:

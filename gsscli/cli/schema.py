@@ -329,8 +329,9 @@ def schema(
     """Print the JSON Schema of a config kind or of a --json output, units in every
     description."""
     if kind in OUTPUTS:
-        typer.echo(json.dumps(output_schema(kind), indent=2, ensure_ascii=False))
+        typer.echo(json.dumps(output_schema(kind), indent=2, ensure_ascii=False, allow_nan=False))
         return
     if kind not in kinds():
         raise fail(f"no schema '{kind}'; known: {', '.join(kinds())}")
-    typer.echo(json.dumps(config_schema(kind), indent=2, ensure_ascii=False))
+    typer.echo(json.dumps(config_schema(kind), indent=2, ensure_ascii=False,
+                          allow_nan=False))
