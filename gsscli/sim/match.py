@@ -15,9 +15,7 @@ the robots. A strategy decision costs milliseconds but happens only on a take.
 from __future__ import annotations
 
 import math
-import numbers
 import sys
-import traceback
 from collections.abc import Iterator
 from contextlib import redirect_stdout
 from pathlib import Path
@@ -25,12 +23,13 @@ from typing import Any
 
 import numpy as np
 
-from gsscli.errors import StopFromOutside, StrategyCrash, StrategyError
+from gsscli.errors import StopFromOutside, StrategyError
 from gsscli.model.rules import GOAL_FOR, ball_path
 from gsscli.sim import behaviour as bh
 from gsscli.sim import referee as rf
 from gsscli.sim.config import MatchConfig
 from gsscli.sim.dynamics import constrain, launch, roll_ball, separate
+from gsscli.sim.guard import bad_action, crash
 from gsscli.sim.invariants import check_world
 from gsscli.sim.log import SCHEMA_VERSION, EventSink, JsonlWriter
 from gsscli.sim.result import MatchResult, TeamTally
@@ -45,70 +44,13 @@ from gsscli.sim.state import (
     view_for,
 )
 from gsscli.strategies import TeamContext
-from gsscli.strategies.base import NO_KICK, Action, Strategy
+from gsscli.strategies.base import Strategy
 
 __all__ = ["Match", "MatchResult", "play_match"]
 
 
 def _r(v: float) -> float:
     return round(v, 3)
-
-
-def _what_it_did(exc: BaseException) -> str:
-    """``called sys.exit(0)``, ``raised ValueError: boom (plugin.py:12)``."""
-    if isinstance(exc, SystemExit):
-        return "called sys.exit()" if exc.code is None else f"called sys.exit({exc.code!r})"
-    text = str(exc).strip().splitlines()
-    what = f"raised {type(exc).__name__}" + (f": {text[0][:200]}" if text else "")
-    frames = traceback.extract_tb(exc.__traceback__)
-    if frames:
-        where = frames[-1]
-        what += f" ({Path(where.filename).name}:{where.lineno})"
-    return what
-
-
-def _crash(cfg: MatchConfig, team: int, when: str, exc: BaseException | str) -> StrategyCrash:
-    """Strategy code of ``team`` raised ``exc`` (or tried to exit): one line saying so."""
-    t = cfg.teams[team]
-    what = exc if isinstance(exc, str) else _what_it_did(exc)
-    return StrategyCrash(f"strategy '{t.strategy.name}' (team {t.name}) {what} {when}")
-
-
-def _real(v: Any) -> bool:
-    """A finite real number (bool is not one)."""
-    return isinstance(v, numbers.Real) and not isinstance(v, bool) and math.isfinite(float(v))
-
-
-def _bad_action(action: Any, kick_names: list[str]) -> str | None:
-    """What is wrong with a strategy's return value as an :class:`Action`, or None.
-
-    The kick must be one of the team's table or ``""`` (hold, no kick; displacement
-    and rotation are then ignored); otherwise displacement must be two finite
-    numbers, rotation a finite number; target None or two finite numbers.
-    """
-    if not isinstance(action, Action):
-        return f"returned {type(action).__name__}, not an Action,"
-    kick = action.kick
-    if not isinstance(kick, str):
-        return f"returned an Action whose kick is {kick!r} ({type(kick).__name__}, not a name),"
-    if kick != NO_KICK:
-        if kick not in kick_names:
-            return (f"returned an Action whose kick {kick!r} is not in the team's kick table "
-                    f"({', '.join(kick_names)}; \"\" holds the ball),")
-        d = action.displacement
-        if not (isinstance(d, tuple | list | np.ndarray) and len(d) == 2
-                and all(_real(v) for v in d)):
-            return f"returned an Action whose displacement is {d!r}, not two finite numbers (m),"
-        if not _real(action.rotation):
-            return (f"returned an Action whose rotation is {action.rotation!r}, not a finite "
-                    "number (rad),")
-    t = action.target
-    if t is not None and not (isinstance(t, tuple | list | np.ndarray) and len(t) == 2
-                              and all(_real(v) for v in t)):
-        return f"returned an Action whose target is {t!r}, not None or two finite numbers (m),"
-    if action.info is not None and not isinstance(action.info, dict):
-        return f"returned an Action whose info is {type(action.info).__name__}, not a dict,"
-    return None
 
 
 class _Match:
@@ -121,7 +63,6 @@ class _Match:
         self.c: Consts = make_consts(cfg)
         self.w: World = new_world()
         self.kicks = [t.kicks for t in cfg.teams]
-        self.kick_names = [t.kicks.names() for t in cfg.teams]
         self.seed: int | None = None
         self.strategies: list[Strategy] = []
         for k, team in enumerate(cfg.teams):
@@ -134,7 +75,7 @@ class _Match:
             except (StopFromOutside, StrategyError):
                 raise
             except BaseException as exc:
-                raise _crash(cfg, k, "while being created", exc) from exc
+                raise crash(cfg, k, "while being created", exc) from exc
         self.tally = [TeamTally(), TeamTally()]
         self.names = (cfg.teams[0].name, cfg.teams[1].name)
         self.events = 0
@@ -232,10 +173,10 @@ class _Match:
             except StopFromOutside:
                 raise
             except BaseException as exc:
-                raise _crash(self.cfg, team, when, exc) from exc
-            bad = _bad_action(action, self.kick_names[team])
+                raise crash(self.cfg, team, when, exc) from exc
+            bad = bad_action(action, self.kicks[team].names())
             if bad is not None:
-                raise _crash(self.cfg, team, when, bad)
+                raise crash(self.cfg, team, when, bad)
         self.tally[team].decisions += 1
         w.plan = bh.make_plan(w, i, action, self.kicks[team])
         if w.plan.kick < 0:
@@ -413,10 +354,7 @@ class _Match:
         )
 
 
-#: A match to step through (``Match(config, rng, sink, record, debug, swap_ends)``,
-#: then ``steps(seed)`` and ``result()``): for :mod:`gsscli.env`; else use
-#: :func:`play_match`.
-Match = _Match
+Match = _Match  #: to step through (``steps(seed)``, ``result()``), for :mod:`gsscli.env`
 
 
 def play_match(

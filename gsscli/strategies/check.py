@@ -57,11 +57,16 @@ def _holding(ball: tuple[float, float], heading_deg: float, gap: float) -> list[
 
 
 def _view(ball: tuple[float, float], own: list[list[float]], opponents: list[list[float]],
-          holder: int, held_s: float = 0.0, time_s: float = 0.0) -> WorldView:
+          holder: int, held_s: float = 0.0, time_s: float = 0.0,
+          own_active: list[bool] | None = None,
+          opponents_active: list[bool] | None = None) -> WorldView:
     return WorldView(ball=np.array(ball, dtype=np.float64),
                      own=np.array(own, dtype=np.float64).reshape(-1, 3),
                      opponents=np.array(opponents, dtype=np.float64).reshape(-1, 3),
-                     holder=holder, held_s=held_s, time_s=time_s)
+                     holder=holder, held_s=held_s, time_s=time_s,
+                     own_active=None if own_active is None else np.array(own_active),
+                     opponents_active=None if opponents_active is None
+                     else np.array(opponents_active))
 
 
 def sample_views(team: TeamContext) -> list[SampleView]:
@@ -108,16 +113,24 @@ def sample_views(team: TeamContext) -> list[SampleView]:
         [their_keeper, _robot(0.6, -hw + 0.4, 120), _robot(-0.4, -0.6, 180),
          _robot(1.0, 0.8, 180)], holder=2, held_s=2.0)))
 
+    # Sent-off robots keep their rows (as in a match), marked inactive, off the carpet.
+    def bench(k: int) -> list[float]:
+        return _robot(-0.4 - 0.35 * k, -(hw + 0.5), 0.0)
+
     b = (0.8, 0.4)
     views.append(SampleView("robots sent off: 2 own robots against 3", _view(
-        b, [keeper, _holding(b, 10.0, gap)],
-        [their_keeper, _robot(1.5, 0.2, 180), _robot(0.0, -0.9, 180)], holder=1,
-        time_s=700.0)))
+        b, [keeper, _holding(b, 10.0, gap), bench(2), bench(3)],
+        [their_keeper, _robot(1.5, 0.2, 180), bench(2), _robot(0.0, -0.9, 180)], holder=1,
+        time_s=700.0, own_active=[True, True, False, False],
+        opponents_active=[True, True, False, True])))
 
     b = (1.5, -0.5)
-    views.append(SampleView("only the opposing goalkeeper left, the holder last in `own`", _view(
-        b, [keeper, _robot(-0.5, 0.5, 0), _holding(b, 0.0, gap)], [their_keeper], holder=2,
-        held_s=0.5)))
+    views.append(SampleView("only the opposing goalkeeper left, the holder in the last row",
+                            _view(b, [keeper, bench(1), _robot(-0.5, 0.5, 0),
+                                      _holding(b, 0.0, gap)],
+                                  [their_keeper, bench(1), bench(2), bench(3)], holder=3,
+                                  held_s=0.5, own_active=[True, False, True, True],
+                                  opponents_active=[True, False, False, False])))
     return views
 
 

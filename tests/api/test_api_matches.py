@@ -105,7 +105,9 @@ def test_each_kick_gets_the_outcome_of_what_ended_it():
         _ev(15, "kick", 1, robot=7, kick="f", ball=[0, 0], target=None, end=[0, 1]),
         _ev(16, "half", half=1),
     ]
-    rows = api._actions(events)
+    from gsscli.sim.logdata import kick_actions
+
+    rows = kick_actions(events)
     assert [r["outcome"] for r in rows] == ["pass", "lost", "own_goal", "self_pass", "out",
                                             "goal", "recovered", "none"]
     assert rows[0]["outcome_robot"] == 2 and rows[1]["target_x"] == 2
@@ -209,7 +211,7 @@ def test_replayed_match_is_the_kept_one(folder, tmp_path):
     log = MemoryLog()
     play_match(t.match_config(*t.team_pairs()[0]), info["seed"], swap_ends=info["swap_ends"],
                log=log)
-    header, records = read_log(info["log"])
+    _, records = read_log(info["log"])
     assert records == log.records[1:]
 
 
