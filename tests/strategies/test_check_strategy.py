@@ -137,12 +137,15 @@ def test_constructor_that_raises() -> None:
 # ---- decide ----------------------------------------------------------------------------
 
 def test_decide_that_raises_on_a_view_names_the_view() -> None:
-    # A strategy that assumes four robots a side breaks when robots are sent off.
+    # A strategy that assumes every robot is on the field breaks when some are sent off
+    # (they keep their rows, marked inactive: issue 15).
     def pass_to_three(v: WorldView) -> Action:
+        if not v.all_active:
+            raise LookupError("robot 3 is not on the field")
         mate = v.own[3]
         return Action((0.0, 0.0), math.atan2(mate[1], mate[0]), "forward")
 
-    _fails(_returning(pass_to_three), "IndexError", "robots sent off")
+    _fails(_returning(pass_to_three), "LookupError", "robots sent off")
 
 
 def test_decide_that_exits_the_process() -> None:
@@ -237,8 +240,13 @@ def test_sample_views_cover_edges_and_missing_robots() -> None:
     team = TeamContext()
     views = sample_views(team)
     assert len(views) >= 6
-    sizes = {(len(s.view.own), len(s.view.opponents)) for s in views}
-    assert (4, 4) in sizes and any(n < 4 for n, _ in sizes) and any(m < 4 for _, m in sizes)
+    # Every robot keeps its row; sent-off ones are marked inactive (issue 15).
+    assert {(len(s.view.own), len(s.view.opponents)) for s in views} == {(4, 4)}
+    on = [(4 if s.view.own_active is None else int(s.view.own_active.sum()),
+           4 if s.view.opponents_active is None else int(s.view.opponents_active.sum()))
+          for s in views]
+    assert (4, 4) in on and any(n < 4 for n, _ in on) and any(m < 4 for _, m in on)
+    assert any(m == 1 for _, m in on)  # only the opposing goalkeeper left
     hl, hw = team.field.half_length, team.field.half_width
     assert any(abs(s.view.ball[1]) > hw - 0.1 for s in views)      # on a side line
     assert any(s.view.ball[0] > hl - 0.5 for s in views)           # at the attacked end
