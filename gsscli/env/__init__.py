@@ -11,7 +11,10 @@ nothing but register it with Gymnasium (the class is imported on ``make``).
 
 from __future__ import annotations
 
-from gymnasium.envs.registration import register
+try:
+    from gymnasium.envs.registration import register
+except ImportError as exc:  # the optional extra
+    raise ImportError("gsscli.env needs gymnasium: pip install 'gsscli[gym]'") from exc
 
 ENV_ID = "gsscli/Soccer4v4-v0"
 
