@@ -38,6 +38,7 @@ COMMANDS: dict[str, str] = {
     "fit-model": "gsscli.cli.calibrate:fit_model",
     "replay": "gsscli.cli.replay:replay",
     "strategies": "gsscli.cli.strategies:strategies",
+    "schema": "gsscli.cli.schema:schema",
     "bench": "gsscli.cli.bench:bench",
 }
 # Command groups: name -> (help, {sub-command: "module:function"}).

@@ -15,19 +15,22 @@ the robots. A strategy decision costs milliseconds but happens only on a take.
 from __future__ import annotations
 
 import math
+import sys
+from collections.abc import Iterator
+from contextlib import redirect_stdout
 from pathlib import Path
 from typing import Any
 
 import numpy as np
 
-from gsscli.errors import StopFromOutside, StrategyError
+from gsscli.errors import StopFromOutside
 from gsscli.model.perception import noisy_view
 from gsscli.model.rules import GOAL_FOR, ball_path
 from gsscli.sim import behaviour as bh
 from gsscli.sim import referee as rf
 from gsscli.sim.config import MatchConfig
-from gsscli.sim.crash import crash as _crash
 from gsscli.sim.dynamics import constrain, launch, roll_ball, separate
+from gsscli.sim.guard import bad_action, build_strategies, crash
 from gsscli.sim.invariants import check_world
 from gsscli.sim.kickmodel import kick_stop
 from gsscli.sim.log import SCHEMA_VERSION, EventSink, JsonlWriter
@@ -42,10 +45,9 @@ from gsscli.sim.state import (
     team_of,
     view_for,
 )
-from gsscli.strategies import TeamContext
-from gsscli.strategies.base import Action, Strategy
+from gsscli.strategies.base import Strategy
 
-__all__ = ["MatchResult", "play_match"]
+__all__ = ["Match", "MatchResult", "play_match"]
 
 
 def _r(v: float) -> float:
@@ -63,17 +65,8 @@ class _Match:
         self.w: World = new_world()
         self.kicks = [t.kicks for t in cfg.teams]
         self.perception = [t.perception for t in cfg.teams]
-        self.strategies: list[Strategy] = []
-        for k, team in enumerate(cfg.teams):
-            ctx = TeamContext(field=cfg.field, referee=cfg.referee, robot=team.robot,
-                              params=cfg.model, kicks=team.kicks, kicks_opp=self.kicks[1 - k])
-            try:  # strategy code: whatever it raises, even SystemExit, is a StrategyCrash
-                cls = team.strategy.strategy_class()
-                self.strategies.append(cls(ctx, team.strategy.build_params()))
-            except (StopFromOutside, StrategyError):
-                raise
-            except BaseException as exc:
-                raise _crash(cfg, k, "while being created", exc) from exc
+        self.seed: int | None = None
+        self.strategies: list[Strategy] = build_strategies(cfg)
         self.tally = [TeamTally(), TeamTally()]
         self.names = (cfg.teams[0].name, cfg.teams[1].name)
         self.events = 0
@@ -164,15 +157,18 @@ class _Match:
         else:
             view, _ = view_for(w, team)
             view = noisy_view(view, self.perception[team], self.rng)  # exact: the same view
+            when = f"during decide at t={w.t:.2f} s" + (
+                "" if self.seed is None else f" of the match with seed {self.seed}")
             try:  # strategy code (see __init__)
-                action = self.strategies[team].decide(view, self.rng, record=self.record)
+                with redirect_stdout(sys.stderr):  # a plug-in's print never reaches stdout
+                    action = self.strategies[team].decide(view, self.rng, record=self.record)
             except StopFromOutside:
                 raise
             except BaseException as exc:
-                raise _crash(self.cfg, team, f"during decide at t={w.t:.2f} s", exc) from exc
-            if not isinstance(action, Action):
-                raise _crash(self.cfg, team, f"during decide at t={w.t:.2f} s",
-                             f"returned {type(action).__name__}, not an Action,")
+                raise crash(self.cfg, team, when, exc) from exc
+            bad = bad_action(action, self.kicks[team].names())
+            if bad is not None:
+                raise crash(self.cfg, team, when, bad)
         self.tally[team].decisions += 1
         w.plan = bh.make_plan(w, i, action, self.kicks[team])
         if w.plan.kick < 0:
@@ -299,6 +295,12 @@ class _Match:
             w.attach_ball(c)
 
     def run(self, seed: int | None) -> MatchResult:
+        for _ in self.steps(seed):
+            pass
+        return self.result()
+
+    def steps(self, seed: int | None) -> Iterator[None]:
+        """Play the match, yielding after every step (:class:`gsscli.env` steps it)."""
         cfg, w = self.cfg, self.w
         self.seed = seed
         self.header()
@@ -322,8 +324,14 @@ class _Match:
                     self.frame()
                 if self.debug:
                     check_world(w, self.c, cfg)
+                yield
             self.half_scores.append((w.score[0] - before[0], w.score[1] - before[1]))
         self.event("end", None, score=list(w.score))
+
+    def result(self) -> MatchResult:
+        """Return the result of the match played by :meth:`steps`."""
+        cfg, w = self.cfg, self.w
+        steps_half = round(cfg.half_length_s / cfg.dt_s)
         total = self.tally[0].possession_s + self.tally[1].possession_s
         return MatchResult(
             teams=self.names,
@@ -332,10 +340,13 @@ class _Match:
             half_scores=tuple(self.half_scores),
             duration_s=round(steps_half * cfg.halves * cfg.dt_s, 6),
             stats={self.names[j]: self.tally[j].as_dict(total) for j in (0, 1)},
-            seed=seed,
+            seed=self.seed,
             events_count=self.events,
             swap_ends=self.swap_ends,
         )
+
+
+Match = _Match  #: to step through (``steps(seed)``, ``result()``), for :mod:`gsscli.env`
 
 
 def play_match(

@@ -47,9 +47,13 @@ class GSSStrategy(Strategy):
     description = "Decision map maximising the expected Game Situation Score (the paper's method)"
     Params = GSSParams
 
-    def decision_map(self, view: WorldView, rng: np.random.Generator) -> DecisionMap:
-        """Build the decision map of ``view`` (:func:`gsscli.model.decision.decide`)."""
-        return decide(self.team, view, rng)
+    def decision_map(self, view: WorldView, rng: np.random.Generator | None = None
+                     ) -> DecisionMap:
+        """Build the decision map of ``view`` (:func:`gsscli.model.decision.decide`).
+
+        Sent-off robots are left out.
+        """
+        return decide(self.team, view.active_only(), rng)
 
     def decide(
         self, view: WorldView, rng: np.random.Generator, *, record: bool = False

@@ -21,8 +21,8 @@ A tournament config is one YAML file (``tournaments/*.yaml`` are the shipped one
     executor: {kind: dask, address: "tcp://10.0.0.5:8786"}   # default {kind: local};
                                  # dask without an address: a LocalCluster of `workers`
     budget: {max_steps: 2e8}     # default 1e8 steps, 1024 MB a process (docs/simulator.md)
-    log: {decisions: true}       # keep each match's event log with its decision records
-                                 # in <out>/logs/<pairing>-<match>.jsonl (default: none)
+    log: {events: true}          # keep each match's event log in <out>/logs/ (default false)
+    log: {decisions: true}       # ... with each kick's decision data (gss calibrate)
 
 Teams are :class:`gsscli.sim.config.TeamConfig` — the same block as in a match
 config — so a team's strategy and its parameters are written exactly as there; a
@@ -179,17 +179,22 @@ class Pairing(Strict):
 class TournamentLog(Strict):
     """Which match logs a tournament keeps (``log:``); nothing by default.
 
-    ``decisions: true`` writes every match's event log (events only, no frames) with
-    the strategies' decision records in ``<out>/logs/<pairing>-<match>.jsonl``: the
-    data of ``gss calibrate`` and ``gss fit-model`` (docs/calibration.md). Logging
-    changes no result.
+    Logs go to ``<out>/logs/pairing<P>-match<M>.jsonl``, each written aside and renamed
+    when its match ends, so a kept log is always a whole match. Logging changes no
+    result.
     """
 
-    decisions: bool = False
+    events: bool = Field(False, description="keep each match's event log with frames "
+                         "(JSON Lines, as `gss match --log` writes), for "
+                         "`gss replay FOLDER --match N` and gsscli.api.load_log")
+    decisions: bool = Field(False, description="keep each match's log with every kick's "
+                            "decision data (as `gss match --decisions`): the data of "
+                            "`gss calibrate` and `gss fit-model`; without `events` the "
+                            "log has no frames")
 
     def wanted(self) -> bool:
-        """Whether any log is kept."""
-        return self.decisions
+        """Tell whether any log is kept."""
+        return self.events or self.decisions
 
 
 class TournamentConfig(Strict):

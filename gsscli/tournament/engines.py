@@ -21,69 +21,15 @@ from concurrent.futures.process import BrokenProcessPool
 from dataclasses import dataclass
 from multiprocessing.connection import Connection
 from multiprocessing.connection import wait as wait_ready
-from pathlib import Path
 from typing import Any, Protocol
 
-from gsscli.sim.config import MatchConfig
-from gsscli.tournament.folder import now_iso
-from gsscli.tournament.plan import MatchSpec
-from gsscli.tournament.results import make_record
 from gsscli.tournament.stops import MatchTimeout, alarm, signals_ignored
+from gsscli.tournament.tasks import LOGS_DIR, MatchTask, Record, log_name, play_task
 
-__all__ = ["Engine", "MatchTask", "ProcessEngine", "Record", "SerialEngine", "TaskFn",
-           "default_workers", "play_task"]
-
-Record = dict[str, Any]
-
-
-@dataclass(frozen=True)
-class MatchTask:
-    """What a worker needs to play one match (picklable).
-
-    ``log``: where to write the match's event log (None: no log); ``decisions``: put
-    the strategies' decision records into it.
-    """
-
-    spec: MatchSpec
-    config: MatchConfig
-    log: str | None = None
-    decisions: bool = False
-
-
-def play_task(task: MatchTask) -> Record:
-    """Play one match; return its ``results.jsonl`` record (timing under ``timing``)."""
-    from gsscli.sim.match import play_match
-
-    start = time.perf_counter()
-    if task.log is None:
-        result = play_match(task.config, task.spec.seed, swap_ends=task.spec.swap_ends)
-    else:
-        result = _play_logged(task, play_match)
-    timing = {"wall_s": round(time.perf_counter() - start, 3), "worker": os.getpid(),
-              "finished": now_iso()}
-    return make_record(task.spec, result.to_dict(), timing)
-
-
-def _play_logged(task: MatchTask, play_match: Any) -> Any:
-    """Play with an events-only log, written beside and renamed into place at the end.
-
-    A log in ``logs/`` is always a whole match.
-    """
-    from gsscli.sim.config import LogConfig
-
-    assert task.log is not None
-    path = Path(task.log)
-    path.parent.mkdir(parents=True, exist_ok=True)
-    part = path.with_name(path.name + ".part")
-    config = task.config.model_copy(update={"log": LogConfig(frame_interval_s=0.0)})
-    result = play_match(config, task.spec.seed, swap_ends=task.spec.swap_ends, log=part,
-                        record_decisions=task.decisions)
-    os.replace(part, path)
-    return result
-
+__all__ = ["LOGS_DIR", "Engine", "MatchTask", "ProcessEngine", "Record", "SerialEngine", "TaskFn",
+           "default_workers", "log_name", "play_task"]
 
 TaskFn = Callable[[MatchTask], Record]
-
 
 
 class Engine(Protocol):

@@ -43,6 +43,7 @@ from gsscli.tournament.engines import (
     SerialEngine,
     TaskFn,
     default_workers,
+    log_name,
     play_task,
 )
 from gsscli.tournament.folder import Folder
@@ -119,7 +120,7 @@ def _play(todo: Iterable[MatchSpec], configs: Mapping[int, MatchConfig], engine:
           task_fn: TaskFn, logs: TournamentLog | None = None, log_dir: Path | None = None) -> str:
     """Keep ``engine`` fed until ``todo`` is done; write each result as it arrives.
 
-    With ``logs`` wanted, each match logs to ``log_dir/<pairing>-<match>.jsonl``.
+    With ``logs`` wanted, each match logs to ``log_dir/logs/pairing<P>-match<M>.jsonl``.
     """
     pending: dict[Future[Record], MatchSpec] = {}
     queue = iter(todo)
@@ -154,11 +155,12 @@ def _play(todo: Iterable[MatchSpec], configs: Mapping[int, MatchConfig], engine:
 
 
 def _task(spec: MatchSpec, config: MatchConfig, logs: TournamentLog | None,
-          log_dir: Path | None) -> MatchTask:
-    if logs is None or log_dir is None or not logs.wanted():
+          folder: Path | None) -> MatchTask:
+    """Build the task of one match, with the log its tournament keeps (``log:``)."""
+    if logs is None or folder is None or not logs.wanted():
         return MatchTask(spec, config)
-    return MatchTask(spec, config, log=str(log_dir / f"{spec.pairing}-{spec.match}.jsonl"),
-                     decisions=logs.decisions)
+    return MatchTask(spec, config, log=str(folder / log_name(spec.pairing, spec.match)),
+                     decisions=logs.decisions, frames=logs.events)
 
 
 def _workers(asked: int | None, cfg: TournamentConfig, todo: int, oversubscribe: bool,
@@ -303,7 +305,7 @@ def _run(plan: TournamentPlan, folder: Folder, manifest: dict[str, Any], loaded:
                         manifest["runs"][-1].update(
                             workers=n_workers, executor=_describe(engine))
                     status = _play(todo, configs, engine, writer, observer, errors, task_fn,
-                                   cfg.log, folder.path / "logs")
+                                   cfg.log, folder.path.resolve())
                     engine.close()
                 except KeyboardInterrupt:
                     status = "interrupted"

@@ -159,7 +159,7 @@ def logged_tournament(tmp_path_factory: pytest.TempPathFactory) -> Path:
 def test_tournament_keeps_a_decision_log_a_match_and_the_same_results(
         logged_tournament: Path) -> None:
     logs = sorted(p.name for p in (logged_tournament / "out" / "logs").iterdir())
-    assert logs == [f"0-{m}.jsonl" for m in range(6)]
+    assert logs == [f"pairing0-match{m}.jsonl" for m in range(6)]
     assert not (logged_tournament / "plain" / "logs").exists()
 
     def results(folder: str) -> list[Any]:

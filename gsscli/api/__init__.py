@@ -1,12 +1,19 @@
-"""The Python API: load a situation, score it, decide it, get the map back as arrays.
+"""The Python API: situations, matches, tournaments, and their data for analysis.
 
 >>> from gsscli.api import load_situation, score, decide
 >>> sit = load_situation("configs/situations/open_goal.yaml")
 >>> score(sit)["gss"]                                          # doctest: +SKIP
 >>> dm = decide(sit); dm.action().kick, dm.score.shape         # doctest: +SKIP
 
+>>> from gsscli.api import play_match, run_tournament, load_results, load_log
+>>> play_match("configs/match.yaml", seed=7, log="m.jsonl")["score"]   # doctest: +SKIP
+>>> load_log("m.jsonl", frame=True).actions                # doctest: +SKIP (pandas)
+
 The dictionaries returned by :func:`score` and :func:`decision_dict` are the JSON
-output contract of ``spec/gss.md`` (plain floats, radians, field frame).
+output contract of ``spec/gss.md`` (plain floats, radians, field frame);
+:func:`play_match` returns what ``gss match --json`` prints, :func:`run_tournament`
+what ``gss tournament --json`` prints. DataFrames (``frame=True``) need pandas, the
+optional extra ``gsscli[analysis]``.
 """
 
 from __future__ import annotations
@@ -17,6 +24,13 @@ from typing import Any
 
 import numpy as np
 
+from gsscli.api.play import (
+    load_results,
+    play_match,
+    replay_tournament_match,
+    run_tournament,
+    tournament_match,
+)
 from gsscli.configs.perception import Uncertainty
 from gsscli.configs.reader import NodeIndex
 from gsscli.configs.situation import read_situation, situation_spec
@@ -28,18 +42,27 @@ from gsscli.model.rules import GOAL_FOR
 from gsscli.model.scoring import GSSBreakdown, gss
 from gsscli.model.situation import Situation
 from gsscli.model.uncertainty import ExpectedDecision, expected_decision, sampled_scores
+from gsscli.sim.logdata import ACTION_COLUMNS, MatchLog, load_log
 
 __all__ = [
+    "ACTION_COLUMNS",
     "DecisionMap",
+    "MatchLog",
     "Situation",
     "breakdown",
     "decide",
     "decide_uncertain",
     "decision_dict",
     "expected_score",
+    "load_log",
+    "load_results",
     "load_situation",
+    "play_match",
+    "replay_tournament_match",
+    "run_tournament",
     "score",
     "situation_from_data",
+    "tournament_match",
     "uncertain_decision_dict",
 ]
 
@@ -219,3 +242,6 @@ def decision_dict(dm: DecisionMap, top: int = 3) -> dict[str, Any]:
                    "r_max": float(dm.radii[-1]),
                    "feasible_points": int(dm.feasible.sum())}
     return out
+
+
+# ---- matches, tournaments, results and logs ------------------------------------------
