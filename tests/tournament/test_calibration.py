@@ -169,7 +169,7 @@ def test_tournament_keeps_a_decision_log_a_match_and_the_same_results(
                       for r in recs)
 
     assert results("out") == results("plain")
-    text = (logged_tournament / "out" / "logs" / "0-0.jsonl").read_text()
+    text = (logged_tournament / "out" / "logs" / "pairing0-match0.jsonl").read_text()
     assert '"decision":' in text and '"type":"frame"' not in text
 
 
