@@ -1,4 +1,5 @@
-"""Benchmarks behind `gss bench`: decision time, GSS throughput, CLI start-up, matches.
+"""Benchmarks behind `gss bench`: decision time (GSS and `mc-priority`), GSS throughput,
+CLI start-up, matches.
 
 Figures are medians over repeats on the calling process; pin it to one core
 (:func:`pin_one_core`) to measure "one core of this machine".
@@ -13,6 +14,7 @@ import subprocess
 import sys
 import time
 from collections.abc import Callable
+from functools import partial
 from pathlib import Path
 from typing import Any
 
@@ -53,6 +55,27 @@ def bench_decisions(paths: list[Path], repeats: int = 200) -> list[dict[str, Any
         t = _median_time(lambda sit=sit: api.decide(sit), repeats)  # type: ignore[misc]
         params = sit.team.params
         rows.append({"situation": sit.name, "grid": [params.grid_radii, params.grid_headings],
+                     "decision_ms": t * 1e3})
+    return rows
+
+
+def bench_mc_priority(paths: list[Path], repeats: int = 200) -> list[dict[str, Any]]:
+    """Median in-process decision time of the built-in `mc-priority` (its default
+    parameters) per situation, on the situation's team and kick table."""
+    from gsscli.strategies import MCPriorityParams, MCPriorityStrategy, WorldView
+
+    rows = []
+    for p in paths:
+        sit = api.load_situation(p)
+        if sit.holder is None:
+            continue
+        strategy = MCPriorityStrategy(sit.team, MCPriorityParams())
+        view = WorldView(ball=np.asarray(sit.ball, dtype=float),
+                         own=np.asarray(sit.own, dtype=float),
+                         opponents=np.asarray(sit.opponents, dtype=float), holder=sit.holder)
+        decide = partial(strategy.decide, view, np.random.default_rng(0))
+        t = _median_time(decide, repeats)
+        rows.append({"situation": sit.name, "candidates": len(strategy.candidates(view)[0]),
                      "decision_ms": t * 1e3})
     return rows
 

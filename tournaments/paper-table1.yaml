@@ -3,7 +3,11 @@
 # and one running "the decision making system proposed in [1] (probabilistic kick
 # selection)"; the GSS team won all 10, with a mean goal difference of 8.5. Reference
 # [1] could not be found: `mc-priority` is our reconstruction of it from the paper's
-# description (spec/baselines.md). Both teams share everything but the strategy.
+# description (spec/baselines.md, second reading, thresholds tuned on other seeds by
+# tournaments/tune-mc-priority.yaml). Both teams share everything but the strategy.
+# Beside it, with the same seeds (same team names, same base seed): the first-reading
+# baseline (tournaments/table1-first-reading.yaml) and GSS with its `shoot_margin`
+# remedy (tournaments/table1-remedy.yaml). README "Results" has all three.
 #
 #     gss tournament tournaments/paper-table1.yaml
 #     gss report results/paper-table1 --plot table1.png
@@ -20,9 +24,9 @@ teams:
   - name: GSS
     strategy: gss            # the decision map of the paper (sec. 3.4), default params
   - name: MC-priority
-    strategy: mc-priority    # Monte Carlo kick selection over prioritised objectives;
-                             # its thresholds and sample counts can be set in this block
-                             # (see `gss validate` / spec/baselines.md)
+    strategy: mc-priority    # Monte Carlo kick selection over prioritised objectives,
+                             # the tuned second reading (configs/mc_priority.yaml);
+                             # its parameters can be set in this block (`gss strategies`)
 
 pairings:
   - teams: [GSS, MC-priority]

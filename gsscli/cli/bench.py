@@ -25,7 +25,8 @@ def bench(
 ) -> None:
     """Measure decision time, GSS evaluations per second, `gss decide` start-up and match speed.
 
-    Targets: a decision ≤ 2 ms (median), ≥ 2 million GSS evaluations/s,
+    Targets: a decision ≤ 2 ms (median), an `mc-priority` decision ≤ 3 ms,
+    ≥ 2 million GSS evaluations/s,
     `gss decide` end to end ≤ 0.8 s, a full match ≥ 400× real time.
     """
     from gsscli import bench as b
@@ -38,6 +39,7 @@ def bench(
     reps = 40 if quick else 300
     res: dict[str, Any] = {"pinned_cpu": cpu}
     res["decisions"] = b.bench_decisions(paths, reps)
+    res["mc_priority"] = b.bench_mc_priority(paths, reps)
     res["gss"] = b.bench_gss(paths, reps)
     res["cli"] = b.bench_cli(paths[0], 3 if quick else 7)
     match_bench = getattr(b, "bench_match", None)
@@ -66,6 +68,10 @@ def _render(res: dict[str, Any]) -> None:
     med = sorted(r["decision_ms"] for r in res["decisions"])[len(res["decisions"]) // 2]
     g = res["gss"]
     con.print(f"decision median over situations: [bold]{med:.2f} ms[/bold] (target ≤ 2 ms)")
+    if res.get("mc_priority"):
+        mc = sorted(r["decision_ms"] for r in res["mc_priority"])
+        con.print(f"mc-priority decision median over situations: [bold]{mc[len(mc) // 2]:.2f} "
+                  f"ms[/bold] (default parameters; target ≤ 3 ms)")
     con.print(f"GSS evaluations/s: [bold]{g['evals_per_s_grid'] / 1e6:.2f} M[/bold] on a "
               f"{int(g['grid_points'])}-point map, {g['evals_per_s_100k'] / 1e6:.2f} M on 100k "
               "points (target ≥ 2 M)")

@@ -11,8 +11,8 @@ Two numbers are estimated (``docs/simulator.md``, "Budget"):
   ============  ==========================================================
   ``gss``       grid points × (300 + 60 × kicks) bytes; the Monte Carlo filter
                 adds grid points × ``mc_samples`` × 400 bytes
-  mc-priority   ``n_dir`` × kicks × ``n_samples`` × 330 bytes (every heading
-                feasible: an upper bound)
+  mc-priority   (``n_dir`` + 9 aimed) × kicks × ``n_samples`` × 350 bytes
+                (every heading feasible: an upper bound)
   others        greedy and random need next to nothing; a plug-in's own
                 arrays are not known and not counted
   ============  ==========================================================
@@ -126,7 +126,8 @@ def decision_bytes(team: TeamLike, model: ModelParams) -> tuple[float, str]:
                if model.filter == "montecarlo" else ""))
     if name == "mc-priority":
         return float(mc_priority.decision_bytes(spec, n_kicks)), (
-            f"team {team.name} (mc-priority): n_dir {spec.n_dir} × {n_kicks} kicks × "
+            f"team {team.name} (mc-priority): n_dir {spec.n_dir}"
+            f"{f' + {mc_priority.MAX_AIMED} aimed' if spec.aimed else ''} × {n_kicks} kicks × "
             f"n_samples {spec.n_samples}")
     return 0.0, f"team {team.name} ({name}): not estimated"
 

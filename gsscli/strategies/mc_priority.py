@@ -3,16 +3,21 @@ r"""`mc-priority`: Monte Carlo kick selection over prioritised objectives.
 A *reconstruction* of the "probabilistic kick selection" of the paper's reference
 [1], which could not be found; the paper describes it in one sentence only (MonteCarlo
 sampling of each kick's outcome, probabilities of prioritised objectives — passing,
-self-passing, shooting and clearing). This module implements the reading written out
-in ``spec/baselines.md``; ``docs/baselines.md`` lists which choices are ours.
+self-passing, shooting and clearing). This module implements the *second reading*
+written out in ``spec/baselines.md``; the first reading stays reachable by parameters
+(:data:`FIRST_READING`). ``docs/baselines.md`` lists which choices are ours.
 
-For the robot holding the ball at :math:`b_0` with heading :math:`\theta_0`:
+For the robot holding the ball at :math:`b_0` with heading :math:`\theta_0` (own
+frame, attacking +x; L the field length, W the goal width):
 
-1. **Candidates** c = (l, h): every kick l of the team's table after turning in place
-   to each of ``n_dir`` headings :math:`h_k = 2\pi k / n_{dir}` (own frame, k = 0
-   faces the opposite goal line); the kick's direction is :math:`h + \mu_{\theta,l}`.
-   A candidate whose turning time :math:`|wrap(h - \theta_0)| / \omega_R` exceeds
-   the remaining holding time :math:`T_{hold} - t_{held}` is dropped.
+1. **Candidates** c = (l, h): every kick l of the team's table, turned in place to
+   each of ``n_dir`` fixed headings :math:`h_k = 2\pi k / n_{dir}` and, with
+   ``aimed``, to the headings that send the kick's mean direction
+   :math:`h + \mu_{\theta,l}` at the opposite goal's centre, at the centre ± W/4, at
+   each field teammate (not the kicker, not the goalkeeper) and at each such teammate
+   ``lead_m`` up the field. A candidate whose turning time
+   :math:`|wrap(h - \theta_0)| / \omega_R` exceeds the remaining holding time is
+   dropped (none left: the nearest headings are kept).
 2. **Samples**: N final positions per candidate,
 
    .. math::
@@ -23,19 +28,26 @@ For the robot holding the ball at :math:`b_0` with heading :math:`\theta_0`:
 
    rolled from :math:`b_0` through the scorer's goal and rep() rules
    (:func:`gsscli.model.rules.ball_path`), all C × N at once, from the match's Generator.
-3. **Objectives**, each the fraction of a candidate's samples achieving it (a
-   sample's *final* point is rep(p) for an out ball, p otherwise):
+3. **Per sample** (its *stop point* is rep(p) for an out ball, p otherwise):
 
-   - shoot: the roll enters the opposite goal;
-   - pass: not a goal, and some teammate other than the kicker reaches the final
-     point (eq. 8 time) at least ``pass_margin_s`` before every opponent;
-   - self-pass: not a goal, the final point is ahead of :math:`b_0` (greater x) and
-     the kicker, from its post-kick pose, beats every opponent by ``pass_margin_s``;
-   - clear: the final point has x > −L/6 and the roll is not an own goal.
-4. **Priority**: shoot if the best shoot probability reaches ``shoot_threshold``;
-   else pass (``pass_threshold``); else self-pass (``self_pass_threshold``); else
-   clear with the candidate of highest clear probability. Within the chosen
-   objective the highest probability wins, ties to the shorter turn.
+   - goal: the roll enters the opposite goal;
+   - safe: no opponent centre closer than ``intercept_radius_m`` to the roll
+     :math:`b_0 \to` stop (or line crossing); radius 0 switches the check off;
+   - gain: the stop point is at least ``min_gain_m`` further up the field than
+     :math:`b_0` (``None``: no gain needed for a pass, a self-pass needs x > b0_x);
+   - pass: not a goal, safe, gain, and a receiver (``receivers``: ``field`` players
+     other than the kicker, or ``all`` teammates, the goalkeeper too) reaches the
+     stop point (eq. 8 time) at least ``pass_margin_s`` before every opponent;
+   - self-pass: not a goal, safe, gain, and the kicker, from its post-kick pose,
+     beats every opponent by ``pass_margin_s``;
+   - value: the stop point's x; a goal counts L/2 + 1, an own goal −L/2 − 5;
+   - clear line: the stop point has x > −L/6 and the roll is not an own goal.
+4. **Priority**: shoot with the candidate of highest P(goal) if that reaches
+   ``shoot_threshold``; else, among candidates whose P(pass) reaches
+   ``pass_threshold``, the best by ``rank_by`` (mean ``value`` or ``probability``);
+   else the same with P(self-pass) and ``self_pass_threshold``; else clear: the
+   candidate of highest mean value (``clear_by: value``) or of highest P(clear line)
+   (``clear_by: line``). Ties go to the shorter turn, then to table order.
 
 References
 ----------
@@ -50,7 +62,7 @@ from __future__ import annotations
 import math
 from collections.abc import Mapping, Sequence
 from dataclasses import dataclass
-from typing import Annotated, Any
+from typing import Annotated, Any, Literal
 
 import numpy as np
 from numpy.typing import NDArray
@@ -75,7 +87,11 @@ Unit = Annotated[float, Field(ge=0, le=1)]
 
 
 class MCPriorityParams(StrategyParams):
-    """Thresholds and counts of `mc-priority` (``configs/mc_priority.yaml``)."""
+    """Thresholds, counts and rules of `mc-priority` (``configs/mc_priority.yaml``).
+
+    The defaults are the second reading with the thresholds frozen by the tuning run
+    ``tournaments/tune-mc-priority.yaml``; :data:`FIRST_READING` switches back.
+    """
 
     n_dir: Annotated[int, Field(ge=1, le=360, description="headings tried around the circle")] \
         = 16
@@ -90,19 +106,55 @@ class MCPriorityParams(StrategyParams):
     pass_ahead: Annotated[bool, Field(description="count a pass only if the ball stops ahead "
                                       "of b0 (greater x), as a self-pass must; not in the "
                                       "spec, off by default")] = False
+    aimed: Annotated[bool, Field(description="also try the headings aimed at the goal "
+                                 "(centre, ± W/4), each field teammate and its lead")] = True
+    lead_m: Annotated[float, Field(ge=0, le=5, description="aim this far up the field of "
+                                   "each teammate, too (m)")] = 0.5
+    intercept_radius_m: Annotated[float, Field(ge=0, le=2, description="a roll passing an "
+                                               "opponent centre closer than this is not "
+                                               "safe (m; 0: no check)")] = 0.2
+    min_gain_m: Annotated[float | None, Field(ge=0, le=5, description="a (self-)pass must "
+                                              "stop this much further up the field (m; "
+                                              "null: first reading)")] = 0.5
+    rank_by: Annotated[Literal["value", "probability"], Field(
+        description="within pass and self-pass: highest mean value or highest "
+                    "probability")] = "value"
+    receivers: Annotated[Literal["field", "all"], Field(
+        description="who may receive a pass: field players other than the kicker, or "
+                    "all teammates (the goalkeeper too)")] = "field"
+    clear_by: Annotated[Literal["value", "line"], Field(
+        description="clear with the highest mean value, or the highest P(x > −L/6, "
+                    "not an own goal)")] = "value"
 
+
+#: The first reading of the paper's sentence (fixed headings, passes valued by
+#: probability alone, anyone a receiver, any stop past −L/6 a clearance), with its
+#: thresholds: ``MCPriorityParams(**FIRST_READING)`` plays as mc-priority did before
+#: the second reading.
+FIRST_READING: dict[str, Any] = {
+    "shoot_threshold": 0.5, "pass_threshold": 0.6, "self_pass_threshold": 0.6,
+    "aimed": False, "intercept_radius_m": 0.0, "min_gain_m": None, "rank_by": "probability",
+    "receivers": "all", "clear_by": "line",
+}
 
 #: Peak bytes per sample (candidate × Monte Carlo draw) of one decision, measured
-#: with tracemalloc in a 4 vs 4 situation (~315) and rounded up; see
-#: :func:`decision_bytes`.
-BYTES_PER_SAMPLE = 330
+#: with tracemalloc in a 4 vs 4 situation and rounded up; see :func:`decision_bytes`.
+#: The worst case is the rules that ask every sample who reaches it (no safety or
+#: gain filter first, as the first reading): ~338 measured; the second reading's
+#: filters need less (~140 in the same situation).
+BYTES_PER_SAMPLE = 350
+
+#: Most aimed headings a kick gets in a 4 vs 4 match: the goal's three points, and
+#: three field teammates and their leads when the goalkeeper kicks.
+MAX_AIMED = 9
 
 
 def decision_bytes(params: MCPriorityParams, n_kicks: int) -> int:
     """Upper estimate of the peak memory of one decision (bytes): every one of the
-    ``n_dir × n_kicks`` candidates feasible, ``n_samples`` draws each, all at once
-    (:meth:`MCPriorityStrategy.evaluate` holds them as (C, N) arrays)."""
-    return params.n_dir * n_kicks * params.n_samples * BYTES_PER_SAMPLE
+    ``(n_dir + aimed) × n_kicks`` candidates feasible, ``n_samples`` draws each, all
+    at once (:meth:`MCPriorityStrategy.evaluate` holds them as (C, N) arrays)."""
+    headings = params.n_dir + (MAX_AIMED if params.aimed else 0)
+    return headings * n_kicks * params.n_samples * BYTES_PER_SAMPLE
 
 
 @dataclass(frozen=True)
@@ -114,8 +166,9 @@ class Evaluation:
     kick : (C,) index into the team's kick table.
     heading : (C,) heading h the robot turns to (rad, own frame).
     rotation : (C,) Δθ = wrap(h − θ0) (rad).
-    prob : (C, 4) fraction of samples achieving shoot, pass, self-pass, clear.
-    finals : (C, N, 2) final points of the samples (m), rep() applied.
+    prob : (C, 4) fraction of samples achieving shoot, pass, self-pass, clear line.
+    finals : (C, N, 2) stop points of the samples (m), rep() applied.
+    value : (C,) mean value of the samples (m; see the module's item 3).
     """
 
     kick: NDArray[np.intp]
@@ -123,6 +176,7 @@ class Evaluation:
     rotation: FloatArray
     prob: FloatArray
     finals: FloatArray
+    value: FloatArray
 
 
 @dataclass(frozen=True)
@@ -146,64 +200,105 @@ class MCPriorityStrategy(Strategy):
         assert isinstance(self.params, MCPriorityParams)
         return self.params
 
+    def receivers(self, view: WorldView) -> FloatArray:
+        """Poses (n, 3) of the teammates that may receive a pass."""
+        drop = {view.holder} | ({0} if self.p.receivers == "field" else set())
+        keep = [i for i in range(len(view.own)) if i not in drop]
+        return np.asarray(view.own, dtype=np.float64)[keep].reshape(-1, 3)
+
+    def aim_points(self, view: WorldView) -> FloatArray:
+        """Points (T, 2) the aimed headings send a kick's mean direction at: the goal's
+        centre and centre ± W/4, each field teammate, each one ``lead_m`` ahead."""
+        gx, quarter = self.team.model.geo.half_length, self.team.field.goal_width_m / 4.0
+        own = np.asarray(view.own, dtype=np.float64).reshape(-1, 3)
+        mates = own[[i for i in range(1, len(own)) if i != view.holder], :2]
+        lead = mates + np.array([self.p.lead_m, 0.0])
+        return np.concatenate([[[gx, 0.0], [gx, quarter], [gx, -quarter]], mates, lead])
+
     def candidates(self, view: WorldView) -> tuple[NDArray[np.intp], FloatArray, FloatArray]:
         """Feasible (kick, heading) pairs: kick (C,), heading (C,), rotation (C,).
 
-        If no heading can be reached in the remaining holding time, the nearest ones
-        are kept (a late kick beats a holding call).
+        Kick-major, each kick's fixed headings before its aimed ones. If no candidate
+        can be reached in the remaining holding time, the nearest ones are kept (a
+        late kick beats a holding call).
         """
         n_dir, n_kicks = self.p.n_dir, len(self.team.kicks.kicks)
-        headings = 2.0 * np.pi * np.arange(n_dir) / n_dir
+        fixed = 2.0 * np.pi * np.arange(n_dir) / n_dir
+        headings = np.broadcast_to(fixed, (n_kicks, n_dir))
+        if self.p.aimed:
+            b0 = np.asarray(view.ball, dtype=np.float64).reshape(2)
+            pts = self.aim_points(view)
+            toward = np.arctan2(pts[:, 1] - b0[1], pts[:, 0] - b0[0])
+            aimed = toward[None, :] - self.team.kick_arrays.mu_theta[:, None]
+            headings = np.concatenate([headings, aimed], axis=1)
         rot = wrap(headings - float(view.own[view.holder, 2]))
         turn_t = np.abs(rot) / self.team.model.omega
         ok = turn_t <= self.team.model.t_hold - view.held_s
         if not np.any(ok):
             ok = turn_t == turn_t.min()
-        h_idx = np.flatnonzero(ok)
-        kick = np.repeat(np.arange(n_kicks), len(h_idx))
-        h = np.tile(h_idx, n_kicks)
-        return kick.astype(np.intp), headings[h], rot[h]
+        k_idx, h_idx = np.nonzero(ok)
+        return k_idx.astype(np.intp), headings[k_idx, h_idx], rot[k_idx, h_idx]
 
     def evaluate(self, view: WorldView, rng: np.random.Generator) -> Evaluation:
-        """Sample every candidate ``n_samples`` times and score the four objectives."""
-        ctx, ka = self.team.model, self.team.kick_arrays
+        """Sample every candidate ``n_samples`` times and score the objectives."""
+        ctx, ka, p = self.team.model, self.team.kick_arrays, self.p
+        geo = ctx.geo
         b0 = np.asarray(view.ball, dtype=np.float64).reshape(2)
         kick, heading, rotation = self.candidates(view)
-        c, n = len(kick), self.p.n_samples
+        c, n = len(kick), p.n_samples
         z = rng.standard_normal((c, n, 2))
         r = np.maximum(ka.mu_r[kick, None] + ka.sigma_r[kick, None] * z[..., 0], 0.0)
         ang = (heading + ka.mu_theta[kick])[:, None] + ka.sigma_theta[kick, None] * z[..., 1]
         ends = np.stack([b0[0] + r * np.cos(ang), b0[1] + r * np.sin(ang)], axis=-1)
-        path = ball_path(ctx.geo, b0, ends.reshape(-1, 2))
+        path = ball_path(geo, b0, ends.reshape(-1, 2))
         final, code = path.final, path.code
         goal, own_goal = code == GOAL_FOR, code == GOAL_AGAINST
-        play = ~(goal | own_goal)
-
-        margin = self.p.pass_margin_s
-        t_opp = _fastest(ctx, final, view.opponents)
-        mates = np.delete(view.own, view.holder, axis=0)
-        passed = play & (_fastest(ctx, final, mates) + margin <= t_opp)
-        if self.p.pass_ahead:
-            passed &= final[:, 0] > b0[0]
+        # Safety and who reaches the ball are asked only of the samples that could
+        # still count as a pass or a self-pass.
+        open_ = ~(goal | own_goal)
+        beyond = final[:, 0] > b0[0]
+        gain = beyond if p.min_gain_m is None else final[:, 0] >= b0[0] + p.min_gain_m
+        self_ok = open_ & gain
+        pass_ok = open_ if p.min_gain_m is None else self_ok
+        if p.pass_ahead:
+            pass_ok = pass_ok & beyond
+        ask = np.flatnonzero(pass_ok | self_ok)
+        if p.intercept_radius_m > 0:
+            safe = _clear_of(path.crossing[ask], b0, view.opponents, p.intercept_radius_m)
+            ask = ask[safe]
+        pts = final[ask]
+        margin = p.pass_margin_s
+        t_opp = _fastest(ctx, pts, view.opponents)
+        passed = np.zeros(len(final), dtype=bool)
+        passed[ask] = pass_ok[ask] & (_fastest(ctx, pts, self.receivers(view)) + margin
+                                      <= t_opp)
         # The kicker pivots about the ball (``sim.behaviour.execute_plan``), so after
-        # the kick it stands behind b0 facing h; one pose per distinct heading.
+        # the kick it stands behind b0 facing h.
         reach = self.team.robot.radius_m + self.team.field.ball_radius_m
-        h_s = np.repeat(heading, n)
+        h_s = np.repeat(heading, n)[ask]
         kicker = np.stack([b0[0] - reach * np.cos(h_s), b0[1] - reach * np.sin(h_s), h_s], axis=1)
-        t_self = _pose_times(ctx, final, kicker)
-        selfp = play & (final[:, 0] > b0[0]) & (t_self + margin <= t_opp)
-        clear = ~own_goal & (final[:, 0] > -ctx.geo.half_length / 3.0)
+        selfp = np.zeros(len(final), dtype=bool)
+        selfp[ask] = self_ok[ask] & (_pose_times(ctx, pts, kicker) + margin <= t_opp)
+        clear = ~own_goal & (final[:, 0] > -geo.half_length / 3.0)
+        value = np.where(goal, geo.half_length + 1.0,
+                         np.where(own_goal, -geo.half_length - 5.0, final[:, 0]))
 
         hits = np.stack([goal, passed, selfp, clear], axis=-1).reshape(c, n, 4)
         return Evaluation(kick=kick, heading=heading, rotation=rotation,
-                          prob=hits.mean(axis=1), finals=final.reshape(c, n, 2))
+                          prob=hits.mean(axis=1), finals=final.reshape(c, n, 2),
+                          value=value.reshape(c, n).mean(axis=1))
 
     def choose(self, ev: Evaluation) -> Choice:
         """Apply the priority rule with the thresholds (spec item 4)."""
-        thresholds = (self.p.shoot_threshold, self.p.pass_threshold, self.p.self_pass_threshold)
+        p = self.p
+        thresholds = (p.shoot_threshold, p.pass_threshold, p.self_pass_threshold)
         j = next((j for j, th in enumerate(thresholds) if ev.prob[:, j].max() >= th), 3)
-        # Highest probability first, then the shorter turn, then candidate order.
-        order = np.lexsort((np.abs(ev.rotation), -ev.prob[:, j]))
+        by_value = (p.rank_by == "value") if j in (1, 2) else (j == 3 and p.clear_by == "value")
+        key = ev.value if by_value else ev.prob[:, j]
+        eligible = ev.prob[:, j] >= thresholds[j] if j in (1, 2) and by_value else \
+            np.ones(len(key), dtype=bool)
+        # Highest key first, then the shorter turn, then candidate (table) order.
+        order = np.lexsort((np.abs(ev.rotation), -np.where(eligible, key, -np.inf)))
         return Choice(index=int(order[0]), objective=OBJECTIVES[j])
 
     def decide(
@@ -227,6 +322,21 @@ class MCPriorityStrategy(Strategy):
     ) -> ReplayView | None:
         """The candidates (:func:`compact`) at their mean stop points, by P(objective)."""
         return candidates_view(record, kicks)
+
+
+def _clear_of(ends: FloatArray, b0: FloatArray, robots: FloatArray, radius: float
+              ) -> FloatArray:
+    """Whether every robot centre (m, 3) stays at least ``radius`` from each roll
+    b0 → ends[i] (P, 2): a (P,) bool array (all True if m = 0)."""
+    out = np.ones(len(ends), dtype=bool)
+    dx, dy = ends[:, 0] - b0[0], ends[:, 1] - b0[1]
+    len2 = np.maximum(dx * dx + dy * dy, 1e-18)
+    for ox, oy in np.asarray(robots, dtype=np.float64).reshape(-1, 3)[:, :2]:
+        rx, ry = ox - b0[0], oy - b0[1]
+        t = np.clip((rx * dx + ry * dy) / len2, 0.0, 1.0)
+        ex, ey = rx - t * dx, ry - t * dy
+        out &= ex * ex + ey * ey >= radius * radius
+    return out
 
 
 def _fastest(ctx: ModelContext, points: FloatArray, robots: FloatArray) -> FloatArray:
@@ -257,7 +367,8 @@ def compact(ev: Evaluation, ch: Choice, kick_names: tuple[str, ...],
     """Decision data small enough to log per kick, enough for a replay to draw it.
 
     ``candidates`` rows are ``[kick index, heading (rad), P(shoot), P(pass),
-    P(self-pass), P(clear)]`` (3 decimals); ``chosen`` indexes them.
+    P(self-pass), P(clear line)]`` (3 decimals); ``values`` their mean values (m, 3
+    decimals); ``chosen`` indexes them.
     """
     rows = np.column_stack([ev.kick, np.round(ev.heading, 4), np.round(ev.prob, 3)])
     return {
@@ -267,6 +378,7 @@ def compact(ev: Evaluation, ch: Choice, kick_names: tuple[str, ...],
         "objectives": list(OBJECTIVES),
         "kicks": list(kick_names),
         "candidates": [[int(r[0]), *map(float, r[1:])] for r in rows],
+        "values": [round(float(v), 3) for v in ev.value],
         "chosen": ch.index,
     }
 
@@ -301,7 +413,8 @@ def candidates_view(record: Mapping[str, Any],
         },
         "notes": [f"The robot sampled the outcome of {len(rows)} candidates (kick × heading) "
                   "and took the first objective, in priority order, whose best candidate "
-                  "was likely enough; then that objective's most probable candidate."],
+                  "was likely enough; then, within it, the best candidate (by mean value "
+                  "or by probability, as the team's parameters say)."],
     }
     if c is not None:
         kick = names[int(rows[c][0])] if 0 <= int(rows[c][0]) < len(names) else "?"
@@ -310,6 +423,11 @@ def candidates_view(record: Mapping[str, Any],
             ("aim", f"turn to {math.degrees(rows[c][1]):.0f}° (0° faces the opponents' "
                     f"goal), {kick}"),
         ]
+        values = record.get("values")
+        if isinstance(values, list) and len(values) == len(rows) \
+                and isinstance(values[c], int | float) and not isinstance(values[c], bool):
+            view["facts"].append(("mean value", f"x = {float(values[c]):.2f} m (a goal "
+                                                "counts L/2 + 1)"))
     by_name = {str(k["name"]): k for k in kicks or []}
     if "ball" in record:
         view["ball"] = [float(v) for v in record["ball"]]

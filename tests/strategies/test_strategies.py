@@ -30,7 +30,7 @@ from gsscli.strategies import (
     WorldView,
     parse_strategy_spec,
 )
-from gsscli.strategies.mc_priority import OBJECTIVES, Evaluation, _pose_times
+from gsscli.strategies.mc_priority import FIRST_READING, OBJECTIVES, Evaluation, _pose_times
 from gsscli.strategies.registry import MCPrioritySpec
 
 ROOT = Path(__file__).resolve().parents[2]
@@ -52,7 +52,9 @@ def view(ball: tuple[float, float], own: list[list[float]], opp: list[list[float
 
 
 def mc(**params: float) -> MCPriorityStrategy:
-    return MCPriorityStrategy(TEAM, MCPriorityParams(**params))  # type: ignore[arg-type]
+    """The first reading (``FIRST_READING``): these tests pin its behaviour; the second
+    reading's are in ``test_mc_priority.py``."""
+    return MCPriorityStrategy(TEAM, MCPriorityParams(**{**FIRST_READING, **params}))
 
 
 # The ball 1.1 m in front of the open goal, the holder facing it.
@@ -153,7 +155,7 @@ def _evaluation(prob: list[list[float]], rotation: list[float]) -> Evaluation:
     n = len(prob)
     return Evaluation(kick=np.zeros(n, dtype=np.intp), heading=np.zeros(n),
                       rotation=np.array(rotation), prob=np.array(prob),
-                      finals=np.zeros((n, 1, 2)))
+                      finals=np.zeros((n, 1, 2)), value=np.zeros(n))
 
 
 def test_priority_rule_by_hand() -> None:
@@ -279,9 +281,8 @@ def test_shipped_config_repeats_the_spec_defaults() -> None:
     data, _ = load_yaml(path)
     missing = set(MCPriorityParams.model_fields) - set(data)
     assert not missing, f"configs/mc_priority.yaml leaves out {sorted(missing)}"
-    p = MCPriorityParams()  # spec/baselines.md
+    p = MCPriorityParams()  # spec/baselines.md; the tuned thresholds: test_mc_priority.py
     assert (p.n_dir, p.n_samples, p.pass_margin_s) == (16, 64, 0.5)
-    assert (p.shoot_threshold, p.pass_threshold, p.self_pass_threshold) == (0.5, 0.6, 0.6)
     assert p.pass_ahead is False
 
 

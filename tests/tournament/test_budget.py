@@ -72,7 +72,7 @@ def test_steps_are_matches_times_halves_times_steps_a_half() -> None:
 
 def test_memory_is_the_largest_decision() -> None:
     params = MCPriorityParams(n_dir=10, n_samples=20)
-    assert decision_bytes(params, 7) == 10 * 7 * 20 * 330
+    assert decision_bytes(params, 7) == (10 + 9) * 7 * 20 * 350  # 9: aimed headings
     model = ModelParams(grid_radii=10, grid_headings=20)
     assert gss_map_bytes(model, 7) == 200 * (320 + 64 * 7)
     mc = ModelParams(grid_radii=10, grid_headings=20, filter="montecarlo", mc_samples=5)
@@ -81,7 +81,7 @@ def test_memory_is_the_largest_decision() -> None:
         {"name": "A", "strategy": {"strategy": "mc-priority", "n_dir": 10, "n_samples": 20}},
         {"name": "B", "strategy": "greedy"}]})
     est = match_estimate(cfg)
-    assert est.memory_bytes == 10 * 7 * 20 * 330 and "mc-priority" in est.memory_why
+    assert est.memory_bytes == (10 + 9) * 7 * 20 * 350 and "mc-priority" in est.memory_why
 
 
 def _peak(fn: object) -> int:
@@ -104,7 +104,8 @@ def test_the_mc_priority_estimate_bounds_its_measured_peak() -> None:
     # If evaluate() starts holding more arrays, the estimate (and so the budget) lies.
     team = TeamContext()
     team.model, team.kick_arrays  # noqa: B018  (built before measuring)
-    params = MCPriorityParams(n_dir=48, n_samples=512)
+    # The rules that ask every sample who reaches it (the first reading's): the worst case.
+    params = MCPriorityParams(n_dir=48, n_samples=512, min_gain_m=None, intercept_radius_m=0)
     strategy = MCPriorityStrategy(team, params)
     measured = _peak(lambda: strategy.decide(VIEW, np.random.default_rng(1)))
     estimate = decision_bytes(params, len(team.kicks.kicks))
@@ -166,9 +167,9 @@ def test_mc_priority_at_its_maximum_is_refused_for_memory(tmp_path: Path) -> Non
     with pytest.raises(BudgetError) as info:
         load_match_config(path)
     (line,) = info.value.lines
-    need = 360 * 64 * 4096 * 330 / MB
+    need = (360 + 9) * 64 * 4096 * 350 / MB
     assert f"needs about {need:,.0f} MB of memory in one process (team MC (mc-priority): " \
-           "n_dir 360 × 64 kicks × n_samples 4096)" in line
+           "n_dir 360 + 9 aimed × 64 kicks × n_samples 4096)" in line
     assert f"over the budget of {DEFAULT_MAX_MEMORY_MB:g} MB" in line
     # Raised in the file, it loads (nothing is played by loading).
     raised = write(tmp_path, MC_MAX + "budget: {max_memory_mb: 40000}\n", "r.yaml")
