@@ -4,7 +4,9 @@
 #
 #     gss tournament tournaments/ci-regression.yaml --out "$tmp" --json
 #
-# About two minutes on two cores (measured: 102 s wall, 2 workers on a busy machine).
+# About two minutes on two cores (measured: 102 s wall, 2 workers on a busy machine)
+# before the GSS–MC pairing grew to 64 matches (issue 11); now about four (that
+# pairing alone: 3 min 55 s wall, 2 workers, load ~9).
 # The bounds sit at roughly half of what was measured (the numbers beside them), so
 # noise alone does not fail the build but a real regression does. Re-measure and move
 # them when the simulator or a strategy changes on purpose.
@@ -25,12 +27,23 @@ pairings:
       min_mean_goal_diff: 0.5      # measured +0.97 (38-13-13)
       min_goal_diff_ci_low: 0.0    # the 95% interval (t) must lie above zero: [+0.53, +1.41]
       max_p_value: 0.05            # Wilcoxon signed-rank over the 32 seeds: 0.0003
+  # The BASELINE CHANGED (issue 11): these bounds were set against the first reading
+  # of mc-priority (measured then, 10 seeds: +7.30 [+6.31, +8.29], 20-0-0, p = 0.002;
+  # bounds 3.5 / win rate 0.8 / p 0.05). Against the tuned second reading
+  # (spec/baselines.md) the same seeds measure something else. Re-measured: on the
+  # first 10 seeds (the old `matches: 20`) 11-4-5, +0.85 [−0.13, +1.83], Wilcoxon
+  # p = 0.10, too few seeds to clear p < 0.05 at that margin; so the pairing now plays
+  # the file's default 32 seeds × 2 ends (the same base seed; the 10 seeds are its
+  # first), measured 35-18-11, goals 90–48, mean +0.66, 95% t-interval [+0.31, +1.00],
+  # Wilcoxon p = 0.0004, win rate 0.69. Bounds reset by the rule above (about half of
+  # the measured mean; interval above zero; p < 0.05, as for GSS vs Greedy). This is
+  # re-calibration to a stronger opponent, not loosening; the statistics issue will
+  # derive all bounds from a power analysis.
   - teams: [GSS, MC-priority]
-    matches: 20                    # 10 seeds × 2 ends: the margin is wide
     expect:
-      min_mean_goal_diff: 3.5      # measured +7.30, 95% interval [+6.31, +8.29]
-      min_win_rate: 0.8            # measured 1.00 (20-0-0)
-      max_p_value: 0.05            # measured 0.002 (Wilcoxon, 10 seeds)
+      min_mean_goal_diff: 0.3      # measured +0.66 (35-18-11)
+      min_goal_diff_ci_low: 0.0    # the 95% interval (t) must lie above zero: [+0.31, +1.00]
+      max_p_value: 0.05            # Wilcoxon signed-rank over the 32 seeds: 0.0004
 
 matches: 64                        # per pairing unless it says otherwise: 32 seeds × 2 ends
 paired: true
