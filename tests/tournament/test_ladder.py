@@ -2,9 +2,10 @@
 `greedy`, which beats `random` — each step over many short seeded matches, every seed
 played twice with ends swapped (the pair is the unit of the tests, ``tournament.analysis.stats``).
 
-Slow (about a minute of one core) and run in CI. A step that does not hold is not
-loosened and its baseline is not weakened: it stays here, ``xfail(strict=True)``, with
-the measured figures, and ``docs/baselines.md`` ("What the ladder showed") says why.
+Slow (about a minute of one core; 2 min 16 s wall on a busy machine) and run in CI. A
+step that does not hold is not loosened and its baseline is not weakened: it stays
+here, ``xfail(strict=True)``, with
+the measured figures, and ``docs/baselines.md`` ("The ladder, second reading") says why.
 """
 
 from __future__ import annotations
@@ -48,20 +49,28 @@ def describe(s: PairingSummary) -> str:
             f"{s.test_name} p = {s.p_value:.2g}, sign p = {s.p_sign:.2g}")
 
 
+# The second reading of mc-priority (spec/baselines.md, tuned on other seeds) is
+# level with greedy and much closer to GSS than the first (0-1-39 vs greedy, −4.30).
+# Neither step clears this test's α = 0.01 on these seeds; docs/baselines.md ("The
+# ladder, second reading") has the full-length ladder on held-out seeds.
+GSS_MC_XFAIL = pytest.mark.xfail(strict=True, reason=(
+    "GSS beats the tuned second reading of mc-priority, but not at α = 0.01 in short "
+    "matches: measured (20 seeds × 2 ends, 2 × 120 s) 40 matches W17 D19 L4, goals "
+    "34–14, mean difference +0.50 a match (95% t-interval +0.11 to +0.89), Wilcoxon "
+    "p = 0.024, sign p = 0.035. Full length (tournaments/ladder.yaml, base seed 90210): "
+    "16-2-2, +1.80 [+0.87, +2.73], Wilcoxon p = 0.008."))
 MC_GREEDY_XFAIL = pytest.mark.xfail(strict=True, reason=(
-    "mc-priority, implemented as spec/baselines.md says, loses to greedy: measured "
-    "(20 seeds × 2 ends, 2 × 120 s) 40 matches W0 D1 L39, goals 0–172, mean difference "
-    "−4.30 a match (95% t-interval −5.04 to −3.56), Wilcoxon p = 9e-5. The spec's pass "
-    "objective has no direction, so 58% of its passes go backwards (to the keeper and "
-    "defenders: the safest receivers), 28% of its decisions are its keeper's, 93% are in "
-    "its own half, and only 0.1% offer P(shoot) ≥ 0.5 (it shot 3 times); greedy's long "
-    "kicks at goal (706 on target) win the territory. See docs/baselines.md, 'What the "
-    "ladder showed'."))
+    "the tuned second reading of mc-priority only draws with greedy: measured (20 "
+    "seeds × 2 ends, 2 × 120 s) 40 matches W10 D19 L11, goals 31–32, mean difference "
+    "−0.03 a match (95% t-interval −0.44 to +0.39), Wilcoxon p = 0.97. Full length "
+    "(tournaments/ladder.yaml, base seed 90210): 11-1-8, goals 81–81, +0.00 "
+    "[−2.09, +2.09], p = 0.98. (The first reading lost 0-1-39, −4.30.) See "
+    "docs/baselines.md, 'The ladder, second reading'."))
 
 
 @pytest.mark.slow
 @pytest.mark.parametrize(("a", "b"), [
-    pytest.param("gss", "mc-priority", id="gss>mc-priority"),
+    pytest.param("gss", "mc-priority", id="gss>mc-priority", marks=GSS_MC_XFAIL),
     pytest.param("mc-priority", "greedy", id="mc-priority>greedy", marks=MC_GREEDY_XFAIL),
     pytest.param("greedy", "random", id="greedy>random"),
 ])
