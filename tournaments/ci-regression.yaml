@@ -5,8 +5,8 @@
 #     gss tournament tournaments/ci-regression.yaml --out "$tmp" --json
 #
 # About two minutes on two cores (measured: 102 s wall, 2 workers on a busy machine)
-# before the GSS–MC pairing grew to 64 matches (issue 11); now about four (that
-# pairing alone: 3 min 55 s wall, 2 workers, load ~9).
+# before the GSS–MC pairing grew to 64 matches (issue 11); now 128 matches, measured
+# 3 min 27 s wall (2 workers, load ~7), exit 0.
 # The bounds sit at roughly half of what was measured (the numbers beside them), so
 # noise alone does not fail the build but a real regression does. Re-measure and move
 # them when the simulator or a strategy changes on purpose.
