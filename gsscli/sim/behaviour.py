@@ -18,25 +18,65 @@ but for the strategy module):
 - Field players never walk into their own penalty area (the illegal defender rule).
 
 Targets are computed in the team's own frame (attacking +x) and turned into the
-world frame with ``World.sign``.
+world frame with ``World.sign``. All of it runs once per step for 8 robots, so it is
+compiled (:mod:`gsscli.sim.jit`) over the world's arrays: :func:`step_robots` is one
+call per step; what a strategy decides (:func:`make_plan`) and the holder's plan
+(:func:`execute_plan`) stay Python.
 """
 
 from __future__ import annotations
 
 import math
 
+import numpy as np
+
 from gsscli.configs.models import KickTable
-from gsscli.sim.config import BehaviourConfig
-from gsscli.sim.dynamics import drive
+from gsscli.sim.dynamics import _drive, _roll_ball, _wrap
+from gsscli.sim.jit import hypot, njit
 from gsscli.sim.state import (
+    ATT0,
+    BVX,
+    BVY,
+    BX,
+    BY,
+    HOLDER,
+    IMMUNE,
+    K_AREA_MARGIN,
+    K_AX,
+    K_AY,
+    K_BALL_R,
+    K_DECEL,
+    K_DEFEND_FRAC,
+    K_DT,
+    K_FACE_DIST,
+    K_HL,
+    K_HW,
+    K_KEEPER_DIST,
+    K_KEEPER_MARGIN,
+    K_MAX_R,
+    K_ROLE_HYST,
+    K_SUPPORT_AHEAD,
+    K_SUPPORT_SIDE,
+    K_TAKE_COS,
+    K_TAKE_MARGIN,
+    K_TAKE_SPEED,
+    N_ROBOTS,
+    N_TEAM,
+    NO_TAKE,
+    OMEGA,
+    RADIUS,
+    SPEED,
     TAU,
+    TH,
+    VX,
+    VY,
+    X,
+    Y,
     Consts,
     Phase,
     Plan,
     World,
-    is_keeper,
     team_of,
-    team_robots,
     wrap,
 )
 from gsscli.strategies.base import Action
@@ -44,188 +84,266 @@ from gsscli.strategies.base import Action
 
 def reach_time(world: World, consts: Consts, robot: int, px: float, py: float) -> float:
     """Eq. 8: time for ``robot`` to reach (px, py), turning first (s)."""
-    dx, dy = px - world.x[robot], py - world.y[robot]
-    d = math.hypot(dx, dy)
+    return float(_reach_time(world.rob, consts.rr, robot, px, py))
+
+
+@njit
+def _reach_time(rob: np.ndarray, rr: np.ndarray, robot: int, px: float, py: float) -> float:
+    """Eq. 8 (see :func:`reach_time`)."""
+    dx, dy = px - rob[X, robot], py - rob[Y, robot]
+    d = hypot(dx, dy)
     if d < 1e-9:
         return 0.0
-    turn = (math.atan2(dy, dx) - world.th[robot] + math.pi) % TAU - math.pi
-    return d / consts.speed[robot] + abs(turn) / consts.omega[robot]
+    turn = (math.atan2(dy, dx) - rob[TH, robot] + math.pi) % TAU - math.pi
+    return d / rr[SPEED, robot] + abs(turn) / rr[OMEGA, robot]
 
 
-def ball_ahead(world: World, consts: Consts, t: float) -> tuple[float, float]:
-    """Where the free ball will be after ``t`` seconds of free rolling."""
-    s = math.hypot(world.bvx, world.bvy)
-    if s <= 0.0 or world.holder >= 0:
-        return world.bx, world.by
-    t = min(t, s / consts.decel)
-    d = (s * t - 0.5 * consts.decel * t * t) / s
-    return world.bx + world.bvx * d, world.by + world.bvy * d
-
-
-def intercept(world: World, consts: Consts, robot: int) -> tuple[float, float, float]:
+@njit
+def _intercept(rob: np.ndarray, ball: np.ndarray, ints: np.ndarray, k: np.ndarray,
+               rr: np.ndarray, robot: int) -> tuple[float, float, float]:
     """Where ``robot`` can meet the ball and how long it takes (eq. 8 time).
 
     For a rolling ball two fixed-point rounds of "where will the ball be when I get
-    there" (:func:`ball_ahead`) — enough for a decelerating ball, and it makes the
-    robot that a pass is meant for the one that goes for it. Inlined (this is the
-    hottest function of the simulator); same arithmetic as :func:`reach_time`.
+    there" — enough for a decelerating ball, and it makes the robot that a pass is
+    meant for the one that goes for it.
     """
-    x, y, th = world.x[robot], world.y[robot], world.th[robot]
-    v, om = consts.speed[robot], consts.omega[robot]
-    bx, by, bvx, bvy = world.bx, world.by, world.bvx, world.bvy
-    moving = world.holder < 0 and (bvx != 0.0 or bvy != 0.0)
-    s = math.hypot(bvx, bvy) if moving else 0.0
+    x, y, th = rob[X, robot], rob[Y, robot], rob[TH, robot]
+    v, om = rr[SPEED, robot], rr[OMEGA, robot]
+    bx, by, bvx, bvy = ball[BX], ball[BY], ball[BVX], ball[BVY]
+    moving = ints[HOLDER] < 0 and (bvx != 0.0 or bvy != 0.0)
+    s = hypot(bvx, bvy) if moving else 0.0
+    decel = k[K_DECEL]
     px, py, t = bx, by, 0.0
-    for k in range(3 if moving else 1):
-        if k:
-            tt = min(t, s / consts.decel)
-            dd = (s * tt - 0.5 * consts.decel * tt * tt) / s
+    for r in range(3 if moving else 1):
+        if r:
+            tt = min(t, s / decel)
+            dd = (s * tt - 0.5 * decel * tt * tt) / s
             px, py = bx + bvx * dd, by + bvy * dd
         dx, dy = px - x, py - y
-        d = math.hypot(dx, dy)
+        d = hypot(dx, dy)
         if d < 1e-9:
             t = 0.0
         else:
             turn = (math.atan2(dy, dx) - th + math.pi) % TAU - math.pi
-            t = d / v + abs(turn) / om
+            t = d / v + abs(turn) / om  # eq. 8
     return px, py, t
 
 
-def choose_attacker(world: World, consts: Consts, behaviour: BehaviourConfig,
-                    team: int) -> tuple[int, float, float]:
+@njit
+def _choose_attacker(rob: np.ndarray, act: np.ndarray, ball: np.ndarray, ints: np.ndarray,
+                     k: np.ndarray, rr: np.ndarray, team: int) -> tuple[int, float, float]:
     """Return the team's attacker and where it will meet the ball.
 
-    The attacker is a global index; −1 when its goalkeeper holds the ball.
+    The attacker is the field player with the smallest eq. 8 time to the ball, unless
+    the current one is within ``role_hysteresis_s`` of it; a global index, −1 when its
+    goalkeeper holds the ball.
     """
-    h = world.holder
-    if h >= 0 and team_of(h) == team:
-        return (-1 if is_keeper(h) else h), world.bx, world.by
-    best, best_t, best_p = -1, math.inf, (world.bx, world.by)
-    cur = world.attacker[team]
-    cur_t, cur_p = math.inf, best_p
-    for i in team_robots(team)[1:]:  # the field players
-        if not world.active[i]:
+    h = ints[HOLDER]
+    if h >= 0 and h // N_TEAM == team:
+        return (-1 if h % N_TEAM == 0 else h), ball[BX], ball[BY]
+    best, best_t, best_px, best_py = -1, math.inf, ball[BX], ball[BY]
+    cur = ints[ATT0 + team]
+    cur_t, cur_px, cur_py = math.inf, best_px, best_py
+    for i in range(team * N_TEAM + 1, (team + 1) * N_TEAM):  # the field players
+        if not act[i]:
             continue
-        px, py, t = intercept(world, consts, i)
+        px, py, t = _intercept(rob, ball, ints, k, rr, i)
         if t < best_t:
-            best, best_t, best_p = i, t, (px, py)
+            best, best_t, best_px, best_py = i, t, px, py
         if i == cur:
-            cur_t, cur_p = t, (px, py)
-    if cur_t < math.inf and cur_t <= best_t + behaviour.role_hysteresis_s:
-        return cur, cur_p[0], cur_p[1]
-    return best, best_p[0], best_p[1]
+            cur_t, cur_px, cur_py = t, px, py
+    if cur_t < math.inf and cur_t <= best_t + k[K_ROLE_HYST]:
+        return cur, cur_px, cur_py
+    return best, best_px, best_py
 
 
-def chase(world: World, consts: Consts, robot: int, px: float, py: float) -> None:
+@njit
+def _chase(rob: np.ndarray, k: np.ndarray, rr: np.ndarray, robot: int, px: float,
+           py: float) -> None:
     """Walk to (px, py), where the ball can be met, so that it ends at the robot's front."""
-    dx, dy = px - world.x[robot], py - world.y[robot]
-    d = math.hypot(dx, dy)
+    dx, dy = px - rob[X, robot], py - rob[Y, robot]
+    d = hypot(dx, dy)
     if d < 1e-9:
         return
-    stop = consts.robot_r[robot] + consts.ball_r
+    stop = rr[RADIUS, robot] + k[K_BALL_R]
     heading = math.atan2(dy, dx)
-    k = max(d - stop, 0.0) / d
-    drive(world, consts, robot, world.x[robot] + dx * k, world.y[robot] + dy * k, heading,
-          consts.dt)
+    f = max(d - stop, 0.0) / d
+    _drive(rob, k, rr, robot, rob[X, robot] + dx * f, rob[Y, robot] + dy * f, heading, k[K_DT])
 
 
-def go_to(world: World, consts: Consts, behaviour: BehaviourConfig, robot: int, tx: float,
-          ty: float) -> None:
+@njit
+def _go_to(rob: np.ndarray, ball: np.ndarray, k: np.ndarray, rr: np.ndarray, robot: int,
+           tx: float, ty: float) -> None:
     """Walk to a position (world frame), facing the way when far and the ball when near."""
-    dx, dy = tx - world.x[robot], ty - world.y[robot]
-    d = math.hypot(dx, dy)
-    if d > behaviour.approach_face_dist_m:
+    dx, dy = tx - rob[X, robot], ty - rob[Y, robot]
+    d = hypot(dx, dy)
+    if d > k[K_FACE_DIST]:
         heading = math.atan2(dy, dx)
     else:
-        heading = math.atan2(world.by - world.y[robot], world.bx - world.x[robot])
-        if d < 0.01 and abs(wrap(heading - world.th[robot])) < 0.05:
-            world.vx[robot] = world.vy[robot] = 0.0
+        heading = math.atan2(ball[BY] - rob[Y, robot], ball[BX] - rob[X, robot])
+        if d < 0.01 and abs(_wrap(heading - rob[TH, robot])) < 0.05:
+            rob[VX, robot] = 0.0
+            rob[VY, robot] = 0.0
             return  # in place: no jitter
-    drive(world, consts, robot, tx, ty, heading, consts.dt)
+    _drive(rob, k, rr, robot, tx, ty, heading, k[K_DT])
 
 
-def _outside_area(consts: Consts, behaviour: BehaviourConfig, x: float, y: float,
-                  r: float) -> tuple[float, float]:
+@njit
+def _outside_area(k: np.ndarray, x: float, y: float, r: float) -> tuple[float, float]:
     """Move a team-frame target out of the own penalty area (with the robot's radius)."""
-    if x < -consts.area_x + r + behaviour.area_margin_m and abs(y) < consts.area_y + r:
-        x = -consts.area_x + r + behaviour.area_margin_m
+    if x < -k[K_AX] + r + k[K_AREA_MARGIN] and abs(y) < k[K_AY] + r:
+        x = -k[K_AX] + r + k[K_AREA_MARGIN]
     return x, y
 
 
-def support_spots(consts: Consts, behaviour: BehaviourConfig, bx: float,
-                  by: float) -> list[tuple[float, float]]:
-    """Team-frame support and defence spots for a ball at (bx, by) (team frame)."""
-    r = max(consts.robot_r)
-    side = -math.copysign(behaviour.support_side_m, by)
-    sx = min(max(bx + behaviour.support_ahead_m, -consts.area_x + r + 0.3),
-             consts.half_length - 0.4)
-    sy = min(max(side, -consts.half_width + r), consts.half_width - r)
-    gx = -consts.half_length
-    dx = gx + behaviour.defend_fraction * (bx - gx)
-    dy = behaviour.defend_fraction * by
-    dx = min(dx, max(bx - 0.3, -consts.half_length + r))
-    return [_outside_area(consts, behaviour, sx, sy, r),
-            _outside_area(consts, behaviour, dx, dy, r)]
+@njit
+def _support_spots(k: np.ndarray, bx: float, by: float) -> tuple[float, float, float, float]:
+    """Team-frame support and defence spots (sx, sy, dx, dy) for a ball at (bx, by)."""
+    r = k[K_MAX_R]
+    hl, hw = k[K_HL], k[K_HW]
+    side = -math.copysign(k[K_SUPPORT_SIDE], by)
+    sx = min(max(bx + k[K_SUPPORT_AHEAD], -k[K_AX] + r + 0.3), hl - 0.4)
+    sy = min(max(side, -hw + r), hw - r)
+    gx = -hl
+    dx = gx + k[K_DEFEND_FRAC] * (bx - gx)
+    dy = k[K_DEFEND_FRAC] * by
+    dx = min(dx, max(bx - 0.3, -hl + r))
+    sx, sy = _outside_area(k, sx, sy, r)
+    dx, dy = _outside_area(k, dx, dy, r)
+    return sx, sy, dx, dy
 
 
-def keeper_wants_ball(world: World, consts: Consts, behaviour: BehaviourConfig, robot: int) -> bool:
+@njit
+def _keeper_wants_ball(ball: np.ndarray, ints: np.ndarray, sgn: np.ndarray, k: np.ndarray,
+                       robot: int) -> bool:
     """Tell whether the ball is free (or an opponent's) and in the keeper's area plus a margin."""
-    if world.holder >= 0 and team_of(world.holder) == team_of(robot):
+    h = ints[HOLDER]
+    if h >= 0 and h // N_TEAM == robot // N_TEAM:
         return False
-    s = world.sign[team_of(robot)]
-    bx, by = s * world.bx, s * world.by
-    m = behaviour.keeper_clear_margin_m
-    return (bx < -consts.area_x + m and abs(by) < consts.area_y + m
-            and bx > -consts.half_length - 0.05)
+    s = sgn[robot // N_TEAM]
+    bx, by = s * ball[BX], s * ball[BY]
+    m = k[K_KEEPER_MARGIN]
+    return bx < -k[K_AX] + m and abs(by) < k[K_AY] + m and bx > -k[K_HL] - 0.05
 
 
-def keeper(world: World, consts: Consts, behaviour: BehaviourConfig, robot: int) -> None:
+@njit
+def _keeper(rob: np.ndarray, ball: np.ndarray, ints: np.ndarray, sgn: np.ndarray,
+            k: np.ndarray, rr: np.ndarray, robot: int) -> None:
     """Guard the line from the own goal's centre to the ball; clear balls in the area."""
-    if keeper_wants_ball(world, consts, behaviour, robot):
-        px, py, _ = intercept(world, consts, robot)
-        chase(world, consts, robot, px, py)
+    if _keeper_wants_ball(ball, ints, sgn, k, robot):
+        px, py, _ = _intercept(rob, ball, ints, k, rr, robot)
+        _chase(rob, k, rr, robot, px, py)
         return
-    s = world.sign[team_of(robot)]
-    bx, by = s * world.bx, s * world.by
-    gx = -consts.half_length
+    s = sgn[robot // N_TEAM]
+    bx, by = s * ball[BX], s * ball[BY]
+    gx = -k[K_HL]
     dx, dy = bx - gx, by
-    d = math.hypot(dx, dy)
-    kd = behaviour.keeper_distance_m
-    tx, ty = (gx + kd, 0.0) if d < 1e-9 else (gx + kd * dx / d, kd * dy / d)
-    tx = max(tx, gx + consts.robot_r[robot] * 0.5)
-    go_to(world, consts, behaviour, robot, s * tx, s * ty)
+    d = hypot(dx, dy)
+    kd = k[K_KEEPER_DIST]
+    if d < 1e-9:
+        tx, ty = gx + kd, 0.0
+    else:
+        tx, ty = gx + kd * dx / d, kd * dy / d
+    tx = max(tx, gx + rr[RADIUS, robot] * 0.5)
+    _go_to(rob, ball, k, rr, robot, s * tx, s * ty)
 
 
-def behave(world: World, consts: Consts, behaviour: BehaviourConfig, team: int) -> None:
+@njit
+def _behave(rob: np.ndarray, act: np.ndarray, ball: np.ndarray, ints: np.ndarray,
+            sgn: np.ndarray, k: np.ndarray, rr: np.ndarray, team: int) -> None:
     """Run one step of the base behaviour for every active robot of ``team`` but the holder.
 
-    The ball holder's plan is run by :func:`execute_plan`. Keeping field players out
-    of their own penalty area is done after contacts, by the match loop.
+    The attacker chases; of the others (at most two are placed) the pair of support
+    and defence spots with the shorter total walk is taken, a lone one defends when
+    the ball is in the own half; the keeper keeps its line.
     """
-    att, px, py = choose_attacker(world, consts, behaviour, team)
-    world.attacker[team] = att
-    s = world.sign[team]
-    goalkeeper = team_robots(team)[0]
-    holder, active = world.holder, world.active
-    others = [i for i in team_robots(team)[1:] if active[i] and i != att and i != holder]
-    if others:
-        spots = support_spots(consts, behaviour, s * world.bx, s * world.by)
-        if len(others) == 1:
+    att, px, py = _choose_attacker(rob, act, ball, ints, k, rr, team)
+    ints[ATT0 + team] = att
+    s = sgn[team]
+    goalkeeper = team * N_TEAM
+    holder = ints[HOLDER]
+    others = np.empty(N_TEAM - 1, dtype=np.int64)
+    n = 0
+    for i in range(goalkeeper + 1, goalkeeper + N_TEAM):
+        if act[i] and i != att and i != holder:
+            others[n] = i
+            n += 1
+    if n:
+        sx, sy, dx, dy = _support_spots(k, s * ball[BX], s * ball[BY])
+        if n == 1:
             # One player left: defend when the ball is in the own half, else support.
-            order = [1 if s * world.bx < 0 else 0]
+            if s * ball[BX] < 0:
+                _go_to(rob, ball, k, rr, others[0], s * dx, s * dy)
+            else:
+                _go_to(rob, ball, k, rr, others[0], s * sx, s * sy)
         else:
-            p0 = (s * world.x[others[0]], s * world.y[others[0]])
-            p1 = (s * world.x[others[1]], s * world.y[others[1]])
-            d_keep = math.dist(p0, spots[0]) + math.dist(p1, spots[1])
-            d_swap = math.dist(p0, spots[1]) + math.dist(p1, spots[0])
-            order = [0, 1] if d_keep <= d_swap else [1, 0]
-        for i, k in zip(others, order, strict=False):
-            tx, ty = spots[k]
-            go_to(world, consts, behaviour, i, s * tx, s * ty)
-    if active[goalkeeper] and goalkeeper != holder:
-        keeper(world, consts, behaviour, goalkeeper)
+            o0, o1 = others[0], others[1]
+            p0x, p0y = s * rob[X, o0], s * rob[Y, o0]
+            p1x, p1y = s * rob[X, o1], s * rob[Y, o1]
+            d_keep = hypot(p0x - sx, p0y - sy) + hypot(p1x - dx, p1y - dy)
+            d_swap = hypot(p0x - dx, p0y - dy) + hypot(p1x - sx, p1y - sy)
+            if d_keep <= d_swap:
+                _go_to(rob, ball, k, rr, o0, s * sx, s * sy)
+                _go_to(rob, ball, k, rr, o1, s * dx, s * dy)
+            else:
+                _go_to(rob, ball, k, rr, o0, s * dx, s * dy)
+                _go_to(rob, ball, k, rr, o1, s * sx, s * sy)
+    if act[goalkeeper] and goalkeeper != holder:
+        _keeper(rob, ball, ints, sgn, k, rr, goalkeeper)
     if att >= 0 and att != holder:
-        chase(world, consts, att, px, py)
+        _chase(rob, k, rr, att, px, py)
+
+
+@njit
+def _take_candidate(rob: np.ndarray, act: np.ndarray, ball: np.ndarray, ints: np.ndarray,
+                    k: np.ndarray, rr: np.ndarray, t: float) -> int:
+    """The robot that takes the free, slow ball now (−1: none).
+
+    The nearest active robot with the ball at its front (within ``take_margin_m`` of
+    contact and ``take_angle_deg`` of its heading), not in its kick cooldown, not the
+    kicker the ball is still passing through.
+    """
+    if ints[HOLDER] >= 0 or hypot(ball[BVX], ball[BVY]) > k[K_TAKE_SPEED]:
+        return -1
+    best, best_d = -1, math.inf
+    for i in range(N_ROBOTS):
+        if not act[i] or t < rob[NO_TAKE, i] or i == ints[IMMUNE]:
+            continue
+        dx, dy = ball[BX] - rob[X, i], ball[BY] - rob[Y, i]
+        d = hypot(dx, dy)
+        if d > rr[RADIUS, i] + k[K_BALL_R] + k[K_TAKE_MARGIN] or d < 1e-12:
+            continue
+        if (dx * math.cos(rob[TH, i]) + dy * math.sin(rob[TH, i])) / d < k[K_TAKE_COS]:
+            continue
+        if d < best_d:
+            best, best_d = i, d
+    return best
+
+
+@njit
+def _step_robots(rob: np.ndarray, act: np.ndarray, ball: np.ndarray, ints: np.ndarray,
+                 sgn: np.ndarray, k: np.ndarray, rr: np.ndarray, posts: np.ndarray,
+                 t: float) -> int:
+    """One step of everything but the holder: both teams' behaviour, then the free ball.
+
+    Returns the robot that takes the ball now (−1: none), which the match loop then
+    gives to its team's strategy.
+    """
+    _behave(rob, act, ball, ints, sgn, k, rr, 0)
+    _behave(rob, act, ball, ints, sgn, k, rr, 1)
+    if ints[HOLDER] >= 0:
+        return -1
+    _roll_ball(rob, act, ball, ints, k, rr, posts)
+    return _take_candidate(rob, act, ball, ints, k, rr, t)
+
+
+def step_robots(world: World, consts: Consts) -> int:
+    """Run :func:`_step_robots` on ``world``: behaviour of both teams, the free ball rolls.
+
+    Returns the robot that can take the ball now (−1: none).
+    """
+    return int(_step_robots(world.rob, world.act, world.ball, world.ints, world.sgn, consts.k,
+                            consts.rr, consts.post_xyr, world.t))
 
 
 def make_plan(world: World, robot: int, action: Action, kicks: KickTable) -> Plan:

@@ -14,52 +14,148 @@ and the goal posts, found by a swept-circle test so that it cannot tunnel throug
 post in one step. With the referee's goal/out rules off the carpet edge acts as a
 wall, so the ball always stays on the carpet.
 
-All functions mutate the :class:`~gsscli.sim.state.World` they are given; they use
-plain floats (8 robots: cheaper than numpy per call).
+Each computation is one compiled function (:mod:`gsscli.sim.jit`) over the world's
+arrays (``rob``, ``act``, ``ball``, ``ints``, ``sgn``) and the constants' (``k``,
+``rr``); the public functions without a leading underscore take a
+:class:`~gsscli.sim.state.World` and :class:`~gsscli.sim.state.Consts` and mutate the
+world in place.
 """
 
 from __future__ import annotations
 
-import functools
 import math
 
-from gsscli.sim.state import N_ROBOTS, Consts, World, is_keeper, team_of, wrap
+import numpy as np
+
+from gsscli.sim.jit import hypot, njit
+from gsscli.sim.state import (
+    BVX,
+    BVY,
+    BX,
+    BY,
+    HOLDER,
+    IMMUNE,
+    K_AX,
+    K_AY,
+    K_BALL_R,
+    K_CX,
+    K_CY,
+    K_DECEL,
+    K_DT,
+    K_E_POST,
+    K_E_ROBOT,
+    K_HG,
+    K_HL,
+    LAST_TOUCH,
+    N_ROBOTS,
+    NO_TAKE,
+    OMEGA,
+    RADIUS,
+    SPEED,
+    TAU,
+    TH,
+    VX,
+    VY,
+    X,
+    Y,
+    Consts,
+    World,
+)
+
+
+@njit
+def _wrap(a: float) -> float:
+    """Angle into [−π, π) (as :func:`gsscli.sim.state.wrap`)."""
+    return (a + math.pi) % TAU - math.pi
+
+
+@njit
+def _drive(rob: np.ndarray, k: np.ndarray, rr: np.ndarray, robot: int, tx: float, ty: float,
+           heading: float, budget: float) -> None:
+    """Turn ``robot`` towards ``heading``, then walk towards (tx, ty) with the time left."""
+    x0, y0, th = rob[X, robot], rob[Y, robot], rob[TH, robot]
+    err = _wrap(heading - th)
+    om = rr[OMEGA, robot]
+    turn_t = abs(err) / om
+    if turn_t >= budget:
+        rob[TH, robot] = _wrap(th + math.copysign(om * budget, err))
+        rest = 0.0
+    else:
+        rob[TH, robot] = heading
+        rest = budget - turn_t
+    if rest > 0.0:
+        dx, dy = tx - x0, ty - y0
+        d = hypot(dx, dy)
+        if d > 1e-12:
+            step = min(d, rr[SPEED, robot] * rest)
+            rob[X, robot] = x0 + dx / d * step
+            rob[Y, robot] = y0 + dy / d * step
+    rob[VX, robot] = (rob[X, robot] - x0) / k[K_DT]
+    rob[VY, robot] = (rob[Y, robot] - y0) / k[K_DT]
 
 
 def drive(world: World, consts: Consts, robot: int, tx: float, ty: float, heading: float,
           budget: float) -> None:
     """Turn ``robot`` towards ``heading``, then walk towards (tx, ty) with the time left."""
-    x0, y0, th = world.x[robot], world.y[robot], world.th[robot]
-    err = wrap(heading - th)
-    om = consts.omega[robot]
-    turn_t = abs(err) / om
-    if turn_t >= budget:
-        world.th[robot] = wrap(th + math.copysign(om * budget, err))
-        rest = 0.0
-    else:
-        world.th[robot] = heading
-        rest = budget - turn_t
-    if rest > 0.0:
-        dx, dy = tx - x0, ty - y0
-        d = math.hypot(dx, dy)
-        if d > 1e-12:
-            step = min(d, consts.speed[robot] * rest)
-            world.x[robot] = x0 + dx / d * step
-            world.y[robot] = y0 + dy / d * step
-    world.vx[robot] = (world.x[robot] - x0) / consts.dt
-    world.vy[robot] = (world.y[robot] - y0) / consts.dt
+    _drive(world.rob, consts.k, consts.rr, robot, tx, ty, heading, budget)
 
 
-@functools.lru_cache(maxsize=64)
-def _pairs(active: tuple[bool, ...], radius: tuple[float, ...]
-           ) -> tuple[list[int], list[tuple[int, int, float]]]:
-    """Return the active robots and their pairs with contact distances (m).
+@njit
+def _attach_ball(rob: np.ndarray, ball: np.ndarray, ints: np.ndarray, k: np.ndarray,
+                 rr: np.ndarray) -> None:
+    """Put the ball at the holder's front (as ``World.attach_ball``)."""
+    i = ints[HOLDER]
+    d = rr[RADIUS, i] + k[K_BALL_R]
+    ball[BX] = rob[X, i] + d * math.cos(rob[TH, i])
+    ball[BY] = rob[Y, i] + d * math.sin(rob[TH, i])
+    ball[BVX] = 0.0
+    ball[BVY] = 0.0
 
-    Cached: the set rarely changes, and rebuilding it every step was a tenth of the
-    step's cost.
-    """
-    act = [i for i in range(N_ROBOTS) if active[i]]
-    return act, [(i, j, radius[i] + radius[j]) for a, i in enumerate(act) for j in act[a + 1:]]
+
+@njit
+def _separate(rob: np.ndarray, act: np.ndarray, ball: np.ndarray, ints: np.ndarray,
+              k: np.ndarray, rr: np.ndarray) -> bool:
+    """One pass of contact resolution (see :func:`separate`); True if anything moved."""
+    moved = False
+    for i in range(N_ROBOTS):
+        if not act[i]:
+            continue
+        for j in range(i + 1, N_ROBOTS):
+            if not act[j]:
+                continue
+            dmin = rr[RADIUS, i] + rr[RADIUS, j]
+            dx = rob[X, j] - rob[X, i]
+            if dx >= dmin or dx <= -dmin:
+                continue  # cheap reject: most pairs are far apart along x
+            dy = rob[Y, j] - rob[Y, i]
+            d2 = dx * dx + dy * dy
+            if d2 >= dmin * dmin:
+                continue
+            d = math.sqrt(d2)
+            if d < 1e-9:  # coincident: split along x, lower index to −x
+                dx, dy, d = 1.0, 0.0, 1.0
+                d2 = 0.0
+            push = 0.5 * (dmin - math.sqrt(d2)) / d
+            rob[X, i] -= dx * push
+            rob[Y, i] -= dy * push
+            rob[X, j] += dx * push
+            rob[Y, j] += dy * push
+            moved = True
+    h = ints[HOLDER]
+    if h >= 0:
+        _attach_ball(rob, ball, ints, k, rr)
+        for j in range(N_ROBOTS):
+            if j == h or not act[j]:
+                continue
+            dx, dy = rob[X, j] - ball[BX], rob[Y, j] - ball[BY]
+            dmin = rr[RADIUS, j] + k[K_BALL_R]
+            d2 = dx * dx + dy * dy
+            if d2 < dmin * dmin - 1e-12 and d2 > 1e-18:
+                d = math.sqrt(d2)
+                rob[X, j] = ball[BX] + dx / d * dmin
+                rob[Y, j] = ball[BY] + dy / d * dmin
+                moved = True
+    return moved
 
 
 def separate(world: World, consts: Consts) -> bool:
@@ -70,41 +166,28 @@ def separate(world: World, consts: Consts) -> bool:
     robot walks through a dribbled ball). Call it with :func:`constrain` until
     nothing moves (``match.settle``).
     """
-    x, y, r = world.x, world.y, consts.robot_r
-    act, pairs = _pairs(tuple(world.active), r)
+    return bool(_separate(world.rob, world.act, world.ball, world.ints, consts.k, consts.rr))
+
+
+@njit
+def _constrain(rob: np.ndarray, act: np.ndarray, ball: np.ndarray, ints: np.ndarray,
+               sgn: np.ndarray, k: np.ndarray, rr: np.ndarray, margin: float) -> bool:
+    """Put every robot back where it may stand (see :func:`constrain`)."""
     moved = False
-    for i, j, dmin in pairs:
-        dx = x[j] - x[i]
-        if dx >= dmin or dx <= -dmin:
-            continue  # cheap reject: most pairs are far apart along x
-        dy = y[j] - y[i]
-        d2 = dx * dx + dy * dy
-        if d2 >= dmin * dmin:
+    hl, holder = k[K_HL], ints[HOLDER]
+    for i in range(N_ROBOTS):
+        if not act[i]:
             continue
-        d = math.sqrt(d2)
-        if d < 1e-9:  # coincident: split along x, lower index to −x
-            dx, dy, d = 1.0, 0.0, 1.0
-            d2 = 0.0
-        push = 0.5 * (dmin - math.sqrt(d2)) / d
-        x[i] -= dx * push
-        y[i] -= dy * push
-        x[j] += dx * push
-        y[j] += dy * push
-        moved = True
-    h = world.holder
-    if h >= 0:
-        world.attach_ball(consts)
-        for j in act:
-            if j == h:
-                continue
-            dx, dy = x[j] - world.bx, y[j] - world.by
-            dmin = r[j] + consts.ball_r
-            d2 = dx * dx + dy * dy
-            if d2 < dmin * dmin - 1e-12 and d2 > 1e-18:
-                d = math.sqrt(d2)
-                x[j] = world.bx + dx / d * dmin
-                y[j] = world.by + dy / d * dmin
-                moved = True
+        x, y = rob[X, i], rob[Y, i]
+        lim_y = k[K_CY] - rr[RADIUS, i]
+        if not (-hl < x < hl and -lim_y < y < lim_y):  # near an edge: the full test
+            _confine(rob, k, rr, i)
+        if i == holder:
+            _ball_on_carpet(rob, k, rr, i)
+        elif i & 3 and abs(rob[X, i]) >= k[K_AX]:
+            _keep_out_of_area(rob, sgn, k, i, margin)
+        if rob[X, i] != x or rob[Y, i] != y:
+            moved = True
     return moved
 
 
@@ -114,185 +197,217 @@ def constrain(world: World, consts: Consts, margin: float) -> bool:
     Every robot on the carpet and out of the goals, the held ball on the carpet too,
     every field player but the ball holder out of its own penalty area.
     """
-    moved = False
-    xs, ys, hl, holder = world.x, world.y, consts.half_length, world.holder
-    for i in range(N_ROBOTS):
-        if not world.active[i]:
-            continue
-        x, y = xs[i], ys[i]
-        lim_y = consts.carpet_y - consts.robot_r[i]
-        if not (-hl < x < hl and -lim_y < y < lim_y):  # near an edge: the full test
-            confine(world, consts, i)
-        if i == holder:
-            _ball_on_carpet(world, consts, i)
-        elif i & 3 and abs(xs[i]) >= consts.area_x:
-            keep_out_of_area(world, consts, i, margin)
-        if xs[i] != x or ys[i] != y:
-            moved = True
-    return moved
+    return bool(_constrain(world.rob, world.act, world.ball, world.ints, world.sgn, consts.k,
+                           consts.rr, margin))
 
 
-def _ball_on_carpet(world: World, consts: Consts, robot: int) -> None:
+@njit
+def _ball_on_carpet(rob: np.ndarray, k: np.ndarray, rr: np.ndarray, robot: int) -> None:
     """Shift the holder ``robot`` so that the ball at its front stays on the carpet.
 
     This matters only with the out rule off: otherwise the ball is out long before.
     """
-    reach = consts.robot_r[robot] + consts.ball_r
-    fx = world.x[robot] + reach * math.cos(world.th[robot])
-    fy = world.y[robot] + reach * math.sin(world.th[robot])
-    lx, ly = consts.carpet_x - consts.ball_r, consts.carpet_y - consts.ball_r
-    world.x[robot] -= fx - min(max(fx, -lx), lx)
-    world.y[robot] -= fy - min(max(fy, -ly), ly)
+    reach = rr[RADIUS, robot] + k[K_BALL_R]
+    fx = rob[X, robot] + reach * math.cos(rob[TH, robot])
+    fy = rob[Y, robot] + reach * math.sin(rob[TH, robot])
+    lx, ly = k[K_CX] - k[K_BALL_R], k[K_CY] - k[K_BALL_R]
+    rob[X, robot] -= fx - min(max(fx, -lx), lx)
+    rob[Y, robot] -= fy - min(max(fy, -ly), ly)
+
+
+@njit
+def _confine(rob: np.ndarray, k: np.ndarray, rr: np.ndarray, robot: int) -> None:
+    """Keep ``robot`` on the carpet and out of the goals."""
+    r = rr[RADIUS, robot]
+    x, y = rob[X, robot], rob[Y, robot]
+    hl, cy, hg = k[K_HL], k[K_CY], k[K_HG]
+    if -hl < x < hl and -cy + r < y < cy - r:
+        return  # the common case: well inside
+    lim_x, lim_y = k[K_CX] - r, k[K_CY] - r
+    x = min(max(x, -lim_x), lim_x)
+    y = min(max(y, -lim_y), lim_y)
+    ax, ay = abs(x), abs(y)
+    if ax > hl and ay < hg + r:
+        # Inside a goal: leave by the shorter way, back over the line or out sideways.
+        if ax - hl <= hg + r - ay:
+            x = math.copysign(hl, x)
+        else:
+            y = math.copysign(hg + r, y if y != 0.0 else 1.0)
+    rob[X, robot], rob[Y, robot] = x, y
 
 
 def confine(world: World, consts: Consts, robot: int) -> None:
     """Keep ``robot`` on the carpet and out of the goals."""
-    r = consts.robot_r[robot]
-    x, y = world.x[robot], world.y[robot]
-    hl, cy = consts.half_length, consts.carpet_y
-    if -hl < x < hl and -cy + r < y < cy - r:
-        return  # the common case: well inside
-    lim_x, lim_y = consts.carpet_x - r, consts.carpet_y - r
-    x = min(max(world.x[robot], -lim_x), lim_x)
-    y = min(max(world.y[robot], -lim_y), lim_y)
-    ax, ay = abs(x), abs(y)
-    if ax > consts.half_length and ay < consts.half_goal + r:
-        # Inside a goal: leave by the shorter way, back over the line or out sideways.
-        if ax - consts.half_length <= consts.half_goal + r - ay:
-            x = math.copysign(consts.half_length, x)
-        else:
-            y = math.copysign(consts.half_goal + r, y if y != 0.0 else 1.0)
-    world.x[robot], world.y[robot] = x, y
+    _confine(world.rob, consts.k, consts.rr, robot)
+
+
+@njit
+def _in_own_area(rob: np.ndarray, sgn: np.ndarray, k: np.ndarray, robot: int) -> bool:
+    """Whether the centre of ``robot`` is in its own team's penalty area."""
+    xt = sgn[robot // 4] * rob[X, robot]
+    return -k[K_HL] <= xt <= -k[K_AX] and abs(rob[Y, robot]) <= k[K_AY]
 
 
 def in_own_area(world: World, consts: Consts, robot: int) -> bool:
     """Whether the centre of ``robot`` is in its own team's penalty area."""
-    xt = world.sign[team_of(robot)] * world.x[robot]
-    return -consts.half_length <= xt <= -consts.area_x and abs(world.y[robot]) <= consts.area_y
+    return bool(_in_own_area(world.rob, world.sgn, consts.k, robot))
+
+
+@njit
+def _keep_out_of_area(rob: np.ndarray, sgn: np.ndarray, k: np.ndarray, robot: int,
+                      margin: float) -> None:
+    """Move field player ``robot`` to the nearest point just outside its own penalty area."""
+    if robot % 4 == 0 or not _in_own_area(rob, sgn, k, robot):
+        return
+    s = sgn[robot // 4]
+    xt, y = s * rob[X, robot], rob[Y, robot]
+    to_front = -k[K_AX] + margin - xt
+    to_side = k[K_AY] + margin - abs(y)
+    if to_front <= to_side:
+        rob[X, robot] = s * (-k[K_AX] + margin)
+    else:
+        rob[Y, robot] = math.copysign(k[K_AY] + margin, y if y != 0.0 else 1.0)
 
 
 def keep_out_of_area(world: World, consts: Consts, robot: int, margin: float) -> None:
     """Move field player ``robot`` to the nearest point just outside its own penalty area."""
-    if is_keeper(robot) or not in_own_area(world, consts, robot):
-        return
-    s = world.sign[team_of(robot)]
-    xt, y = s * world.x[robot], world.y[robot]
-    to_front = -consts.area_x + margin - xt
-    to_side = consts.area_y + margin - abs(y)
-    if to_front <= to_side:
-        world.x[robot] = s * (-consts.area_x + margin)
-    else:
-        world.y[robot] = math.copysign(consts.area_y + margin, y if y != 0.0 else 1.0)
+    _keep_out_of_area(world.rob, world.sgn, consts.k, robot, margin)
 
 
-def _bounce(world: World, nx: float, ny: float, ovx: float, ovy: float, restitution: float) -> None:
+@njit
+def _bounce(ball: np.ndarray, nx: float, ny: float, ovx: float, ovy: float,
+            restitution: float) -> None:
     """Reflect the ball's velocity relative to an obstacle moving at (ovx, ovy)."""
-    vn = (world.bvx - ovx) * nx + (world.bvy - ovy) * ny
+    vn = (ball[BVX] - ovx) * nx + (ball[BVY] - ovy) * ny
     if vn < 0.0:
-        world.bvx -= (1.0 + restitution) * vn * nx
-        world.bvy -= (1.0 + restitution) * vn * ny
+        ball[BVX] -= (1.0 + restitution) * vn * nx
+        ball[BVY] -= (1.0 + restitution) * vn * ny
 
 
-# (x, y, contact radius, robot index or -1 for a post), all in m but the index.
-_Obstacle = tuple[float, float, float, int]
-
-
-def _obstacles(world: World, consts: Consts) -> list[_Obstacle]:
-    """Discs the ball can hit: (x, y, contact radius, robot index or −1 for a post)."""
-    rb = consts.ball_r
-    obs = [(world.x[j], world.y[j], consts.robot_r[j] + rb, j)
-           for j in range(N_ROBOTS) if world.active[j] and j != world.immune]
-    obs += consts.posts
-    return obs
-
-
-def push_ball(world: World, consts: Consts) -> None:
+@njit
+def _push_ball(rob: np.ndarray, act: np.ndarray, ball: np.ndarray, ints: np.ndarray,
+               k: np.ndarray, rr: np.ndarray) -> None:
     """Let robots that walked into the free ball push it out of their disc.
 
     They kick it along with their own velocity; each contact is a touch.
     """
     for j in range(N_ROBOTS):
-        if not world.active[j] or j == world.immune:
+        if not act[j] or j == ints[IMMUNE]:
             continue
-        dx, dy = world.bx - world.x[j], world.by - world.y[j]
-        dmin = consts.robot_r[j] + consts.ball_r
+        dx, dy = ball[BX] - rob[X, j], ball[BY] - rob[Y, j]
+        dmin = rr[RADIUS, j] + k[K_BALL_R]
         d2 = dx * dx + dy * dy
         if d2 >= dmin * dmin:
             continue
         d = math.sqrt(d2)
         if d < 1e-9:
-            dx, dy, d = math.cos(world.th[j]), math.sin(world.th[j]), 1.0
+            dx, dy, d = math.cos(rob[TH, j]), math.sin(rob[TH, j]), 1.0
         nx, ny = dx / d, dy / d
-        world.bx, world.by = world.x[j] + nx * dmin, world.y[j] + ny * dmin
-        _bounce(world, nx, ny, world.vx[j], world.vy[j], consts.e_robot)
-        world.last_touch = j
+        ball[BX], ball[BY] = rob[X, j] + nx * dmin, rob[Y, j] + ny * dmin
+        _bounce(ball, nx, ny, rob[VX, j], rob[VY, j], k[K_E_ROBOT])
+        ints[LAST_TOUCH] = j
+
+
+@njit
+def _roll_ball(rob: np.ndarray, act: np.ndarray, ball: np.ndarray, ints: np.ndarray,
+               k: np.ndarray, rr: np.ndarray, posts: np.ndarray) -> None:
+    """Advance the free ball by one step (see :func:`roll_ball`)."""
+    _release_immune(rob, ball, ints, k, rr)
+    _push_ball(rob, act, ball, ints, k, rr)
+    s = hypot(ball[BVX], ball[BVY])
+    if s <= 0.0:
+        return
+    y_start = ball[BY]
+    _roll(rob, act, ball, ints, k, rr, posts, s)
+    if abs(ball[BX]) > k[K_HL]:
+        _goal_walls(ball, k, y_start)
+    _carpet_walls(ball, k)
 
 
 def roll_ball(world: World, consts: Consts) -> None:
     """Advance the free ball by one step: constant deceleration, swept bounces."""
-    _release_immune(world, consts)
-    push_ball(world, consts)
-    s = math.hypot(world.bvx, world.bvy)
-    if s <= 0.0:
-        return
-    y_start = world.by
-    _roll(world, consts, s)
-    if abs(world.bx) > consts.half_length:
-        _goal_walls(world, consts, y_start)
-    _carpet_walls(world, consts)
+    _roll_ball(world.rob, world.act, world.ball, world.ints, consts.k, consts.rr,
+               consts.post_xyr)
 
 
-def _release_immune(world: World, consts: Consts) -> None:
+@njit
+def _release_immune(rob: np.ndarray, ball: np.ndarray, ints: np.ndarray, k: np.ndarray,
+                    rr: np.ndarray) -> None:
     """End the kicker's immunity once the ball is clear of its disc (by 1 mm)."""
-    if world.immune >= 0:
-        j = world.immune
-        clear = consts.robot_r[j] + consts.ball_r + 1e-3
-        if (world.bx - world.x[j]) ** 2 + (world.by - world.y[j]) ** 2 > clear * clear:
-            world.immune = -1
+    j = ints[IMMUNE]
+    if j >= 0:
+        clear = rr[RADIUS, j] + k[K_BALL_R] + 1e-3
+        if (ball[BX] - rob[X, j]) ** 2 + (ball[BY] - rob[Y, j]) ** 2 > clear * clear:
+            ints[IMMUNE] = -1
 
 
-def _roll(world: World, consts: Consts, s: float) -> None:
-    """Roll the ball at speed ``s`` (m/s) for one step, bouncing off what it hits."""
-    a, tau = consts.decel, consts.dt
-    obs = _obstacles(world, consts)
+@njit
+def _roll(rob: np.ndarray, act: np.ndarray, ball: np.ndarray, ints: np.ndarray, k: np.ndarray,
+          rr: np.ndarray, posts: np.ndarray, s: float) -> None:
+    """Roll the ball at speed ``s`` (m/s) for one step, bouncing off what it hits.
+
+    The obstacles are the active robots but the kicker while the ball is inside its
+    disc, then the posts; ``_first_hit`` finds the first one met.
+    """
+    a, tau = k[K_DECEL], k[K_DT]
+    obs = _obstacles(rob, act, ints, k, rr, posts)
     for _ in range(4):  # at most a few bounces in one step
-        ux, uy = world.bvx / s, world.bvy / s
+        ux, uy = ball[BVX] / s, ball[BVY] / s
         s_end = s - a * tau
         dist = (s + s_end) * 0.5 * tau if s_end > 0.0 else s * s / (2.0 * a)
-        hit_f, hit = _first_hit(world.bx, world.by, ux, uy, dist, obs)
-        if hit is None or hit_f > 1.0:
-            world.bx += ux * dist
-            world.by += uy * dist
+        hit_f, hit = _first_hit(ball[BX], ball[BY], ux, uy, dist, obs)
+        if hit < 0 or hit_f > 1.0:
+            ball[BX] += ux * dist
+            ball[BY] += uy * dist
             s = max(s_end, 0.0)
-            world.bvx, world.bvy = ux * s, uy * s
+            ball[BVX], ball[BVY] = ux * s, uy * s
             break
-        ox, oy, rho, j = hit
+        ox, oy, rho, j = obs[hit, 0], obs[hit, 1], obs[hit, 2], int(obs[hit, 3])
         travel = hit_f * dist
-        world.bx += ux * travel
-        world.by += uy * travel
+        ball[BX] += ux * travel
+        ball[BY] += uy * travel
         s_c = math.sqrt(max(s * s - 2.0 * a * travel, 0.0))
         tau -= (s - s_c) / a
-        world.bvx, world.bvy = ux * s_c, uy * s_c
-        nx, ny = (world.bx - ox) / rho, (world.by - oy) / rho
+        ball[BVX], ball[BVY] = ux * s_c, uy * s_c
+        nx, ny = (ball[BX] - ox) / rho, (ball[BY] - oy) / rho
         if j >= 0:
-            _bounce(world, nx, ny, world.vx[j], world.vy[j], consts.e_robot)
-            world.last_touch = j
+            _bounce(ball, nx, ny, rob[VX, j], rob[VY, j], k[K_E_ROBOT])
+            ints[LAST_TOUCH] = j
         else:
-            _bounce(world, nx, ny, 0.0, 0.0, consts.e_post)
-        s = math.hypot(world.bvx, world.bvy)
+            _bounce(ball, nx, ny, 0.0, 0.0, k[K_E_POST])
+        s = hypot(ball[BVX], ball[BVY])
         if s <= 1e-9 or tau <= 1e-9:
             break
 
 
+@njit
+def _obstacles(rob: np.ndarray, act: np.ndarray, ints: np.ndarray, k: np.ndarray,
+               rr: np.ndarray, posts: np.ndarray) -> np.ndarray:
+    """Discs the ball can hit, (n, 4): x, y, contact radius, robot index or −1 for a post."""
+    obs = np.empty((N_ROBOTS + len(posts), 4))
+    n = 0
+    for j in range(N_ROBOTS):
+        if act[j] and j != ints[IMMUNE]:
+            obs[n, 0], obs[n, 1] = rob[X, j], rob[Y, j]
+            obs[n, 2], obs[n, 3] = rr[RADIUS, j] + k[K_BALL_R], j
+            n += 1
+    for p in range(len(posts)):
+        obs[n, 0], obs[n, 1], obs[n, 2], obs[n, 3] = posts[p, 0], posts[p, 1], posts[p, 2], -1.0
+        n += 1
+    return obs[:n]
+
+
+@njit
 def _first_hit(bx: float, by: float, ux: float, uy: float, dist: float,
-               obs: list[_Obstacle]) -> tuple[float, _Obstacle | None]:
+               obs: np.ndarray) -> tuple[float, int]:
     """Find the first obstacle the ball at (bx, by) meets rolling ``dist`` m along (ux, uy).
 
-    Returns the fraction of ``dist`` travelled before the contact (2.0 and None
-    when none is in reach) and the obstacle hit (a swept-circle test).
+    Returns the fraction of ``dist`` travelled before the contact (2.0 and −1 when
+    none is in reach) and the row of ``obs`` hit (a swept-circle test).
     """
-    hit_f, hit = 2.0, None
-    for ox, oy, rho, j in obs:
+    hit_f, hit = 2.0, -1
+    for o in range(len(obs)):
+        ox, oy, rho = obs[o, 0], obs[o, 1], obs[o, 2]
         mx, my = bx - ox, by - oy
         reach = dist + rho
         mm = mx * mx + my * my
@@ -307,37 +422,39 @@ def _first_hit(bx: float, by: float, ux: float, uy: float, dist: float,
             continue
         f = (-bq - math.sqrt(disc)) / dist if cq > 0.0 else 0.0
         if f < hit_f:
-            hit_f, hit = f, (ox, oy, rho, j)
+            hit_f, hit = f, o
     return hit_f, hit
 
 
-def _goal_walls(world: World, consts: Consts, y_start: float) -> None:
+@njit
+def _goal_walls(ball: np.ndarray, k: np.ndarray, y_start: float) -> None:
     """Reflect the ball off a goal's side walls (y = ±w/2) behind its goal line.
 
     From inside and outside (reached only with goal/out rules off: otherwise play
     stops when the ball crosses the line).
     """
-    inside = consts.half_goal - consts.ball_r
-    outside = consts.half_goal + consts.ball_r
-    was_in = abs(y_start) < consts.half_goal
-    ay = abs(world.by)
+    inside = k[K_HG] - k[K_BALL_R]
+    outside = k[K_HG] + k[K_BALL_R]
+    was_in = abs(y_start) < k[K_HG]
+    ay = abs(ball[BY])
     if was_in and ay > inside:
-        world.by = math.copysign(2 * inside - ay, world.by)
-        world.bvy = -world.bvy * consts.e_post
+        ball[BY] = math.copysign(2 * inside - ay, ball[BY])
+        ball[BVY] = -ball[BVY] * k[K_E_POST]
     elif not was_in and ay < outside:
-        world.by = math.copysign(2 * outside - ay, world.by if world.by != 0.0 else y_start)
-        world.bvy = -world.bvy * consts.e_post
+        ball[BY] = math.copysign(2 * outside - ay, ball[BY] if ball[BY] != 0.0 else y_start)
+        ball[BVY] = -ball[BVY] * k[K_E_POST]
 
 
-def _carpet_walls(world: World, consts: Consts) -> None:
+@njit
+def _carpet_walls(ball: np.ndarray, k: np.ndarray) -> None:
     """Reflect the ball at the carpet's edge (reached only with goal/out rules off)."""
-    lx, ly = consts.carpet_x - consts.ball_r, consts.carpet_y - consts.ball_r
-    if abs(world.bx) > lx:
-        world.bx = math.copysign(2 * lx - abs(world.bx), world.bx)
-        world.bvx = -world.bvx * consts.e_post
-    if abs(world.by) > ly:
-        world.by = math.copysign(2 * ly - abs(world.by), world.by)
-        world.bvy = -world.bvy * consts.e_post
+    lx, ly = k[K_CX] - k[K_BALL_R], k[K_CY] - k[K_BALL_R]
+    if abs(ball[BX]) > lx:
+        ball[BX] = math.copysign(2 * lx - abs(ball[BX]), ball[BX])
+        ball[BVX] = -ball[BVX] * k[K_E_POST]
+    if abs(ball[BY]) > ly:
+        ball[BY] = math.copysign(2 * ly - abs(ball[BY]), ball[BY])
+        ball[BVY] = -ball[BVY] * k[K_E_POST]
 
 
 def launch(world: World, consts: Consts, robot: int, r: float, angle: float) -> None:
@@ -348,4 +465,30 @@ def launch(world: World, consts: Consts, robot: int, r: float, angle: float) -> 
     world.plan = None
     world.immune = robot  # a side or back kick passes through the kicker's own disc
     world.last_touch = robot
-    world.no_take_until[robot] = world.t + consts.kick_cooldown
+    world.rob[NO_TAKE, robot] = world.t + consts.kick_cooldown
+
+
+@njit
+def _settle(rob: np.ndarray, act: np.ndarray, ball: np.ndarray, ints: np.ndarray,
+            sgn: np.ndarray, k: np.ndarray, rr: np.ndarray, margin: float) -> None:
+    """Resolve contacts and the field's limits, alternately until nothing moves (≤ 8 rounds).
+
+    A robot held by a limit — the carpet, its own penalty area — pushes its
+    neighbour; the held ball follows its holder.
+    """
+    for _ in range(8):
+        moved = _separate(rob, act, ball, ints, k, rr)
+        moved = _constrain(rob, act, ball, ints, sgn, k, rr, margin) or moved
+        if not moved:
+            break
+    if ints[HOLDER] >= 0:
+        _attach_ball(rob, ball, ints, k, rr)
+
+
+def settle(world: World, consts: Consts, margin: float) -> None:
+    """Resolve contacts and the field's limits (:func:`separate`, :func:`constrain`).
+
+    Alternately until nothing moves; ``margin`` is how far outside its own penalty
+    area a field player is put back.
+    """
+    _settle(world.rob, world.act, world.ball, world.ints, world.sgn, consts.k, consts.rr, margin)

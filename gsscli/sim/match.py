@@ -26,7 +26,7 @@ from gsscli.model.rules import GOAL_FOR, ball_path
 from gsscli.sim import behaviour as bh
 from gsscli.sim import referee as rf
 from gsscli.sim.config import MatchConfig
-from gsscli.sim.dynamics import constrain, launch, roll_ball, separate
+from gsscli.sim.dynamics import launch, settle
 from gsscli.sim.invariants import check_world
 from gsscli.sim.log import SCHEMA_VERSION, EventSink, JsonlWriter
 from gsscli.sim.result import MatchResult, TeamTally
@@ -264,38 +264,19 @@ class _Match:
                        until=_r(pen.data["until"]))
 
     # ---- the step ------------------------------------------------------------
-    def try_take(self) -> None:
-        w, c = self.w, self.c
-        if w.holder >= 0 or math.hypot(w.bvx, w.bvy) > c.take_speed:
-            return
-        best, best_d = -1, math.inf
-        for i in range(N_ROBOTS):
-            if not w.active[i] or w.t < w.no_take_until[i] or i == w.immune:
-                continue
-            dx, dy = w.bx - w.x[i], w.by - w.y[i]
-            d = math.hypot(dx, dy)
-            if d > c.robot_r[i] + c.ball_r + c.take_margin or d < 1e-12:
-                continue
-            if (dx * math.cos(w.th[i]) + dy * math.sin(w.th[i])) / d < c.take_cos:
-                continue
-            if d < best_d:
-                best, best_d = i, d
-        if best >= 0:
-            self.take(best)
-
     def step(self) -> None:
-        w, c, b = self.w, self.c, self.cfg.behaviour
+        w, c = self.w, self.c
         x0, y0 = w.bx, w.by
         if w.holder >= 0 and bh.execute_plan(w, c, c.dt):
             self.kick()
-        bh.behave(w, c, b, 0)
-        bh.behave(w, c, b, 1)
+        # Compiled: both teams' base behaviour, the free ball rolls, who may take it.
+        taker = bh.step_robots(w, c)
         if w.holder < 0:
-            roll_ball(w, c)
             if self.last_kick >= 0 and w.last_touch >= 0 and \
                     team_of(w.last_touch) != team_of(self.last_kick):
                 self.kick_touched = True
-            self.try_take()
+            if taker >= 0:
+                self.take(taker)
         self.settle()
         self.referee(x0, y0)
         if self.pos_team >= 0:
@@ -307,14 +288,7 @@ class _Match:
         A robot held by a limit — the carpet, its own penalty area — pushes its
         neighbour; the held ball follows its holder.
         """
-        w, c = self.w, self.c
-        for _ in range(8):
-            moved = separate(w, c)
-            moved = constrain(w, c, self.cfg.behaviour.area_margin_m) or moved
-            if not moved:
-                break
-        if w.holder >= 0:
-            w.attach_ball(c)
+        settle(self.w, self.c, self.cfg.behaviour.area_margin_m)
 
     def run(self, seed: int | None) -> MatchResult:
         cfg, w = self.cfg, self.w

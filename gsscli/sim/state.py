@@ -7,14 +7,21 @@ direction of attack is ``World.sign[team]`` (+1 attacks +x). A team's own frame
 is the world frame times ``sign`` — (x, y, θ) → (s·x, s·y, θ + (s < 0)·π) — which
 is its own inverse.
 
-Hot paths run on plain Python floats: with 8 robots, list indexing beats numpy's
-per-call overhead by an order of magnitude (measured; see the bench in ``match``).
+The per-step work (behaviour, contacts, the rolling ball) is compiled
+(:mod:`gsscli.sim.jit`), so the world keeps its numbers in a few small numpy arrays
+that the compiled functions read and write in place: ``World.rob`` (rows
+``X, Y, TH, VX, VY, NO_TAKE`` × 8 robots), ``World.act`` (active flags),
+``World.ball`` (``BX, BY, BVX, BVY``), ``World.ints`` (``HOLDER, IMMUNE, LAST_TOUCH,
+ATT0, ATT1``) and ``World.sgn``; the attributes (``world.x``, ``world.bx``,
+``world.holder`` …) are views of, or properties over, those arrays. The constants
+come as arrays too (``Consts.k``, indexed by the ``K_*`` names; ``Consts.rr``, rows
+``RADIUS, SPEED, OMEGA``). See docs/performance.md.
 """
 
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass, field
+from dataclasses import dataclass
 from enum import Enum
 
 import numpy as np
@@ -27,6 +34,19 @@ from gsscli.strategies.base import Action, WorldView
 N_TEAM = 4
 N_ROBOTS = 2 * N_TEAM
 TAU = 2.0 * math.pi
+
+# Rows of World.rob, entries of World.ball and World.ints.
+X, Y, TH, VX, VY, NO_TAKE = range(6)
+BX, BY, BVX, BVY = range(4)
+HOLDER, IMMUNE, LAST_TOUCH, ATT0 = range(4)
+# Rows of Consts.rr.
+RADIUS, SPEED, OMEGA = range(3)
+# Entries of Consts.k: the field, the physics, then the base behaviour.
+(K_DT, K_HL, K_HW, K_HG, K_CX, K_CY, K_AX, K_AY, K_CIRCLE, K_BALL_R, K_DECEL, K_E_ROBOT,
+ K_E_POST, K_TAKE_MARGIN, K_TAKE_COS, K_TAKE_SPEED, K_MAX_R, K_ROLE_HYST, K_FACE_DIST,
+ K_SUPPORT_SIDE, K_SUPPORT_AHEAD, K_DEFEND_FRAC, K_KEEPER_MARGIN, K_KEEPER_DIST,
+ K_AREA_MARGIN, K_KEEPER_CLEAR) = range(26)
+N_K = 26
 
 
 def wrap(a: float) -> float:
@@ -71,12 +91,31 @@ class Consts:
     kick_cooldown: float
     geo: Geometry  # world-frame geometry for rules.first_crossing / replacement
     posts: tuple[tuple[float, float, float, int], ...]  # (x, y, contact radius, −1)
+    k: np.ndarray  # (N_K,) the floats above and the base behaviour's, for compiled code
+    rr: np.ndarray  # (3, 8) robot_r, speed, omega
+    post_xyr: np.ndarray  # (n_posts, 3) x, y, contact radius
 
 
 def make_consts(cfg: MatchConfig) -> Consts:
     """Build the step loop's constants from ``cfg``."""
-    f, ph = cfg.field, cfg.physics
+    f, ph, b = cfg.field, cfg.physics, cfg.behaviour
     robots = [cfg.teams[team_of(i)].robot for i in range(N_ROBOTS)]
+    robot_r = tuple(r.radius_m for r in robots)
+    k = np.zeros(N_K)
+    k[[K_DT, K_HL, K_HW, K_HG, K_CX, K_CY, K_AX, K_AY, K_CIRCLE, K_BALL_R, K_DECEL, K_E_ROBOT,
+       K_E_POST, K_TAKE_MARGIN, K_TAKE_COS, K_TAKE_SPEED, K_MAX_R]] = [
+        cfg.dt_s, f.half_length, f.half_width, f.half_goal, f.half_length + f.border_end_m,
+        f.half_width + f.border_side_m, f.half_length - f.penalty_area_depth_m,
+        f.penalty_area_width_m / 2, f.centre_circle_diameter_m / 2, f.ball_radius_m,
+        ph.ball_deceleration_m_s2, ph.restitution_robot, ph.restitution_post, ph.take_margin_m,
+        math.cos(math.radians(ph.take_angle_deg)), ph.take_speed_m_s, max(robot_r)]
+    k[[K_ROLE_HYST, K_FACE_DIST, K_SUPPORT_SIDE, K_SUPPORT_AHEAD, K_DEFEND_FRAC,
+       K_KEEPER_MARGIN, K_KEEPER_DIST, K_AREA_MARGIN, K_KEEPER_CLEAR]] = [
+        b.role_hysteresis_s, b.approach_face_dist_m, b.support_side_m, b.support_ahead_m,
+        b.defend_fraction, b.keeper_clear_margin_m, b.keeper_distance_m, b.area_margin_m,
+        1.0 if b.keeper_ball == "clear" else 0.0]
+    posts = tuple((sx * f.half_length, sy * f.half_goal, ph.post_radius_m + f.ball_radius_m, -1)
+                  for sx in (1.0, -1.0) for sy in (1.0, -1.0)) if ph.post_radius_m > 0 else ()
     return Consts(
         dt=cfg.dt_s,
         half_length=f.half_length,
@@ -88,7 +127,7 @@ def make_consts(cfg: MatchConfig) -> Consts:
         area_y=f.penalty_area_width_m / 2,
         circle_r=f.centre_circle_diameter_m / 2,
         ball_r=f.ball_radius_m,
-        robot_r=tuple(r.radius_m for r in robots),
+        robot_r=robot_r,
         speed=tuple(r.speed_m_s for r in robots),
         omega=tuple(r.turn_rate_rad_s for r in robots),
         decel=ph.ball_deceleration_m_s2,
@@ -100,8 +139,10 @@ def make_consts(cfg: MatchConfig) -> Consts:
         take_speed=ph.take_speed_m_s,
         kick_cooldown=ph.kick_cooldown_s,
         geo=make_geometry(f, cfg.referee),
-        posts=tuple((sx * f.half_length, sy * f.half_goal, ph.post_radius_m + f.ball_radius_m, -1)
-                    for sx in (1.0, -1.0) for sy in (1.0, -1.0)) if ph.post_radius_m > 0 else (),
+        posts=posts,
+        k=k,
+        rr=np.array([robot_r, [r.speed_m_s for r in robots], [r.turn_rate_rad_s for r in robots]]),
+        post_xyr=np.array([p[:3] for p in posts], dtype=np.float64).reshape(-1, 3),
     )
 
 
@@ -132,43 +173,83 @@ class Plan:
     phase: Phase = Phase.DRIBBLE
 
 
-@dataclass
 class World:
-    """Everything that changes during a match (world frame, m, s, rad)."""
+    """Everything that changes during a match (world frame, m, s, rad).
 
-    x: list[float]
-    y: list[float]
-    th: list[float]
-    vx: list[float] = field(default_factory=lambda: [0.0] * N_ROBOTS)  # last step's velocity
-    vy: list[float] = field(default_factory=lambda: [0.0] * N_ROBOTS)
-    active: list[bool] = field(default_factory=lambda: [True] * N_ROBOTS)
-    penalised_until: list[float] = field(default_factory=lambda: [0.0] * N_ROBOTS)
-    no_take_until: list[float] = field(default_factory=lambda: [0.0] * N_ROBOTS)
-    attacker: list[int] = field(default_factory=lambda: [-1, -1])  # per team
-    bx: float = 0.0
-    by: float = 0.0
-    bvx: float = 0.0
-    bvy: float = 0.0
-    holder: int = -1
-    hold_start: float = 0.0
-    last_touch: int = -1  # robot that touched the ball last (−1: nobody yet)
-    immune: int = -1  # the kicker, which the ball passes through until it is clear
-    plan: Plan | None = None
-    t: float = 0.0
-    half: int = 0
-    sign: list[float] = field(default_factory=lambda: [1.0, -1.0])
-    score: list[int] = field(default_factory=lambda: [0, 0])
+    The numbers the compiled step reads and writes live in small arrays (module
+    docstring); ``x, y, th, vx, vy, no_take_until`` are views of ``rob``'s rows,
+    ``active`` is ``act``, and ``bx … attacker, sign`` are properties over ``ball``,
+    ``ints`` and ``sgn``.
+    """
+
+    def __init__(self, x: list[float], y: list[float], th: list[float]) -> None:
+        self.rob = np.zeros((6, N_ROBOTS))
+        self.rob[X], self.rob[Y], self.rob[TH] = x, y, th
+        self.x, self.y, self.th, self.vx, self.vy, self.no_take_until = self.rob
+        self.act = np.ones(N_ROBOTS, dtype=np.bool_)
+        self.active = self.act
+        self.ball = np.zeros(4)
+        self.ints = np.array([-1, -1, -1, -1, -1], dtype=np.int64)
+        self.sgn = np.array([1.0, -1.0])
+        self.penalised_until: list[float] = [0.0] * N_ROBOTS
+        self.hold_start = 0.0
+        self.plan: Plan | None = None
+        self.t = 0.0
+        self.half = 0
+        self.score: list[int] = [0, 0]
+
+    def _get(i: int) -> property:  # type: ignore[misc]  # noqa: N805
+        def get(self: World) -> float:
+            return float(self.ball[i])
+
+        def put(self: World, v: float) -> None:
+            self.ball[i] = v
+
+        return property(get, put)
+
+    def _geti(i: int) -> property:  # type: ignore[misc]  # noqa: N805
+        def get(self: World) -> int:
+            return int(self.ints[i])
+
+        def put(self: World, v: int) -> None:
+            self.ints[i] = v
+
+        return property(get, put)
+
+    bx, by, bvx, bvy = _get(BX), _get(BY), _get(BVX), _get(BVY)
+    holder, immune, last_touch = _geti(HOLDER), _geti(IMMUNE), _geti(LAST_TOUCH)
+    del _get, _geti
+
+    @property
+    def attacker(self) -> np.ndarray:
+        """Each team's attacker (global index, −1: none); a view, writable."""
+        return self.ints[ATT0:ATT0 + 2]
+
+    @attacker.setter
+    def attacker(self, v: list[int]) -> None:
+        self.ints[ATT0:ATT0 + 2] = v
+
+    @property
+    def sign(self) -> list[float]:
+        """Each team's direction of attack (+1: +x)."""
+        out: list[float] = self.sgn.tolist()
+        return out
+
+    @sign.setter
+    def sign(self, v: list[float]) -> None:
+        self.sgn[:] = v
 
     def pose(self, robot: int) -> tuple[float, float, float]:
         """Return (x, y, θ) of ``robot`` (m, m, rad)."""
-        return self.x[robot], self.y[robot], self.th[robot]
+        return float(self.x[robot]), float(self.y[robot]), float(self.th[robot])
 
     def attach_ball(self, consts: Consts) -> None:
         """Put the ball at the holder's front (contact distance)."""
         i = self.holder
         d = consts.robot_r[i] + consts.ball_r
-        self.bx = self.x[i] + d * math.cos(self.th[i])
-        self.by = self.y[i] + d * math.sin(self.th[i])
+        th = float(self.th[i])
+        self.bx = float(self.x[i]) + d * math.cos(th)
+        self.by = float(self.y[i]) + d * math.sin(th)
         self.bvx = self.bvy = 0.0
 
 

@@ -1,0 +1,46 @@
+"""The compiled simulator against Python: its hypot is CPython's, bit for bit, and a
+compiled step gives exactly the numbers the formulas give."""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+import pytest
+
+from gsscli.sim import behaviour as bh
+from gsscli.sim.jit import hypot, njit
+from tests.sim.sim_helpers import parked_world
+
+
+@njit
+def _hypots(a: np.ndarray, b: np.ndarray) -> np.ndarray:
+    out = np.empty(len(a))
+    for i in range(len(a)):
+        out[i] = hypot(a[i], b[i])
+    return out
+
+
+@pytest.mark.parametrize("scale", [1e-7, 1e-3, 1.0, 9.0, 1e5])
+def test_compiled_hypot_equals_python_math_hypot_bit_for_bit(scale):
+    rng = np.random.default_rng(7)
+    a, b = rng.normal(0, scale, 100_000), rng.normal(0, scale, 100_000)
+    a[:10], b[10:20], a[20:30] = 0.0, 0.0, b[20:30]  # zeros and equal legs
+    expected = np.array([math.hypot(x, y) for x, y in zip(a.tolist(), b.tolist(), strict=True)])
+    assert np.array_equal(_hypots(a, b), expected)  # exact, not approx
+
+
+def test_compiled_hypot_special_values():
+    assert hypot(0.0, 0.0) == 0.0
+    assert hypot(-3.0, 4.0) == 5.0
+    assert hypot(math.inf, math.nan) == math.inf
+    assert math.isnan(hypot(math.nan, 1.0))
+
+
+def test_compiled_reach_time_is_eq8_exactly():
+    w, c, _ = parked_world()
+    w.x[2], w.y[2], w.th[2] = 0.3, -0.2, 2.5
+    px, py = 1.1, 0.7
+    d = math.hypot(px - 0.3, py + 0.2)
+    turn = (math.atan2(py + 0.2, px - 0.3) - 2.5 + math.pi) % (2 * math.pi) - math.pi
+    assert bh.reach_time(w, c, 2, px, py) == d / c.speed[2] + abs(turn) / c.omega[2]
