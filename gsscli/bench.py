@@ -1,16 +1,21 @@
 """Benchmarks behind `gss bench`: decision time, GSS throughput, CLI start-up, matches.
 
 Figures are medians over repeats on the calling process; pin it to one core
-(:func:`pin_one_core`) to measure "one core of this machine".
+(:func:`pin_one_core`) to measure "one core of this machine". Each figure has a
+target (:data:`TARGETS`, issue 12) and :func:`verdicts` says PASS or FAIL for each;
+comparisons (``gss decide`` against ``import numpy``, this code against an older
+revision) are interleaved in one run so that a busy machine slows both alike.
 """
 
 from __future__ import annotations
 
+import json
 import os
 import shutil
 import statistics
 import subprocess
 import sys
+import tempfile
 import time
 from collections.abc import Callable
 from pathlib import Path
@@ -21,6 +26,55 @@ import numpy as np
 from gsscli import api
 from gsscli.model.decision import polar_grid
 from gsscli.model.scoring import gss
+
+_ALL_CPUS = os.sched_getaffinity(0) if hasattr(os, "sched_getaffinity") else None
+
+# figure: (comparison, target, unit, what)
+TARGETS: dict[str, tuple[str, float, str, str]] = {
+    "match_realtime": (">=", 5000.0, "× real time", "full shipped match, one core"),
+    "match_speedup": (">=", 4.0, "×", "full match vs the baseline revision, same run"),
+    "decision_ms": ("<=", 0.4, "ms", "GSS decision, median over the shipped situations"),
+    "mc_priority_ms": ("<=", 0.8, "ms", "mc-priority decision, median in a match"),
+    "evals_grid": (">=", 10e6, "/s", "GSS evaluations on a decision grid"),
+    "evals_100k": (">=", 10e6, "/s", "GSS evaluations on 100k points"),
+    "decide_vs_numpy": ("<=", 2.0, "×", "`gss decide` start to exit / `import numpy`"),
+    "table1_s": ("<=", 3.0, "s", "Table 1: 10 full matches, 2 workers"),
+    "workers_speedup": (">=", 1.9, "×", "Table 1 speed-up, 1 → 2 workers"),
+}
+
+
+def figures(res: dict[str, Any]) -> dict[str, float]:
+    """Pick the figures that have targets out of a ``gss bench`` result."""
+    out: dict[str, float] = {}
+    if res.get("decisions"):
+        out["decision_ms"] = statistics.median(r["decision_ms"] for r in res["decisions"])
+    if "gss" in res:
+        out["evals_grid"] = res["gss"]["evals_per_s_grid"]
+        out["evals_100k"] = res["gss"]["evals_per_s_100k"]
+    if "cli" in res and "ratio" in res["cli"]:
+        out["decide_vs_numpy"] = res["cli"]["ratio"]
+    if "match" in res:
+        out["match_realtime"] = res["match"]["realtime_factor"]
+    if "baseline" in res:
+        out["match_speedup"] = res["baseline"]["speedup"]
+    if "mc_priority" in res:
+        out["mc_priority_ms"] = res["mc_priority"]["decision_ms"]
+    if "table1" in res:
+        out["table1_s"] = res["table1"]["workers_2_s"]
+        if "workers_1_s" in res["table1"]:
+            out["workers_speedup"] = res["table1"]["speedup"]
+    return out
+
+
+def verdicts(res: dict[str, Any]) -> list[dict[str, Any]]:
+    """Every measured figure beside its target, with ``pass`` True or False."""
+    rows = []
+    for name, value in figures(res).items():
+        op, target, unit, what = TARGETS[name]
+        ok = value >= target if op == ">=" else value <= target
+        rows.append({"figure": name, "what": what, "value": value, "op": op,
+                     "target": target, "unit": unit, "pass": bool(ok)})
+    return rows
 
 
 def pin_one_core() -> int | None:
@@ -72,25 +126,114 @@ def bench_gss(paths: list[Path], repeats: int = 200) -> dict[str, float]:
             "evals_per_s_100k": len(big) / t_big}
 
 
+def _wall(cmd: list[str], **kw: Any) -> float:
+    t0 = time.perf_counter()
+    subprocess.run(cmd, check=True, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL, **kw)
+    return time.perf_counter() - t0
+
+
 def bench_cli(path: Path, repeats: int = 7) -> dict[str, Any]:
-    """Wall time of `gss decide PATH` from process start to exit (median)."""
+    """Wall time of `gss decide PATH` from process start to exit, beside `import numpy`.
+
+    The two are run in turn (decide, numpy, decide, …) after one warm-up of each;
+    ``ratio`` is the median of the pairwise ratios.
+    """
     exe = shutil.which("gss")
     cmd = [exe, "decide", str(path)] if exe else [sys.executable, "-m", "gsscli", "decide",
                                                    str(path)]
-    times = []
+    ref = [sys.executable, "-c", "import numpy"]
+    _wall(cmd)
+    _wall(ref)
+    times, base = [], []
     for _ in range(repeats):
-        t0 = time.perf_counter()
-        subprocess.run(cmd, check=True, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
-        times.append(time.perf_counter() - t0)
+        times.append(_wall(cmd))
+        base.append(_wall(ref))
     return {"command": " ".join(["gss", "decide", str(path)]),
-            "median_s": statistics.median(times), "min_s": min(times)}
+            "median_s": statistics.median(times), "min_s": min(times),
+            "numpy_median_s": statistics.median(base),
+            "ratio": statistics.median(a / b for a, b in zip(times, base, strict=True))}
 
 
 def bench_match() -> dict[str, Any]:
     """Measure wall time and real-time factor of one full-length GSS-vs-greedy match.
 
-    The match is the shipped ``configs/match.yaml``, played by :mod:`gsscli.sim.bench`.
+    The match is the shipped ``configs/match.yaml``, played by :mod:`gsscli.sim.bench`
+    after a warm-up (loading the compiled step; its time is reported as ``warm_up_s``).
     """
     from gsscli.sim.bench import bench_match as run
+    from gsscli.sim.bench import warm_up
 
-    return run()
+    warm = warm_up()
+    out = run()
+    out["warm_up_s"] = warm
+    return out
+
+
+def bench_mc_priority(half_length_s: float = 120.0) -> dict[str, Any]:
+    """Median mc-priority decision time (ms) in a GSS vs mc-priority match (in-process)."""
+    from gsscli.sim.bench import bench_match as run
+    from gsscli.sim.config import MatchConfig
+
+    cfg = MatchConfig(teams=[{"name": "GSS", "strategy": "gss"},
+                             {"name": "MC", "strategy": "mc-priority"}], seed=1,
+                      half_length_s=half_length_s)
+    r = run(cfg)
+    return {"decision_ms": r["decision_ms_median"]["mc-priority"],
+            "match_s": r["duration_s"]}
+
+
+_MATCH_SNIPPET = (
+    "import json, gsscli.sim.bench as b\n"
+    "getattr(b, 'warm_up', lambda: 0)()\n"
+    "print(json.dumps(b.bench_match()['wall_s']))\n"
+)
+
+
+def _match_wall(root: Path) -> float:
+    env = {**os.environ, "PYTHONPATH": str(root)}
+    out = subprocess.run([sys.executable, "-c", _MATCH_SNIPPET], check=True, env=env,
+                         capture_output=True, text=True, cwd=root)
+    return float(json.loads(out.stdout.strip().splitlines()[-1]))
+
+
+def bench_baseline(ref: str, repeats: int = 3) -> dict[str, Any]:
+    """Full shipped match, this code against git revision ``ref``, interleaved in one run.
+
+    ``ref`` is exported with ``git archive`` into a temporary folder; each side plays
+    the match in a fresh process (old, new, old, new …); ``speedup`` is the median of
+    the pairwise ratios old/new.
+    """
+    here = Path(__file__).resolve().parent.parent
+    with tempfile.TemporaryDirectory(prefix="gss-bench-") as tmp:
+        archive = subprocess.run(["git", "-C", str(here), "archive", ref], check=True,
+                                 capture_output=True).stdout
+        subprocess.run(["tar", "-x", "-C", tmp], input=archive, check=True)
+        old, new = [], []
+        for _ in range(repeats):
+            old.append(_match_wall(Path(tmp)))
+            new.append(_match_wall(here))
+    return {"ref": ref, "old_wall_s": old, "new_wall_s": new,
+            "speedup": statistics.median(a / b for a, b in zip(old, new, strict=True))}
+
+
+def bench_tournament(path: Path, workers: tuple[int, ...] = (2, 1)) -> dict[str, Any]:
+    """Wall time of ``gss tournament PATH`` (start to exit) on 2 and on 1 worker(s).
+
+    Run on all CPUs even when this process is pinned to one.
+    """
+    exe = shutil.which("gss")
+    base = [exe] if exe else [sys.executable, "-m", "gsscli"]
+    out: dict[str, Any] = {"tournament": str(path)}
+
+    def unpin() -> None:  # pragma: no cover - runs in the child
+        if _ALL_CPUS is not None:
+            os.sched_setaffinity(0, _ALL_CPUS)
+
+    for n in workers:
+        with tempfile.TemporaryDirectory(prefix="gss-bench-") as tmp:
+            out[f"workers_{n}_s"] = _wall([*base, "tournament", str(path), "--out",
+                                           str(Path(tmp) / "out"),
+                                           "--workers", str(n)], preexec_fn=unpin)
+    if "workers_1_s" in out and "workers_2_s" in out:
+        out["speedup"] = out["workers_1_s"] / out["workers_2_s"]
+    return out

@@ -1,4 +1,4 @@
-"""`gss bench`: the speed figures, measured here and now."""
+"""`gss bench`: the speed figures, measured here and now, each beside its target."""
 
 from __future__ import annotations
 
@@ -11,25 +11,36 @@ from gsscli.cli import jsonout
 from gsscli.cli.edge import command, guarded
 
 DEFAULT_SITUATIONS = Path("configs/situations")
+DEFAULT_TOURNAMENT = Path("tournaments/paper-table1.yaml")
 
 
-@command(epilog="Examples:\n\n  gss bench\n\n  gss bench --json --quick")
+@command(epilog="Examples:\n\n  gss bench\n\n  gss bench --json --quick\n\n"
+         "  gss bench --baseline-ref 160ad0b --check")
 @guarded
 def bench(
     situations: Annotated[Path, typer.Option(
         help="Folder of situation files (or one file) to time decisions on.")] =
         DEFAULT_SITUATIONS,
     as_json: Annotated[bool, typer.Option("--json", help="Print one JSON object.")] = False,
-    quick: Annotated[bool, typer.Option(help="Fewer repeats, and no full match.")] = False,
+    quick: Annotated[bool, typer.Option(
+        help="Fewer repeats; no full match, mc-priority match or tournament.")] = False,
     pin: Annotated[bool, typer.Option(help="Pin the process to one core.")] = True,
+    baseline_ref: Annotated[str | None, typer.Option(
+        help="Also time the full match with this git revision's code, interleaved "
+             "with this code's, and report the speed-up.")] = None,
+    tournament: Annotated[Path, typer.Option(
+        help="Tournament timed on 2 and 1 workers (Table 1).")] = DEFAULT_TOURNAMENT,
+    check: Annotated[bool, typer.Option(
+        help="Exit with code 1 when a measured figure misses its target.")] = False,
 ) -> None:
-    """Measure decision time, GSS evaluations per second, `gss decide` start-up and match speed.
+    """Measure decision time, GSS evaluations/s, `gss decide` start-up, match and tournament speed.
 
-    Targets: a decision ≤ 2 ms (median), ≥ 2 million GSS evaluations/s,
-    `gss decide` end to end ≤ 0.8 s, a full match ≥ 400× real time.
+    Every figure is printed beside its target (issue 12) with PASS or FAIL. The full
+    match runs on one core (the process pins itself; --no-pin does not); the
+    tournament on all cores.
     """
     from gsscli import bench as b
-    from gsscli.errors import ConfigError
+    from gsscli.errors import ConfigError, ExpectationFailed
 
     paths = sorted(situations.glob("*.yaml")) if situations.is_dir() else [situations]
     if not paths:
@@ -40,13 +51,20 @@ def bench(
     res["decisions"] = b.bench_decisions(paths, reps)
     res["gss"] = b.bench_gss(paths, reps)
     res["cli"] = b.bench_cli(paths[0], 3 if quick else 7)
-    match_bench = getattr(b, "bench_match", None)
-    if match_bench is not None and not quick:
-        res["match"] = match_bench()
+    if not quick:
+        res["match"] = b.bench_match()
+        res["mc_priority"] = b.bench_mc_priority()
+        res["table1"] = b.bench_tournament(tournament)
+    if baseline_ref is not None:
+        res["baseline"] = b.bench_baseline(baseline_ref, 1 if quick else 3)
+    res["verdicts"] = b.verdicts(res)
     if as_json:
         typer.echo(jsonout.dumps(res))
-        return
-    _render(res)
+    else:
+        _render(res)
+    failed = [v["figure"] for v in res["verdicts"] if not v["pass"]]
+    if check and failed:
+        raise ExpectationFailed(f"speed targets missed: {', '.join(failed)}")
 
 
 def _render(res: dict[str, Any]) -> None:
@@ -63,18 +81,33 @@ def _render(res: dict[str, Any]) -> None:
         t.add_row(Text(str(r["situation"])), f"{r['grid'][0]}×{r['grid'][1]}",
                   f"{r['decision_ms']:.2f}")
     con.print(t)
-    med = sorted(r["decision_ms"] for r in res["decisions"])[len(res["decisions"]) // 2]
-    g = res["gss"]
-    con.print(f"decision median over situations: [bold]{med:.2f} ms[/bold] (target ≤ 2 ms)")
-    con.print(f"GSS evaluations/s: [bold]{g['evals_per_s_grid'] / 1e6:.2f} M[/bold] on a "
-              f"{int(g['grid_points'])}-point map, {g['evals_per_s_100k'] / 1e6:.2f} M on 100k "
-              "points (target ≥ 2 M)")
+    v = Table(title="Figures and targets")
+    for col in ("figure", "measured", "target", "verdict"):
+        v.add_column(col, justify="right" if col != "figure" else "left")
+    for row in res["verdicts"]:
+        big = abs(row["value"]) >= 1e5
+        val = f"{row['value'] / 1e6:.2f} M" if big else f"{row['value']:.3g}"
+        tgt = f"{row['target'] / 1e6:.0f} M" if big else f"{row['target']:g}"
+        v.add_row(Text(row["what"]), f"{val} {row['unit']}", f"{row['op']} {tgt} {row['unit']}",
+                  Text("PASS", "green") if row["pass"] else Text("FAIL", "bold red"))
+    con.print(v)
     c = res["cli"]
-    con.print(Text.assemble(f"`{c['command']}` end to end: ", (f"{c['median_s']:.3f} s", "bold"),
-                            f" median (min {c['min_s']:.3f} s; target ≤ 0.8 s)"))
+    con.print(Text(f"`{c['command']}`: {c['median_s']:.3f} s median, `import numpy` "
+                   f"{c['numpy_median_s']:.3f} s"))
     if "match" in res:
         m = res["match"]
-        con.print(f"full match: [bold]{m['wall_s']:.2f} s[/bold] for {m['duration_s']:.0f} "
-                  f"simulated s = {m['realtime_factor']:.0f}× real time (target ≥ 400×)")
+        con.print(f"full match: {m['wall_s']:.2f} s for {m['duration_s']:.0f} simulated s "
+                  f"({m['decisions']} decisions took {m['decision_s']:.2f} s; "
+                  f"{m['step_us']:.1f} µs per step besides; loading the compiled step "
+                  f"{m['warm_up_s']:.2f} s once per process)")
+    if "baseline" in res:
+        bl = res["baseline"]
+        con.print(Text(f"baseline {bl['ref']}: old " +
+                       ", ".join(f"{x:.2f}" for x in bl["old_wall_s"]) + " s, new " +
+                       ", ".join(f"{x:.2f}" for x in bl["new_wall_s"]) + " s"))
+    if "table1" in res:
+        tb = res["table1"]
+        con.print(Text(f"{tb['tournament']}: {tb['workers_2_s']:.1f} s on 2 workers, "
+                       f"{tb.get('workers_1_s', float('nan')):.1f} s on 1"))
     if res.get("pinned_cpu") is not None:
         con.print(f"[dim]pinned to CPU {res['pinned_cpu']}[/dim]")

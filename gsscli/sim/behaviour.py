@@ -70,12 +70,12 @@ from gsscli.sim.state import (
     TH,
     VX,
     VY,
-    X,
-    Y,
     Consts,
     Phase,
     Plan,
     World,
+    X,
+    Y,
     team_of,
     wrap,
 )
@@ -297,7 +297,7 @@ def _behave(rob: np.ndarray, act: np.ndarray, ball: np.ndarray, ints: np.ndarray
 @njit
 def _take_candidate(rob: np.ndarray, act: np.ndarray, ball: np.ndarray, ints: np.ndarray,
                     k: np.ndarray, rr: np.ndarray, t: float) -> int:
-    """The robot that takes the free, slow ball now (−1: none).
+    """Find the robot that takes the free, slow ball now (−1: none).
 
     The nearest active robot with the ball at its front (within ``take_margin_m`` of
     contact and ``take_angle_deg`` of its heading), not in its kick cooldown, not the

@@ -26,17 +26,30 @@ def default_config() -> MatchConfig:
                               {"name": "Greedy", "strategy": "greedy"}], seed=1)
 
 
+def warm_up() -> float:
+    """Play 2 × 1 s of the shipped match: loads (or compiles) the compiled step; wall s."""
+    t0 = time.perf_counter()
+    cfg = default_config().model_copy(update={"half_length_s": 1.0})
+    _Match(cfg, np.random.default_rng(0), None, False, False, False).run(0)
+    return time.perf_counter() - t0
+
+
 def bench_match(config: MatchConfig | str | Path | None = None, seed: int | None = None,
                 *, profile: bool = False, top: int = 12) -> dict[str, Any]:
     """Play one match in this process and time it.
+
+    The first call in a process also loads the compiled simulator from Numba's
+    cache (or compiles it, once per install); :func:`warm_up` does that first so
+    that the figure is the steady speed.
 
     Returns
     -------
     dict with ``wall_s``, ``duration_s`` (simulated), ``realtime_factor`` (simulated
     seconds per wall second), ``decisions`` and ``decision_s`` (time inside the
     strategies), ``step_us`` (mean wall time of one step outside the strategies),
-    ``score``; with ``profile`` also ``profile``: the ``top`` functions by own time
-    (cProfile slows the run, so its ``wall_s`` is not the figure to quote).
+    ``score``, ``decision_ms_median`` (per strategy); with ``profile`` also
+    ``profile``: the ``top`` functions by own time (cProfile slows the run, so its
+    ``wall_s`` is not the figure to quote).
     """
     if config is None:
         cfg = default_config()
@@ -47,13 +60,16 @@ def bench_match(config: MatchConfig | str | Path | None = None, seed: int | None
     used = cfg.seed if seed is None else seed
     match = _Match(cfg, np.random.default_rng(used), None, False, False, cfg.swap_ends)
     spent = [0.0, 0]
+    per_team: list[list[float]] = [[], []]
     inner = match.decide
 
     def timed_decide(i: int) -> None:
         t0 = time.perf_counter()
         inner(i)
-        spent[0] += time.perf_counter() - t0
+        dt = time.perf_counter() - t0
+        spent[0] += dt
         spent[1] += 1
+        per_team[i // 4].append(dt)
 
     match.decide = timed_decide  # type: ignore[method-assign]
     prof = cProfile.Profile() if profile else None
@@ -73,6 +89,8 @@ def bench_match(config: MatchConfig | str | Path | None = None, seed: int | None
         "decision_s": spent[0],
         "step_us": 1e6 * (wall - spent[0]) / steps,
         "score": list(result.score),
+        "decision_ms_median": {cfg.teams[t].strategy.name: 1e3 * float(np.median(per_team[t]))
+                               for t in (0, 1) if per_team[t]},
     }
     if prof is not None:
         stats = pstats.Stats(prof)

@@ -56,10 +56,10 @@ from gsscli.sim.state import (
     TH,
     VX,
     VY,
-    X,
-    Y,
     Consts,
     World,
+    X,
+    Y,
 )
 
 
@@ -121,40 +121,54 @@ def _separate(rob: np.ndarray, act: np.ndarray, ball: np.ndarray, ints: np.ndarr
         if not act[i]:
             continue
         for j in range(i + 1, N_ROBOTS):
-            if not act[j]:
-                continue
-            dmin = rr[RADIUS, i] + rr[RADIUS, j]
-            dx = rob[X, j] - rob[X, i]
-            if dx >= dmin or dx <= -dmin:
-                continue  # cheap reject: most pairs are far apart along x
-            dy = rob[Y, j] - rob[Y, i]
-            d2 = dx * dx + dy * dy
-            if d2 >= dmin * dmin:
-                continue
-            d = math.sqrt(d2)
-            if d < 1e-9:  # coincident: split along x, lower index to −x
-                dx, dy, d = 1.0, 0.0, 1.0
-                d2 = 0.0
-            push = 0.5 * (dmin - math.sqrt(d2)) / d
-            rob[X, i] -= dx * push
-            rob[Y, i] -= dy * push
-            rob[X, j] += dx * push
-            rob[Y, j] += dy * push
-            moved = True
-    h = ints[HOLDER]
-    if h >= 0:
-        _attach_ball(rob, ball, ints, k, rr)
-        for j in range(N_ROBOTS):
-            if j == h or not act[j]:
-                continue
-            dx, dy = rob[X, j] - ball[BX], rob[Y, j] - ball[BY]
-            dmin = rr[RADIUS, j] + k[K_BALL_R]
-            d2 = dx * dx + dy * dy
-            if d2 < dmin * dmin - 1e-12 and d2 > 1e-18:
-                d = math.sqrt(d2)
-                rob[X, j] = ball[BX] + dx / d * dmin
-                rob[Y, j] = ball[BY] + dy / d * dmin
+            if act[j] and _push_apart(rob, rr, i, j):
                 moved = True
+    if ints[HOLDER] >= 0:
+        moved = _clear_held_ball(rob, act, ball, ints, k, rr) or moved
+    return moved
+
+
+@njit
+def _push_apart(rob: np.ndarray, rr: np.ndarray, i: int, j: int) -> bool:
+    """Push overlapping robots ``i`` and ``j`` apart, half each; True if they overlapped."""
+    dmin = rr[RADIUS, i] + rr[RADIUS, j]
+    dx = rob[X, j] - rob[X, i]
+    if dx >= dmin or dx <= -dmin:
+        return False  # cheap reject: most pairs are far apart along x
+    dy = rob[Y, j] - rob[Y, i]
+    d2 = dx * dx + dy * dy
+    if d2 >= dmin * dmin:
+        return False
+    d = math.sqrt(d2)
+    if d < 1e-9:  # coincident: split along x, lower index to −x
+        dx, dy, d = 1.0, 0.0, 1.0
+        d2 = 0.0
+    push = 0.5 * (dmin - math.sqrt(d2)) / d
+    rob[X, i] -= dx * push
+    rob[Y, i] -= dy * push
+    rob[X, j] += dx * push
+    rob[Y, j] += dy * push
+    return True
+
+
+@njit
+def _clear_held_ball(rob: np.ndarray, act: np.ndarray, ball: np.ndarray, ints: np.ndarray,
+                     k: np.ndarray, rr: np.ndarray) -> bool:
+    """Put the held ball at its holder's front, push robots standing on it clear of it."""
+    h = ints[HOLDER]
+    _attach_ball(rob, ball, ints, k, rr)
+    moved = False
+    for j in range(N_ROBOTS):
+        if j == h or not act[j]:
+            continue
+        dx, dy = rob[X, j] - ball[BX], rob[Y, j] - ball[BY]
+        dmin = rr[RADIUS, j] + k[K_BALL_R]
+        d2 = dx * dx + dy * dy
+        if d2 < dmin * dmin - 1e-12 and d2 > 1e-18:
+            d = math.sqrt(d2)
+            rob[X, j] = ball[BX] + dx / d * dmin
+            rob[Y, j] = ball[BY] + dy / d * dmin
+            moved = True
     return moved
 
 

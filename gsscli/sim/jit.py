@@ -49,7 +49,7 @@ def _cache_dir() -> str:
     return os.path.join(base, digest.hexdigest()[:16])
 
 
-numba.config.CACHE_DIR = _cache_dir()
+numba.config.CACHE_DIR = _cache_dir()  # type: ignore[attr-defined]
 
 F = TypeVar("F", bound=Callable[..., Any])
 
@@ -58,7 +58,7 @@ _T27 = 134217729.0  # 2**27 + 1: Veltkamp's splitting constant
 
 def njit(fn: F) -> F:
     """Compile ``fn`` with Numba (no Python objects, cached on disk)."""
-    out: F = numba.njit(cache=True, nogil=True)(fn)
+    out: F = numba.njit(cache=True, nogil=True)(fn)  # type: ignore[assignment]
     return out
 
 

@@ -173,6 +173,30 @@ class Plan:
     phase: Phase = Phase.DRIBBLE
 
 
+def _float_slot(i: int) -> property:
+    """Make a float attribute stored in ``World.ball[i]``."""
+
+    def get(self: World) -> float:
+        return float(self.ball[i])
+
+    def put(self: World, v: float) -> None:
+        self.ball[i] = v
+
+    return property(get, put)
+
+
+def _int_slot(i: int) -> property:
+    """Make an int attribute stored in ``World.ints[i]``."""
+
+    def get(self: World) -> int:
+        return int(self.ints[i])
+
+    def put(self: World, v: int) -> None:
+        self.ints[i] = v
+
+    return property(get, put)
+
+
 class World:
     """Everything that changes during a match (world frame, m, s, rad).
 
@@ -198,27 +222,8 @@ class World:
         self.half = 0
         self.score: list[int] = [0, 0]
 
-    def _get(i: int) -> property:  # type: ignore[misc]  # noqa: N805
-        def get(self: World) -> float:
-            return float(self.ball[i])
-
-        def put(self: World, v: float) -> None:
-            self.ball[i] = v
-
-        return property(get, put)
-
-    def _geti(i: int) -> property:  # type: ignore[misc]  # noqa: N805
-        def get(self: World) -> int:
-            return int(self.ints[i])
-
-        def put(self: World, v: int) -> None:
-            self.ints[i] = v
-
-        return property(get, put)
-
-    bx, by, bvx, bvy = _get(BX), _get(BY), _get(BVX), _get(BVY)
-    holder, immune, last_touch = _geti(HOLDER), _geti(IMMUNE), _geti(LAST_TOUCH)
-    del _get, _geti
+    bx, by, bvx, bvy = _float_slot(BX), _float_slot(BY), _float_slot(BVX), _float_slot(BVY)
+    holder, immune, last_touch = _int_slot(HOLDER), _int_slot(IMMUNE), _int_slot(LAST_TOUCH)
 
     @property
     def attacker(self) -> np.ndarray:
