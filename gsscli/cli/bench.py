@@ -84,7 +84,7 @@ def _render(res: dict[str, Any]) -> None:
     v = Table(title="Figures and targets")
     for col in ("figure", "measured", "target", "verdict"):
         v.add_column(col, justify="right" if col != "figure" else "left")
-    for row in res["verdicts"]:
+    for row in res.get("verdicts", []):
         big = abs(row["value"]) >= 1e5
         val = f"{row['value'] / 1e6:.2f} M" if big else f"{row['value']:.3g}"
         tgt = f"{row['target'] / 1e6:.0f} M" if big else f"{row['target']:g}"
@@ -92,8 +92,8 @@ def _render(res: dict[str, Any]) -> None:
                   Text("PASS", "green") if row["pass"] else Text("FAIL", "bold red"))
     con.print(v)
     c = res["cli"]
-    con.print(Text(f"`{c['command']}`: {c['median_s']:.3f} s median, `import numpy` "
-                   f"{c['numpy_median_s']:.3f} s"))
+    numpy_s = f", `import numpy` {c['numpy_median_s']:.3f} s" if "numpy_median_s" in c else ""
+    con.print(Text(f"`{c['command']}`: {c['median_s']:.3f} s median{numpy_s}"))
     if "match" in res:
         m = res["match"]
         con.print(f"full match: {m['wall_s']:.2f} s for {m['duration_s']:.0f} simulated s "

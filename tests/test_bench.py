@@ -1,0 +1,34 @@
+"""`gss bench`'s verdicts: each figure beside its issue-12 target, PASS only when met."""
+
+from __future__ import annotations
+
+from gsscli.bench import TARGETS, verdicts
+
+
+def _res(decision_ms: float, realtime: float, ratio: float) -> dict:
+    return {"decisions": [{"decision_ms": decision_ms}, {"decision_ms": 9.0},
+                          {"decision_ms": 0.1}],
+            "gss": {"evals_per_s_grid": 11e6, "evals_per_s_100k": 9e6},
+            "cli": {"ratio": ratio},
+            "match": {"realtime_factor": realtime},
+            "table1": {"workers_2_s": 2.5, "workers_1_s": 4.5, "speedup": 1.8}}
+
+
+def test_each_figure_is_judged_against_its_target_in_the_right_direction():
+    rows = {r["figure"]: r for r in verdicts(_res(0.3, 5000.0, 2.1))}
+    assert rows["decision_ms"]["value"] == 0.3  # the median over situations
+    assert rows["decision_ms"]["pass"]  # ≤ 0.4 ms
+    assert rows["match_realtime"]["pass"]  # ≥ 5000×, the bound itself passes
+    assert not rows["decide_vs_numpy"]["pass"]  # 2.1 > 2.0
+    assert rows["evals_grid"]["pass"] and not rows["evals_100k"]["pass"]
+    assert rows["table1_s"]["pass"] and not rows["workers_speedup"]["pass"]
+    for r in rows.values():
+        assert (r["op"], r["target"]) == TARGETS[r["figure"]][:2]
+
+
+def test_a_figure_not_measured_gets_no_verdict():
+    res = _res(0.5, 100.0, 1.0)
+    del res["match"], res["table1"]
+    names = {r["figure"] for r in verdicts(res)}
+    assert "match_realtime" not in names and "table1_s" not in names
+    assert not next(r for r in verdicts(res) if r["figure"] == "decision_ms")["pass"]
