@@ -31,7 +31,8 @@ import math
 import numpy as np
 
 from gsscli.configs.models import KickTable
-from gsscli.sim.dynamics import _drive, _roll_ball, _wrap
+from gsscli.sim.ball import _roll_ball, _take_candidate
+from gsscli.sim.dynamics import _drive, _wrap
 from gsscli.sim.jit import hypot, njit
 from gsscli.sim.state import (
     ATT0,
@@ -40,7 +41,6 @@ from gsscli.sim.state import (
     BX,
     BY,
     HOLDER,
-    IMMUNE,
     K_AREA_MARGIN,
     K_AX,
     K_AY,
@@ -57,12 +57,7 @@ from gsscli.sim.state import (
     K_ROLE_HYST,
     K_SUPPORT_AHEAD,
     K_SUPPORT_SIDE,
-    K_TAKE_COS,
-    K_TAKE_MARGIN,
-    K_TAKE_SPEED,
-    N_ROBOTS,
     N_TEAM,
-    NO_TAKE,
     OMEGA,
     RADIUS,
     SPEED,
@@ -292,32 +287,6 @@ def _behave(rob: np.ndarray, act: np.ndarray, ball: np.ndarray, ints: np.ndarray
         _keeper(rob, ball, ints, sgn, k, rr, goalkeeper)
     if att >= 0 and att != holder:
         _chase(rob, k, rr, att, px, py)
-
-
-@njit
-def _take_candidate(rob: np.ndarray, act: np.ndarray, ball: np.ndarray, ints: np.ndarray,
-                    k: np.ndarray, rr: np.ndarray, t: float) -> int:
-    """Find the robot that takes the free, slow ball now (−1: none).
-
-    The nearest active robot with the ball at its front (within ``take_margin_m`` of
-    contact and ``take_angle_deg`` of its heading), not in its kick cooldown, not the
-    kicker the ball is still passing through.
-    """
-    if ints[HOLDER] >= 0 or hypot(ball[BVX], ball[BVY]) > k[K_TAKE_SPEED]:
-        return -1
-    best, best_d = -1, math.inf
-    for i in range(N_ROBOTS):
-        if not act[i] or t < rob[NO_TAKE, i] or i == ints[IMMUNE]:
-            continue
-        dx, dy = ball[BX] - rob[X, i], ball[BY] - rob[Y, i]
-        d = hypot(dx, dy)
-        if d > rr[RADIUS, i] + k[K_BALL_R] + k[K_TAKE_MARGIN] or d < 1e-12:
-            continue
-        if (dx * math.cos(rob[TH, i]) + dy * math.sin(rob[TH, i])) / d < k[K_TAKE_COS]:
-            continue
-        if d < best_d:
-            best, best_d = i, d
-    return best
 
 
 @njit

@@ -35,7 +35,7 @@ from typing import Any, TypeVar
 
 import numba
 
-_COMPILED_SOURCES = ("jit.py", "state.py", "dynamics.py", "behaviour.py")
+_COMPILED_SOURCES = ("jit.py", "state.py", "dynamics.py", "ball.py", "behaviour.py")
 
 
 def _cache_dir() -> str:
