@@ -135,8 +135,8 @@ def _cell(key: str, value: Any) -> str:
     return str(value)
 
 
-def _render(res: dict[str, Any], wall: float, log: Path | None) -> None:
-    from rich.console import Console
+def stats_table(res: dict[str, Any]) -> Any:
+    """Build the table of a match result: the score, each team's stats, kicks by type."""
     from rich.table import Table
     from rich.text import Text  # names are the user's: literal text, never markup
 
@@ -153,8 +153,14 @@ def _render(res: dict[str, Any], wall: float, log: Path | None) -> None:
     for kick in sorted(set(sa["kicks_by_type"]) | set(sb["kicks_by_type"])):
         table.add_row(Text(f"  kicks: {kick}"), str(sa["kicks_by_type"].get(kick, 0)),
                       str(sb["kicks_by_type"].get(kick, 0)))
+    return table
+
+
+def _render(res: dict[str, Any], wall: float, log: Path | None) -> None:
+    from rich.console import Console
+
     console = Console()
-    console.print(table)
+    console.print(stats_table(res))
     dur = res["duration_s"]
     line = (f"{dur:.0f} s simulated in {wall:.2f} s ({dur / max(wall, 1e-9):.0f}× real time), "
             f"seed {res['seed']}, {res['events_count']} events")

@@ -335,11 +335,10 @@ def report(
 def _report_match(folder: Path, n: int, fmt: Format) -> None:
     """``gss report FOLDER --match N``: one match's seed, ends, score and stats."""
     from rich.console import Console
-    from rich.table import Table
     from rich.text import Text
 
     from gsscli import api
-    from gsscli.cli.match import _ROWS, _cell
+    from gsscli.cli.match import stats_table
 
     info = api.tournament_match(folder, n)
     if fmt is Format.json:
@@ -356,16 +355,4 @@ def _report_match(folder: Path, n: int, fmt: Format) -> None:
     if res is None:
         con.print("not played yet (gss tournament ... --resume plays it)")
         return
-    sa, sb = res["stats"][a], res["stats"][b]
-    halves = ", ".join(f"{x}–{y}" for x, y in res["half_scores"])
-    table = Table(title=Text(f"{a} {res['score'][0]} – {res['score'][1]} {b}", style="bold"),
-                  caption=f"halves: {halves}")
-    table.add_column("")
-    table.add_column(Text(f"{a} ({res['strategies'][0]})"), justify="right")
-    table.add_column(Text(f"{b} ({res['strategies'][1]})"), justify="right")
-    for key, label in _ROWS:
-        table.add_row(label, _cell(key, sa[key]), _cell(key, sb[key]))
-    for kick in sorted(set(sa["kicks_by_type"]) | set(sb["kicks_by_type"])):
-        table.add_row(Text(f"  kicks: {kick}"), str(sa["kicks_by_type"].get(kick, 0)),
-                      str(sb["kicks_by_type"].get(kick, 0)))
-    con.print(table)
+    con.print(stats_table(res))
