@@ -61,6 +61,7 @@ __all__ = [
     "Expect",
     "MatchSettings",
     "Pairing",
+    "Sprt",
     "TournamentConfig",
     "config_hash",
     "load_tournament_config",
@@ -104,24 +105,52 @@ class Expect(Strict):
     first team's point of view; every bound is optional, at least one is required.
 
     ``min_goal_diff_ci_low`` bounds the lower end of the 95% interval of the mean
-    goal difference (``interval``: Student t or percentile bootstrap). The p-value
-    is the pairing's two-sided paired test (Wilcoxon signed-rank, or the sign test
-    below 10 units); ``max_p_value`` also requires the difference to favour the
-    first team, so a significant loss never passes it.
+    goal difference (``interval``: Student t, BCa bootstrap, or ``auto`` — t below
+    20 units, the bootstrap from 20). The p-value is the pairing's two-sided paired
+    test (Wilcoxon signed-rank, or the sign test below 10 units); ``max_p_value``
+    also requires the difference to favour the first team, so a significant loss
+    never passes it. ``sprt: H1`` passes only if the pairing's sequential test
+    (its ``sprt:`` block) accepted H1.
     """
 
     min_mean_goal_diff: GoalDiff | None = None
     min_win_rate: Prob | None = None
     min_goal_diff_ci_low: GoalDiff | None = None
-    interval: Literal["t", "bootstrap"] = "t"
+    interval: Literal["auto", "t", "bootstrap"] = "auto"
     max_p_value: Annotated[float, Field(gt=0, le=1)] | None = None
+    sprt: Literal["H1"] | None = None
 
     @model_validator(mode="after")
     def _some_bound(self) -> Expect:
         if all(v is None for v in (self.min_mean_goal_diff, self.min_win_rate,
-                                   self.min_goal_diff_ci_low, self.max_p_value)):
+                                   self.min_goal_diff_ci_low, self.max_p_value, self.sprt)):
             raise ValueError("an expect block needs at least one bound: min_mean_goal_diff, "
-                             "min_win_rate, min_goal_diff_ci_low or max_p_value")
+                             "min_win_rate, min_goal_diff_ci_low, max_p_value or sprt")
+        return self
+
+
+EloDiff = Annotated[float, Field(ge=-2000, le=2000)]
+ErrorRate = Annotated[float, Field(gt=0, lt=0.5)]
+
+
+class Sprt(Strict):
+    """A sequential test of the pairing (:mod:`gsscli.tournament.analysis.sprt`):
+    H0 ``elo = elo0`` against H1 ``elo = elo1``, in *logistic* Elo (the summary's
+    ``elo``, from the score), with error rates ``alpha`` (accepting H1 when H0 holds)
+    and ``beta`` (accepting H0 when H1 holds). Play stops at the first seed, in seed
+    order and no earlier than the ``min_seeds``-th, at which the log-likelihood
+    ratio crosses a bound; the pairing's ``matches`` is the most it plays."""
+
+    elo0: EloDiff
+    elo1: EloDiff
+    alpha: ErrorRate = 0.05
+    beta: ErrorRate = 0.05
+    min_seeds: Annotated[int, Field(ge=1, le=100_000)] = 8
+
+    @model_validator(mode="after")
+    def _ordered(self) -> Sprt:
+        if not self.elo0 < self.elo1:
+            raise ValueError(f"elo0 must be below elo1 (got {self.elo0}, {self.elo1})")
         return self
 
 
@@ -133,6 +162,7 @@ class Pairing(Strict):
     matches: Annotated[int, Field(ge=1, le=100_000)] | None = Field(
         None, description="overrides the tournament's `matches` for this pairing")
     expect: Expect | None = None
+    sprt: Sprt | None = None
 
     @model_validator(mode="before")
     @classmethod
@@ -191,6 +221,9 @@ class TournamentConfig(Strict):
                 raise LocatedError(f"{p.teams[0]} and {p.teams[1]} are paired twice; list "
                                    "each pair of teams once", ("pairings", i, "teams"))
             seen.add(frozenset(p.teams))
+            if p.expect is not None and p.expect.sprt is not None and p.sprt is None:
+                raise LocatedError("`expect: {sprt: H1}` needs the pairing's `sprt:` block "
+                                   "(elo0, elo1, alpha, beta)", ("pairings", i, "expect", "sprt"))
         for i, p in enumerate(self.pairings or []):
             if self.paired and self.matches_of(p) % 2:
                 raise LocatedError("the paired design plays each seed twice, so matches "

@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import math
+from collections.abc import Mapping
 from dataclasses import asdict, dataclass
 from typing import Any
 
@@ -16,6 +17,7 @@ _LABELS = {
     "min_win_rate": "win rate",
     "min_goal_diff_ci_low": "lower end of the 95% interval of the goal difference",
     "max_p_value": "p-value",
+    "sprt": "sequential test (SPRT)",
 }
 
 
@@ -26,20 +28,27 @@ class Check:
     pairing: int
     teams: tuple[str, str]
     bound: str
-    limit: float
-    measured: float | None
+    limit: float | str
+    measured: float | str | None
     ok: bool
     note: str = ""
 
     def message(self) -> str:
         """E.g. ``GSS vs Greedy: mean goal difference 0.40 < 1.00 (min_mean_goal_diff)``."""
-        def fmt(v: float) -> str:
+        def fmt(v: float | str) -> str:
+            if isinstance(v, str):
+                return v
             return f"{v:.3g}" if self.bound == "max_p_value" else f"{v:.2f}"
 
         what = _LABELS[self.bound]
-        if self.measured is None:
+        if self.bound == "sprt":
+            head = (f"{what} undefined (needs {self.limit})" if self.measured is None else
+                    f"{what} {'accepted' if self.ok else 'did not accept'} {self.limit}"
+                    f" (result: {self.measured})")
+        elif self.measured is None:
             head = f"{what} undefined (bound {fmt(self.limit)})"
         else:
+            assert not isinstance(self.measured, str) and not isinstance(self.limit, str)
             if self.bound.startswith("min"):
                 rel = "≥" if self.measured >= self.limit else "<"
             else:
@@ -60,12 +69,14 @@ def _finite(v: float) -> float | None:
 
 
 def check_expect(expect: Expect, summary: PairingSummary | None, pairing: int,
-                 teams: tuple[str, str]) -> list[Check]:
+                 teams: tuple[str, str], sprt: Mapping[str, Any] | None = None) -> list[Check]:
     """Every bound ``expect`` sets, checked against ``summary`` (None: no match played,
-    so every bound fails as undefined)."""
+    so every bound fails as undefined). ``sprt`` is the pairing's sequential test
+    (the summary's ``sprt``: ``llr``, ``lower``, ``upper``, ``result``); ``sprt: H1``
+    passes only on ``result == "H1"``."""
     checks: list[Check] = []
 
-    def add(bound: str, limit: float | None, measured: float | None, ok: bool,
+    def add(bound: str, limit: float | str | None, measured: float | str | None, ok: bool,
             note: str = "") -> None:
         if limit is not None:
             checks.append(Check(pairing, teams, bound, limit, measured, ok, note))
@@ -74,7 +85,8 @@ def check_expect(expect: Expect, summary: PairingSummary | None, pairing: int,
         for bound in _LABELS:
             add(bound, getattr(expect, bound), None, False, "no match was played")
         return checks
-    lo = summary.ci_t[0] if expect.interval == "t" else summary.ci_bootstrap[0]
+    method = summary.ci_method if expect.interval == "auto" else expect.interval
+    lo = summary.ci_t[0] if method == "t" else summary.ci_bootstrap[0]
     lo_m = _finite(lo)
     p = summary.p_value
     favours_a = summary.mean_diff > 0
@@ -87,11 +99,16 @@ def check_expect(expect: Expect, summary: PairingSummary | None, pairing: int,
     if expect.min_goal_diff_ci_low is not None:
         add("min_goal_diff_ci_low", expect.min_goal_diff_ci_low, lo_m,
             lo_m is not None and lo_m >= expect.min_goal_diff_ci_low,
-            f"{expect.interval} interval" + ("" if lo_m is not None
+            f"{method} interval" + ("" if lo_m is not None
                                               else ", which needs at least 2 units"))
     if expect.max_p_value is not None:
         note = f"{summary.test_name} test"
         if not favours_a:
             note += f", but the difference does not favour {teams[0]}"
         add("max_p_value", expect.max_p_value, p, p <= expect.max_p_value and favours_a, note)
+    if expect.sprt is not None:
+        result = None if sprt is None else str(sprt["result"])
+        note = "" if sprt is None else (f"LLR {sprt['llr']:.2f} in [{sprt['lower']:.2f}, "
+                                        f"{sprt['upper']:.2f}] after {sprt['seeds']} seeds")
+        add("sprt", expect.sprt, result, result == expect.sprt, note)
     return checks

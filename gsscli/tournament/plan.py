@@ -35,7 +35,7 @@ from typing import Any, overload
 
 import numpy as np
 
-from gsscli.tournament.config import Expect, TournamentConfig
+from gsscli.tournament.config import Expect, Sprt, TournamentConfig
 
 __all__ = [
     "MatchSpec",
@@ -89,18 +89,23 @@ class PairingPlan:
     strategies: tuple[str, str]
     matches: int
     expect: Expect | None
+    sprt: Sprt | None = None  # a sequential test: play may stop before `matches`
 
     def to_dict(self) -> dict[str, Any]:
-        return {"index": self.index, "teams": list(self.teams),
-                "strategies": list(self.strategies), "matches": self.matches,
-                "expect": None if self.expect is None else self.expect.model_dump(mode="json")}
+        d = {"index": self.index, "teams": list(self.teams),
+             "strategies": list(self.strategies), "matches": self.matches,
+             "expect": None if self.expect is None else self.expect.model_dump(mode="json")}
+        if self.sprt is not None:  # absent otherwise: older manifests read the same
+            d["sprt"] = self.sprt.model_dump(mode="json")
+        return d
 
     @classmethod
     def from_dict(cls, d: dict[str, Any]) -> PairingPlan:
-        exp = d.get("expect")
+        exp, sprt = d.get("expect"), d.get("sprt")
         return cls(int(d["index"]), (str(d["teams"][0]), str(d["teams"][1])),
                    (str(d["strategies"][0]), str(d["strategies"][1])), int(d["matches"]),
-                   None if exp is None else Expect.model_validate(exp))
+                   None if exp is None else Expect.model_validate(exp),
+                   None if sprt is None else Sprt.model_validate(sprt))
 
 
 class MatchSpecs(Sequence[MatchSpec]):
@@ -198,7 +203,7 @@ def make_plan(cfg: TournamentConfig) -> TournamentPlan:
     """The plan of ``cfg``: its pairings in play order with their match counts."""
     pairings = tuple(
         PairingPlan(i, p.teams, (_strategy_name(cfg, p.teams[0]), _strategy_name(cfg, p.teams[1])),
-                    cfg.matches_of(p), p.expect)
+                    cfg.matches_of(p), p.expect, p.sprt)
         for i, p in enumerate(cfg.resolved_pairings()))
     return TournamentPlan(cfg.name, cfg.seed, cfg.paired, cfg.round_robin,
                           tuple(t.name for t in cfg.teams), pairings)

@@ -12,20 +12,35 @@ from typing import Any
 
 import numpy as np
 
+from gsscli.tournament.analysis.multiple import holm
 from gsscli.tournament.analysis.ratings import bradley_terry, cross_table
+from gsscli.tournament.analysis.sprt import SprtState
 from gsscli.tournament.analysis.stats import PairingSummary, summarize_pairing
 from gsscli.tournament.expect import Check, check_expect
 from gsscli.tournament.plan import PairingPlan, TournamentPlan, bootstrap_rng
+from gsscli.tournament.sequential import counted, sprt_state
 
 __all__ = ["SUMMARY_VERSION", "failures", "summarize"]
 
-SUMMARY_VERSION = 1
+SUMMARY_VERSION = 2
 Key = tuple[int, int]
+
+
+def _sprt_dict(state: SprtState | None) -> dict[str, Any] | None:
+    if state is None:
+        return None
+    d = state.to_dict()
+    return {"llr": d["llr"], "lower": d["lower"], "upper": d["upper"], "result": d["result"],
+            "seeds": d["units"], "stopped_at_seed": d["stopped_at"], "counts": d["counts"],
+            "elo0": d["elo0"], "elo1": d["elo1"], "alpha": d["alpha"], "beta": d["beta"],
+            "min_seeds": d["min_units"], "elo": "logistic"}
 
 
 def _pairing(plan: TournamentPlan, p: PairingPlan,
              records: Mapping[Key, dict[str, Any]]) -> dict[str, Any]:
-    recs = [records[(p.index, m)] for m in range(p.matches) if (p.index, m) in records]
+    state = sprt_state(plan, p, records)
+    needed = counted(plan, p, state)  # matches past an SPRT stop are not counted
+    recs = [records[(p.index, m)] for m in range(needed) if (p.index, m) in records]
     matches = [{"match": r["match"], "unit": r.get("unit"), "seed": r["seed"],
                 "swap_ends": r["swap_ends"], "score": list(r["score"])} for r in recs]
     summary: PairingSummary | None = None
@@ -34,17 +49,20 @@ def _pairing(plan: TournamentPlan, p: PairingPlan,
         gb = np.array([r["score"][1] for r in recs])
         units = [plan.spec(p.index, r["match"]).unit for r in recs] if plan.paired else None
         summary = summarize_pairing(ga, gb, pair_ids=units, rng=bootstrap_rng(plan.seed, *p.teams))
+    sprt = _sprt_dict(state)
     checks: list[Check] = [] if p.expect is None else \
-        check_expect(p.expect, summary, p.index, p.teams)
+        check_expect(p.expect, summary, p.index, p.teams, sprt)
     return {
         "index": p.index,
         "teams": list(p.teams),
         "strategies": list(p.strategies),
         "matches_planned": p.matches,
+        "matches_needed": needed,
         "matches_done": len(recs),
-        "complete": len(recs) == p.matches,
+        "complete": len(recs) == needed,
         "matches": matches,
         "summary": None if summary is None else summary.to_dict(),
+        "sprt": sprt,
         "expect": None if p.expect is None else p.expect.model_dump(mode="json"),
         "checks": [c.to_dict() for c in checks],
         "passed": None if p.expect is None else all(c.ok for c in checks),
@@ -74,15 +92,26 @@ def _ratings(plan: TournamentPlan, records: Mapping[Key, dict[str, Any]]) -> dic
 def summarize(plan: TournamentPlan, records: Mapping[Key, dict[str, Any]]) -> dict[str, Any]:
     """The tournament's summary: per pairing W/D/L, goals, the mean goal difference
     with t and bootstrap intervals, the win rate with its Wilson interval, the paired
-    test, the Elo difference, and each expectation's check; for a round robin also
-    the cross table and Bradley–Terry ratings (one game per independent unit: a
-    match, or in the paired design a seed's two matches together).
+    test with its raw and Holm-adjusted p-value (``p_holm``, the family being all
+    pairings), the pentanomial counts with the score and Elo from them, the
+    sequential test (``sprt``) if the pairing has one, and each expectation's check;
+    for a round robin also the cross table and Bradley–Terry ratings (one game per
+    independent unit: a match, or in the paired design a seed's two matches together).
 
     ``records`` are valid records keyed by (pairing, match) (see
     :func:`gsscli.tournament.results.read_results`); missing matches are simply not
-    counted, and ``complete`` says whether any is missing.
+    counted, and ``complete`` says whether any is missing. A pairing whose SPRT
+    stopped needs only the matches up to its stopping seed (``matches_needed``);
+    records beyond it are left out of every figure (:mod:`.sequential`).
+    ``matches_total`` is the sum of ``matches_needed``, ``matches_planned`` the plan's.
     """
     pairings = [_pairing(plan, p, records) for p in plan.pairings]
+    # The family of tests is the tournament's pairings (a round robin's k(k-1)/2).
+    adjusted = holm([None if p["summary"] is None else p["summary"]["p_value"]
+                     for p in pairings])
+    for p, adj in zip(pairings, adjusted, strict=True):
+        if p["summary"] is not None:
+            p["summary"]["p_holm"] = adj
     done = sum(p["matches_done"] for p in pairings)
     checks = [c for p in pairings for c in p["checks"]]
     out: dict[str, Any] = {
@@ -93,8 +122,9 @@ def summarize(plan: TournamentPlan, records: Mapping[Key, dict[str, Any]]) -> di
         "round_robin": plan.round_robin,
         "teams": list(plan.teams),
         "matches_done": done,
-        "matches_total": plan.total,
-        "complete": done == plan.total,
+        "matches_total": sum(p["matches_needed"] for p in pairings),
+        "matches_planned": plan.total,
+        "complete": all(p["complete"] for p in pairings),
         "pairings": pairings,
         "expectations": {
             "given": any(p.expect is not None for p in plan.pairings),
@@ -105,7 +135,8 @@ def summarize(plan: TournamentPlan, records: Mapping[Key, dict[str, Any]]) -> di
         "bradley_terry": None,
     }
     if plan.round_robin:
-        out.update(_ratings(plan, records))
+        needed = {p["index"]: p["matches_needed"] for p in pairings}
+        out.update(_ratings(plan, {k: r for k, r in records.items() if k[1] < needed[k[0]]}))
     return out
 
 

@@ -11,6 +11,7 @@ References
 
 from __future__ import annotations
 
+import math
 from collections.abc import Iterable, Sequence
 from dataclasses import dataclass
 from typing import Any
@@ -20,17 +21,22 @@ from numpy.typing import ArrayLike, NDArray
 from scipy import sparse
 from scipy.sparse.csgraph import connected_components
 
-from gsscli.tournament.analysis.stats import ELO_PER_NAT, FloatArray, _ToDict, _z
+from gsscli.tournament.analysis.common import ELO_PER_NAT, FloatArray, _ToDict, _z
 
 __all__ = ["BTResult", "CrossTable", "bradley_terry", "cross_table"]
 
 
 @dataclass(frozen=True)
 class BTResult(_ToDict):
-    """Bradley–Terry fit; per-team tuples are in the order of ``teams``.
+    r"""Bradley–Terry fit; per-team tuples are in the order of ``teams``.
 
     ``rating`` and its interval ``(rating_lo, rating_hi)`` are on the Elo scale and sum
     to zero; ``se`` is the standard error of ``rating``; ``log_strength`` is in nats.
+    ``covariance`` is the ``(k, k)`` covariance of ``rating`` (Elo²). ``differences``
+    holds, for every ``i < j``, the difference ``rating[i] - rating[j]`` with its
+    standard error :math:`\sqrt{C_{ii} + C_{jj} - 2C_{ij}}` and Wald interval, as
+    ``{"a", "b", "diff", "se", "lo", "hi"}`` (``a``, ``b`` team names) — a difference's interval is narrower than the two
+    ratings' intervals suggest, since the ratings are correlated.
     """
 
     teams: tuple[str, ...]
@@ -39,6 +45,8 @@ class BTResult(_ToDict):
     se: tuple[float, ...]
     rating_lo: tuple[float, ...]
     rating_hi: tuple[float, ...]
+    covariance: tuple[tuple[float, ...], ...]
+    differences: tuple[dict[str, Any], ...]
     regularized: bool
     converged: bool
     n_iter: int
@@ -104,9 +112,18 @@ def bradley_terry(
     info = -n_games * p * p.T
     np.fill_diagonal(info, 0.0)
     np.fill_diagonal(info, -info.sum(axis=1))
-    se = ELO_PER_NAT * np.sqrt(np.clip(np.diag(np.linalg.pinv(info)), 0.0, None))
+    cov = ELO_PER_NAT**2 * np.linalg.pinv(info)
+    se = np.sqrt(np.clip(np.diag(cov), 0.0, None))
     rating = ELO_PER_NAT * theta
-    half = _z(confidence) * se
+    z = _z(confidence)
+    half = z * se
+    diffs = []
+    for i in range(k):
+        for j in range(i + 1, k):
+            d = float(rating[i] - rating[j])
+            sd = math.sqrt(max(0.0, float(cov[i, i] + cov[j, j] - 2.0 * cov[i, j])))
+            diffs.append({"a": teams[i], "b": teams[j], "diff": d, "se": sd,
+                          "lo": d - z * sd, "hi": d + z * sd})
     return BTResult(
         teams=tuple(teams),
         log_strength=tuple(theta.tolist()),
@@ -114,6 +131,8 @@ def bradley_terry(
         se=tuple(se.tolist()),
         rating_lo=tuple((rating - half).tolist()),
         rating_hi=tuple((rating + half).tolist()),
+        covariance=tuple(tuple(row) for row in cov.tolist()),
+        differences=tuple(diffs),
         regularized=regularized,
         converged=converged,
         n_iter=it,

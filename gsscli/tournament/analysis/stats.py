@@ -17,46 +17,34 @@ References
 from __future__ import annotations
 
 import math
-from dataclasses import asdict, dataclass
-from typing import Any
+from dataclasses import dataclass
 
 import numpy as np
-from numpy.typing import ArrayLike, NDArray
+from numpy.typing import ArrayLike
 from scipy import stats
 
-FloatArray = NDArray[np.float64]
+from gsscli.tournament.analysis.common import (  # noqa: F401  (re-exported)
+    ELO_PER_NAT,
+    FloatArray,
+    _jsonable,
+    _ToDict,
+    _z,
+)
+from gsscli.tournament.analysis.pentanomial import (
+    PENTANOMIAL_VALUES,
+    TRINOMIAL_VALUES,
+    ScoreElo,
+    pair_scores,
+    pentanomial,
+    score_elo,
+)
 
 #: Below this many units (matches or pairs) with a non-zero difference, the sign test
 #: rather than the Wilcoxon test gives a pairing's primary p-value.
 WILCOXON_MIN_UNITS = 10
-#: Elo points per unit of natural log-strength, :math:`400 / \ln 10`.
-ELO_PER_NAT = 400.0 / math.log(10.0)
-
-
-def _z(confidence: float) -> float:
-    if not 0.0 < confidence < 1.0:
-        raise ValueError(f"confidence must be in (0, 1), got {confidence}")
-    return float(stats.norm.ppf(0.5 + confidence / 2.0))
-
-
-def _jsonable(v: Any) -> Any:
-    """Plain JSON value: tuples and arrays become lists, NaN and ±inf become ``None``."""
-    if isinstance(v, np.ndarray):
-        v = v.tolist()
-    if isinstance(v, tuple | list):
-        return [_jsonable(x) for x in v]
-    if isinstance(v, bool | int | str) or v is None:
-        return v
-    f = float(v)
-    return f if math.isfinite(f) else None
-
-
-class _ToDict:
-    """Mixin giving a dataclass a ``to_dict()`` of plain JSON values."""
-
-    def to_dict(self) -> dict[str, Any]:
-        # asdict() wants a dataclass instance; every subclass is one.
-        return {k: _jsonable(v) for k, v in asdict(self).items()}  # type: ignore[call-overload]
+#: Below this many units the t interval is a pairing's default interval of the mean
+#: goal difference (``ci``); from it on, the BCa bootstrap.
+T_INTERVAL_BELOW = 20
 
 
 def wilson_interval(successes: float, n: int, confidence: float = 0.95) -> tuple[float, float]:
@@ -85,21 +73,22 @@ def wilson_interval(successes: float, n: int, confidence: float = 0.95) -> tuple
 
 
 def mean_ci_t(x: ArrayLike, confidence: float = 0.95) -> tuple[float, float]:
-    r"""Student-t interval of the mean, :math:`\bar x \pm t_{n-1,\,1-\alpha/2}\, s/\sqrt n`.
+    r"""Student-t interval of the mean, :math:`\bar x \pm t_{n-1,\,1-\alpha/2}\, s/\sqrt n`
+    (``scipy.stats.t.interval`` with the standard error ``scipy.stats.sem``).
 
     Fewer than two values give ``(nan, nan)`` (no variance estimate); zero sample
     variance gives the degenerate ``(mean, mean)``.
     """
     a = np.asarray(x, dtype=np.float64).ravel()
+    _z(confidence)
     if a.size < 2:
         return math.nan, math.nan
     mean = float(a.mean())
-    sd = float(a.std(ddof=1))
-    if sd == 0.0:
+    sem = float(stats.sem(a))
+    if sem == 0.0:
         return mean, mean
-    _z(confidence)
-    half = float(stats.t.ppf(0.5 + confidence / 2.0, a.size - 1)) * sd / math.sqrt(a.size)
-    return mean - half, mean + half
+    lo, hi = stats.t.interval(confidence, a.size - 1, loc=mean, scale=sem)
+    return float(lo), float(hi)
 
 
 def mean_ci_bootstrap(
@@ -108,20 +97,23 @@ def mean_ci_bootstrap(
     n_resamples: int = 10_000,
     confidence: float = 0.95,
 ) -> tuple[float, float]:
-    """Percentile bootstrap interval of the mean [2]_.
+    """BCa bootstrap interval of the mean [2]_ (``scipy.stats.bootstrap``, ``method="BCa"``).
 
-    All resamples are drawn at once as an ``(n_resamples, n)`` index array, so the
-    result depends only on the state of ``rng`` (memory ``8 * n_resamples * n`` bytes).
-    An empty sample gives ``(nan, nan)``.
+    The bias-corrected and accelerated interval corrects the percentile interval's
+    under-coverage of skewed means at small samples. The resamples come from
+    ``rng`` alone, so the result depends only on its state (memory about
+    ``8 * n_resamples * n`` bytes). An empty sample gives ``(nan, nan)``; a constant
+    one (the bootstrap distribution is a point) the degenerate ``(mean, mean)``.
     """
     a = np.asarray(x, dtype=np.float64).ravel()
     _z(confidence)
     if a.size == 0:
         return math.nan, math.nan
-    idx = rng.integers(0, a.size, size=(n_resamples, a.size))
-    means = a[idx].mean(axis=1)
-    alpha = 1.0 - confidence
-    lo, hi = np.quantile(means, [alpha / 2.0, 1.0 - alpha / 2.0])
+    if np.all(a == a[0]):
+        return float(a[0]), float(a[0])
+    res = stats.bootstrap((a,), np.mean, n_resamples=n_resamples, confidence_level=confidence,
+                          method="BCa", vectorized=True, rng=rng)
+    lo, hi = res.confidence_interval
     return float(lo), float(hi)
 
 
@@ -198,6 +190,16 @@ class PairingSummary(_ToDict):
 
     A *unit* is a match, or a pair of ends-swapped matches when ``paired``.
     ``test_name`` is ``"wilcoxon"`` or ``"sign"`` and names the test behind ``p_value``.
+    ``ci`` is the default interval of the mean goal difference, the one named by
+    ``ci_method`` (``"t"`` below :data:`T_INTERVAL_BELOW` units, else ``"bootstrap"``).
+
+    ``score``, ``elo`` and their intervals come from the ``score_model``: the
+    pentanomial counts of complete pairs when paired (``pentanomial``: LL, LD,
+    DD+WL, WD, WW), the trinomial counts of matches otherwise (``trinomial``: L, D,
+    W, always per match) — see :mod:`.pentanomial`. ``elo_interval`` says whether
+    ``elo_ci`` is two-sided or a one-sided bound (a perfect or null record, whose
+    other end is infinite, ``None`` in JSON); ``elo_clamped``: the record was
+    perfect or null and ``elo`` is the clipped estimate (half a unit the other way).
     """
 
     n: int
@@ -209,6 +211,8 @@ class PairingSummary(_ToDict):
     goals_for: int
     goals_against: int
     mean_diff: float
+    ci: tuple[float, float]
+    ci_method: str
     ci_t: tuple[float, float]
     ci_bootstrap: tuple[float, float]
     win_rate: float
@@ -217,8 +221,14 @@ class PairingSummary(_ToDict):
     p_sign: float
     p_value: float
     test_name: str
+    score_model: str
+    pentanomial: tuple[int, int, int, int, int] | None
+    trinomial: tuple[int, int, int]
+    score: float
+    score_ci: tuple[float, float]
     elo: float
     elo_ci: tuple[float, float]
+    elo_interval: str
     elo_clamped: bool
     confidence: float
 
@@ -231,6 +241,18 @@ def _unit_means(values: FloatArray, pair_ids: ArrayLike) -> FloatArray:
     sums = np.bincount(inverse, weights=values)
     counts = np.bincount(inverse)
     return np.asarray(sums / counts, dtype=np.float64)
+
+
+def _score_model(diff: FloatArray, pair_ids: ArrayLike | None,
+                 confidence: float) -> tuple[ScoreElo, tuple[int, int, int, int, int] | None]:
+    scores = 0.5 * (np.sign(diff) + 1.0)
+    if pair_ids is None:
+        return score_elo(scores, TRINOMIAL_VALUES, confidence), None
+    ids = np.asarray(pair_ids).ravel()
+    _, inverse, sizes = np.unique(ids, return_inverse=True, return_counts=True)
+    whole = sizes[inverse] == 2  # a pair missing a match is left out of the model
+    ps = pair_scores(scores[whole], ids[whole]) if whole.any() else np.zeros(0)
+    return score_elo(ps, PENTANOMIAL_VALUES, confidence), pentanomial(ps)
 
 
 def summarize_pairing(
@@ -249,8 +271,9 @@ def summarize_pairing(
     When ``pair_ids`` is given (same id = the ends-swapped matches of one seed,
     normally two), the two halves of a pair are dependent but pairs are
     independent, so the unit of analysis is the pair: the t and bootstrap
-    intervals and both tests use the per-pair mean goal differences, and the Wilson
-    and Elo intervals use ``n_units`` pairs with ``win_rate * n_units`` successes.
+    intervals and both tests use the per-pair mean goal differences, the Wilson
+    interval uses ``n_units`` pairs with ``win_rate * n_units`` successes, and the
+    score and Elo come from the pentanomial counts of the complete pairs.
     (With equal pair sizes the mean of pair means equals ``mean_diff``.)
 
     The primary ``p_value`` is the Wilcoxon signed-rank test when at least
@@ -272,7 +295,10 @@ def summarize_pairing(
     win_rate = (wins + 0.5 * draws) / n
     p_wil, p_sign = wilcoxon_test(units), sign_test(units)
     use_wilcoxon = int(np.count_nonzero(units)) >= WILCOXON_MIN_UNITS
-    elo = elo_difference(win_rate, n_units, confidence)
+    se, penta = _score_model(diff, pair_ids, confidence)
+    ci_t = mean_ci_t(units, confidence)
+    ci_boot = mean_ci_bootstrap(units, rng, confidence=confidence)
+    method = "t" if n_units < T_INTERVAL_BELOW else "bootstrap"
     return PairingSummary(
         n=n,
         n_units=n_units,
@@ -283,16 +309,24 @@ def summarize_pairing(
         goals_for=int(ga.sum()),
         goals_against=int(gb.sum()),
         mean_diff=float(diff.mean()),
-        ci_t=mean_ci_t(units, confidence),
-        ci_bootstrap=mean_ci_bootstrap(units, rng, confidence=confidence),
+        ci=ci_t if method == "t" else ci_boot,
+        ci_method=method,
+        ci_t=ci_t,
+        ci_bootstrap=ci_boot,
         win_rate=win_rate,
         win_rate_ci=wilson_interval(win_rate * n_units, n_units, confidence),
         p_wilcoxon=p_wil,
         p_sign=p_sign,
         p_value=p_wil if use_wilcoxon else p_sign,
         test_name="wilcoxon" if use_wilcoxon else "sign",
-        elo=elo.elo,
-        elo_ci=(elo.lo, elo.hi),
-        elo_clamped=elo.clamped,
+        score_model=se.model,
+        pentanomial=penta,
+        trinomial=(n - wins - draws, draws, wins),
+        score=se.score,
+        score_ci=(se.score_lo, se.score_hi),
+        elo=se.elo,
+        elo_ci=(se.elo_lo, se.elo_hi),
+        elo_interval=se.interval,
+        elo_clamped=se.clipped,
         confidence=confidence,
     )
