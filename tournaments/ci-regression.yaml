@@ -4,10 +4,20 @@
 #
 #     gss tournament tournaments/ci-regression.yaml --out "$tmp" --json
 #
-# About two minutes on two cores (measured: 102 s wall, 2 workers on a busy machine).
-# The bounds sit at roughly half of what was measured (the numbers beside them), so
-# noise alone does not fail the build but a real regression does. Re-measure and move
-# them when the simulator or a strategy changes on purpose.
+# The GSS–Greedy length and bound come from a power analysis of a pilot run (the
+# previous 32-seed config, seed 5: +0.97 a match, sd 1.22 a seed):
+#
+#     gss tournament tournaments/ci-regression.yaml --out /tmp/pilot
+#     gss power /tmp/pilot --detect 0.5 --pairing 0
+#
+# i.e. the fewest seeds and the bound with which noise alone fails the build at most
+# 1 % of the time and a regression of the margin to half of it fails it at least 90 %
+# (by resampling the pilot's seeds; docs/statistics.md). One bound only: every extra
+# bound adds false failures and, here, no power. Re-derive when the simulator or a
+# strategy changes on purpose. The GSS–MC-priority bounds were set by hand (halving
+# a run's figures) and are being re-measured; re-derive them with
+#     gss power /tmp/pilot --detect 0.5 --pairing 1
+# About 194 matches: four to five minutes on two cores.
 
 name: CI regression
 
@@ -21,10 +31,12 @@ teams:
 
 pairings:
   - teams: [GSS, Greedy]
+    matches: 174                   # 87 seeds × 2 ends (normal approximation: 84 seeds)
     expect:
-      min_mean_goal_diff: 0.5      # measured +0.97 (38-13-13)
-      min_goal_diff_ci_low: 0.0    # the 95% interval (t) must lie above zero: [+0.53, +1.41]
-      max_p_value: 0.05            # Wilcoxon signed-rank over the 32 seeds: 0.0003
+      # pilot +0.97; noise alone fails it 0.7 % of builds, a fall to +0.48 (half the
+      # margin) 90.0 % (gss power, 20,000 simulated tournaments each; the old bounds,
+      # 0.5 / ci_low 0 / p 0.05 at 32 seeds, failed 1.2 % and caught only 51 %)
+      min_mean_goal_diff: 0.65
   - teams: [GSS, MC-priority]
     matches: 20                    # 10 seeds × 2 ends: the margin is wide
     expect:
@@ -32,7 +44,7 @@ pairings:
       min_win_rate: 0.8            # measured 1.00 (20-0-0)
       max_p_value: 0.05            # measured 0.002 (Wilcoxon, 10 seeds)
 
-matches: 64                        # per pairing unless it says otherwise: 32 seeds × 2 ends
+matches: 64                        # per pairing unless it says otherwise
 paired: true
 seed: 5
 

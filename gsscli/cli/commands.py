@@ -34,6 +34,7 @@ COMMANDS: dict[str, str] = {
     "match": "gsscli.cli.match:match",
     "tournament": "gsscli.cli.tournament:tournament",
     "report": "gsscli.cli.tournament:report",
+    "power": "gsscli.cli.power:power",
     "replay": "gsscli.cli.replay:replay",
     "strategies": "gsscli.cli.strategies:strategies",
     "bench": "gsscli.cli.bench:bench",

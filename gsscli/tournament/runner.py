@@ -22,6 +22,7 @@ parent does, even by kill -9 (they watch a lifeline pipe).
 
 from __future__ import annotations
 
+import json
 import time
 import traceback
 from collections.abc import Iterable, Mapping
@@ -47,7 +48,8 @@ from gsscli.tournament.engines import (
 )
 from gsscli.tournament.folder import Folder
 from gsscli.tournament.plan import MatchSpec, TournamentPlan, make_plan
-from gsscli.tournament.results import ResultsWriter, read_results, rewrite_results
+from gsscli.tournament.results import Loaded, ResultsWriter, read_results, rewrite_results
+from gsscli.tournament.sequential import SprtGate
 from gsscli.tournament.stops import MatchTimeout, match_timeout, user_signals
 from gsscli.tournament.summary import summarize
 
@@ -110,7 +112,7 @@ def _error_text(spec: MatchSpec, exc: BaseException, teams: str = "") -> str:
 
 def _play(todo: Iterable[MatchSpec], configs: Mapping[int, MatchConfig], engine: Engine,
           writer: ResultsWriter, observer: Observer, errors: list[str],
-          task_fn: TaskFn) -> str:
+          task_fn: TaskFn, gate: SprtGate | None = None) -> str:
     """Keep ``engine`` fed until ``todo`` is done; write each result as it arrives."""
     pending: dict[Future[Record], MatchSpec] = {}
     queue = iter(todo)
@@ -136,6 +138,8 @@ def _play(todo: Iterable[MatchSpec], configs: Mapping[int, MatchConfig], engine:
                 errors.append(_error_text(spec, exc, f" ({a} vs {b})"))
                 continue
             writer.write(record)
+            if gate is not None:  # a stopped SPRT: `todo` skips the rest of that pairing
+                gate.add(record)
             observer.match_done(record)
         if broken:
             engine.abort()
@@ -217,8 +221,12 @@ def run_tournament(cfg: TournamentConfig, out: str | Path, *, workers: int | Non
         manifest = folder.prepare(cfg, plan, resume=resume, workers=workers or cfg.workers,
                                   config_file=config_file, force=force, notes=notes)
         loaded = read_results(folder.results_path, plan)
+        # Pairings with an `sprt:` stop being scheduled once their test stops, decided
+        # in seed order (gsscli.tournament.sequential): asked as each spec is drawn.
+        gate = SprtGate(plan, loaded.records)
         # Lazily: a plan of millions of matches is never held as a list.
-        todo = (s for s in plan.specs() if (s.pairing, s.match) not in loaded.records)
+        todo = (s for s in plan.specs() if (s.pairing, s.match) not in loaded.records
+                and not gate.stopped(s.pairing))
         n_todo = plan.total - len(loaded.records)  # read_results keeps only planned matches
         n_workers = _workers(workers, cfg, n_todo, oversubscribe, notes)
         manifest["runs"][-1]["workers"] = n_workers
@@ -226,17 +234,40 @@ def run_tournament(cfg: TournamentConfig, out: str | Path, *, workers: int | Non
         errors: list[str] = []
         try:
             return _run(plan, folder, manifest, loaded, todo, n_todo, configs, n_workers, timeout,
-                        engine, observer, task_fn, errors, notes, start)
+                        engine, observer, task_fn, errors, notes, start, gate)
         except BaseException:  # a second Ctrl-C while summarising, a full disk, a bug
             folder.finish(manifest, "interrupted", 0)
             raise
+
+
+def _counted_only(loaded: Loaded, summary: dict[str, Any], notes: list[str]) -> Loaded:
+    """``loaded`` without the matches played past a pairing's SPRT stop. How many there
+    are depends on the workers (matches already running when the test stopped), so
+    they leave results.jsonl — which stays the same whatever the workers — for
+    rejected.jsonl, with the reason."""
+    needed = {p["index"]: (p["matches_needed"], p["sprt"]) for p in summary["pairings"]}
+    keep: dict[tuple[int, int], Record] = {}
+    beyond: list[tuple[int, str, str]] = []
+    for key, rec in sorted(loaded.records.items()):
+        limit, sprt = needed[key[0]]
+        if key[1] < limit:
+            keep[key] = rec
+            continue
+        why = (f"played after the SPRT of pairing {key[0]} stopped at seed "
+               f"{sprt['stopped_at_seed']} ({sprt['result']}); not counted")
+        beyond.append((0, why, json.dumps(rec, allow_nan=False, separators=(",", ":"))))
+    if beyond:
+        notes.append(f"{len(beyond)} match(es) played past an SPRT stop are not counted; "
+                     "moved to rejected.jsonl")
+    return Loaded(keep, loaded.problems, [*loaded.rejected, *beyond], loaded.partial_tail)
 
 
 def _run(plan: TournamentPlan, folder: Folder, manifest: dict[str, Any], loaded: Any,
          todo: Iterable[MatchSpec], n_todo: int, configs: Mapping[int, MatchConfig],
          n_workers: int,
          timeout: float, engine: Engine | None, observer: Observer, task_fn: TaskFn,
-         errors: list[str], notes: list[str], start: float) -> RunOutcome:
+         errors: list[str], notes: list[str], start: float,
+         gate: SprtGate | None = None) -> RunOutcome:
     status = "complete"
     observer.start(plan, loaded.records, n_todo)
     try:
@@ -246,7 +277,8 @@ def _run(plan: TournamentPlan, folder: Folder, manifest: dict[str, Any], loaded:
                     if engine is None:
                         engine = (SerialEngine(timeout) if n_workers == 1
                                   else ProcessEngine(n_workers, timeout))
-                    status = _play(todo, configs, engine, writer, observer, errors, task_fn)
+                    status = _play(todo, configs, engine, writer, observer, errors, task_fn,
+                                   gate)
                     engine.close()
                 except KeyboardInterrupt:
                     status = "interrupted"
@@ -258,7 +290,7 @@ def _run(plan: TournamentPlan, folder: Folder, manifest: dict[str, Any], loaded:
     summary = summarize(plan, final.records)
     played = len(final.records) - len(loaded.records)
     if status == "complete" and summary["complete"]:
-        rewrite_results(folder.results_path, final)
+        rewrite_results(folder.results_path, _counted_only(final, summary, notes))
     folder.write_summary(summary)
     folder.finish(manifest, status if summary["complete"] or status != "complete"
                   else "incomplete", played)
