@@ -33,10 +33,10 @@ pairings:
   - teams: [GSS, Greedy]
     matches: 174                   # 87 seeds × 2 ends (normal approximation: 84 seeds)
     expect:
-      # pilot +0.97; noise alone fails it 0.7 % of builds, a fall to +0.48 (half the
-      # margin) 90.0 % (gss power, 20,000 simulated tournaments each; the old bounds,
+      # pilot +0.97; noise alone fails it 0.8 % of builds, a fall to +0.48 (half the
+      # margin) 91.5 % (gss power, 20,000 simulated tournaments each; the old bounds,
       # 0.5 / ci_low 0 / p 0.05 at 32 seeds, failed 1.2 % and caught only 51 %)
-      min_mean_goal_diff: 0.65
+      min_mean_goal_diff: 0.66
   - teams: [GSS, MC-priority]
     matches: 20                    # 10 seeds × 2 ends: the margin is wide
     expect:

@@ -16,10 +16,10 @@ For each number of seeds :math:`n` the means of :math:`n` resampled seeds are
 simulated in both worlds; the bound ``min_mean_goal_diff`` :math:`b` fails a build
 when the mean is below :math:`b`. It is feasible when the noise world's
 ``false_fail`` quantile lies above the regression world's ``power`` quantile; the
-smallest :math:`n` with a multiple of 0.05 strictly between them is recommended, with
-:math:`b` that multiple nearest the middle, and
-its false-failure rate and power are then re-estimated on fresh simulations (so
-the figures reported are not those the bound was tuned on). The normal
+smallest :math:`n` with a multiple of 0.01 strictly between them is recommended, with
+:math:`b` that multiple nearest the middle, provided
+its false-failure rate and power, re-estimated on fresh simulations, meet the
+targets too (those are the figures reported, not the ones the bound was tuned on). The normal
 approximation :math:`n \ge \bigl((z_{1-\mathrm{ff}} + z_{\mathrm{power}})\,\sigma /
 ((1-f)\mu)\bigr)^2` is reported beside it as a cross-check.
 
@@ -87,8 +87,8 @@ class PowerResult(_ToDict):
 
 #: Simulated tournaments for the rates of ``max_p_value`` (each a scipy test).
 P_VALUE_SIMS = 4000
-#: Bounds are multiples of this (a round number with some room on both sides).
-BOUND_STEP = 0.05
+#: Bounds are multiples of this (a round number with room on both sides).
+BOUND_STEP = 0.01
 
 
 def _normal_seeds(mu: float, sd: float, detect: float, ff: float, power: float) -> int | None:
@@ -129,13 +129,15 @@ def power_analysis(units: ArrayLike, detect: float, rng: np.random.Generator, *,
                 if lo < g <= hi]
         if grid:  # a round bound with room on both sides
             b = round(min(grid, key=lambda g: abs(g - 0.5 * (lo + hi))), 2)
-            null2 = simulate_means(u, n, n_sims, rng)
-            alt2 = simulate_means(u, n, n_sims, rng, shift)
-            return PowerResult(mu, sd, int(u.size), detect, false_fail, power, True, n,
-                               n * matches_per_seed, b, (lo, hi), float((null2 < b).mean()),
-                               float((alt2 < b).mean()),
-                               _normal_seeds(mu, sd, detect, false_fail, power), n_sims,
-                               "bootstrap of the pilot's seeds (shift model)")
+            # Checked again on fresh simulations: a bound at the edge of the room,
+            # chosen on one set of simulations, must meet the targets on another too.
+            ff = float((simulate_means(u, n, n_sims, rng) < b).mean())
+            pw = float((simulate_means(u, n, n_sims, rng, shift) < b).mean())
+            if ff <= false_fail and pw >= power:
+                return PowerResult(mu, sd, int(u.size), detect, false_fail, power, True, n,
+                                   n * matches_per_seed, b, (lo, hi), ff, pw,
+                                   _normal_seeds(mu, sd, detect, false_fail, power), n_sims,
+                                   "bootstrap of the pilot's seeds (shift model)")
         n = n + 1 if n < 64 else math.ceil(n * 1.1)
     return PowerResult(mu, sd, int(u.size), detect, false_fail, power, False, None, None, None,
                        None, None, None, _normal_seeds(mu, sd, detect, false_fail, power),
