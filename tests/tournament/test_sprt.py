@@ -7,6 +7,7 @@ from __future__ import annotations
 import json
 import math
 import random
+import threading
 from pathlib import Path
 from typing import Any
 
@@ -146,34 +147,43 @@ def test_the_runner_stops_at_the_seed_the_test_decides(tmp_path: Path) -> None:
     assert p["matches_done"] == p["matches_needed"] == 2 * (stop + 1)
     assert out.summary["complete"] and out.summary["expectations"]["passed"]
     # One worker schedules nothing past the stop.
+    assert out.played == 2 * (stop + 1)
+    assert not (tmp_path / "serial" / "rejected.jsonl").exists()
     lines = (tmp_path / "serial" / "results.jsonl").read_text().splitlines()
     assert len(lines) == 2 * (stop + 1)
     assert p["summary"]["pentanomial"] == list(p["sprt"]["counts"])
 
 
 class _Shuffled:
-    """An engine that runs up to ``slots`` tasks and finishes them in a random order,
-    as many workers would; results still come from the task alone."""
+    """An engine that holds up to ``slots`` tasks and finishes them in a random order,
+    as many workers would (a held batch is also released by a timer, so the runner
+    never waits on it forever); results still come from the task alone."""
 
     def __init__(self, slots: int, seed: int) -> None:
         self.slots = slots
         self.rng = random.Random(seed)
         self.held: list[Any] = []
+        self.lock = threading.Lock()
 
     def submit(self, fn: Any, task: MatchTask) -> Any:
         from concurrent.futures import Future
 
         fut: Future[dict[str, Any]] = Future()
-        self.held.append((fut, fn, task))
-        if len(self.held) >= self.slots or self.rng.random() < 0.3:
+        with self.lock:
+            self.held.append((fut, fn, task))
+            full = len(self.held) >= self.slots or self.rng.random() < 0.3
+        if full:
             self._release()
+        else:
+            threading.Timer(0.01, self._release).start()
         return fut
 
     def _release(self) -> None:
-        self.rng.shuffle(self.held)
-        for fut, fn, task in self.held:
+        with self.lock:
+            batch, self.held = self.held, []
+        self.rng.shuffle(batch)
+        for fut, fn, task in batch:
             fut.set_result(fn(task))
-        self.held = []
 
     def close(self) -> None:
         self._release()
@@ -195,9 +205,11 @@ def test_results_do_not_depend_on_workers_or_finishing_order(tmp_path: Path) -> 
     assert strip(tmp_path / "a") == strip(tmp_path / "b")
 
 
-def test_gate_agrees_with_the_walk_in_any_arrival_order(tmp_path: Path) -> None:
-    cfg = load_tournament_config(_write(tmp_path))
-    plan = make_plan(cfg)
+@pytest.mark.parametrize("min_seeds", [6, 40])
+def test_gate_agrees_with_the_walk_in_any_arrival_order(tmp_path: Path, min_seeds: int) -> None:
+    path = _write(tmp_path)
+    path.write_text(path.read_text().replace("min_seeds: 6", f"min_seeds: {min_seeds}"))
+    plan = make_plan(load_tournament_config(path))
     recs = {(0, s.match): fake_task(MatchTask(s, None)) for s in plan.specs()}  # type: ignore[arg-type]
     state = sprt_state(plan, plan.pairings[0], recs)
     order = list(recs.values())
@@ -205,7 +217,9 @@ def test_gate_agrees_with_the_walk_in_any_arrival_order(tmp_path: Path) -> None:
     gate = SprtGate(plan)
     for r in order:
         gate.add(r)
-    assert state is not None and gate.stopped_at(0) == state.stopped_at
+    assert state is not None and state.stopped_at is not None
+    assert state.stopped_at >= min_seeds - 1
+    assert gate.stopped_at(0) == state.stopped_at
 
 
 def test_expect_sprt_fails_unless_h1_was_accepted(tmp_path: Path) -> None:
