@@ -236,6 +236,7 @@ class Format(StrEnum):
     json = "json"
     md = "md"
     csv = "csv"
+    matches_csv = "matches-csv"
 
 
 @command("report", epilog="Example:\n\n    gss report results/paper-table1 --plot gd.png")
@@ -264,7 +265,8 @@ def report(
     if fmt is Format.table:
         rp.render(summary, Console(highlight=False))
     else:
-        writer = {Format.json: rp.to_json, Format.md: rp.to_markdown, Format.csv: rp.to_csv}[fmt]
+        writer = {Format.json: rp.to_json, Format.md: rp.to_markdown, Format.csv: rp.to_csv,
+                  Format.matches_csv: rp.to_match_csv}[fmt]
         typer.echo(writer(summary), nl=fmt is Format.json)
     if plot is not None:
         from gsscli.tournament.analysis.plots import plot_goal_differences

@@ -59,9 +59,8 @@ def test_bound_rates_of_a_mean_bound_match_the_simulated_means() -> None:
 
 
 def test_power_cli_on_a_results_folder(tmp_path: Path) -> None:
-    from tests.tournament.test_sprt import fake_task
-
     from gsscli.tournament import load_tournament_config, run_tournament
+    from tests.tournament.test_sprt import fake_task
 
     cfg_path = tmp_path / "p.yaml"
     cfg_path.write_text("""\

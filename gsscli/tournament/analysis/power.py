@@ -128,7 +128,8 @@ def power_analysis(units: ArrayLike, detect: float, rng: np.random.Generator, *,
                                                           math.floor(hi / BOUND_STEP) + 1))
                 if lo < g <= hi]
         if grid:  # a round bound with room on both sides
-            b = round(min(grid, key=lambda g: abs(g - 0.5 * (lo + hi))), 2)
+            mid = 0.5 * (lo + hi)
+            b = round(float(min(grid, key=lambda g: abs(g - mid))), 2)
             # Checked again on fresh simulations: a bound at the edge of the room,
             # chosen on one set of simulations, must meet the targets on another too.
             ff = float((simulate_means(u, n, n_sims, rng) < b).mean())

@@ -35,8 +35,9 @@ class BTResult(_ToDict):
     ``covariance`` is the ``(k, k)`` covariance of ``rating`` (Elo²). ``differences``
     holds, for every ``i < j``, the difference ``rating[i] - rating[j]`` with its
     standard error :math:`\sqrt{C_{ii} + C_{jj} - 2C_{ij}}` and Wald interval, as
-    ``{"a", "b", "diff", "se", "lo", "hi"}`` (``a``, ``b`` team names) — a difference's interval is narrower than the two
-    ratings' intervals suggest, since the ratings are correlated.
+    ``{"a", "b", "diff", "se", "lo", "hi"}`` (``a``, ``b`` team names) — a
+    difference's interval is not the two ratings' intervals combined, since the
+    ratings are correlated.
     """
 
     teams: tuple[str, ...]

@@ -21,7 +21,8 @@ if TYPE_CHECKING:
     from rich.table import Table
     from rich.text import Text
 
-__all__ = ["MAX_MATCH_ROWS", "render", "running_table", "to_csv", "to_json", "to_markdown"]
+__all__ = ["MAX_MATCH_ROWS", "render", "running_table", "to_csv", "to_json", "to_markdown",
+           "to_match_csv"]
 
 #: Pairings with more matches than this get no per-match table (see results.jsonl).
 MAX_MATCH_ROWS = 40
@@ -69,7 +70,25 @@ def summary_rows(p: dict[str, Any]) -> list[tuple[str, str]]:
     test = {"wilcoxon": "Wilcoxon signed-rank", "sign": "sign test"}[s["test_name"]]
     conf = f"{100 * s['confidence']:.0f}%"
     elo_note = " (a perfect record, clipped)" if s["elo_clamped"] else ""
-    return [
+    kind = s.get("elo_interval", "two-sided")
+    if kind == "one-sided lower":
+        elo_ci = f"≥ {_num(s['elo_ci'][0], 0, sign=True)} (one-sided {conf} bound)"
+    elif kind == "one-sided upper":
+        elo_ci = f"≤ {_num(s['elo_ci'][1], 0, sign=True)} (one-sided {conf} bound)"
+    else:
+        elo_ci = _ci(s["elo_ci"], 0, sign=True)
+    model = s.get("score_model", "")
+    counts = s.get("pentanomial") if model == "pentanomial" else s.get("trinomial")
+    labels = "LL LD DD+WL WD WW" if model == "pentanomial" else "L D W"
+    extra = [(f"{model} ({labels})", " ".join(str(c) for c in counts))] if counts else []
+    if s.get("p_holm") is not None:
+        extra.append(("  Holm-adjusted p (all pairings)", _p(s["p_holm"])))
+    sprt = p.get("sprt")
+    if sprt:
+        extra.append((f"SPRT elo {sprt['elo0']:+g} vs {sprt['elo1']:+g} (logistic)",
+                      f"{sprt['result']}: LLR {_num(sprt['llr'])} in [{_num(sprt['lower'])}, "
+                      f"{_num(sprt['upper'])}] after {sprt['seeds']} seeds"))
+    rows = [
         ("matches", f"{s['n']} of {p['matches_planned']} ({unit})"),
         ("won – drawn – lost", f"{s['wins']} – {s['draws']} – {s['losses']}"),
         ("goals for – against", f"{s['goals_for']} – {s['goals_against']}"),
@@ -81,8 +100,13 @@ def summary_rows(p: dict[str, Any]) -> list[tuple[str, str]]:
         (f"p-value ({test}, two-sided)", _p(s["p_value"])),
         ("  Wilcoxon / sign test", f"{_p(s['p_wilcoxon'])} / {_p(s['p_sign'])}"),
         ("Elo difference", _num(s["elo"], 0, sign=True) + elo_note),
-        (f"  {conf} interval", _ci(s["elo_ci"], 0, sign=True)),
+        (f"  {conf} interval", elo_ci),
     ]
+    default = (f"  default interval: {s.get('ci_method', 't')}",
+               _ci(s.get("ci", s["ci_t"]), sign=True))
+    # Goal difference with its intervals, win rate, tests, the score model, Elo, SPRT.
+    head, tail = (extra[:-1], extra[-1:]) if sprt else (extra, [])
+    return [*rows[:6], default, *rows[6:10], *head, *rows[10:], *tail]
 
 
 def match_rows(p: dict[str, Any]) -> list[list[str]]:
@@ -249,7 +273,8 @@ CSV_COLUMNS = [
     "matches_done", "wins", "draws", "losses", "goals_for", "goals_against", "mean_diff",
     "ci_t_lo", "ci_t_hi", "ci_bootstrap_lo", "ci_bootstrap_hi", "win_rate", "win_rate_lo",
     "win_rate_hi", "p_value", "test", "p_wilcoxon", "p_sign", "elo", "elo_lo", "elo_hi",
-    "expect_passed",
+    "expect_passed", "elo_interval", "score", "score_lo", "score_hi", "pentanomial", "p_holm",
+    "sprt_result", "sprt_llr",
 ]
 
 
@@ -272,5 +297,41 @@ def to_csv(summary: Summary) -> str:
                     g("ci_bootstrap", 0), g("ci_bootstrap", 1), g("win_rate"),
                     g("win_rate_ci", 0), g("win_rate_ci", 1), g("p_value"), g("test_name"),
                     g("p_wilcoxon"), g("p_sign"), g("elo"), g("elo_ci", 0), g("elo_ci", 1),
-                    "" if p["passed"] is None else p["passed"]])
+                    "" if p["passed"] is None else p["passed"], g("elo_interval"), g("score"),
+                    g("score_ci", 0), g("score_ci", 1),
+                    " ".join(map(str, s.get("pentanomial") or [])), g("p_holm"),
+                    (p.get("sprt") or {}).get("result", ""),
+                    "" if not p.get("sprt") else p["sprt"]["llr"]])
+    return buf.getvalue()
+
+
+MATCH_CSV_COLUMNS = [
+    "pairing", "team_a", "team_b", "match", "seed_index", "seed", "swap_ends", "goals_a",
+    "goals_b", "diff", "result", "seed_score", "seed_class", "seed_mean_diff",
+]
+
+
+def to_match_csv(summary: Summary) -> str:
+    """One CSV row a counted match (``MATCH_CSV_COLUMNS``): its score and result (W/D/L
+    for team A) with its seed's statistics — the seed's score (mean of its ends' scores),
+    its pentanomial class (LL … WW, paired design) and mean goal difference."""
+    buf = io.StringIO()
+    w = csv.writer(buf, lineterminator="\n")
+    w.writerow(MATCH_CSV_COLUMNS)
+    classes = ("LL", "LD", "DD+WL", "WD", "WW")
+    for p in summary["pairings"]:
+        seeds: dict[Any, list[dict[str, Any]]] = {}
+        for m in p["matches"]:
+            seeds.setdefault(m.get("unit", m["match"]), []).append(m)
+        for m in p["matches"]:
+            a, b = m["score"]
+            mates = seeds[m.get("unit", m["match"])]
+            pts = [1.0 if x["score"][0] > x["score"][1] else 0.5 if x["score"][0] ==
+                   x["score"][1] else 0.0 for x in mates]
+            cls = classes[round(2 * sum(pts))] if summary.get("paired") and len(mates) == 2 \
+                else ""
+            w.writerow([p["index"], *p["teams"], m["match"], m.get("unit", ""), m["seed"],
+                        m["swap_ends"], a, b, a - b, "W" if a > b else "D" if a == b else "L",
+                        sum(pts) / len(pts), cls,
+                        sum(x["score"][0] - x["score"][1] for x in mates) / len(mates)])
     return buf.getvalue()

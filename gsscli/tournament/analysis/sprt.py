@@ -40,10 +40,11 @@ from collections.abc import Iterable, Sequence
 from dataclasses import dataclass
 
 import numpy as np
+from numpy.typing import ArrayLike
 from scipy import optimize
 
-from gsscli.tournament.analysis.pentanomial import score_of_elo
 from gsscli.tournament.analysis.common import _ToDict
+from gsscli.tournament.analysis.pentanomial import score_of_elo
 
 __all__ = ["REGULARIZE", "SprtState", "llr", "mle_with_mean", "sprt_bounds", "sprt_decision",
            "sprt_walk"]
@@ -60,7 +61,7 @@ def sprt_bounds(alpha: float, beta: float) -> tuple[float, float]:
     return math.log(beta / (1.0 - alpha)), math.log((1.0 - beta) / alpha)
 
 
-def mle_with_mean(values: Sequence[float], probs: Sequence[float], s: float) -> np.ndarray:
+def mle_with_mean(values: ArrayLike, probs: ArrayLike, s: float) -> np.ndarray:
     """The distribution on ``values`` closest (in likelihood) to ``probs`` with mean ``s``.
 
     ``probs`` must be positive and ``min(values) < s < max(values)``.
