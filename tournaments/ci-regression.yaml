@@ -12,9 +12,9 @@
 #
 # i.e. the fewest seeds and the bound with which noise alone fails the build at most
 # 1 % of the time and a regression of the margin to half of it fails it at least 90 %
-# (by resampling the pilot's seeds; docs/statistics.md). One bound only: every extra
-# bound adds false failures and, here, no power. Re-derive when the simulator or a
-# strategy changes on purpose. The GSS–MC-priority bounds were set by hand (halving
+# (by resampling the pilot's seeds; docs/statistics.md). The mean bound does the work:
+# every extra bound adds false failures, and here no power. Re-derive when the
+# simulator or a strategy changes on purpose. The GSS–MC-priority bounds were set by hand (halving
 # a run's figures) and are being re-measured; re-derive them with
 #     gss power /tmp/pilot --detect 0.5 --pairing 1
 # About 194 matches: four to five minutes on two cores.
@@ -37,6 +37,10 @@ pairings:
       # margin) 91.5 % (gss power, 20,000 simulated tournaments each; the old bounds,
       # 0.5 / ci_low 0 / p 0.05 at 32 seeds, failed 1.2 % and caught only 51 %)
       min_mean_goal_diff: 0.66
+      # noise alone fails it 0.0 % of builds at 87 seeds, a halving 1.7 %: it adds
+      # almost nothing either way (together with the bound above: 0.6 % / 91.7 %);
+      # kept so every pairing must stay significant (Wilcoxon signed-rank)
+      max_p_value: 0.05
   - teams: [GSS, MC-priority]
     matches: 20                    # 10 seeds × 2 ends: the margin is wide
     expect:
