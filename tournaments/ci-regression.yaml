@@ -4,12 +4,20 @@
 #
 #     gss tournament tournaments/ci-regression.yaml --out "$tmp" --json
 #
-# About two minutes on two cores (measured: 102 s wall, 2 workers on a busy machine)
-# before the GSS–MC pairing grew to 64 matches (issue 11); now 128 matches, measured
-# 3 min 27 s wall (2 workers, load ~7), exit 0.
-# The bounds sit at roughly half of what was measured (the numbers beside them), so
-# noise alone does not fail the build but a real regression does. Re-measure and move
-# them when the simulator or a strategy changes on purpose.
+# The GSS–Greedy length and bound come from a power analysis of a pilot run (the
+# previous 32-seed config, seed 5: +0.97 a match, sd 1.22 a seed):
+#
+#     gss tournament tournaments/ci-regression.yaml --out /tmp/pilot
+#     gss power /tmp/pilot --detect 0.5 --pairing 0
+#
+# i.e. the fewest seeds and the bound with which noise alone fails the build at most
+# 1 % of the time and a regression of the margin to half of it fails it at least 90 %
+# (by resampling the pilot's seeds; docs/statistics.md). The mean bound does the work:
+# every extra bound adds false failures, and here no power. Re-derive when the
+# simulator or a strategy changes on purpose. The GSS–MC-priority bounds were re-set
+# by hand for the new baseline (issue 11; below); re-derive them with
+#     gss power /tmp/pilot --detect 0.5 --pairing 1
+# 238 matches in all (174 + 64).
 
 name: CI regression
 
@@ -23,10 +31,16 @@ teams:
 
 pairings:
   - teams: [GSS, Greedy]
+    matches: 174                   # 87 seeds × 2 ends (normal approximation: 84 seeds)
     expect:
-      min_mean_goal_diff: 0.5      # measured +0.97 (38-13-13)
-      min_goal_diff_ci_low: 0.0    # the 95% interval (t) must lie above zero: [+0.53, +1.41]
-      max_p_value: 0.05            # Wilcoxon signed-rank over the 32 seeds: 0.0003
+      # pilot +0.97; noise alone fails it 0.8 % of builds, a fall to +0.48 (half the
+      # margin) 91.5 % (gss power, 20,000 simulated tournaments each; the old bounds,
+      # 0.5 / ci_low 0 / p 0.05 at 32 seeds, failed 1.2 % and caught only 51 %)
+      min_mean_goal_diff: 0.66
+      # noise alone fails it 0.0 % of builds at 87 seeds, a halving 1.7 %: it adds
+      # almost nothing either way (together with the bound above: 0.6 % / 91.7 %);
+      # kept so every pairing must stay significant (Wilcoxon signed-rank)
+      max_p_value: 0.05
   # The BASELINE CHANGED (issue 11): these bounds were set against the first reading
   # of mc-priority (measured then, 10 seeds: +7.30 [+6.31, +8.29], 20-0-0, p = 0.002;
   # bounds 3.5 / win rate 0.8 / p 0.05). Against the tuned second reading
@@ -45,7 +59,7 @@ pairings:
       min_goal_diff_ci_low: 0.0    # the 95% interval (t) must lie above zero: [+0.31, +1.00]
       max_p_value: 0.05            # Wilcoxon signed-rank over the 32 seeds: 0.0004
 
-matches: 64                        # per pairing unless it says otherwise: 32 seeds × 2 ends
+matches: 64                        # per pairing unless it says otherwise
 paired: true
 seed: 5
 

@@ -36,6 +36,7 @@ COMMANDS: dict[str, str] = {
     "report": "gsscli.cli.tournament:report",
     "calibrate": "gsscli.cli.calibrate:calibrate",
     "fit-model": "gsscli.cli.calibrate:fit_model",
+    "power": "gsscli.cli.power:power",
     "replay": "gsscli.cli.replay:replay",
     "strategies": "gsscli.cli.strategies:strategies",
     "schema": "gsscli.cli.schema:schema",
