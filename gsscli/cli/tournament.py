@@ -323,15 +323,7 @@ def report(
                   Format.matches_csv: rp.to_match_csv}[fmt]
         typer.echo(writer(summary), nl=fmt is Format.json)
     if plot is not None:
-        from gsscli.tournament.analysis.plots import plot_goal_differences
-
-        try:
-            plot_goal_differences(summary, plot)
-        except ValueError as exc:
-            raise fail(str(exc)) from None
-        except OSError as exc:
-            raise fail(f"{plot}: cannot write the plot ({exc.strerror or exc})") from None
-        typer.echo(f"picture: {plot}", err=True)
+        _plots(summary, plot)
 
 
 def _report_match(folder: Path, n: int, fmt: Format) -> None:
@@ -358,3 +350,21 @@ def _report_match(folder: Path, n: int, fmt: Format) -> None:
         con.print("not played yet (gss tournament ... --resume plays it)")
         return
     con.print(stats_table(res))
+
+
+def _plots(summary: dict[str, Any], plot: Path) -> None:
+    """Draw the goal differences to ``plot``; a round robin also to ``<stem>-round-robin``."""
+    from gsscli.tournament.analysis.plots import plot_goal_differences, plot_round_robin
+
+    pictures = [(plot_goal_differences, plot)]
+    if summary.get("cross_table"):
+        pictures.append((plot_round_robin, plot.with_name(f"{plot.stem}-round-robin"
+                                                          f"{plot.suffix}")))
+    for draw, path in pictures:
+        try:
+            draw(summary, path)
+        except ValueError as exc:
+            raise fail(str(exc)) from None
+        except OSError as exc:
+            raise fail(f"{path}: cannot write the plot ({exc.strerror or exc})") from None
+        typer.echo(f"picture: {path}", err=True)

@@ -12,7 +12,7 @@ from collections import Counter
 from pathlib import Path
 from typing import Any
 
-__all__ = ["plot_goal_differences"]
+__all__ = ["plot_goal_differences", "plot_round_robin"]
 
 
 def plot_goal_differences(summary: dict[str, Any], path: str | Path) -> Path:
@@ -41,38 +41,109 @@ def plot_goal_differences(summary: dict[str, Any], path: str | Path) -> Path:
     diffs = [[m["score"][0] - m["score"][1] for m in p["matches"]] for p in pairings]
     everything = [0, *(x for d in diffs for x in d)]
     lo, hi = min(everything) - 1, max(everything) + 1
-    fig, axes = plt.subplots(len(pairings), 1, figsize=(10, 1.6 + 2.6 * len(pairings)),
-                             sharex=True, squeeze=False)
-    for ax, p, d in zip(axes[:, 0], pairings, diffs, strict=True):
-        s = p["summary"]
-        counts = Counter(d)
-        xs = sorted(counts)
-        top = max(counts.values())
-        ax.bar(xs, [counts[x] for x in xs], width=0.8, color="#7a9cc6", edgecolor="#34506e",
-               label="matches")
-        ax.axvline(0, color="0.4", lw=0.8, ls=":")
-        ax.axvline(s["mean_diff"], color="#c0392b", lw=1.5, label=f"mean {s['mean_diff']:+.2f}")
-        # The intervals as bars above the histogram, the mean marked on each.
-        for k, (key, colour, name) in enumerate((("ci_t", "#c0392b", "t"),
-                                                  ("ci_bootstrap", "#e67e22", "bootstrap"))):
-            lo_ci, hi_ci = s[key]
-            if lo_ci is None or hi_ci is None:
-                continue
-            m = s["mean_diff"]
-            ax.errorbar([m], [top + 1.0 + 0.7 * k], xerr=[[m - lo_ci], [hi_ci - m]],
-                        fmt="o", color=colour, capsize=5, lw=2,
-                        label=f"95% interval ({name}) [{lo_ci:+.2f}, {hi_ci:+.2f}]")
-        ax.set_ylim(0, top + 2.2)
-        a, b = p["teams"]
-        ax.set_title(f"{a} vs {b}: {s['wins']}-{s['draws']}-{s['losses']} in {s['n']} "
-                     f"matches, p = {s['p_value']:.3g} ({s['test_name']})", fontsize=10,
-                     parse_math=False)  # team names are literal text, never mathtext
-        ax.set_ylabel("matches")
-        ax.yaxis.get_major_locator().set_params(integer=True)
-        ax.legend(fontsize=8, loc="upper left", bbox_to_anchor=(1.01, 1.0), frameon=False)
-        ax.set_xlim(lo - 0.5, hi + 0.5)
+    # Per pairing two rows sharing x: the histogram, and its intervals on an axis of
+    # their own (so bars and intervals never overlap).
+    fig, axes = plt.subplots(2 * len(pairings), 1, sharex=True, squeeze=False,
+                             figsize=(10, 1.2 + 3.2 * len(pairings)),
+                             gridspec_kw={"height_ratios": [3, 1] * len(pairings)})
+    for k, (p, d) in enumerate(zip(pairings, diffs, strict=True)):
+        _histogram(axes[2 * k, 0], p, d)
+        _intervals(axes[2 * k + 1, 0], p["summary"])
+    axes[0, 0].set_xlim(lo - 0.5, hi + 0.5)
     axes[-1, 0].set_xlabel("goal difference per match (first team's goals − second team's)")
     fig.suptitle(f"{summary.get('name') or 'Tournament'}: goal differences", fontweight="bold",
+                 parse_math=False)
+    fig.tight_layout()
+    out = Path(path)
+    fig.savefig(out, dpi=110)
+    plt.close(fig)
+    return out
+
+
+def _histogram(ax: Any, p: dict[str, Any], d: list[int]) -> None:
+    """Draw one pairing's matches by goal difference, with the mean as a line."""
+    s = p["summary"]
+    counts = Counter(d)
+    xs = sorted(counts)
+    ax.bar(xs, [counts[x] for x in xs], width=0.8, color="#7a9cc6", edgecolor="#34506e",
+           label="matches")
+    ax.axvline(0, color="0.4", lw=0.8, ls=":")
+    ax.axvline(s["mean_diff"], color="#c0392b", lw=1.5, label=f"mean {s['mean_diff']:+.2f}")
+    a, b = p["teams"]
+    ax.set_title(f"{a} vs {b}: {s['wins']}-{s['draws']}-{s['losses']} in {s['n']} "
+                 f"matches, p = {s['p_value']:.3g} ({s['test_name']})", fontsize=10,
+                 parse_math=False)  # team names are literal text, never mathtext
+    ax.set_ylabel("matches")
+    ax.yaxis.get_major_locator().set_params(integer=True)
+    ax.legend(fontsize=8, loc="upper left", bbox_to_anchor=(1.01, 1.0), frameon=False)
+
+
+def _intervals(ax: Any, s: dict[str, Any]) -> None:
+    """Draw the mean's 95% intervals (t and bootstrap) as bars on their own axis."""
+    m = s["mean_diff"]
+    rows = [(key, colour, name) for key, colour, name in (
+        ("ci_t", "#c0392b", "t"), ("ci_bootstrap", "#e67e22", "bootstrap"))
+        if s.get(key) and None not in s[key]]
+    for k, (key, colour, name) in enumerate(rows):
+        lo_ci, hi_ci = s[key]
+        ax.errorbar([m], [k], xerr=[[m - lo_ci], [hi_ci - m]], fmt="o", color=colour,
+                    capsize=5, lw=2, label=f"95% interval ({name}) [{lo_ci:+.2f}, {hi_ci:+.2f}]")
+    ax.axvline(0, color="0.4", lw=0.8, ls=":")
+    ax.set_yticks(range(len(rows)), [name for _, _, name in rows], fontsize=8)
+    ax.set_ylim(-0.7, max(len(rows), 1) - 0.3)
+    if rows:
+        ax.legend(fontsize=8, loc="upper left", bbox_to_anchor=(1.01, 1.0), frameon=False)
+
+
+def plot_round_robin(summary: dict[str, Any], path: str | Path) -> Path:
+    """Draw a round robin: the cross table (goal difference, W-D-L) and the ratings.
+
+    Left, each cell is row team vs column team: its goal difference (colour) and
+    W-D-L; right, the Bradley–Terry ratings (Elo scale) with their 95% intervals.
+    ``ValueError`` when the summary has no cross table (not a round robin).
+    """
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+    import numpy as np
+
+    ct, bt = summary.get("cross_table"), summary.get("bradley_terry")
+    if not ct:
+        raise ValueError("not a round robin: no cross table to draw")
+    teams = list(ct["teams"])
+    gd = np.array(ct["goal_diff"], dtype=float)
+    k = len(teams)
+    fig, (left, right) = plt.subplots(1, 2, figsize=(6 + 1.2 * k, 1.8 + 0.7 * k),
+                                      gridspec_kw={"width_ratios": [1.4, 1]})
+    lim = max(1.0, float(np.abs(gd).max()))
+    im = left.imshow(gd, cmap="RdBu", vmin=-lim, vmax=lim)
+    for i in range(k):
+        for j in range(k):
+            text = "—" if i == j else (f"{int(gd[i, j]):+d}\n{ct['wins'][i][j]}-"
+                                       f"{ct['draws'][i][j]}-{ct['losses'][i][j]}")
+            left.text(j, i, text, ha="center", va="center", fontsize=8, parse_math=False)
+    left.set_xticks(range(k), teams, rotation=30, ha="right")
+    left.set_yticks(range(k), teams)
+    for label in (*left.get_xticklabels(), *left.get_yticklabels()):
+        label.set_parse_math(False)
+    left.set_title("cross table: goal difference, W-D-L (row vs column)", fontsize=10)
+    fig.colorbar(im, ax=left, fraction=0.046, pad=0.04, label="goal difference")
+    if bt:
+        order = np.argsort(bt["rating"])
+        r = np.array(bt["rating"])[order]
+        lo_r, hi_r = np.array(bt["rating_lo"])[order], np.array(bt["rating_hi"])[order]
+        right.errorbar(r, range(k), xerr=[r - lo_r, hi_r - r], fmt="o", color="#34506e",
+                       capsize=4)
+        right.set_yticks(range(k), [teams[i] for i in order])
+        for label in right.get_yticklabels():
+            label.set_parse_math(False)
+        right.axvline(0, color="0.4", lw=0.8, ls=":")
+        right.set_xlabel("Bradley–Terry rating (Elo), 95% interval")
+        right.set_title("ratings", fontsize=10)
+    else:
+        right.set_axis_off()
+    fig.suptitle(f"{summary.get('name') or 'Tournament'}: round robin", fontweight="bold",
                  parse_math=False)
     fig.tight_layout()
     out = Path(path)
