@@ -147,11 +147,12 @@ def test_plot_axes_and_interval(tmp_path: Path) -> None:
         plot_goal_differences(data, tmp_path / "x.png")
     finally:
         plt.close = original
-    (ax,) = captured[0].axes
-    assert "goal difference" in ax.get_xlabel() and ax.get_ylabel() == "matches"
-    labels = [t.get_text() for t in ax.get_legend().get_texts()]
+    ax, intervals = captured[0].axes  # the histogram, and its intervals on their own axis
+    assert "goal difference" in intervals.get_xlabel() and ax.get_ylabel() == "matches"
+    labels = [t.get_text() for t in intervals.get_legend().get_texts()]
     lo, hi = data["pairings"][0]["summary"]["ci_t"]
     assert f"95% interval (t) [{lo:+.2f}, {hi:+.2f}]" in labels
+    assert not intervals.patches  # no bar among the intervals
     heights = sorted(int(p.get_height()) for p in ax.patches)
     assert sum(heights) == 10  # one bar a goal difference, counting matches
     original(captured[0])
