@@ -2,23 +2,12 @@
 
 from __future__ import annotations
 
-import math
 from pathlib import Path
 from typing import Any
 
+from gsscli.configs.jsonfile import finite
 from gsscli.errors import ConfigError
 from gsscli.sim.logdata import data_frame
-
-
-def _plain_json(obj: Any) -> Any:
-    """``obj`` as JSON would give it back: tuples as lists, non-finite floats as None."""
-    if isinstance(obj, float):
-        return obj if math.isfinite(obj) else None
-    if isinstance(obj, dict):
-        return {k: _plain_json(v) for k, v in obj.items()}
-    if isinstance(obj, list | tuple):
-        return [_plain_json(v) for v in obj]
-    return obj
 
 
 def play_match(config: Any, seed: int | None = None, *, swap_ends: bool | None = None,
@@ -48,7 +37,7 @@ def play_match(config: Any, seed: int | None = None, *, swap_ends: bool | None =
     cfg = config if isinstance(config, MatchConfig) else load_match_config(config)
     result = _play(cfg, seed, log=log, record_decisions=record_decisions,
                    swap_ends=swap_ends)
-    out: dict[str, Any] = _plain_json(result.to_dict())
+    out: dict[str, Any] = finite(result.to_dict())
     return out
 
 
@@ -82,7 +71,7 @@ def run_tournament(config: Any, out: str | Path | None = None, *, workers: int |
         cfg, config_file = load_tournament_config(config, seed=seed), str(config)
         folder = out if out is not None else (cfg.out or Path("results") / Path(config).stem)
     outcome = _run(cfg, folder, workers=workers, resume=resume, config_file=config_file)
-    res: dict[str, Any] = _plain_json({"status": outcome.status, "folder": str(outcome.folder),
+    res: dict[str, Any] = finite({"status": outcome.status, "folder": str(outcome.folder),
                                        **outcome.summary})
     return res
 
@@ -201,7 +190,7 @@ def replay_tournament_match(folder: str | Path, n: int, out: str | Path, *,
     if info["result"] is not None:
         kept = {k: v for k, v in info["result"].items()
                 if k not in ("pairing", "match", "unit", "timing")}
-        if _plain_json(result.to_dict()) != kept:
+        if finite(result.to_dict()) != kept:
             how += "; WARNING: the re-played result differs from results.jsonl (changed code?)"
         else:
             how += "; the same result as in results.jsonl"

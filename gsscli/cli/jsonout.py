@@ -11,21 +11,11 @@ than bad output.
 from __future__ import annotations
 
 import json
-import math
 from typing import Any
 
+from gsscli.configs.jsonfile import finite
+
 __all__ = ["dumps", "finite"]
-
-
-def finite(obj: Any) -> Any:
-    """``obj`` with every non-finite float (in dicts, lists, tuples) replaced by None."""
-    if isinstance(obj, float):
-        return obj if math.isfinite(obj) else None
-    if isinstance(obj, dict):
-        return {k: finite(v) for k, v in obj.items()}
-    if isinstance(obj, list | tuple):
-        return [finite(v) for v in obj]
-    return obj
 
 
 def dumps(obj: Any, **kwargs: Any) -> str:

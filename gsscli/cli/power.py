@@ -57,17 +57,10 @@ def power(
     """Seeds and bounds that make a CI regression test quiet and sharp, from a pilot run."""
     import numpy as np
 
+    from gsscli.cli.tournament import load_summary
     from gsscli.tournament.analysis.power import bound_rates, power_analysis
-    from gsscli.tournament.folder import Folder
-    from gsscli.tournament.results import read_results
-    from gsscli.tournament.summary import summarize
 
-    f = Folder(folder)
-    plan, _ = f.plan()
-    loaded = read_results(f.results_path, plan)
-    for problem in loaded.problems:
-        typer.echo(f"warning: {problem}", err=True)
-    summary = summarize(plan, loaded.records)
+    plan, summary = load_summary(folder)
     chosen = summary["pairings"] if pairing is None else \
         [p for p in summary["pairings"] if p["index"] == pairing]
     if not chosen:

@@ -306,16 +306,8 @@ def report(
     from rich.console import Console
 
     from gsscli.tournament.analysis import report as rp
-    from gsscli.tournament.folder import Folder
-    from gsscli.tournament.results import read_results
-    from gsscli.tournament.summary import summarize
 
-    f = Folder(folder)
-    plan, _ = f.plan()
-    loaded = read_results(f.results_path, plan)
-    for problem in loaded.problems:
-        typer.echo(f"warning: {problem}", err=True)
-    summary = summarize(plan, loaded.records)
+    _, summary = load_summary(folder)
     if fmt is Format.table:
         rp.render(summary, Console(highlight=False))
     else:
@@ -368,3 +360,17 @@ def _plots(summary: dict[str, Any], plot: Path) -> None:
         except OSError as exc:
             raise fail(f"{path}: cannot write the plot ({exc.strerror or exc})") from None
         typer.echo(f"picture: {path}", err=True)
+
+
+def load_summary(folder: Path) -> tuple[Any, dict[str, Any]]:
+    """Read a results folder: its plan and the summary of its results (warnings printed)."""
+    from gsscli.tournament.folder import Folder
+    from gsscli.tournament.results import read_results
+    from gsscli.tournament.summary import summarize
+
+    f = Folder(folder)
+    plan, _ = f.plan()
+    loaded = read_results(f.results_path, plan)
+    for problem in loaded.problems:
+        typer.echo(f"warning: {problem}", err=True)
+    return plan, summarize(plan, loaded.records)

@@ -29,6 +29,7 @@ from __future__ import annotations
 
 import itertools
 import json
+import math
 import os
 import stat
 from collections.abc import Iterator
@@ -38,8 +39,18 @@ from typing import IO, Any
 
 from gsscli.errors import LogFormatError
 
-__all__ = ["MANIFEST", "MATCH_LOG", "MB", "RESULTS", "SUMMARY", "Limits", "Line",
-           "iter_jsonl", "read_json"]
+__all__ = [
+    "MANIFEST",
+    "MATCH_LOG",
+    "MB",
+    "RESULTS",
+    "SUMMARY",
+    "Limits",
+    "Line",
+    "finite",
+    "iter_jsonl",
+    "read_json",
+]
 
 MB = 1 << 20
 
@@ -327,3 +338,14 @@ def _parse_line(no: int, raw: bytes, name: str, limits: Limits) -> Line | None:
         raise _line_error(name, no, f"nested deeper than {limits.max_depth} levels; not a "
                           f"{limits.what} gsscli wrote") from None
     return Line(no, value, None, text, torn)
+
+
+def finite(obj: Any) -> Any:
+    """Return ``obj`` with every non-finite float (in dicts, lists, tuples) replaced by None."""
+    if isinstance(obj, float):
+        return obj if math.isfinite(obj) else None
+    if isinstance(obj, dict):
+        return {k: finite(v) for k, v in obj.items()}
+    if isinstance(obj, list | tuple):
+        return [finite(v) for v in obj]
+    return obj

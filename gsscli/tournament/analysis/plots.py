@@ -51,13 +51,7 @@ def plot_goal_differences(summary: dict[str, Any], path: str | Path) -> Path:
         _intervals(axes[2 * k + 1, 0], p["summary"])
     axes[0, 0].set_xlim(lo - 0.5, hi + 0.5)
     axes[-1, 0].set_xlabel("goal difference per match (first team's goals − second team's)")
-    fig.suptitle(f"{summary.get('name') or 'Tournament'}: goal differences", fontweight="bold",
-                 parse_math=False)
-    fig.tight_layout()
-    out = Path(path)
-    fig.savefig(out, dpi=110)
-    plt.close(fig)
-    return out
+    return _finish(fig, summary, "goal differences", path)
 
 
 def _histogram(ax: Any, p: dict[str, Any], d: list[int]) -> None:
@@ -143,7 +137,14 @@ def plot_round_robin(summary: dict[str, Any], path: str | Path) -> Path:
         right.set_title("ratings", fontsize=10)
     else:
         right.set_axis_off()
-    fig.suptitle(f"{summary.get('name') or 'Tournament'}: round robin", fontweight="bold",
+    return _finish(fig, summary, "round robin", path)
+
+
+def _finish(fig: Any, summary: dict[str, Any], what: str, path: str | Path) -> Path:
+    """Title the figure (the tournament's name, literally), save it to ``path``, close it."""
+    import matplotlib.pyplot as plt
+
+    fig.suptitle(f"{summary.get('name') or 'Tournament'}: {what}", fontweight="bold",
                  parse_math=False)
     fig.tight_layout()
     out = Path(path)
