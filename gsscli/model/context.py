@@ -1,7 +1,8 @@
 """The model's constants for one team in one situation, as plain floats (:class:`ModelContext`).
 
 Its own module so that the scorer (:mod:`gsscli.model.scoring`, which builds it from
-the configs with ``make_context``) and its inner pass (:mod:`gsscli.model.gss_pass`)
+the configs with ``make_context``) and its compiled inner pass
+(:mod:`gsscli.model.native.scorer_kernel`, through its constants)
 both read the one definition.
 """
 

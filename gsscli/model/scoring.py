@@ -23,21 +23,19 @@ import numpy as np
 from gsscli.configs.models import FieldConfig, KickTable, ModelParams, RefereeConfig, RobotConfig
 from gsscli.model.context import ModelContext
 from gsscli.model.geometry import FloatArray, Geometry
-from gsscli.model.gss_pass import (
+from gsscli.model.native import kernels
+from gsscli.model.native.layout import (
     AFTER_RIVAL,
     ALIGN,
     CATCH,
-    CHUNK,
     FREE,
     GIVEN_CATCH,
     GSS,
+    N_CONSTS,
     OPENING,
     P_CATCH,
     P_TEAM,
     ROWS,
-    reach_into,
-    score_pass,
-    teams_of,
 )
 
 
@@ -146,9 +144,19 @@ def reach_times(
     ball = np.asarray(ball, dtype=np.float64).reshape(-1, 2)
     robots = np.asarray(robots, dtype=np.float64).reshape(-1, 3)
     shape = (len(robots), len(ball))
-    t, heading, tmp = np.empty(shape), np.empty(shape), np.empty(shape)
-    reach_into(ctx, ball[:, 0], ball[:, 1], robots, t, heading, tmp)
+    t, heading = np.empty(shape), np.empty(shape)
+    kernels().reach_rows(ball[:, 0], ball[:, 1], robots, float(ctx.v), float(ctx.omega), t,
+                         heading)
     return t, heading
+
+
+def _constants(ctx: ModelContext) -> FloatArray:
+    """Return the scorer kernel's constants vector (``layout.C_*``) of ``ctx``."""
+    c = np.empty(N_CONSTS)
+    c[:] = (ctx.v, ctx.omega, ctx.nu1, ctx.t_hold, ctx.geo.half_length, ctx.geo.half_goal,
+            ctx.mu_max, ctx.mu_max_opp, ctx.sigma_theta, ctx.sigma_theta_opp,
+            ctx.tau * ctx.mu_max, ctx.tau * ctx.mu_max_opp)
+    return c
 
 
 def gss(
@@ -166,32 +174,20 @@ def gss(
     -------
     GSSBreakdown with (N,) arrays; ``gss`` is in [−1, 1].
 
-    The positions go through in chunks of a cache's size
-    (:func:`gsscli.model.gss_pass.score_pass`).
+    Eqs. 6–16 are one compiled loop over the positions
+    (:func:`gsscli.model.native.scorer_kernel.score_rows`); eq. 4 is decided here.
     """
     ball = np.asarray(ball, dtype=np.float64).reshape(-1, 2)
     own = np.asarray(own, dtype=np.float64).reshape(-1, 3)
     opp = np.asarray(opp, dtype=np.float64).reshape(-1, 3)
-    teams = teams_of(ctx, own, opp)
+    if len(own) == 0 or len(opp) == 0:
+        raise ValueError("the GSS needs at least one robot in each team")
     geo = ctx.geo
     n = len(ball)
     res = np.empty((ROWS, 2, n))
-    catcher = np.empty((2, n), dtype=np.intp)
-    with np.errstate(all="ignore"):
-        if n <= CHUNK:
-            score_pass(ctx, teams, ball[:, 0], ball[:, 1], res, catcher)
-        else:
-            n_chunks = -(-n // CHUNK)
-            step = -(-n // n_chunks)
-            work = np.empty((ROWS, 2, step))
-            cw = np.empty((2, step), dtype=np.intp)
-            for s in range(0, n, step):
-                e = min(s + step, n)
-                if e - s != step:
-                    work, cw = np.empty((ROWS, 2, e - s)), np.empty((2, e - s), dtype=np.intp)
-                score_pass(ctx, teams, ball[s:e, 0], ball[s:e, 1], work, cw)
-                res[:, :, s:e] = work
-                catcher[:, s:e] = cw
+    catcher = np.empty((2, n), dtype=np.int64)
+    if n:
+        kernels().score_rows(ball[:, 0], ball[:, 1], own, opp, _constants(ctx), res, catcher)
 
     # eq. 4: a ball in a goal decides the segment.
     in_goal = np.zeros(n, dtype=np.int8)

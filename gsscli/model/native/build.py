@@ -1,0 +1,79 @@
+"""Compile the kernel modules: ahead of time with ``numba.pycc`` or just in time.
+
+``python -m gsscli.model.native.build NAME PATH`` writes the extension module
+``NAME`` to ``PATH`` (what :func:`gsscli.model.native.kernels` runs, in a child
+process, the first time after an install). Numba is imported here and only here.
+"""
+
+from __future__ import annotations
+
+import importlib
+import shutil
+import sys
+import tempfile
+from pathlib import Path
+from types import ModuleType, SimpleNamespace
+
+__all__ = ["build_extension", "jit_kernels"]
+
+
+def _kernel_modules() -> list[ModuleType]:
+    from gsscli.model.native import KERNEL_MODULES
+
+    return [importlib.import_module(f"gsscli.model.native.{m}") for m in KERNEL_MODULES]
+
+
+def build_extension(name: str, path: Path) -> None:
+    """Compile every kernel's ``EXPORTS`` into one extension module ``name`` at ``path``.
+
+    Built in a temporary folder and moved into place, so that a reader never sees a
+    half-written file. Generic x86-64 (or the platform's baseline) code, no fast-math:
+    the same IEEE arithmetic as numpy.
+    """
+    from numba.pycc import CC, compiler
+
+    _numpy_error_model(compiler)
+    with tempfile.TemporaryDirectory(dir=path.parent) as tmp:
+        cc = CC(name)
+        cc.output_dir = tmp
+        cc.verbose = False
+        for module in _kernel_modules():
+            for export, signature in module.EXPORTS.items():
+                cc.export(export, signature)(getattr(module, export))
+        cc.compile()
+        built = next(Path(tmp).glob(f"{name}*"))
+        shutil.move(str(built), str(path))
+
+
+def _numpy_error_model(compiler: ModuleType) -> None:
+    """Compile pycc's entry points with numpy's error model, as the JIT fallback does.
+
+    (x / 0 gives ±inf or NaN, as in numpy, instead of raising ZeroDivisionError;
+    ``numba.pycc`` has no option for it.)
+    """
+    compile_extra = compiler.compile_extra
+    if getattr(compile_extra, "numpy_error_model", False):
+        return
+
+    def with_numpy_errors(*args: object, **kwargs: object) -> object:
+        args[5].error_model = "numpy"  # type: ignore[attr-defined]  # the Flags argument
+        return compile_extra(*args, **kwargs)
+
+    with_numpy_errors.numpy_error_model = True  # type: ignore[attr-defined]
+    compiler.compile_extra = with_numpy_errors  # type: ignore[attr-defined]
+
+
+def jit_kernels() -> SimpleNamespace:
+    """Return the same kernels compiled by Numba's JIT (with its on-disk cache), by export name."""
+    import numba
+
+    out = {}
+    for module in _kernel_modules():
+        for export, signature in module.EXPORTS.items():
+            jit = numba.njit(signature, cache=True, error_model="numpy")
+            out[export] = jit(getattr(module, export))
+    return SimpleNamespace(**out)
+
+
+if __name__ == "__main__":  # pragma: no cover - run by gsscli.model.native in a child
+    build_extension(sys.argv[1], Path(sys.argv[2]))

@@ -1,0 +1,138 @@
+"""The compiled kernels' loader (gsscli.model.native): one build, the same bits either way.
+
+The kernels are compiled ahead of time into an extension module (loaded without
+Numba) or, as a fallback, by Numba's JIT; both compile the same functions and must
+give the same bits. A kernel edit must give a new module name (a fresh build), a
+failed build must fall back to the JIT in ``auto`` mode and fail in ``aot`` mode.
+"""
+
+from __future__ import annotations
+
+import importlib.machinery
+import shutil
+import subprocess
+import sys
+from collections.abc import Iterator
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+from gsscli.model import native
+from gsscli.model.native.build import jit_kernels
+from gsscli.model.native.layout import N_CONSTS, ROWS
+
+
+@pytest.fixture()
+def fresh_loader() -> Iterator[None]:
+    native.kernels.cache_clear()
+    yield
+    native.kernels.cache_clear()
+
+
+def _situations(rng: np.random.Generator, n: int = 40) -> Iterator[tuple[np.ndarray, ...]]:
+    for _ in range(n):
+        own = np.column_stack([rng.uniform(-3.2, 3.2, (4, 2)), rng.uniform(-4, 4, 4)])
+        opp = np.column_stack([rng.uniform(-3.2, 3.2, (3, 2)), rng.uniform(-4, 4, 3)])
+        ball = rng.uniform([-3.2, -2.2], [3.2, 2.2], (300, 2))
+        ball[:5] = own[:5, :2] if len(own) >= 5 else own[:, :2].repeat(2, 0)[:5]  # on robots
+        ball[5] = (2.7, 0.0)  # a goal centre
+        c = np.array([0.3, 1.2, 0.5, 3.0, 2.7, 0.4, 4.0, 3.5, 0.2, 0.25,
+                      rng.choice([0.0, 0.9]), 0.9])
+        assert len(c) == N_CONSTS
+        yield ball, own, opp, c
+
+
+def _run(k: object, ball: np.ndarray, own: np.ndarray, opp: np.ndarray,
+         c: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    res = np.zeros((ROWS, 2, len(ball)))
+    catcher = np.zeros((2, len(ball)), dtype=np.int64)
+    k.score_rows(ball[:, 0], ball[:, 1], own, opp, c, res, catcher)  # type: ignore[attr-defined]
+    return res, catcher
+
+
+def test_ahead_of_time_and_just_in_time_give_the_same_bits() -> None:
+    aot, jit = native.kernels(), jit_kernels()
+    assert aot.__file__.endswith(importlib.machinery.EXTENSION_SUFFIXES[0])
+    rng = np.random.default_rng(12)
+    for ball, own, opp, c in _situations(rng):
+        (ra, ca), (rj, cj) = _run(aot, ball, own, opp, c), _run(jit, ball, own, opp, c)
+        assert np.array_equal(ra.view(np.int64), rj.view(np.int64))
+        assert np.array_equal(ca, cj)
+        t_a, h_a = np.empty((4, 300)), np.empty((4, 300))
+        t_j, h_j = np.empty((4, 300)), np.empty((4, 300))
+        aot.reach_rows(ball[:, 0], ball[:, 1], own, 0.3, 1.2, t_a, h_a)
+        jit.reach_rows(ball[:, 0], ball[:, 1], own, 0.3, 1.2, t_j, h_j)
+        assert np.array_equal(t_a.view(np.int64), t_j.view(np.int64))
+        assert np.array_equal(h_a.view(np.int64), h_j.view(np.int64))
+
+
+def test_the_kernels_do_not_import_numba_in_the_process() -> None:
+    code = ("import sys; from gsscli.model.native import kernels; kernels(); "
+            "print('numba' in sys.modules, 'llvmlite' in sys.modules)")
+    out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True)
+    assert out.stdout.split() == ["False", "False"]
+
+
+def test_an_edit_of_a_kernel_source_gives_a_new_module(tmp_path: Path,
+                                                      monkeypatch: pytest.MonkeyPatch) -> None:
+    here = Path(native.__file__).parent
+    copy = tmp_path / "native"
+    shutil.copytree(here, copy, ignore=shutil.ignore_patterns("__pycache__"))
+    monkeypatch.setattr(native, "_HERE", copy)
+    before = native.module_name()
+    assert before == native.module_name()
+    for name in (*native.KERNEL_MODULES, "layout", "build"):
+        src = copy / f"{name}.py"
+        text = src.read_text()
+        src.write_text(text + "\n# edited\n")
+        assert native.module_name() != before, name
+        src.write_text(text)
+    assert native.module_name() == before
+
+
+def test_a_bad_mode_is_refused(monkeypatch: pytest.MonkeyPatch, fresh_loader: None) -> None:
+    monkeypatch.setenv("GSSCLI_NATIVE", "fast")
+    with pytest.raises(ValueError, match="auto, aot or jit"):
+        native.kernels()
+
+
+def _failing_build(name: str, path: Path) -> None:
+    raise RuntimeError("no C compiler")
+
+
+def test_a_failed_build_falls_back_to_the_jit_with_a_warning(
+        tmp_path: Path, monkeypatch: pytest.MonkeyPatch, fresh_loader: None) -> None:
+    monkeypatch.setenv("GSSCLI_CACHE_DIR", str(tmp_path))
+    monkeypatch.setattr(native, "_build", _failing_build)
+    with pytest.warns(RuntimeWarning, match="no C compiler"):
+        k = native.kernels()
+    assert not hasattr(k, "__file__")  # the JIT namespace, not an extension
+    rng = np.random.default_rng(3)
+    ball, own, opp, c = next(_situations(rng, 1))
+    res, _ = _run(k, ball, own, opp, c)
+    ref, _ = _run(jit_kernels(), ball, own, opp, c)
+    assert np.array_equal(res.view(np.int64), ref.view(np.int64))
+
+
+def test_aot_mode_fails_loudly_when_the_build_fails(
+        tmp_path: Path, monkeypatch: pytest.MonkeyPatch, fresh_loader: None) -> None:
+    monkeypatch.setenv("GSSCLI_CACHE_DIR", str(tmp_path))
+    monkeypatch.setenv("GSSCLI_NATIVE", "aot")
+    monkeypatch.setattr(native, "_build", _failing_build)
+    with pytest.raises(RuntimeError, match="no C compiler"):
+        native.kernels()
+
+
+@pytest.mark.slow
+def test_concurrent_first_uses_build_once_and_both_load(tmp_path: Path) -> None:
+    code = ("from gsscli.model.native import kernels, cache_dir; import sys; k = kernels(); "
+            "print(k.__file__); print('numba' in sys.modules)")
+    env = {**__import__("os").environ, "GSSCLI_CACHE_DIR": str(tmp_path)}
+    procs = [subprocess.Popen([sys.executable, "-c", code], stdout=subprocess.PIPE, text=True,
+                              env=env) for _ in range(2)]
+    outs = [p.communicate(timeout=600)[0].split() for p in procs]
+    assert all(p.returncode == 0 for p in procs)
+    assert outs[0] == outs[1] and outs[0][1] == "False"
+    built = [p for p in tmp_path.iterdir() if p.suffix != ".lock"]
+    assert len(built) == 1 and str(built[0]) == outs[0][0]
