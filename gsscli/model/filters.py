@@ -15,6 +15,7 @@ from numpy.typing import NDArray
 
 from gsscli.model.dribble import KickArrays, KickChoice
 from gsscli.model.geometry import FloatArray, wrap
+from gsscli.model.native import kernels
 from gsscli.model.rules import GOAL_AGAINST, GOAL_FOR, ball_path
 from gsscli.model.scoring import ModelContext, gss
 
@@ -44,19 +45,21 @@ def gaussian_filter(
     r"""Eq. 18 by a Gaussian low-pass filter on the polar grid (the default).
 
     Each point takes the map filtered with the σ_r (along the radius) and σ_θ (along
-    the heading, wrapping) of its own kick l(p_m); one filtered map per distinct kick,
-    each as two small matrix products :math:`K_r \, \pi \, K_\theta^T`. The radial
-    kernel is cut at the grid's ends and renormalised (an interpretation: the paper
-    does not say how the filter treats the edges).
+    the heading, wrapping) of its own kick l(p_m), :math:`K_r \, \pi \, K_\theta^T`,
+    computed only where that kick is the point's, in one fixed summation order
+    (:func:`gsscli.model.native.filter_kernel.gaussian_rows`: the same bits on every
+    machine). The radial kernel is cut at the grid's ends and renormalised (an
+    interpretation: the paper does not say how the filter treats the edges).
     """
     n_r, n_t = ideal.shape
-    out = np.array(ideal, copy=True)
+    out = np.array(ideal, dtype=np.float64, order="C", copy=True)
     used = np.flatnonzero(np.bincount(kick[kick >= 0], minlength=len(kicks.names)))
-    for k in used:  # the distinct kicks chosen (bincount: cheaper than np.unique here)
-        kr = _radial_kernel(float(r_max), n_r, float(kicks.sigma_r[k]))
-        kt = _angular_kernel(n_t, float(kicks.sigma_theta[k]))
-        filt = kr @ ideal @ kt.T
-        np.copyto(out, filt, where=kick == k)
+    if len(used) == 0:
+        return out
+    kr = np.stack([_radial_kernel(float(r_max), n_r, float(kicks.sigma_r[k])) for k in used])
+    kt = np.stack([_angular_kernel(n_t, float(kicks.sigma_theta[k])) for k in used])
+    kernels().gaussian_rows(out.copy(), np.ascontiguousarray(kick, dtype=np.int64), kr, kt,
+                            used.astype(np.int64), out)
     return out
 
 

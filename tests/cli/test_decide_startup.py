@@ -23,8 +23,11 @@ from gsscli.cli import fast
 from tests.conftest import ROOT, SITUATIONS
 
 SHIPPED = sorted(SITUATIONS.glob("*.yaml"))
-#: `gss decide` of each shipped situation (text and --json) as printed by the code
-#: before the start-up work (revision fe5fd23), byte for byte.
+#: `gss decide` of each shipped situation (text and --json), byte for byte: the text as
+#: printed by the code before the start-up work (revision fe5fd23); the JSON as printed
+#: since the Gaussian filter sums in one fixed order (docs/performance.md) — before, its
+#: BLAS matrix products gave filtered scores whose last bits depended on the CPU, so that
+#: fe5fd23's JSON differed between an AVX-512 and an AVX2 machine (the text did not).
 BEFORE = Path(__file__).parent / "decide_output"
 
 #: Runs ENTRY ("module:function") as the `gss` console script with the arguments after it.

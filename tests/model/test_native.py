@@ -136,3 +136,34 @@ def test_concurrent_first_uses_build_once_and_both_load(tmp_path: Path) -> None:
     assert outs[0] == outs[1] and outs[0][1] == "False"
     built = [p for p in tmp_path.iterdir() if p.suffix != ".lock"]
     assert len(built) == 1 and str(built[0]) == outs[0][0]
+
+
+def test_the_gaussian_filter_sums_in_one_documented_order() -> None:
+    # A plain Python loop in the documented order (A = K_r·π by increasing radius, then
+    # A·K_θ^T by increasing heading) must give the kernel's very bits: no BLAS, whose
+    # order depends on the CPU.
+    rng = np.random.default_rng(5)
+    n_r, n_t = 5, 8
+    ideal = rng.uniform(-1, 1, (n_r, n_t))
+    kick = rng.integers(-1, 3, (n_r, n_t))
+    used = np.array([0, 2], dtype=np.int64)
+    kr, kt = rng.uniform(0, 1, (2, n_r, n_r)), rng.uniform(0, 1, (2, n_t, n_t))
+    out = ideal.copy()
+    native.kernels().gaussian_rows(ideal, kick, kr, kt, used, out)
+    want = ideal.copy()
+    for u, k in enumerate(used):
+        a = [[0.0] * n_t for _ in range(n_r)]
+        for i in range(n_r):
+            for j in range(n_r):
+                for s in range(n_t):
+                    a[i][s] += kr[u, i, j] * ideal[j, s]
+        for i in range(n_r):
+            for t in range(n_t):
+                if kick[i, t] == k:
+                    acc = 0.0
+                    for s in range(n_t):
+                        acc += a[i][s] * kt[u, t, s]
+                    want[i, t] = acc
+    assert np.array_equal(out.view(np.int64), want.view(np.int64))
+    assert np.array_equal(out[kick == 1], ideal[kick == 1])  # a kick not in `used`: π kept
+    np.testing.assert_allclose(out[kick == 0], (kr[0] @ ideal @ kt[0].T)[kick == 0], rtol=1e-12)
