@@ -1,6 +1,7 @@
 """Where a kicked ball ends: goal crossings and the referee's rep() (eqs. 17–18).
 
-Pure, vectorised functions over arrays of segments b0 → p. The replacement spots
+Functions over arrays of segments b0 → p, each one compiled loop
+(:mod:`gsscli.model.native.rules_kernel`). The replacement spots
 follow ``spec/rules.md`` ("Ball out"); the decision map uses them with the own team
 as last toucher, the simulator's referee with whichever team touched the ball last.
 """
@@ -13,6 +14,8 @@ import numpy as np
 from numpy.typing import NDArray
 
 from gsscli.model.geometry import FloatArray, Geometry
+from gsscli.model.native import kernels
+from gsscli.model.native.layout import N_FIELD
 
 # Outcome codes of a ball path.
 IN_PLAY = 0
@@ -45,6 +48,18 @@ class PathOutcome:
     final: FloatArray
 
 
+def field_vector(geo: Geometry) -> FloatArray:
+    """Return the rules kernels' field vector (``layout.G_*``) of ``geo``."""
+    g = np.empty(N_FIELD)
+    g[:] = (geo.half_length, geo.half_width, geo.half_goal, geo.throw_in_x, geo.throw_in_y,
+            geo.out_shift)
+    return g
+
+
+def _starts(b0: FloatArray) -> FloatArray:
+    return np.asarray(b0, dtype=np.float64).reshape(-1, 2)
+
+
 def first_crossing(
     geo: Geometry, b0: FloatArray, p: FloatArray
 ) -> tuple[NDArray[np.int8], FloatArray]:
@@ -58,33 +73,14 @@ def first_crossing(
     -------
     line : (N,) LINE_* code of the first line crossed (LINE_NONE if p is in the field)
     crossing : (N, 2) crossing point (p where no line is crossed)
+
+    The lines in the order side +y, side −y, end +x, end −x, the first on a tie
+    (:func:`gsscli.model.native.rules_kernel.crossing_rows`).
     """
-    b0 = np.broadcast_to(np.asarray(b0, dtype=np.float64), p.shape)
-    d = p - b0
-    n = len(p)
-    hl, hw = geo.half_length, geo.half_width
-    # Parameter t in [0, 1] along the segment where each line is met, ∞ if it is not:
-    # rows in the order side +y, side −y, end +x, end −x (the first wins a tie).
-    t_all = np.full((4, n), np.inf)
-    with np.errstate(divide="ignore", invalid="ignore"):
-        for row, (axis, limit) in enumerate(((1, hw), (1, -hw), (0, hl), (0, -hl))):
-            beyond = p[:, axis] > limit if limit > 0 else p[:, axis] < limit
-            if beyond.any():
-                t = np.clip((limit - b0[:, axis]) / d[:, axis], 0.0, 1.0)
-                np.copyto(t_all[row], t, where=beyond)
-    t_all[np.isnan(t_all)] = 0.0
-    t = np.array(t_all[0])  # the least t, as np.argmin: the first row on a tie
-    which = np.zeros(n, dtype=np.intp)
-    for row in range(1, 4):
-        which[t_all[row] < t] = row
-        np.minimum(t, t_all[row], out=t)
-    out = np.isfinite(t)
-    tt = np.where(out, t, 1.0)
-    crossing = np.empty((n, 2))
-    np.add(b0[:, 0], tt * d[:, 0], out=crossing[:, 0])
-    np.add(b0[:, 1], tt * d[:, 1], out=crossing[:, 1])
-    line_of = np.array([LINE_SIDE, LINE_SIDE, LINE_END_PLUS, LINE_END_MINUS], dtype=np.int8)
-    line = np.where(out, line_of[which], LINE_NONE).astype(np.int8)
+    p = np.asarray(p, dtype=np.float64).reshape(-1, 2)
+    line = np.empty(len(p), dtype=np.int8)
+    crossing = np.empty((len(p), 2))
+    kernels().crossing_rows(_starts(b0), p, field_vector(geo), line, crossing)
     return line, crossing
 
 
@@ -103,22 +99,12 @@ def replacement(
     the toucher's own goal → corner point of the throw-in line on that side.
     Rows with LINE_NONE are returned unchanged.
     """
-    att = np.broadcast_to(np.asarray(toucher_attacks_plus, dtype=bool), line.shape)
-    own_dir = np.where(att, -1.0, 1.0)  # direction of the toucher's own goal along x
-    xt = geo.throw_in_x
-    out = np.array(crossing, dtype=np.float64)
-    side = line == LINE_SIDE
-    if side.any():
-        out[side, 0] = np.clip(crossing[side, 0] + own_dir[side] * geo.out_shift, -xt, xt)
-    # End line at +x: attacked by the toucher if att, else it is its own end line.
-    end = line == LINE_END_PLUS
-    if end.any():
-        out[end, 0] = np.where(att[end], 0.0, xt)
-    end = line == LINE_END_MINUS
-    if end.any():
-        out[end, 0] = np.where(att[end], -xt, 0.0)
-    crossed = line != LINE_NONE
-    out[crossed, 1] = np.where(crossing[crossed, 1] >= 0, geo.throw_in_y, -geo.throw_in_y)
+    line = np.asarray(line, dtype=np.int8).reshape(-1)
+    crossing = np.asarray(crossing, dtype=np.float64).reshape(-1, 2)
+    att = np.ascontiguousarray(np.broadcast_to(np.asarray(toucher_attacks_plus, dtype=bool),
+                                               line.shape))
+    out = np.empty((len(line), 2))
+    kernels().replacement_rows(line, crossing, att, field_vector(geo), out)
     return out
 
 
@@ -128,31 +114,12 @@ def ball_path(geo: Geometry, b0: FloatArray, p: FloatArray) -> PathOutcome:
     Implements the goal test and rep() of ``spec/gss.md`` ("Where a kicked ball
     ends"): a segment that first crosses the attacked goal line between the posts
     scores (value 1), the own goal line between the posts concedes (−1); otherwise
-    an out target is replaced by rep(p) with the own team as last toucher.
+    an out target is replaced by rep(p) with the own team as last toucher
+    (:func:`gsscli.model.native.rules_kernel.path_rows`).
     """
     p = np.asarray(p, dtype=np.float64).reshape(-1, 2)
-    b0 = np.asarray(b0, dtype=np.float64)
     n = len(p)
-    code = np.full(n, IN_PLAY, dtype=np.int8)
-    line = np.full(n, LINE_NONE, dtype=np.int8)
-    crossing = p.copy()
-    final = p.copy()
-    # The field is convex: a roll that ends inside it never left it, so only the
-    # targets outside the lines need the crossing geometry.
-    leaving = ~geo.in_field(p)
-    if not np.any(leaving):
-        return PathOutcome(code=code, line=line, crossing=crossing, final=final)
-    starts = b0[leaving] if b0.ndim == 2 else b0
-    ln, cr = first_crossing(geo, starts, p[leaving])
-    between_posts = np.abs(cr[:, 1]) < geo.half_goal
-    goal_for = (ln == LINE_END_PLUS) & between_posts
-    goal_against = (ln == LINE_END_MINUS) & between_posts
-    out = (ln != LINE_NONE) & ~goal_for & ~goal_against
-    sub = np.full(len(ln), IN_PLAY, dtype=np.int8)
-    sub[goal_for] = GOAL_FOR
-    sub[goal_against] = GOAL_AGAINST
-    sub[out] = OUT
-    fin = np.where(out[:, None], replacement(geo, np.where(out, ln, LINE_NONE), cr, True),
-                   p[leaving])
-    code[leaving], line[leaving], crossing[leaving], final[leaving] = sub, ln, cr, fin
+    code, line = np.empty(n, dtype=np.int8), np.empty(n, dtype=np.int8)
+    crossing, final = np.empty((n, 2)), np.empty((n, 2))
+    kernels().path_rows(_starts(b0), p, field_vector(geo), code, line, crossing, final)
     return PathOutcome(code=code, line=line, crossing=crossing, final=final)

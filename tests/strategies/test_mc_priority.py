@@ -59,9 +59,14 @@ MID = view((0.0, 0.0), [[-2.5, 0.3, 0], holder_at(0.0, 0.0, 0.0), [1.2, 0.9, PI]
 # Recorded on the first-reading code (commit c34f983) before the second reading was
 # written: 2 × 120 s, seed 11, frames off; score, kicks of A and B, and the SHA-256 of
 # every log record but the header, for GSS vs mc-priority and mc-priority vs greedy.
+# GSS vs mc-priority re-recorded when the Gaussian filter got one summation order
+# (issue 12, docs/performance.md): until then the GSS team's filtered scores came from
+# BLAS matrix products whose last bits depend on the CPU, and the match recorded at
+# c34f983 ((3, 1), 42, 58, 70def0d4…) was reproduced on an AVX-512 machine, not on an
+# AVX2 one. mc-priority vs greedy involves no GSS and is as recorded at c34f983.
 FIRST_READING_RECORDED = [
-    ("gss", "mc", (3, 1), 42, 58,
-     "70def0d4057362675e1cdbe5ba42afee4420f74491acb75e0a9a1813c16be143"),
+    ("gss", "mc", (4, 0), 42, 57,
+     "231aeb4626c9beee8b14233844121329e9643b7ebe871cfa52929fe07b884b0c"),
     ("mc", "greedy", (0, 5), 92, 28,
      "c7515ba65ba0d875f91f2c92041a8dfb4cb68e4e166a57772e3efe2419440446"),
 ]

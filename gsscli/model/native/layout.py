@@ -13,3 +13,6 @@ ROWS = 9
 (C_V, C_OMEGA, C_NU1, C_T_HOLD, C_HALF_LENGTH, C_HALF_GOAL, C_MU_MAX, C_MU_MAX_OPP,
  C_SIGMA, C_SIGMA_OPP, C_TAU_MU, C_TAU_MU_OPP) = range(12)
 N_CONSTS = 12
+# The field vector of the rules kernels, by position.
+G_HALF_LENGTH, G_HALF_WIDTH, G_HALF_GOAL, G_THROW_IN_X, G_THROW_IN_Y, G_OUT_SHIFT = range(6)
+N_FIELD = 6
