@@ -17,6 +17,7 @@ Every step is an array computation over all M points (and kicks) at once.
 
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass
 from functools import cached_property, lru_cache
 
@@ -185,7 +186,11 @@ def polar_grid(
 def _headings(n_theta: int) -> tuple[FloatArray, FloatArray, FloatArray]:
     """Return the grid's headings (n_θ,) with their cosines and sines, once per n_θ."""
     headings = 2.0 * np.pi * np.arange(n_theta) / n_theta
-    out = headings, np.cos(headings), np.sin(headings)
+    # The C library's cosine and sine (as the compiled kernels use): numpy's own SIMD
+    # versions on some CPUs differ in the last bit, and the grid must not.
+    cos_h = np.array([math.cos(h) for h in headings.tolist()])
+    sin_h = np.array([math.sin(h) for h in headings.tolist()])
+    out = headings, cos_h, sin_h
     for a in out:
         a.setflags(write=False)
     return out

@@ -13,28 +13,19 @@ from functools import lru_cache
 import numpy as np
 from numpy.typing import NDArray
 
+from gsscli.model import libm
 from gsscli.model.dribble import KickArrays, KickChoice
-from gsscli.model.geometry import FloatArray, wrap
+from gsscli.model.geometry import FloatArray
 from gsscli.model.native import kernels
 from gsscli.model.rules import GOAL_AGAINST, GOAL_FOR, ball_path
 from gsscli.model.scoring import ModelContext, gss
 
 
 @lru_cache(maxsize=256)
-def _radial_kernel(r_max: float, n_r: int, sigma: float) -> FloatArray:
-    r = r_max * np.arange(1, n_r + 1) / n_r
-    k = np.exp(-0.5 * ((r[:, None] - r[None, :]) / sigma) ** 2)
-    k /= k.sum(axis=1, keepdims=True)  # truncated at the grid's ends, renormalised
-    k.setflags(write=False)
-    return k
-
-
-@lru_cache(maxsize=256)
 def _angular_kernel(n_theta: int, sigma: float) -> FloatArray:
-    h = 2.0 * np.pi * np.arange(n_theta) / n_theta
-    d = wrap(h[:, None] - h[None, :])  # wraps around the circle
-    k = np.exp(-0.5 * (d / sigma) ** 2)
-    k /= k.sum(axis=1, keepdims=True)
+    """K_θ of the grid's n_θ headings for σ_θ (read-only; once per pair)."""
+    k = np.empty((n_theta, n_theta))
+    kernels().angular_rows(sigma, k)
     k.setflags(write=False)
     return k
 
@@ -51,15 +42,14 @@ def gaussian_filter(
     machine). The radial kernel is cut at the grid's ends and renormalised (an
     interpretation: the paper does not say how the filter treats the edges).
     """
-    n_r, n_t = ideal.shape
+    n_t = ideal.shape[1]
     out = np.array(ideal, dtype=np.float64, order="C", copy=True)
     used = np.flatnonzero(np.bincount(kick[kick >= 0], minlength=len(kicks.names)))
     if len(used) == 0:
         return out
-    kr = np.stack([_radial_kernel(float(r_max), n_r, float(kicks.sigma_r[k])) for k in used])
     kt = np.stack([_angular_kernel(n_t, float(kicks.sigma_theta[k])) for k in used])
-    kernels().gaussian_rows(out.copy(), np.ascontiguousarray(kick, dtype=np.int64), kr, kt,
-                            used.astype(np.int64), out)
+    kernels().gaussian_rows(out.copy(), np.ascontiguousarray(kick, dtype=np.int64),
+                            float(r_max), kicks.sigma_r[used], kt, used.astype(np.int64), out)
     return out
 
 
@@ -93,7 +83,7 @@ def montecarlo_filter(
         (n, n_samples)
     )
     ang = kick_heading[:, None] + th
-    finals = np.stack([sp[:, 0:1] + r * np.cos(ang), sp[:, 1:2] + r * np.sin(ang)], axis=-1)
+    finals = np.stack([sp[:, 0:1] + r * libm.cos(ang), sp[:, 1:2] + r * libm.sin(ang)], axis=-1)
     starts = np.broadcast_to(sp[:, None, :], finals.shape).reshape(-1, 2)
     vals = _path_values(ctx, starts, finals.reshape(-1, 2), own, opp)
     out[ok] = vals.reshape(n, n_samples).mean(axis=1)

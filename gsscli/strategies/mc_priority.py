@@ -59,6 +59,7 @@ References
 
 from __future__ import annotations
 
+import math
 from collections.abc import Mapping, Sequence
 from typing import Annotated, Any, Literal
 
@@ -66,6 +67,7 @@ import numpy as np
 from numpy.typing import NDArray
 from pydantic import Field
 
+from gsscli.model import libm
 from gsscli.model.geometry import FloatArray, wrap
 from gsscli.model.rules import GOAL_AGAINST, GOAL_FOR, ball_path
 from gsscli.model.scoring import ModelContext, reach_times
@@ -203,7 +205,7 @@ class MCPriorityStrategy(Strategy):
             headings = np.empty((len(mu_theta), n_dir + len(pts)))
             headings[:, :n_dir] = fixed
             bx, by = float(view.ball[0]), float(view.ball[1])
-            toward = np.arctan2(pts[:, 1] - by, pts[:, 0] - bx)
+            toward = libm.arctan2(pts[:, 1] - by, pts[:, 0] - bx)
             np.subtract(toward[None, :], mu_theta[:, None], out=headings[:, n_dir:])
         else:
             headings = np.broadcast_to(fixed, (len(mu_theta), n_dir))
@@ -245,10 +247,10 @@ class MCPriorityStrategy(Strategy):
         # candidate s // N; rep() below turns it into the stop point in place.
         xy = np.empty((2, c * n))
         x, y = xy
-        np.cos(ang.ravel(), out=x)
+        libm.cos(ang.ravel(), out=x)
         x *= r.ravel()
         x += bx
-        np.sin(ang.ravel(), out=y)
+        libm.sin(ang.ravel(), out=y)
         y *= r.ravel()
         y += by
         # The scorer's goal and rep() rules, asked only of the rolls that leave the
@@ -293,8 +295,8 @@ class MCPriorityStrategy(Strategy):
         # the kick it stands behind b0 facing h.
         reach = self.team.robot.radius_m + self.team.field.ball_radius_m
         kicker = np.empty((3, c))  # one pose a candidate, then one a sample
-        kicker[0] = bx - reach * np.cos(heading)
-        kicker[1] = by - reach * np.sin(heading)
+        kicker[0] = bx - reach * libm.cos(heading)
+        kicker[1] = by - reach * libm.sin(heading)
         kicker[2] = heading
         kicker = _columns(kicker, cand)
         selfp = self_ok[ask] & (_pose_times(ctx, pts, kicker) + margin <= t_opp)
@@ -340,7 +342,7 @@ class MCPriorityStrategy(Strategy):
         ka = self.team.kick_arrays
         aim = float(ev.heading[i] + ka.mu_theta[k])
         bx, by = float(view.ball[0]), float(view.ball[1])
-        target = (bx + float(ka.mu_r[k]) * np.cos(aim), by + float(ka.mu_r[k]) * np.sin(aim))
+        target = (bx + float(ka.mu_r[k]) * math.cos(aim), by + float(ka.mu_r[k]) * math.sin(aim))
         info = compact(ev, ch, ka.names, view) if record else None
         return Action(displacement=(0.0, 0.0), rotation=float(ev.rotation[i]), kick=ka.names[k],
                       target=(float(target[0]), float(target[1])), info=info)

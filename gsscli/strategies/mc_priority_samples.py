@@ -10,6 +10,7 @@ from __future__ import annotations
 import numpy as np
 from numpy.typing import NDArray
 
+from gsscli.model import libm
 from gsscli.model.geometry import FloatArray, norm2, wrap
 from gsscli.model.scoring import ModelContext
 
@@ -64,8 +65,8 @@ def _near_rolls(b0: FloatArray, robots: FloatArray, radius: float, lo: FloatArra
     rx, ry = rob[:, 0] - b0[0], rob[:, 1] - b0[1]
     rho = norm2(rx, ry)
     close = rho < 2.0 * radius + 0.01
-    half_cone = np.arcsin(np.where(close, 1.0, radius / np.maximum(rho, 1e-12))) + 1e-6
-    off = np.abs(wrap(np.arctan2(ry, rx)[:, None] - 0.5 * (lo + hi)[None, :]))
+    half_cone = libm.arcsin(np.where(close, 1.0, radius / np.maximum(rho, 1e-12))) + 1e-6
+    off = np.abs(wrap(libm.arctan2(ry, rx)[:, None] - 0.5 * (lo + hi)[None, :]))
     near = off <= 0.5 * (hi - lo)[None, :] + half_cone[:, None]
     near &= rho[:, None] < longest[None, :] + radius + 0.01
     near |= close[:, None]
@@ -81,6 +82,6 @@ def _pose_times(ctx: ModelContext, points: FloatArray, poses: FloatArray) -> Flo
     """
     dx, dy = points[:, 0] - poses[:, 0], points[:, 1] - poses[:, 1]
     dist = norm2(dx, dy)
-    turn = np.abs(wrap(np.arctan2(dy, dx) - poses[:, 2]))
+    turn = np.abs(wrap(libm.arctan2(dy, dx) - poses[:, 2]))
     t: FloatArray = dist / ctx.v + np.where(dist < 1e-9, 0.0, turn) / ctx.omega
     return t

@@ -12,8 +12,9 @@ from hypothesis import strategies as st
 from gsscli.configs.models import FieldConfig, ModelParams, RobotConfig, default_kick_table
 from gsscli.model.decision import decide
 from gsscli.model.dribble import KickArrays, kick_per_point
-from gsscli.model.filters import _angular_kernel, _radial_kernel, gaussian_filter
+from gsscli.model.filters import _angular_kernel, gaussian_filter
 from gsscli.model.geometry import point_segment_distance
+from gsscli.model.native import kernels
 from gsscli.model.possession import Possession
 from gsscli.model.rules import GOAL_AGAINST, GOAL_FOR, IN_PLAY, OUT
 from gsscli.model.scoring import ModelContext, gss, make_context
@@ -188,7 +189,11 @@ def test_eq20_kick_angle_sign_on_a_detour(ctx: ModelContext) -> None:
 
 
 def test_kernels_are_normalised_and_a_constant_map_stays_constant() -> None:
-    kr = _radial_kernel(3.4, 24, 0.3)
+    kr = np.empty((24, 24))
+    kernels().radial_rows(3.4, 0.3, kr)
+    r = 3.4 * np.arange(1, 25) / 24
+    want = np.exp(-0.5 * ((r[:, None] - r[None, :]) / 0.3) ** 2)
+    np.testing.assert_allclose(kr, want / want.sum(axis=1, keepdims=True), rtol=1e-13)
     kt = _angular_kernel(48, math.radians(15))
     np.testing.assert_allclose(kr.sum(axis=1), 1.0)
     np.testing.assert_allclose(kt.sum(axis=1), 1.0)

@@ -9,6 +9,7 @@ failed build must fall back to the JIT in ``auto`` mode and fail in ``aot`` mode
 from __future__ import annotations
 
 import importlib.machinery
+import math
 import shutil
 import subprocess
 import sys
@@ -147,9 +148,12 @@ def test_the_gaussian_filter_sums_in_one_documented_order() -> None:
     ideal = rng.uniform(-1, 1, (n_r, n_t))
     kick = rng.integers(-1, 3, (n_r, n_t))
     used = np.array([0, 2], dtype=np.int64)
-    kr, kt = rng.uniform(0, 1, (2, n_r, n_r)), rng.uniform(0, 1, (2, n_t, n_t))
+    sigma_r, kt = np.array([0.3, 0.7]), rng.uniform(0, 1, (2, n_t, n_t))
+    kr = np.empty((2, n_r, n_r))
+    for u in range(2):
+        native.kernels().radial_rows(2.0, sigma_r[u], kr[u])
     out = ideal.copy()
-    native.kernels().gaussian_rows(ideal, kick, kr, kt, used, out)
+    native.kernels().gaussian_rows(ideal, kick, 2.0, sigma_r, kt, used, out)
     want = ideal.copy()
     for u, k in enumerate(used):
         a = [[0.0] * n_t for _ in range(n_r)]
@@ -167,3 +171,38 @@ def test_the_gaussian_filter_sums_in_one_documented_order() -> None:
     assert np.array_equal(out.view(np.int64), want.view(np.int64))
     assert np.array_equal(out[kick == 1], ideal[kick == 1])  # a kick not in `used`: π kept
     np.testing.assert_allclose(out[kick == 0], (kr[0] @ ideal @ kt[0].T)[kick == 0], rtol=1e-12)
+
+
+def test_the_filter_kernels_sum_their_rows_in_order_and_wrap_the_headings() -> None:
+    k = np.empty((6, 6))
+    native.kernels().angular_rows(0.8, k)
+    h = 2.0 * np.pi * np.arange(6) / 6
+    d = h[:, None] - h[None, :]
+    d = d + np.floor((np.pi - d) * (1.0 / (2.0 * np.pi))) * (2.0 * np.pi)  # wrap
+    raw = [[math.exp(-0.5 * ((d[t, s] / 0.8) * (d[t, s] / 0.8))) for s in range(6)]
+           for t in range(6)]
+    want = np.array([[v / sum(row) for v in row] for row in raw])  # sum(): left to right
+    assert np.array_equal(k.view(np.int64), want.view(np.int64))
+    assert np.allclose(k, k.T) and np.allclose(k[1], np.roll(k[0], 1))  # circulant
+
+
+def test_libm_is_the_c_library_bit_for_bit_with_numpy_broadcasting() -> None:
+    from gsscli.model import libm
+
+    rng = np.random.default_rng(8)
+    x = np.concatenate([rng.uniform(-20, 20, 3000), [0.0, -0.0, np.pi, -np.pi, np.inf, np.nan]])
+    y = rng.uniform(-5, 5, x.shape)
+    for ours, ref in ((libm.cos, math.cos), (libm.sin, math.sin)):
+        got = ours(x)
+        want = np.array([ref(v) if math.isfinite(v) else math.nan for v in x.tolist()])
+        assert np.array_equal(got, want, equal_nan=True)
+    s = x / 20.0
+    want = np.array([math.asin(v) if -1 <= v <= 1 else math.nan for v in s.tolist()])
+    assert np.array_equal(libm.arcsin(s), want, equal_nan=True)
+    want = np.array([math.atan2(b, a) for a, b in zip(x.tolist(), y.tolist())])
+    assert np.array_equal(libm.arctan2(y, x), want, equal_nan=True)
+    grid = libm.arctan2(y[:6, None], x[None, :4])  # broadcast like numpy, shape kept
+    assert grid.shape == (6, 4) and grid[2, 3] == math.atan2(y[2], x[3])
+    out = np.empty((2, 5))
+    view = out[:, ::2]  # not contiguous: written all the same
+    assert libm.cos(np.ones((2, 3)), out=view) is view and np.all(out[:, ::2] == math.cos(1.0))

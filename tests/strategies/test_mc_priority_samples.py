@@ -58,17 +58,22 @@ PARAMS = {"default": {}, "first-reading": FIRST_READING,
 
 # Recorded on fe5fd23 (before the evaluation was vectorised): the first 16 hex digits of
 # the SHA-256 over the candidates' kick, heading, rotation, P(objective), mean value and
-# every sample's stop point, seed 5.
+# every sample's stop point, seed 5. The six "default" and "pass-ahead" digests (aimed
+# headings: arctan2 of the targets) re-recorded when the strategy's arctan2, cos, sin
+# and arcsin moved to gsscli.model.libm (issue 12): fe5fd23 was recorded on a CPU where
+# numpy's own AVX-512 versions of those functions differ from the C library's in the
+# last bit; these are what the code before the change (aefda91) gives on an AVX2 CPU,
+# where numpy calls the C library — now the same on every CPU.
 RECORDED = [
-    ("midfield", "default", "953e44ad49f325b4"),
+    ("midfield", "default", "ad3ff1b1d83cdc4e"),
     ("midfield", "first-reading", "903698481174eea4"),
-    ("midfield", "pass-ahead", "52c765fd46982023"),
-    ("pressed", "default", "c2a32463867602cc"),
+    ("midfield", "pass-ahead", "9900aba8db01056c"),
+    ("pressed", "default", "bfd5a2dfe3494e83"),
     ("pressed", "first-reading", "9c8eff19e127cd2b"),
-    ("pressed", "pass-ahead", "a465a9d35ad99e80"),
-    ("late", "default", "807d4d32cf9db957"),
+    ("pressed", "pass-ahead", "b65e3eb96d3a42ad"),
+    ("late", "default", "6ff4e1e6ae383309"),
     ("late", "first-reading", "f43b5f9e49a857ad"),
-    ("late", "pass-ahead", "d16bf251b4df5b7d"),
+    ("late", "pass-ahead", "77e395493f07f917"),
     ("sent-off", "default", "4a9d382a66c382f3"),
     ("sent-off", "first-reading", "0b02fe34e701e24c"),
     ("sent-off", "pass-ahead", "af8881ebf57daf9f"),
