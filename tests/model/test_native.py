@@ -199,7 +199,7 @@ def test_libm_is_the_c_library_bit_for_bit_with_numpy_broadcasting() -> None:
     s = x / 20.0
     want = np.array([math.asin(v) if -1 <= v <= 1 else math.nan for v in s.tolist()])
     assert np.array_equal(libm.arcsin(s), want, equal_nan=True)
-    want = np.array([math.atan2(b, a) for a, b in zip(x.tolist(), y.tolist())])
+    want = np.array([math.atan2(b, a) for a, b in zip(x.tolist(), y.tolist(), strict=True)])
     assert np.array_equal(libm.arctan2(y, x), want, equal_nan=True)
     grid = libm.arctan2(y[:6, None], x[None, :4])  # broadcast like numpy, shape kept
     assert grid.shape == (6, 4) and grid[2, 3] == math.atan2(y[2], x[3])
