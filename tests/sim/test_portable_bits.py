@@ -1,11 +1,12 @@
-"""Decisions and matches do not depend on the CPU numpy runs on (issue 12, docs/performance.md).
+"""Decisions and matches do not depend on the CPU numpy runs on (issue 12).
 
 numpy picks SIMD versions of some functions by the CPU (on AVX-512 its own arctan2,
 sin, cos, exp, which differ from the C library's in the last bit; BLAS kernels too).
 The decision core calls the C library through compiled kernels instead, so the
 shipped situations' decision maps and mc-priority evaluations, and a match, computed
 with numpy's dispatch switched off above its baseline and another BLAS kernel, must
-have the very same bits. (On an AVX2 machine this checks the AVX2 dispatch; on an AVX-512 one, SVML.)
+have the very same bits. (On an AVX2 machine this checks the AVX2 dispatch and the BLAS;
+on an AVX-512 one, SVML too. The code before, aefda91, fails it on an AVX2 machine.)
 """
 
 from __future__ import annotations
