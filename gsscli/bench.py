@@ -153,6 +153,26 @@ def bench_gss(paths: list[Path], repeats: int = 200) -> dict[str, float]:
             "evals_per_s_100k": len(big) / t_big}
 
 
+def bench_floor(paths: list[Path]) -> dict[str, float]:
+    """What the scorer's arctan2 calls alone cost: a floor under any evaluation of eqs. 6–16.
+
+    Each ball position needs one atan2 per robot (eq. 8), one per team for the bearing
+    (eq. 11) and two per team for the posts (eq. 12), by the C library (as the kernels
+    call it, for the same bits on every machine). Timed over 100k random arguments.
+    """
+    from gsscli.model.native import kernels
+
+    sit = api.load_situation(paths[0])
+    per_position = len(sit.own) + len(sit.opponents) + 6
+    rng = np.random.default_rng(0)
+    y, x, out = rng.normal(size=100_000), rng.normal(size=100_000), np.empty(100_000)
+    k = kernels()
+    t = _median_time(lambda: k.atan2_rows(y, x, out), 20, warmup=2)
+    ns = t / len(out) * 1e9
+    return {"atan2_ns": ns, "atan2_per_position": float(per_position),
+            "max_evals_per_s": 1e9 / (ns * per_position)}
+
+
 def _wall(cmd: list[str], **kw: Any) -> float:
     t0 = time.perf_counter()
     subprocess.run(cmd, check=True, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL, **kw)

@@ -51,6 +51,7 @@ def bench(
     res["decisions"] = b.bench_decisions(paths, reps)
     res["mc_priority"] = b.bench_mc_priority(paths, reps)
     res["gss"] = b.bench_gss(paths, reps)
+    res["floor"] = b.bench_floor(paths)
     res["cli"] = b.bench_cli(paths[0], 3 if quick else 7)
     if not quick:
         res["match"] = b.bench_match()
@@ -91,6 +92,10 @@ def _render(res: dict[str, Any]) -> None:
         v.add_row(Text(row["what"]), f"{val} {row['unit']}", f"{row['op']} {tgt} {row['unit']}",
                   Text("PASS", "green") if row["pass"] else Text("FAIL", "bold red"))
     con.print(v)
+    f = res["floor"]
+    con.print(Text(f"floor: the scorer's {f['atan2_per_position']:.0f} arctan2 a ball position "
+                   f"({f['atan2_ns']:.1f} ns each, the C library's) alone allow at most "
+                   f"{f['max_evals_per_s'] / 1e6:.2f} M evaluations/s on this CPU"))
     c = res["cli"]
     numpy_s = f", `import numpy` {c['numpy_median_s']:.3f} s" if "numpy_median_s" in c else ""
     con.print(Text(f"`{c['command']}`: {c['median_s']:.3f} s median{numpy_s}"))
