@@ -154,7 +154,7 @@ def bench_gss(paths: list[Path], repeats: int = 200) -> dict[str, float]:
 
 
 def bench_floor(paths: list[Path]) -> dict[str, float]:
-    """What the scorer's arctan2 calls alone cost: a floor under any evaluation of eqs. 6–16.
+    """Time the scorer's arctan2 calls alone: a floor under any evaluation of eqs. 6–16.
 
     Each ball position needs one atan2 per robot (eq. 8), one per team for the bearing
     (eq. 11) and two per team for the posts (eq. 12), by the C library (as the kernels
