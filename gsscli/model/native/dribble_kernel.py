@@ -1,0 +1,401 @@
+r"""Eqs. 19–20 as a compiled scalar kernel: the kick of each objective point and its axis.
+
+The same computation as :func:`gsscli.model.dribble.kick_per_point` (with its
+``_avoid_obstacles``, ``_block_cosines`` and ``_first_free_offset``), bit for bit, written
+as loops: over the points (outer), then over the kicks l and the opponents (inner).
+
+For an objective point :math:`p_m` and a kick :math:`l` the robot holding the ball walks
+with it to the kick spot :math:`\mu_{r,l}` before :math:`p_m` on an axis through
+:math:`p_m`, and turns so that its heading plus :math:`\mu_{\theta,l}` points along it:
+
+.. math:: t_d(l, m) = \frac{|\Delta x_{m,l}|}{v_D} + \frac{|\Delta\theta_{m,l}|}{\omega_R}
+          \qquad l(p_m) = \arg\min_l t_d(l, m)
+
+The axis is the straight one b0 → p_m unless an opponent blocks the kick path; then the
+nearest free axis (±δ, ±2δ, … up to the largest multiple of δ within ``avoid_max_deg``)
+is used, + first on a tie; no free axis: t_d = ∞.
+
+Bit-identity: every floating-point operation is the numpy code's, in the same order and
+association (``wrap`` as :func:`gsscli.model.geometry.wrap_into`, √(x² + y²) as
+``norm2``, ``np.radians(x)`` as x·(π/180), np.minimum/np.maximum as :func:`_min` and
+:func:`_max`, which propagate NaN). Divisions that could meet a zero only through
+rounding go through :func:`_div` (IEEE results, as numpy), so that the kernel never
+raises. The divisors v_D, ω_R and δ are validated > 0 by the configs.
+
+Conventions for the loader: helpers are ``numba.njit``; the entry point
+:func:`kick_choice` is a plain function, compiled with the signature in :data:`EXPORTS`.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numba
+import numpy as np
+
+PI = math.pi
+TWO_PI = 2.0 * math.pi  # geometry.TWO_PI
+INV_TWO_PI = 1.0 / TWO_PI  # the factor of geometry.wrap_into
+DEG2RAD = math.pi / 180.0  # np.radians(x) computes x * (π / 180)
+INF = math.inf
+NAN = math.nan
+
+# Layout of the ``consts`` argument of :func:`kick_choice`.
+V_DRIBBLE, OMEGA, BLOCK_RADIUS, AVOID_STEP_DEG, AVOID_MAX_DEG = range(5)
+N_CONSTS = 5
+
+EXPORTS: dict[str, str] = {
+    # points, b0, theta0, opp, mu_r, mu_theta, consts,
+    # out_kick, out_t, out_axis, out_spot, out_rot
+    "kick_choice": ("void(f8[:, :], f8[:], f8, f8[:, :], f8[:], f8[:], f8[:], "
+                    "i8[:], f8[:], f8[:], f8[:, :], f8[:])"),
+}
+
+
+@numba.njit(cache=False)
+def _min(a: float, b: float) -> float:
+    """Return np.minimum(a, b): the smaller, NaN if either is NaN."""
+    return a if (a <= b or a != a) else b
+
+
+@numba.njit(cache=False)
+def _max(a: float, b: float) -> float:
+    """Return np.maximum(a, b): the larger, NaN if either is NaN."""
+    return a if (a >= b or a != a) else b
+
+
+@numba.njit(cache=False)
+def _div(a: float, b: float) -> float:
+    """Return a / b with numpy's IEEE result for b = 0 (±inf, or NaN for 0/0), never raising."""
+    if b != 0.0:
+        return a / b
+    if a != a or a == 0.0:
+        return NAN
+    return INF if (a > 0.0) == (math.copysign(1.0, b) > 0.0) else -INF
+
+
+@numba.njit(cache=False)
+def _wrap(a: float) -> float:
+    """Map an angle into (−π, π]: a + 2π·floor((π − a) / 2π), as geometry.wrap_into."""
+    return a + np.floor((PI - a) * INV_TWO_PI) * TWO_PI
+
+
+@numba.njit(cache=False)
+def _straight_axes(base: float, d_m: float, theta0: float, mu_r: np.ndarray,
+                   mu_theta: np.ndarray, v_d: float, omega: float, t: np.ndarray,
+                   rot: np.ndarray, axis: np.ndarray) -> None:
+    """Eq. 20 on the straight axis b0 → p_m for every kick l.
+
+    The robot walks |d_m − μ_r,l| and turns Δθ = wrap(angle(p_m − b0) − μ_θ,l − θ0).
+
+    Parameters
+    ----------
+    base, d_m : direction (rad) and distance of p_m from b0.
+    theta0 : the holder's heading θ0.
+    mu_r, mu_theta : (K,) the kicks' μ_r,l and μ_θ,l.
+    v_d, omega : v_D and ω_R.
+    t, rot, axis : (K,) written: t_d, Δθ and the axis (``base``) of each kick.
+    """
+    for k in range(len(mu_r)):
+        r = _wrap(base - mu_theta[k] - theta0)
+        rot[k] = r
+        t[k] = abs(d_m - mu_r[k]) / v_d + abs(r) / omega  # eq. 20
+        axis[k] = base
+
+
+@numba.njit(cache=False)
+def _opponents(px: float, py: float, cb: float, sb: float, opp: np.ndarray, radius: float,
+               qx: np.ndarray, qy: np.ndarray, rho: np.ndarray) -> tuple[float, bool]:
+    """Where the opponents stand relative to p_m, and how far its straight kick path is free.
+
+    The straight kick path runs from p_m back towards b0 (direction angle + π). In that
+    direction an opponent sits ``along`` metres away, √h2 to the side; the path comes
+    within R of it once it is longer than along − √(R² − h2) (if h2 < R² and the far end
+    of that stretch lies ahead of p_m). A kick l is blocked iff μ_r,l exceeds the least
+    such length over the opponents, the first contact.
+
+    Parameters
+    ----------
+    px, py : p_m; cb, sb : cosine and sine of the straight axis' angle.
+    opp : (O, ≥2) opponents' positions; radius : the block radius R.
+    qx, qy, rho : (O,) written: each opponent relative to p_m, and its distance ρ.
+
+    Returns
+    -------
+    first_contact : the least blocking path length (inf if none).
+    hopeless : an opponent within R of p_m (it blocks every axis).
+    """
+    r2 = radius * radius
+    first = INF
+    hopeless = False
+    for o in range(len(opp)):
+        x = opp[o, 0] - px
+        y = opp[o, 1] - py
+        d = math.sqrt(x * x + y * y)
+        qx[o] = x
+        qy[o] = y
+        rho[o] = d
+        along = -(x * cb + y * sb)
+        h2 = d * d - along * along
+        reach = math.sqrt(_max(r2 - h2, 0.0))
+        if h2 < r2 and along + reach > 0:
+            first = _min(first, along - reach)
+        if d <= radius:
+            hopeless = True
+    return first, hopeless
+
+
+@numba.njit(cache=False)
+def _block(mu_r: np.ndarray, first: float, t: np.ndarray, blocked: np.ndarray
+           ) -> tuple[bool, float]:
+    """Mark the kicks whose straight path is blocked (μ_r,l > first contact).
+
+    Parameters
+    ----------
+    mu_r : (K,) μ_r,l; first : the first contact (:func:`_opponents`).
+    t : (K,) straight t_d; blocked : (K,) written.
+
+    Returns
+    -------
+    any_blocked : whether any kick is blocked.
+    best_free : the least straight t_d over the free kicks (inf if none).
+    """
+    any_blocked = False
+    best_free = INF
+    for k in range(len(mu_r)):
+        b = mu_r[k] > first
+        blocked[k] = b
+        any_blocked = any_blocked or b
+        best_free = _min(best_free, INF if b else t[k])
+    return any_blocked, best_free
+
+
+@numba.njit(cache=False)
+def _block_cosine(rho: float, mu: float, radius: float) -> float:
+    """Cosine of the half-width w of the cone of axis directions one opponent blocks.
+
+    A kick path is the segment of length μ from p back to the kick spot. An opponent at
+    distance ρ from p lies within R of it iff the axis is within w of the opponent's
+    direction (seen from the spot's side), with cos w = c_end(min(μ, √(ρ² − R²))),
+    c_end(μ) = (ρ² − R² + μ²) / (2ρμ); no direction at all when it is ≥ 1 (capped at 2);
+    every direction (−2) when ρ ≤ R. As dribble._block_cosines.
+
+    Parameters
+    ----------
+    rho : distance from the opponent to p; mu : the kick's μ_r,l; radius : R.
+    """
+    r2 = radius * radius
+    inv = _div(1.0, rho)
+    rr = rho * rho - r2
+    tangent = math.sqrt(_max(rr, 0.0))
+    mp = _min(mu, tangent)
+    c = _div(0.5 * rr * inv, mp) + mp * (0.5 * inv)
+    c = _min(c, 2.0)
+    if rho <= radius:
+        c = -2.0
+    return c
+
+
+@numba.njit(cache=False)
+def _runs(base: float, beta: np.ndarray, rho: np.ndarray, mu: float, radius: float,
+          step: float, lo: np.ndarray, hi: np.ndarray) -> None:
+    """Write the run of axis offsets [lo, hi] (axis = α₀ + kδ) each opponent blocks.
+
+    An opponent blocks the open interval of offsets ((c − w)/δ, (c + w)/δ), with
+    c = wrap(β + π − α₀) the centre of its cone relative to the straight axis α₀ and w
+    its half-width (:func:`_block_cosine`); an empty run (lo = 1, hi = 0) if it blocks
+    no axis.
+
+    Parameters
+    ----------
+    base : α₀; beta, rho : (O,) direction and distance from p to each opponent.
+    mu : the kick's μ_r,l; radius : R; step : δ (rad).
+    lo, hi : (O,) written.
+    """
+    for o in range(len(beta)):
+        cos_hw = _block_cosine(rho[o], mu, radius)
+        w = math.acos(_min(_max(cos_hw, -1.0), 1.0))
+        centre = _wrap(beta[o] + PI - base)
+        if cos_hw >= 1.0:  # this opponent blocks no axis of this kick
+            lo[o] = 1
+            hi[o] = 0
+        else:
+            lo[o] = int(np.floor((centre - w) / step)) + 1
+            hi[o] = int(np.ceil((centre + w) / step)) - 1
+
+
+@numba.njit(cache=False)
+def _walk(lo: np.ndarray, hi: np.ndarray, sign: int) -> int:
+    """Return the first offset ≥ 1 past every run; ``sign`` −1 walks the mirrored runs [−hi, −lo].
+
+    Walking up from +1, every run that contains the current offset moves it just past
+    the run's end; one pass over the runs at a time, until a pass moves nothing (each run
+    is passed at most once, so len(lo) passes suffice). Walking down from −1 is walking
+    up past the mirrored runs.
+    """
+    at = 1
+    n = len(lo)
+    for _ in range(n):
+        moved = False
+        for o in range(n):
+            a = lo[o] if sign > 0 else -hi[o]
+            b = hi[o] if sign > 0 else -lo[o]
+            if a <= at and at <= b:
+                at = b + 1
+                moved = True
+        if not moved:
+            break
+    return at
+
+
+@numba.njit(cache=False)
+def _first_free_offset(base: float, beta: np.ndarray, rho: np.ndarray, mu: float,
+                       radius: float, step: float, n_steps: int, lo: np.ndarray,
+                       hi: np.ndarray) -> int:
+    """First free axis offset k (axis = α₀ + kδ) in the order +1, −1, +2, −2, …, ±n.
+
+    The nearer free side wins, + on a tie; 0 when no offset within ±``n_steps`` is free.
+    ``lo``, ``hi``: (O,) integer scratch.
+    """
+    _runs(base, beta, rho, mu, radius, step, lo, hi)
+    up = _walk(lo, hi, 1)
+    down = _walk(lo, hi, -1)  # |offset| of the first free axis on the − side
+    up_ok = up <= n_steps
+    down_ok = down <= n_steps
+    if up_ok and (not down_ok or up <= down):
+        return up
+    return -down if down_ok else 0
+
+
+@numba.njit(cache=False)
+def _detour(px: float, py: float, b0: np.ndarray, alpha: float, mu: float, mu_th: float,
+            theta0: float, v_d: float, omega: float) -> tuple[float, float]:
+    """Eq. 20 on the axis α: the robot walks from b0 to the spot μ before p_m on it, and turns.
+
+    Returns
+    -------
+    rotation : Δθ = wrap(α − μ_θ,l − θ0); dribble_time : |spot − b0| / v_D + |Δθ| / ω_R.
+    """
+    wx = px - mu * math.cos(alpha) - b0[0]
+    wy = py - mu * math.sin(alpha) - b0[1]
+    walk = math.sqrt(wx * wx + wy * wy)
+    r = _wrap(alpha - mu_th - theta0)
+    return r, walk / v_d + abs(r) / omega  # eq. 20
+
+
+@numba.njit(cache=False)
+def _avoid_obstacles(px: float, py: float, b0: np.ndarray, base: float, d_m: float,
+                     theta0: float, opp: np.ndarray, mu_r: np.ndarray,
+                     mu_theta: np.ndarray, consts: np.ndarray, t: np.ndarray,
+                     rot: np.ndarray, axis: np.ndarray, blocked: np.ndarray,
+                     opp_vals: np.ndarray, runs: np.ndarray) -> None:
+    """Replace the blocked straight axes of p_m by the nearest free ones (t_d = ∞ if none).
+
+    A blocked kick gets t_d = ∞ and axis NaN, unless its nearest free axis is found; no
+    search where an opponent stands within R of p_m, nor for a kick whose least possible
+    walk |d_m − μ_r,l| / v_D is not below the best free kick's t_d (it cannot win eq. 19).
+
+    Parameters
+    ----------
+    px, py, b0, base, d_m, theta0 : p_m, the ball, the straight axis' angle, |p_m − b0|, θ0.
+    opp, mu_r, mu_theta, consts : as :func:`kick_choice`.
+    t, rot, axis : (K,) the straight axes' values, updated in place.
+    blocked : (K,) bool scratch; opp_vals : (4, O) float scratch (qx, qy, ρ, β);
+    runs : (2, O) integer scratch (lo, hi).
+    """
+    v_d, radius = consts[V_DRIBBLE], consts[BLOCK_RADIUS]
+    qx, qy, rho, beta = opp_vals[0], opp_vals[1], opp_vals[2], opp_vals[3]
+    first, hopeless = _opponents(px, py, math.cos(base), math.sin(base), opp, radius,
+                                 qx, qy, rho)
+    any_blocked, best_free = _block(mu_r, first, t, blocked)
+    if not any_blocked:
+        return
+    step = consts[AVOID_STEP_DEG] * DEG2RAD
+    n_steps = int(np.floor(consts[AVOID_MAX_DEG] / consts[AVOID_STEP_DEG] + 1e-9))
+    have_beta = False
+    for k in range(len(mu_r)):
+        if not blocked[k]:
+            continue
+        t[k] = INF
+        axis[k] = NAN
+        if hopeless or not abs(d_m - mu_r[k]) / v_d < best_free:
+            continue
+        if not have_beta:  # β: direction from p_m to each opponent
+            for o in range(len(opp)):
+                beta[o] = math.atan2(qy[o], qx[o])
+            have_beta = True
+        off = _first_free_offset(base, beta, rho, mu_r[k], radius,
+                                 step, n_steps, runs[0], runs[1])
+        if off != 0:
+            alpha = base + off * step
+            axis[k] = alpha
+            rot[k], t[k] = _detour(px, py, b0, alpha, mu_r[k], mu_theta[k], theta0, v_d,
+                                   consts[OMEGA])
+
+
+@numba.njit(cache=False)
+def _choose(p: int, px: float, py: float, mu_r: np.ndarray, t: np.ndarray, rot: np.ndarray,
+            axis: np.ndarray, out_kick: np.ndarray, out_t: np.ndarray, out_axis: np.ndarray,
+            out_spot: np.ndarray, out_rot: np.ndarray) -> None:
+    """Eq. 19 for p_m: l(p_m) = argmin_l t_d(l, m), the first kick on a tie; write row p.
+
+    The kick is −1 where t_d is not finite; the spot is μ_r,l before p_m on the axis.
+    """
+    best = 0
+    t_best = t[0]
+    for k in range(1, len(t)):
+        if t[k] < t_best:
+            best = k
+        t_best = _min(t_best, t[k])
+    out_kick[p] = best if math.isfinite(t_best) else -1
+    out_t[p] = t_best
+    ax = axis[best]
+    mu = mu_r[best]
+    out_axis[p] = ax
+    out_spot[p, 0] = px - mu * math.cos(ax)
+    out_spot[p, 1] = py - mu * math.sin(ax)
+    out_rot[p] = rot[best]
+
+
+def kick_choice(points: np.ndarray, b0: np.ndarray, theta0: float, opp: np.ndarray,
+                mu_r: np.ndarray, mu_theta: np.ndarray, consts: np.ndarray,
+                out_kick: np.ndarray, out_t: np.ndarray, out_axis: np.ndarray,
+                out_spot: np.ndarray, out_rot: np.ndarray) -> None:
+    """Eqs. 19–20 for (P, 2) points: the kick of least dribbling time and its axis.
+
+    Bit for bit :func:`gsscli.model.dribble.kick_per_point`.
+
+    Parameters
+    ----------
+    points : (P, 2) objective points p_m; b0 : (2,) the ball; theta0 : the holder's θ0.
+    opp : (O, ≥2) opponents (x, y, …); O may be 0.
+    mu_r, mu_theta : (K,) the kick table's μ_r,l (m) and μ_θ,l (rad); K ≥ 1.
+    consts : (5,) v_D (``ctx.v_dribble``), ω_R (``ctx.omega``), R
+        (``params.block_radius_m``), δ in degrees (``params.avoid_step_deg``) and the
+        largest offset in degrees (``params.avoid_max_deg``).
+    out_kick : (P,) written: l(p_m), the index into the kick table, −1 if no kick has a
+        free axis.
+    out_t : (P,) written: t_d(l(p_m), m) in s, inf if none.
+    out_axis : (P,) written: the kick axis' angle (rad; NaN if blocked with no detour).
+    out_spot : (P, 2) written: the kick spot, μ_r,l before p_m on the axis.
+    out_rot : (P,) written: Δθ, the turn the kick needs (rad).
+    """
+    n_k, n_o = len(mu_r), len(opp)
+    kick_vals = np.empty((3, n_k))  # t_d, Δθ, axis of each kick for the current point
+    t, rot, axis = kick_vals[0], kick_vals[1], kick_vals[2]
+    opp_vals = np.empty((4, n_o))  # qx, qy, ρ, β of each opponent for the current point
+    runs = np.empty((2, n_o), dtype=np.int64)  # lo, hi of each opponent's blocked run
+    blocked = np.empty(n_k, dtype=np.bool_)
+    search = n_o > 0 and consts[BLOCK_RADIUS] > 0
+    for p in range(len(points)):
+        px, py = points[p, 0], points[p, 1]
+        relx = px - b0[0]
+        rely = py - b0[1]
+        base = math.atan2(rely, relx)
+        d_m = math.sqrt(relx * relx + rely * rely)
+        _straight_axes(base, d_m, theta0, mu_r, mu_theta, consts[V_DRIBBLE], consts[OMEGA],
+                       t, rot, axis)
+        if search:
+            _avoid_obstacles(px, py, b0, base, d_m, theta0, opp, mu_r, mu_theta, consts,
+                             t, rot, axis, blocked, opp_vals, runs)
+        _choose(p, px, py, mu_r, t, rot, axis, out_kick, out_t, out_axis, out_spot, out_rot)
