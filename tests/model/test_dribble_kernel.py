@@ -398,3 +398,113 @@ def test_exports_name_the_entry_point() -> None:
     mod = _load_module()
     assert set(mod.EXPORTS) == {"kick_choice"}
     assert not isinstance(mod.kick_choice, numba.core.registry.CPUDispatcher)
+
+
+def test_an_opponent_touching_the_point_from_beyond_blocks_nothing(
+        kernel: Callable[..., None], ctx: ModelContext) -> None:
+    # At exactly R beyond p, on the line b0 → p: the disc touches p (ρ = R) but not the
+    # kick path (along + reach = 0 is not > 0), so nothing is blocked there.
+    params = ModelParams(block_radius_m=0.25)
+    c = _check(kernel, ctx, params, KICKS, [0.0, 0.0], 0.0, [[2.0, 0.0]], [[2.25, 0.0, 0.0]])
+    assert c.kick[0] >= 0 and c.axis[0] == 0.0
+
+
+def test_a_kick_reaching_exactly_to_the_first_contact_is_free(
+        kernel: Callable[..., None], ctx: ModelContext) -> None:
+    # The opponent 1 m behind p on its path, R = 0.25: the first contact is at 0.75 m,
+    # so μ_r = 0.75 is free (blocked iff μ_r > it) and μ_r = 0.7500000000000001 is not.
+    params = ModelParams(block_radius_m=0.25)
+    kicks = _kicks([0.75, np.nextafter(0.75, 1.0)], [0.0, 0.0])
+    c = _check(kernel, ctx, params, kicks, [0.0, 0.0], 0.0, [[2.0, 0.0]], [[1.0, 0.0, 0.0]])
+    assert c.kick[0] == 0 and c.axis[0] == 0.0
+    d = _check(kernel, ctx, params, _kicks([float(np.nextafter(0.75, 1.0))], [0.0]),
+               [0.0, 0.0], 0.0, [[2.0, 0.0]], [[1.0, 0.0, 0.0]])
+    assert d.axis[0] != 0.0
+
+
+def test_nan_propagates_through_eq_19_as_np_minimum(kernel: Callable[..., None],
+                                                    ctx: ModelContext) -> None:
+    # A NaN t_d makes t_best NaN (np.minimum), so no kick (−1), whatever comes after it;
+    # a NaN best free t_d prunes every search. NaN points: NaN everywhere.
+    kicks = _kicks([1.0, float("nan"), 0.5], [0.0, 0.0, 0.3])
+    pts = [[2.0, 0.0], [0.0, 1.0], [np.nan, 1.0]]
+    c = _check(kernel, ctx, ModelParams(), kicks, [0.0, 0.0], 0.0, pts, np.empty((0, 3)))
+    np.testing.assert_array_equal(c.kick, [-1, -1, -1])
+    assert np.all(np.isnan(c.dribble_time))
+    _check(kernel, ctx, ModelParams(), kicks, [0.0, 0.0], 0.0, pts, ON_PATHS)
+
+
+def test_wrap_at_its_rounding_boundaries(kernel: Callable[..., None],
+                                         ctx: ModelContext) -> None:
+    # For these angles floor((π − a)·(1/2π)) and floor((π − a)/2π) differ: the kernel must
+    # multiply, as geometry.wrap_into does. An unwrapped heading θ0 puts them into Δθ.
+    mod = _load_module()
+    a = np.array([-65.97344572538564, -78.53981633974482, -91.10618695410399,
+                  185.3539665617978, 298.45130209103036, np.pi, -np.pi, 0.0, 7.0])
+    got = np.array([mod._wrap(float(x)) for x in a])
+    np.testing.assert_array_equal(got.view(np.int64), wrap(a).view(np.int64))
+    for theta0 in a[:5]:
+        _check(kernel, ctx, ModelParams(), _kicks([1.0, 2.0], [0.0, 0.5]), [0.0, 0.0],
+               -float(theta0), [[2.0, 0.0], [1.0, 0.0]], [[1.0, 0.0, 0.0]])
+
+
+def test_block_cosine_helper_is_bit_identical() -> None:
+    from gsscli.model.dribble import _block_cosines
+
+    mod = _load_module()
+    rng = np.random.default_rng(11)
+    n = 20000
+    radius = rng.uniform(0.01, 1.0, n)
+    rho = radius * rng.uniform(0.0, 6.0, n)
+    rho[:50] = radius[:50]  # ρ = R
+    mu = rng.uniform(0.05, 5.0, n)
+    want = np.array([_block_cosines(rho[i:i + 1], mu[i:i + 1], float(radius[i]))[0]
+                     for i in range(n)])
+    got = np.array([mod._block_cosine(rho[i], mu[i], radius[i]) for i in range(n)])
+    np.testing.assert_array_equal(got.view(np.int64), want.view(np.int64))
+
+
+def test_first_free_offset_helper_matches_the_numpy_walk() -> None:
+    # Many opponents' cones round one straight axis at a time: the walk over the runs,
+    # the ± order and the limit, against dribble._first_free_offset.
+    from gsscli.model.dribble import _block_cosines, _first_free_offset
+
+    mod = _load_module()
+    walk = mod._first_free_offset
+
+    @numba.njit
+    def offsets(base: np.ndarray, beta: np.ndarray, rho: np.ndarray, mu: np.ndarray,
+                radius: float, step: float, n_steps: int) -> np.ndarray:
+        out = np.empty(len(base), dtype=np.int64)
+        lo = np.empty(beta.shape[0], dtype=np.int64)
+        hi = np.empty(beta.shape[0], dtype=np.int64)
+        for j in range(len(base)):
+            out[j] = walk(base[j], np.ascontiguousarray(beta[:, j]),
+                          np.ascontiguousarray(rho[:, j]), mu[j], radius, step, n_steps,
+                          lo, hi)
+        return out
+
+    rng = np.random.default_rng(5)
+    seen = []
+    for _ in range(60):
+        n_o, n_b = int(rng.integers(1, 12)), 300
+        radius = float(rng.uniform(0.05, 0.6))
+        step_deg = float(rng.choice([0.5, 2.0, 5.0, 12.5, 45.0, 90.0]))
+        n_steps = int(np.floor(float(rng.uniform(0, 180)) / step_deg + 1e-9))
+        base = rng.uniform(-np.pi, np.pi, n_b)
+        spread = float(rng.choice([0.3, 1.0, np.pi]))  # opponents round the path
+        beta = np.where(rng.random((n_o, n_b)) < 0.8,
+                        base + np.pi + rng.uniform(-spread, spread, (n_o, n_b)),
+                        rng.uniform(-np.pi, np.pi, (n_o, n_b)))
+        beta = np.arctan2(np.sin(beta), np.cos(beta))
+        rho = radius * (1.0 + rng.uniform(1e-9, 8.0, (n_o, n_b)))
+        mu = rng.uniform(0.2, 4.0, n_b)
+        step = np.radians(step_deg)
+        want = _first_free_offset(base, _block_cosines(rho, mu, radius), beta, step, n_steps)
+        got = offsets(base, beta, rho, mu, radius, float(step), n_steps)
+        np.testing.assert_array_equal(got, want)
+        seen.append(want)
+    k = np.concatenate(seen)
+    # + and − detours, near and far (several runs walked past), and none.
+    assert min(np.sum(k == 0), np.sum(k == 1), np.sum(k == -1), np.sum(k > 3),
+               np.sum(k < -3)) > 100
