@@ -470,18 +470,19 @@ def test_first_free_offset_helper_matches_the_numpy_walk() -> None:
     from gsscli.model.dribble import _block_cosines, _first_free_offset
 
     mod = _load_module()
-    walk = mod._first_free_offset
+    walk, prepare = mod._first_free_offset, mod._prepare_cones
 
     @numba.njit
-    def offsets(base: np.ndarray, beta: np.ndarray, rho: np.ndarray, mu: np.ndarray,
-                radius: float, step: float, n_steps: int) -> np.ndarray:
+    def offsets(base: np.ndarray, qx: np.ndarray, qy: np.ndarray, rho: np.ndarray,
+                mu: np.ndarray, radius: float, step: float, n_steps: int) -> np.ndarray:
+        n_o = qx.shape[0]
         out = np.empty(len(base), dtype=np.int64)
-        lo = np.empty(beta.shape[0], dtype=np.int64)
-        hi = np.empty(beta.shape[0], dtype=np.int64)
+        ov = np.empty((7, n_o))
+        runs = np.empty((2, n_o), dtype=np.int64)
         for j in range(len(base)):
-            out[j] = walk(base[j], np.ascontiguousarray(beta[:, j]),
-                          np.ascontiguousarray(rho[:, j]), mu[j], radius, step, n_steps,
-                          lo, hi)
+            ov[0], ov[1], ov[2] = qx[:, j], qy[:, j], rho[:, j]  # rows QX, QY, RHO
+            prepare(base[j], radius, ov)
+            out[j] = walk(ov, mu[j], radius, step, n_steps, runs)
         return out
 
     rng = np.random.default_rng(5)
@@ -496,15 +497,22 @@ def test_first_free_offset_helper_matches_the_numpy_walk() -> None:
         beta = np.where(rng.random((n_o, n_b)) < 0.8,
                         base + np.pi + rng.uniform(-spread, spread, (n_o, n_b)),
                         rng.uniform(-np.pi, np.pi, (n_o, n_b)))
-        beta = np.arctan2(np.sin(beta), np.cos(beta))
         rho = radius * (1.0 + rng.uniform(1e-9, 8.0, (n_o, n_b)))
+        qx, qy = rho * np.cos(beta), rho * np.sin(beta)  # opponent relative to p
+        beta = np.arctan2(qy, qx)  # as _avoid_obstacles
         mu = rng.uniform(0.2, 4.0, n_b)
         step = np.radians(step_deg)
         want = _first_free_offset(base, _block_cosines(rho, mu, radius), beta, step, n_steps)
-        got = offsets(base, beta, rho, mu, radius, float(step), n_steps)
+        got = offsets(base, qx, qy, rho, mu, radius, float(step), n_steps)
         np.testing.assert_array_equal(got, want)
         seen.append(want)
     k = np.concatenate(seen)
     # + and − detours, near and far (several runs walked past), and none.
     assert min(np.sum(k == 0), np.sum(k == 1), np.sum(k == -1), np.sum(k > 3),
                np.sum(k < -3)) > 100
+
+
+def test_numba_uses_no_svml() -> None:
+    # With Intel SVML, the loops LLVM vectorises (atan2 over the opponents) would call
+    # SVML's functions, not libm's, and the kernel would no longer match numpy bit for bit.
+    assert not numba.config.USING_SVML

@@ -22,8 +22,19 @@ association (``wrap`` as :func:`gsscli.model.geometry.wrap_into`, √(x² + y²)
 rounding go through :func:`_div` (IEEE results, as numpy), so that the kernel never
 raises. The divisors v_D, ω_R and δ are validated > 0 by the configs.
 
-Conventions for the loader: helpers are ``numba.njit``; the entry point
-:func:`kick_choice` is a plain function, compiled with the signature in :data:`EXPORTS`.
+What the kernel computes once instead of again (same operations on the same values, so
+the same bits): cos and sin of the straight axis (the opponents' ``along`` and the kick
+spot), each opponent's cone centre and 1/ρ, ρ² − R², √(ρ² − R²) per point rather than
+per kick, and the first free offset of a kick whose μ_r equals an earlier kick's.
+Bit-identity also needs Numba's defaults: no fastmath, and no Intel SVML
+(``numba.config.USING_SVML`` False; with SVML, loops LLVM vectorises would call its
+atan2/acos, which are not libm's).
+
+Conventions for the loader: helpers are ``numba.njit``, those taking arrays with
+``inline="always"`` (inlined in Numba's IR, so that the per-point calls pay no
+reference counting of their array arguments: ~30 % of the time otherwise); the entry
+point :func:`kick_choice` is a plain function, compiled with the signature in
+:data:`EXPORTS`.
 """
 
 from __future__ import annotations
@@ -43,6 +54,14 @@ NAN = math.nan
 # Layout of the ``consts`` argument of :func:`kick_choice`.
 V_DRIBBLE, OMEGA, BLOCK_RADIUS, AVOID_STEP_DEG, AVOID_MAX_DEG = range(5)
 N_CONSTS = 5
+NOT_SEARCHED = -(2**62)  # no offset found yet (offsets are within ±n_steps)
+# Rows of the per-kick values of the current point: t_d, Δθ, the axis, cos and sin of it.
+T, ROT, AXIS, COS, SIN = range(5)
+# Rows of the per-opponent values of the current point: the opponent relative to p_m and
+# its distance ρ (:func:`_opponents`), its cone's centre and the parts 1/ρ, ρ² − R²,
+# √(ρ² − R²)⁺ of its cosine (:func:`_prepare_cones`); and of the runs: lo, hi.
+QX, QY, RHO, CENTRE, INV, RR, TANGENT = range(7)
+LO, HI = range(2)
 
 EXPORTS: dict[str, str] = {
     # points, b0, theta0, opp, mu_r, mu_theta, consts,
@@ -80,32 +99,34 @@ def _wrap(a: float) -> float:
     return a + np.floor((PI - a) * INV_TWO_PI) * TWO_PI
 
 
-@numba.njit(cache=False)
-def _straight_axes(base: float, d_m: float, theta0: float, mu_r: np.ndarray,
-                   mu_theta: np.ndarray, v_d: float, omega: float, t: np.ndarray,
-                   rot: np.ndarray, axis: np.ndarray) -> None:
+@numba.njit(cache=False, inline="always")
+def _straight_axes(base: float, cb: float, sb: float, d_m: float, theta0: float,
+                   mu_r: np.ndarray, mu_theta: np.ndarray, v_d: float, omega: float,
+                   kv: np.ndarray) -> None:
     """Eq. 20 on the straight axis b0 → p_m for every kick l.
 
     The robot walks |d_m − μ_r,l| and turns Δθ = wrap(angle(p_m − b0) − μ_θ,l − θ0).
 
     Parameters
     ----------
-    base, d_m : direction (rad) and distance of p_m from b0.
+    base, d_m : direction (rad) and distance of p_m from b0; cb, sb : cos and sin of base.
     theta0 : the holder's heading θ0.
     mu_r, mu_theta : (K,) the kicks' μ_r,l and μ_θ,l.
     v_d, omega : v_D and ω_R.
-    t, rot, axis : (K,) written: t_d, Δθ and the axis (``base``) of each kick.
+    kv : (5, K) written: t_d, Δθ, the axis (``base``) and its cos and sin, per kick.
     """
     for k in range(len(mu_r)):
         r = _wrap(base - mu_theta[k] - theta0)
-        rot[k] = r
-        t[k] = abs(d_m - mu_r[k]) / v_d + abs(r) / omega  # eq. 20
-        axis[k] = base
+        kv[ROT, k] = r
+        kv[T, k] = abs(d_m - mu_r[k]) / v_d + abs(r) / omega  # eq. 20
+        kv[AXIS, k] = base
+        kv[COS, k] = cb
+        kv[SIN, k] = sb
 
 
-@numba.njit(cache=False)
+@numba.njit(cache=False, inline="always")
 def _opponents(px: float, py: float, cb: float, sb: float, opp: np.ndarray, radius: float,
-               qx: np.ndarray, qy: np.ndarray, rho: np.ndarray) -> tuple[float, bool]:
+               ov: np.ndarray) -> tuple[float, bool]:
     """Where the opponents stand relative to p_m, and how far its straight kick path is free.
 
     The straight kick path runs from p_m back towards b0 (direction angle + π). In that
@@ -118,7 +139,7 @@ def _opponents(px: float, py: float, cb: float, sb: float, opp: np.ndarray, radi
     ----------
     px, py : p_m; cb, sb : cosine and sine of the straight axis' angle.
     opp : (O, ≥2) opponents' positions; radius : the block radius R.
-    qx, qy, rho : (O,) written: each opponent relative to p_m, and its distance ρ.
+    ov : (7, O) written: rows QX, QY (each opponent relative to p_m) and RHO (ρ).
 
     Returns
     -------
@@ -132,28 +153,29 @@ def _opponents(px: float, py: float, cb: float, sb: float, opp: np.ndarray, radi
         x = opp[o, 0] - px
         y = opp[o, 1] - py
         d = math.sqrt(x * x + y * y)
-        qx[o] = x
-        qy[o] = y
-        rho[o] = d
+        ov[QX, o] = x
+        ov[QY, o] = y
+        ov[RHO, o] = d
         along = -(x * cb + y * sb)
         h2 = d * d - along * along
-        reach = math.sqrt(_max(r2 - h2, 0.0))
-        if h2 < r2 and along + reach > 0:
-            first = _min(first, along - reach)
+        if h2 < r2:  # (reach = √(R² − h2)⁺ only matters then)
+            reach = math.sqrt(_max(r2 - h2, 0.0))
+            if along + reach > 0:
+                first = _min(first, along - reach)
         if d <= radius:
             hopeless = True
     return first, hopeless
 
 
-@numba.njit(cache=False)
-def _block(mu_r: np.ndarray, first: float, t: np.ndarray, blocked: np.ndarray
+@numba.njit(cache=False, inline="always")
+def _block(mu_r: np.ndarray, first: float, kv: np.ndarray, blocked: np.ndarray
            ) -> tuple[bool, float]:
     """Mark the kicks whose straight path is blocked (μ_r,l > first contact).
 
     Parameters
     ----------
     mu_r : (K,) μ_r,l; first : the first contact (:func:`_opponents`).
-    t : (K,) straight t_d; blocked : (K,) written.
+    kv : (5, K) the straight axes' values (row T: t_d); blocked : (K,) written.
 
     Returns
     -------
@@ -166,8 +188,28 @@ def _block(mu_r: np.ndarray, first: float, t: np.ndarray, blocked: np.ndarray
         b = mu_r[k] > first
         blocked[k] = b
         any_blocked = any_blocked or b
-        best_free = _min(best_free, INF if b else t[k])
+        best_free = _min(best_free, INF if b else kv[T, k])
     return any_blocked, best_free
+
+
+@numba.njit(cache=False)
+def _cone(rho: float, radius: float) -> tuple[float, float, float]:
+    """Return the parts of :func:`_block_cosine` free of the kick: 1/ρ, ρ² − R², √(ρ² − R²)⁺."""
+    inv = _div(1.0, rho)
+    rr = rho * rho - radius * radius
+    return inv, rr, math.sqrt(_max(rr, 0.0))
+
+
+@numba.njit(cache=False)
+def _cone_cosine(inv: float, rr: float, tangent: float, rho: float, mu: float,
+                 radius: float) -> float:
+    """Return :func:`_block_cosine` from the parts :func:`_cone` computed."""
+    mp = _min(mu, tangent)
+    c = _div(0.5 * rr * inv, mp) + mp * (0.5 * inv)
+    c = _min(c, 2.0)
+    if rho <= radius:
+        c = -2.0
+    return c
 
 
 @numba.njit(cache=False)
@@ -178,68 +220,74 @@ def _block_cosine(rho: float, mu: float, radius: float) -> float:
     distance ρ from p lies within R of it iff the axis is within w of the opponent's
     direction (seen from the spot's side), with cos w = c_end(min(μ, √(ρ² − R²))),
     c_end(μ) = (ρ² − R² + μ²) / (2ρμ); no direction at all when it is ≥ 1 (capped at 2);
-    every direction (−2) when ρ ≤ R. As dribble._block_cosines.
+    every direction (−2) when ρ ≤ R. As dribble._block_cosines (whose
+    (0.5·(ρ² − R²)·(1/ρ)) / μ' + μ'·(0.5·(1/ρ)) it computes, in that order).
 
     Parameters
     ----------
     rho : distance from the opponent to p; mu : the kick's μ_r,l; radius : R.
     """
-    r2 = radius * radius
-    inv = _div(1.0, rho)
-    rr = rho * rho - r2
-    tangent = math.sqrt(_max(rr, 0.0))
-    mp = _min(mu, tangent)
-    c = _div(0.5 * rr * inv, mp) + mp * (0.5 * inv)
-    c = _min(c, 2.0)
-    if rho <= radius:
-        c = -2.0
-    return c
+    inv, rr, tangent = _cone(rho, radius)
+    return _cone_cosine(inv, rr, tangent, rho, mu, radius)
 
 
-@numba.njit(cache=False)
-def _runs(base: float, beta: np.ndarray, rho: np.ndarray, mu: float, radius: float,
-          step: float, lo: np.ndarray, hi: np.ndarray) -> None:
+@numba.njit(cache=False, inline="always")
+def _prepare_cones(base: float, radius: float, ov: np.ndarray) -> None:
+    """Write, per opponent, what the obstacle search at p_m needs for every kick.
+
+    Rows of ``ov`` (7, O) read: QX, QY, RHO (:func:`_opponents`); written: CENTRE, the
+    centre c = wrap(β + π − α₀) of the opponent's cone relative to the straight axis α₀
+    (β = atan2(qy, qx), the direction from p_m to the opponent; the cone's axis is the α
+    with α + π pointing at it), and INV, RR, TANGENT: the parts 1/ρ, ρ² − R², √(ρ² − R²)⁺
+    of its cosine (:func:`_cone`).
+    """
+    for o in range(ov.shape[1]):
+        ov[CENTRE, o] = _wrap(math.atan2(ov[QY, o], ov[QX, o]) + PI - base)
+        ov[INV, o], ov[RR, o], ov[TANGENT, o] = _cone(ov[RHO, o], radius)
+
+
+@numba.njit(cache=False, inline="always")
+def _runs(ov: np.ndarray, mu: float, radius: float, step: float, runs: np.ndarray) -> None:
     """Write the run of axis offsets [lo, hi] (axis = α₀ + kδ) each opponent blocks.
 
-    An opponent blocks the open interval of offsets ((c − w)/δ, (c + w)/δ), with
-    c = wrap(β + π − α₀) the centre of its cone relative to the straight axis α₀ and w
-    its half-width (:func:`_block_cosine`); an empty run (lo = 1, hi = 0) if it blocks
-    no axis.
+    An opponent blocks the open interval of offsets ((c − w)/δ, (c + w)/δ), with c the
+    centre of its cone relative to the straight axis α₀ and w its half-width
+    (:func:`_block_cosine`); an empty run (lo = 1, hi = 0) if it blocks no axis.
 
     Parameters
     ----------
-    base : α₀; beta, rho : (O,) direction and distance from p to each opponent.
+    ov : (7, O) the opponents' values (:func:`_prepare_cones`).
     mu : the kick's μ_r,l; radius : R; step : δ (rad).
-    lo, hi : (O,) written.
+    runs : (2, O) written: rows LO, HI.
     """
-    for o in range(len(beta)):
-        cos_hw = _block_cosine(rho[o], mu, radius)
-        w = math.acos(_min(_max(cos_hw, -1.0), 1.0))
-        centre = _wrap(beta[o] + PI - base)
+    for o in range(ov.shape[1]):
+        cos_hw = _cone_cosine(ov[INV, o], ov[RR, o], ov[TANGENT, o], ov[RHO, o], mu, radius)
         if cos_hw >= 1.0:  # this opponent blocks no axis of this kick
-            lo[o] = 1
-            hi[o] = 0
+            runs[LO, o] = 1
+            runs[HI, o] = 0
         else:
-            lo[o] = int(np.floor((centre - w) / step)) + 1
-            hi[o] = int(np.ceil((centre + w) / step)) - 1
+            w = math.acos(_min(_max(cos_hw, -1.0), 1.0))
+            centre = ov[CENTRE, o]
+            runs[LO, o] = int(np.floor((centre - w) / step)) + 1
+            runs[HI, o] = int(np.ceil((centre + w) / step)) - 1
 
 
-@numba.njit(cache=False)
-def _walk(lo: np.ndarray, hi: np.ndarray, sign: int) -> int:
+@numba.njit(cache=False, inline="always")
+def _walk(runs: np.ndarray, sign: int) -> int:
     """Return the first offset ≥ 1 past every run; ``sign`` −1 walks the mirrored runs [−hi, −lo].
 
     Walking up from +1, every run that contains the current offset moves it just past
     the run's end; one pass over the runs at a time, until a pass moves nothing (each run
-    is passed at most once, so len(lo) passes suffice). Walking down from −1 is walking
-    up past the mirrored runs.
+    is passed at most once, so as many passes as runs suffice). Walking down from −1 is
+    walking up past the mirrored runs. ``runs``: (2, O), rows LO, HI.
     """
     at = 1
-    n = len(lo)
+    n = runs.shape[1]
     for _ in range(n):
         moved = False
         for o in range(n):
-            a = lo[o] if sign > 0 else -hi[o]
-            b = hi[o] if sign > 0 else -lo[o]
+            a = runs[LO, o] if sign > 0 else -runs[HI, o]
+            b = runs[HI, o] if sign > 0 else -runs[LO, o]
             if a <= at and at <= b:
                 at = b + 1
                 moved = True
@@ -248,18 +296,17 @@ def _walk(lo: np.ndarray, hi: np.ndarray, sign: int) -> int:
     return at
 
 
-@numba.njit(cache=False)
-def _first_free_offset(base: float, beta: np.ndarray, rho: np.ndarray, mu: float,
-                       radius: float, step: float, n_steps: int, lo: np.ndarray,
-                       hi: np.ndarray) -> int:
+@numba.njit(cache=False, inline="always")
+def _first_free_offset(ov: np.ndarray, mu: float, radius: float, step: float, n_steps: int,
+                       runs: np.ndarray) -> int:
     """First free axis offset k (axis = α₀ + kδ) in the order +1, −1, +2, −2, …, ±n.
 
     The nearer free side wins, + on a tie; 0 when no offset within ±``n_steps`` is free.
-    ``lo``, ``hi``: (O,) integer scratch.
+    ``ov``: (7, O) from :func:`_prepare_cones`; ``runs``: (2, O) integer scratch.
     """
-    _runs(base, beta, rho, mu, radius, step, lo, hi)
-    up = _walk(lo, hi, 1)
-    down = _walk(lo, hi, -1)  # |offset| of the first free axis on the − side
+    _runs(ov, mu, radius, step, runs)
+    up = _walk(runs, 1)
+    down = _walk(runs, -1)  # |offset| of the first free axis on the − side
     up_ok = up <= n_steps
     down_ok = down <= n_steps
     if up_ok and (not down_ok or up <= down):
@@ -267,28 +314,48 @@ def _first_free_offset(base: float, beta: np.ndarray, rho: np.ndarray, mu: float
     return -down if down_ok else 0
 
 
-@numba.njit(cache=False)
+@numba.njit(cache=False, inline="always")
 def _detour(px: float, py: float, b0: np.ndarray, alpha: float, mu: float, mu_th: float,
-            theta0: float, v_d: float, omega: float) -> tuple[float, float]:
+            theta0: float, v_d: float, omega: float, kv: np.ndarray, k: int) -> None:
     """Eq. 20 on the axis α: the robot walks from b0 to the spot μ before p_m on it, and turns.
 
-    Returns
-    -------
-    rotation : Δθ = wrap(α − μ_θ,l − θ0); dribble_time : |spot − b0| / v_D + |Δθ| / ω_R.
+    Writes column k of ``kv``: t_d = |spot − b0| / v_D + |Δθ| / ω_R, Δθ = wrap(α − μ_θ,l − θ0),
+    α, cos α and sin α.
     """
-    wx = px - mu * math.cos(alpha) - b0[0]
-    wy = py - mu * math.sin(alpha) - b0[1]
+    ca = math.cos(alpha)
+    sa = math.sin(alpha)
+    wx = px - mu * ca - b0[0]
+    wy = py - mu * sa - b0[1]
     walk = math.sqrt(wx * wx + wy * wy)
     r = _wrap(alpha - mu_th - theta0)
-    return r, walk / v_d + abs(r) / omega  # eq. 20
+    kv[T, k] = walk / v_d + abs(r) / omega  # eq. 20
+    kv[ROT, k] = r
+    kv[AXIS, k] = alpha
+    kv[COS, k] = ca
+    kv[SIN, k] = sa
 
 
-@numba.njit(cache=False)
-def _avoid_obstacles(px: float, py: float, b0: np.ndarray, base: float, d_m: float,
-                     theta0: float, opp: np.ndarray, mu_r: np.ndarray,
-                     mu_theta: np.ndarray, consts: np.ndarray, t: np.ndarray,
-                     rot: np.ndarray, axis: np.ndarray, blocked: np.ndarray,
-                     opp_vals: np.ndarray, runs: np.ndarray) -> None:
+@numba.njit(cache=False, inline="always")
+def _same_kick_length(mu_r: np.ndarray, k: int, found: np.ndarray) -> int:
+    """Return the offset found for an earlier kick of the same μ_r (bit for bit), else NOT_SEARCHED.
+
+    The first free offset depends on the kick only through μ_r,l, and kick tables repeat
+    distances (kicks differing in μ_θ only).
+    """
+    mu = mu_r[k]
+    for j in range(k):
+        if (found[j] != NOT_SEARCHED and mu_r[j] == mu
+                and math.copysign(1.0, mu_r[j]) == math.copysign(1.0, mu)):
+            return int(found[j])
+    return NOT_SEARCHED
+
+
+@numba.njit(cache=False, inline="always")
+def _avoid_obstacles(px: float, py: float, b0: np.ndarray, base: float, cb: float,
+                     sb: float, d_m: float, theta0: float, opp: np.ndarray,
+                     mu_r: np.ndarray, mu_theta: np.ndarray, consts: np.ndarray,
+                     kv: np.ndarray, blocked: np.ndarray, found: np.ndarray,
+                     ov: np.ndarray, runs: np.ndarray) -> None:
     """Replace the blocked straight axes of p_m by the nearest free ones (t_d = ∞ if none).
 
     A blocked kick gets t_d = ∞ and axis NaN, unless its nearest free axis is found; no
@@ -298,63 +365,64 @@ def _avoid_obstacles(px: float, py: float, b0: np.ndarray, base: float, d_m: flo
     Parameters
     ----------
     px, py, b0, base, d_m, theta0 : p_m, the ball, the straight axis' angle, |p_m − b0|, θ0.
+    cb, sb : cos and sin of the straight axis' angle.
     opp, mu_r, mu_theta, consts : as :func:`kick_choice`.
-    t, rot, axis : (K,) the straight axes' values, updated in place.
-    blocked : (K,) bool scratch; opp_vals : (4, O) float scratch (qx, qy, ρ, β);
+    kv : (5, K) the straight axes' values (:func:`_straight_axes`), updated in place.
+    blocked : (K,) bool scratch; found : (K,) integer scratch (offsets found);
+    ov : (7, O) float scratch (the per-opponent rows QX … TANGENT);
     runs : (2, O) integer scratch (lo, hi).
     """
     v_d, radius = consts[V_DRIBBLE], consts[BLOCK_RADIUS]
-    qx, qy, rho, beta = opp_vals[0], opp_vals[1], opp_vals[2], opp_vals[3]
-    first, hopeless = _opponents(px, py, math.cos(base), math.sin(base), opp, radius,
-                                 qx, qy, rho)
-    any_blocked, best_free = _block(mu_r, first, t, blocked)
+    first, hopeless = _opponents(px, py, cb, sb, opp, radius, ov)
+    any_blocked, best_free = _block(mu_r, first, kv, blocked)
     if not any_blocked:
         return
     step = consts[AVOID_STEP_DEG] * DEG2RAD
     n_steps = int(np.floor(consts[AVOID_MAX_DEG] / consts[AVOID_STEP_DEG] + 1e-9))
-    have_beta = False
+    found[:] = NOT_SEARCHED
+    prepared = False
     for k in range(len(mu_r)):
         if not blocked[k]:
             continue
-        t[k] = INF
-        axis[k] = NAN
+        kv[T, k] = INF
+        kv[AXIS, k] = NAN
+        kv[COS, k] = math.cos(NAN)  # what the spot's np.cos(axis) gives
+        kv[SIN, k] = math.sin(NAN)
         if hopeless or not abs(d_m - mu_r[k]) / v_d < best_free:
             continue
-        if not have_beta:  # β: direction from p_m to each opponent
-            for o in range(len(opp)):
-                beta[o] = math.atan2(qy[o], qx[o])
-            have_beta = True
-        off = _first_free_offset(base, beta, rho, mu_r[k], radius,
-                                 step, n_steps, runs[0], runs[1])
+        if not prepared:  # once per point, and only for a point that needs a search
+            _prepare_cones(base, radius, ov)
+            prepared = True
+        off = _same_kick_length(mu_r, k, found)
+        if off == NOT_SEARCHED:
+            off = _first_free_offset(ov, mu_r[k], radius, step, n_steps, runs)
+        found[k] = off
         if off != 0:
-            alpha = base + off * step
-            axis[k] = alpha
-            rot[k], t[k] = _detour(px, py, b0, alpha, mu_r[k], mu_theta[k], theta0, v_d,
-                                   consts[OMEGA])
+            _detour(px, py, b0, base + off * step, mu_r[k], mu_theta[k], theta0, v_d,
+                    consts[OMEGA], kv, k)
 
 
-@numba.njit(cache=False)
-def _choose(p: int, px: float, py: float, mu_r: np.ndarray, t: np.ndarray, rot: np.ndarray,
-            axis: np.ndarray, out_kick: np.ndarray, out_t: np.ndarray, out_axis: np.ndarray,
+@numba.njit(cache=False, inline="always")
+def _choose(p: int, px: float, py: float, mu_r: np.ndarray, kv: np.ndarray,
+            out_kick: np.ndarray, out_t: np.ndarray, out_axis: np.ndarray,
             out_spot: np.ndarray, out_rot: np.ndarray) -> None:
     """Eq. 19 for p_m: l(p_m) = argmin_l t_d(l, m), the first kick on a tie; write row p.
 
     The kick is −1 where t_d is not finite; the spot is μ_r,l before p_m on the axis.
     """
     best = 0
-    t_best = t[0]
-    for k in range(1, len(t)):
-        if t[k] < t_best:
+    t_best = kv[T, 0]
+    for k in range(1, len(mu_r)):
+        if kv[T, k] < t_best:
             best = k
-        t_best = _min(t_best, t[k])
+        t_best = _min(t_best, kv[T, k])
     out_kick[p] = best if math.isfinite(t_best) else -1
     out_t[p] = t_best
-    ax = axis[best]
     mu = mu_r[best]
-    out_axis[p] = ax
-    out_spot[p, 0] = px - mu * math.cos(ax)
-    out_spot[p, 1] = py - mu * math.sin(ax)
-    out_rot[p] = rot[best]
+    out_axis[p] = kv[AXIS, best]
+    out_spot[p, 0] = px - mu * kv[COS, best]  # p − μ_r,l (cos, sin)(axis)
+    out_spot[p, 1] = py - mu * kv[SIN, best]
+    out_rot[p] = kv[ROT, best]
 
 
 def kick_choice(points: np.ndarray, b0: np.ndarray, theta0: float, opp: np.ndarray,
@@ -381,11 +449,11 @@ def kick_choice(points: np.ndarray, b0: np.ndarray, theta0: float, opp: np.ndarr
     out_rot : (P,) written: Δθ, the turn the kick needs (rad).
     """
     n_k, n_o = len(mu_r), len(opp)
-    kick_vals = np.empty((3, n_k))  # t_d, Δθ, axis of each kick for the current point
-    t, rot, axis = kick_vals[0], kick_vals[1], kick_vals[2]
-    opp_vals = np.empty((4, n_o))  # qx, qy, ρ, β of each opponent for the current point
+    kv = np.empty((5, n_k))  # t_d, Δθ, axis, cos, sin of each kick's axis, per point
+    ov = np.empty((7, n_o))  # qx, qy, ρ and the cone of each opponent, per point
     runs = np.empty((2, n_o), dtype=np.int64)  # lo, hi of each opponent's blocked run
     blocked = np.empty(n_k, dtype=np.bool_)
+    found = np.empty(n_k, dtype=np.int64)  # the offset found for each kick, per point
     search = n_o > 0 and consts[BLOCK_RADIUS] > 0
     for p in range(len(points)):
         px, py = points[p, 0], points[p, 1]
@@ -393,9 +461,11 @@ def kick_choice(points: np.ndarray, b0: np.ndarray, theta0: float, opp: np.ndarr
         rely = py - b0[1]
         base = math.atan2(rely, relx)
         d_m = math.sqrt(relx * relx + rely * rely)
-        _straight_axes(base, d_m, theta0, mu_r, mu_theta, consts[V_DRIBBLE], consts[OMEGA],
-                       t, rot, axis)
+        cb = math.cos(base)
+        sb = math.sin(base)
+        _straight_axes(base, cb, sb, d_m, theta0, mu_r, mu_theta, consts[V_DRIBBLE],
+                       consts[OMEGA], kv)
         if search:
-            _avoid_obstacles(px, py, b0, base, d_m, theta0, opp, mu_r, mu_theta, consts,
-                             t, rot, axis, blocked, opp_vals, runs)
-        _choose(p, px, py, mu_r, t, rot, axis, out_kick, out_t, out_axis, out_spot, out_rot)
+            _avoid_obstacles(px, py, b0, base, cb, sb, d_m, theta0, opp, mu_r, mu_theta,
+                             consts, kv, blocked, found, ov, runs)
+        _choose(p, px, py, mu_r, kv, out_kick, out_t, out_axis, out_spot, out_rot)
