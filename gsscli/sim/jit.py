@@ -34,6 +34,9 @@ from collections.abc import Callable
 from pathlib import Path
 from typing import Any, TypeVar
 
+# The C library's functions, never Intel's SVML (other bits): before Numba is imported.
+os.environ.setdefault("NUMBA_DISABLE_INTEL_SVML", "1")
+
 import numba
 
 _COMPILED_SOURCES = ("jit.py", "state.py", "dynamics.py", "ball.py", "behaviour.py", "referee.py",

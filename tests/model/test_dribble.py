@@ -6,16 +6,10 @@ from __future__ import annotations
 import numpy as np
 
 from gsscli.configs.models import ModelParams, default_kick_table
-from gsscli.model.dribble import (
-    KickArrays,
-    KickChoice,
-    _avoid_obstacles,
-    _Detours,
-    _Targets,
-    kick_per_point,
-)
+from gsscli.model.dribble import KickArrays, KickChoice, kick_per_point
 from gsscli.model.geometry import norm2, wrap
 from gsscli.model.scoring import ModelContext
+from tests.model.dribble_reference import _avoid_obstacles, _Detours, _Targets
 
 KICKS = KickArrays.from_table(default_kick_table())
 PARAMS = ModelParams()

@@ -16,16 +16,18 @@ import numpy as np
 import pytest
 
 from gsscli.configs.models import ModelParams, default_kick_table
-from gsscli.model.dribble import (
-    KickArrays,
-    KickChoice,
+from gsscli.model.dribble import KickArrays, KickChoice
+from gsscli.model.geometry import norm2, wrap
+from gsscli.model.native import kernels
+from gsscli.model.scoring import ModelContext
+from tests.model.dribble_reference import (
     _avoid_obstacles,
+    _block_cosines,
+    _first_free_offset,
     _Targets,
     dribble_time,
     kick_per_point,
 )
-from gsscli.model.geometry import norm2, wrap
-from gsscli.model.scoring import ModelContext
 
 KERNEL = (Path(__file__).resolve().parents[2] / "gsscli" / "model" / "native"
           / "dribble_kernel.py")
@@ -42,8 +44,8 @@ def _load_module() -> ModuleType:
 
 @pytest.fixture(scope="module")
 def kernel() -> Callable[..., None]:
-    mod = _load_module()
-    compiled: Callable[..., None] = numba.njit(mod.EXPORTS["kick_choice"])(mod.kick_choice)
+    # The shipped build (ahead of time; tests/model/test_native.py: the JIT's bits too).
+    compiled: Callable[..., None] = kernels().kick_choice
     return compiled
 
 
@@ -449,7 +451,6 @@ def test_wrap_at_its_rounding_boundaries(kernel: Callable[..., None],
 
 
 def test_block_cosine_helper_is_bit_identical() -> None:
-    from gsscli.model.dribble import _block_cosines
 
     mod = _load_module()
     rng = np.random.default_rng(11)
@@ -467,7 +468,6 @@ def test_block_cosine_helper_is_bit_identical() -> None:
 def test_first_free_offset_helper_matches_the_numpy_walk() -> None:
     # Many opponents' cones round one straight axis at a time: the walk over the runs,
     # the ± order and the limit, against dribble._first_free_offset.
-    from gsscli.model.dribble import _block_cosines, _first_free_offset
 
     mod = _load_module()
     walk, prepare = mod._first_free_offset, mod._prepare_cones

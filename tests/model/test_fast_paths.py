@@ -1,11 +1,12 @@
-"""The fused scorer and obstacle walk against straightforward references (issue 12).
+"""The compiled scorer and the obstacle walk against straightforward references (issue 12).
 
-The library keeps one implementation of each computation, written for speed (both
-teams in one numpy call per step, ``out=`` buffers, chunks, branch-free searches).
-The references below are the plain formulas of ``spec/gss.md`` as they stood before
-that work, kept here only; the fast code must give the very same bits over random
-situations, including robots on the ball, balls in a goal or on a goal centre, teams
-of different sizes and more positions than one chunk.
+The library keeps one implementation of each computation, written for speed (the
+scorer a compiled loop, gsscli/model/native). The references below are the plain
+formulas of ``spec/gss.md`` as they stood before that work, kept here only; the fast
+code must give the very same bits over random situations, including robots on the
+ball, balls in a goal or on a goal centre, teams of different sizes and many
+positions. The vectorised offset walk of the numpy kick choice (now the oracle of the
+compiled one, tests/model/dribble_reference.py) is checked against the plain walk.
 """
 
 from __future__ import annotations
@@ -15,9 +16,9 @@ import dataclasses
 import numpy as np
 import pytest
 
-from gsscli.model import dribble
 from gsscli.model.geometry import FloatArray, norm2, wrap
 from gsscli.model.scoring import ModelContext, gss, reach_times
+from tests.model import dribble_reference
 
 
 def _reference_gss(ctx: ModelContext, ball: FloatArray, own: FloatArray,
@@ -155,7 +156,7 @@ def test_detour_search_gives_the_reference_offsets(seed: int) -> None:
     cos_hw = rng.uniform(-1.2, 1.3, (n_o, n_b))
     cos_hw[rng.random((n_o, n_b)) < 0.1] = -2.0  # an opponent on the point
     step, n_steps = np.radians(rng.choice([5.0, 7.0, 20.0])), int(rng.choice([3, 18, 25]))
-    got = dribble._first_free_offset(base, cos_hw, beta, step, n_steps)
+    got = dribble_reference._first_free_offset(base, cos_hw, beta, step, n_steps)
     want = _reference_first_free_offset(base, cos_hw, beta, step, n_steps)
     np.testing.assert_array_equal(got, want)
     assert (got != 0).any() and (got < 0).any()  # both sides are exercised

@@ -38,7 +38,8 @@ from typing import Any
 __all__ = ["KERNEL_MODULES", "cache_dir", "kernels", "module_name"]
 
 # The kernel sources (gsscli/model/native/<name>.py), each with an ``EXPORTS`` table.
-KERNEL_MODULES = ("scorer_kernel", "filter_kernel", "rules_kernel", "libm_kernel")
+KERNEL_MODULES = (
+    "scorer_kernel", "filter_kernel", "rules_kernel", "dribble_kernel", "libm_kernel")
 _HERE = Path(__file__).parent
 
 

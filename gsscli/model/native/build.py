@@ -8,6 +8,7 @@ process, the first time after an install). Numba is imported here and only here.
 from __future__ import annotations
 
 import importlib
+import os
 import shutil
 import sys
 import tempfile
@@ -15,6 +16,10 @@ from pathlib import Path
 from types import ModuleType, SimpleNamespace
 
 __all__ = ["build_extension", "jit_kernels"]
+
+# Intel's SVML (when installed) would replace the C library's atan2, acos, … in the
+# loops LLVM vectorises, and with it the bits: off, before Numba is first imported.
+os.environ.setdefault("NUMBA_DISABLE_INTEL_SVML", "1")
 
 
 def _kernel_modules() -> list[ModuleType]:
