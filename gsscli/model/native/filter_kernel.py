@@ -2,10 +2,10 @@ r"""The Gaussian filter of eq. 18 on the polar grid: a compiled kernel, one summ
 
 For each point the map filtered with its own kick's kernels,
 :math:`\tilde\pi = K_r \, \pi \, K_\theta^T`, evaluated only where that kick is
-the point's: first :math:`A = K_r \pi` for each kick in use, then one dot product
-of a row of :math:`A` with a row of :math:`K_\theta` for each point. Every sum runs
-in increasing index order, so the result is the same on every machine (a BLAS matrix
-product's order depends on the CPU it runs on).
+the point's: first the rows of :math:`A = K_r \pi` that a kick's points need, then
+one dot product of a row of :math:`A` with a row of :math:`K_\theta` for each point.
+Every sum runs in increasing index order, so the result is the same on every
+machine (a BLAS matrix product's order depends on the CPU it runs on).
 
 Compiled by :mod:`gsscli.model.native`; only that package imports this module.
 """
@@ -58,6 +58,15 @@ def _radial_kernel(r_max: float, sigma: float, k: FloatArray) -> None:
     _normalise_rows(k)
 
 
+@_jit
+def _has_kick(kick: np.ndarray, i: int, k: int) -> bool:
+    """Whether some point of radius index i takes kick k."""
+    for t in range(kick.shape[1]):
+        if kick[i, t] == k:
+            return True
+    return False
+
+
 def radial_rows(r_max: float, sigma: float, k: FloatArray) -> None:
     """K_r (n_r, n_r) of a grid of outer radius ``r_max`` for σ_r (as the filter uses it)."""
     _radial_kernel(r_max, sigma, k)
@@ -79,16 +88,15 @@ def angular_rows(sigma: float, k: FloatArray) -> None:
 
 
 @_jit
-def _radial_pass(kr: FloatArray, ideal: FloatArray, out: FloatArray) -> None:
-    """``out`` = K_r · π, each sum over the radii in increasing order."""
+def _radial_row(kr: FloatArray, ideal: FloatArray, i: int, out: FloatArray) -> None:
+    """Row i of K_r · π into ``out[i]``, each sum over the radii in increasing order."""
     n_r, n_t = ideal.shape
-    for i in range(n_r):
+    for s in range(n_t):
+        out[i, s] = 0.0
+    for j in range(n_r):
+        w = kr[i, j]
         for s in range(n_t):
-            out[i, s] = 0.0
-        for j in range(n_r):
-            w = kr[i, j]
-            for s in range(n_t):
-                out[i, s] += w * ideal[j, s]
+            out[i, s] += w * ideal[j, s]
 
 
 def gaussian_rows(ideal: FloatArray, kick: np.ndarray, r_max: float, sigma_r: FloatArray,
@@ -106,8 +114,10 @@ def gaussian_rows(ideal: FloatArray, kick: np.ndarray, r_max: float, sigma_r: Fl
     for u in range(used.shape[0]):
         k = used[u]
         _radial_kernel(r_max, sigma_r[u], kr)
-        _radial_pass(kr, ideal, a)
         for i in range(n_r):
+            if not _has_kick(kick, i, k):
+                continue  # no point of this radius takes kick k: row i of K_r·π unused
+            _radial_row(kr, ideal, i, a)
             for t in range(n_t):
                 if kick[i, t] == k:
                     acc = 0.0

@@ -93,9 +93,9 @@ def _reach(bx: float, by: float, x: float, y: float, theta: float, v: float,
 
 
 @_jit
-def _catcher(bx: float, by: float, robots: FloatArray, v: float,
-             omega: float) -> tuple[float, float, int]:
-    """Eq. 8: the fastest robot of a team (the first one on a tie): its time, heading, index."""
+def _catcher_plain(bx: float, by: float, robots: FloatArray, v: float,
+                   omega: float) -> tuple[float, float, int]:
+    """Eq. 8's catcher by evaluating every robot in turn (the definition; NaN-safe)."""
     t_c, h_c = _reach(bx, by, robots[0, 0], robots[0, 1], robots[0, 2], v, omega)
     index = 0
     for i in range(1, robots.shape[0]):
@@ -104,6 +104,48 @@ def _catcher(bx: float, by: float, robots: FloatArray, v: float,
             index = i
             h_c = h
         t_c = _min(t_c, t)
+    return t_c, h_c, index
+
+
+@_jit
+def _distance(bx: float, by: float, robots: FloatArray, i: int) -> float:
+    """|b − x_i|, as :func:`_reach` computes it."""
+    dx = bx - robots[i, 0]
+    dy = by - robots[i, 1]
+    return math.sqrt(dx * dx + dy * dy)
+
+
+@_jit
+def _catcher(bx: float, by: float, robots: FloatArray, v: float,
+             omega: float) -> tuple[float, float, int]:
+    """Eq. 8: the fastest robot of a team (the first one on a tie): its time, heading, index.
+
+    The same result as :func:`_catcher_plain`, bit for bit, with fewer atan2: the
+    nearest robot goes first, and a robot whose walk alone, |b − x|/v_R (a lower bound
+    of its t, as the turning term is ≥ 0 and a rounded sum never falls below an
+    addend), cannot beat the best t so far — or only tie it with a larger index — is
+    not evaluated.
+    """
+    near, d_near = 0, _distance(bx, by, robots, 0)
+    for i in range(1, robots.shape[0]):
+        d = _distance(bx, by, robots, i)
+        if d != d:  # NaN positions: the definition, which propagates them
+            return _catcher_plain(bx, by, robots, v, omega)
+        if d < d_near:
+            near, d_near = i, d
+    if d_near != d_near:
+        return _catcher_plain(bx, by, robots, v, omega)
+    t_c, h_c = _reach(bx, by, robots[near, 0], robots[near, 1], robots[near, 2], v, omega)
+    index = near
+    for i in range(robots.shape[0]):
+        if i == near:
+            continue
+        walk = _distance(bx, by, robots, i) / v
+        if walk > t_c or (walk == t_c and i > index):
+            continue
+        t, h = _reach(bx, by, robots[i, 0], robots[i, 1], robots[i, 2], v, omega)
+        if t < t_c or (t == t_c and i < index):
+            t_c, h_c, index = t, h, i
     return t_c, h_c, index
 
 
