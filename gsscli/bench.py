@@ -230,12 +230,35 @@ def _match_wall(root: Path) -> float:
     return float(json.loads(out.stdout.strip().splitlines()[-1]))
 
 
-def bench_baseline(ref: str, repeats: int = 3) -> dict[str, Any]:
-    """Full shipped match, this code against git revision ``ref``, interleaved in one run.
+_DECISION_SNIPPET = (
+    "import json, pathlib, statistics, gsscli.bench as b\n"
+    "paths = sorted(pathlib.Path('configs/situations').glob('*.yaml'))\n"
+    "d = b.bench_decisions(paths, 100)\n"
+    "g = b.bench_gss(paths, 100)\n"
+    "print(json.dumps([statistics.median(r['decision_ms'] for r in d),"
+    " g['evals_per_s_grid'], g['evals_per_s_100k']]))\n"
+)
 
-    ``ref`` is exported with ``git archive`` into a temporary folder; each side plays
-    the match in a fresh process (old, new, old, new …); ``speedup`` is the median of
-    the pairwise ratios old/new.
+
+def _decision_figures(root: Path) -> list[float]:
+    env = {**os.environ, "PYTHONPATH": str(root)}
+    out = subprocess.run([sys.executable, "-c", _DECISION_SNIPPET], check=True, env=env,
+                         capture_output=True, text=True, cwd=root)
+    figures: list[float] = json.loads(out.stdout.strip().splitlines()[-1])
+    return figures
+
+
+def _ratio(old: list[float], new: list[float]) -> float:
+    return statistics.median(a / b for a, b in zip(old, new, strict=True))
+
+
+def bench_baseline(ref: str, repeats: int = 3) -> dict[str, Any]:
+    """Time this code against git revision ``ref``, interleaved in one run.
+
+    ``ref`` is exported with ``git archive`` into a temporary folder. Each side plays
+    the full shipped match in a fresh process (old, new, old, new …), and times the
+    GSS decision (median over the shipped situations) and its evaluations/s, also in
+    fresh processes in turn; each ratio is the median of the pairwise ratios old/new.
     """
     here = Path(__file__).resolve().parent.parent
     with tempfile.TemporaryDirectory(prefix="gss-bench-") as tmp:
@@ -243,11 +266,19 @@ def bench_baseline(ref: str, repeats: int = 3) -> dict[str, Any]:
                                  capture_output=True).stdout
         subprocess.run(["tar", "-x", "-C", tmp], input=archive, check=True)
         old, new = [], []
+        old_d: list[list[float]] = []
+        new_d: list[list[float]] = []
         for _ in range(repeats):
             old.append(_match_wall(Path(tmp)))
             new.append(_match_wall(here))
-    return {"ref": ref, "old_wall_s": old, "new_wall_s": new,
-            "speedup": statistics.median(a / b for a, b in zip(old, new, strict=True))}
+            old_d.append(_decision_figures(Path(tmp)))
+            new_d.append(_decision_figures(here))
+    col = [[r[i] for r in rows] for rows in (old_d, new_d) for i in range(3)]
+    return {"ref": ref, "old_wall_s": old, "new_wall_s": new, "speedup": _ratio(old, new),
+            "old_decision_ms": col[0], "new_decision_ms": col[3],
+            "decision_speedup": _ratio(col[0], col[3]),
+            "evals_grid_speedup": _ratio(col[4], col[1]),
+            "evals_100k_speedup": _ratio(col[5], col[2])}
 
 
 def bench_tournament(path: Path, workers: tuple[int, ...] = (2, 1)) -> dict[str, Any]:

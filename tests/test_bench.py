@@ -32,3 +32,29 @@ def test_a_figure_not_measured_gets_no_verdict():
     names = {r["figure"] for r in verdicts(res)}
     assert "match_realtime" not in names and "table1_s" not in names
     assert not next(r for r in verdicts(res) if r["figure"] == "decision_ms")["pass"]
+
+
+def test_the_baseline_comparison_pairs_old_and_new_runs(monkeypatch) -> None:
+    # Old and new alternate; each ratio is the median of the pairwise old/new (times)
+    # or new/old (rates) ratios. The timing functions are stubbed: no match is played.
+    from pathlib import Path
+
+    from gsscli import bench
+
+    here = Path(bench.__file__).resolve().parent.parent
+    calls: list[str] = []
+
+    def wall(root: Path) -> float:
+        calls.append("new" if root == here else "old")
+        return 4.0 if root != here else 1.0
+
+    def figures(root: Path) -> list[float]:
+        return [2.0, 1e6, 2e6] if root != here else [0.5, 3e6, 8e6]
+
+    monkeypatch.setattr(bench, "_match_wall", wall)
+    monkeypatch.setattr(bench, "_decision_figures", figures)
+    out = bench.bench_baseline("HEAD", repeats=2)
+    assert calls == ["old", "new", "old", "new"]
+    assert out["speedup"] == 4.0 and out["decision_speedup"] == 4.0
+    assert out["evals_grid_speedup"] == 3.0 and out["evals_100k_speedup"] == 4.0
+    assert out["old_decision_ms"] == [2.0, 2.0] and out["new_decision_ms"] == [0.5, 0.5]

@@ -107,9 +107,16 @@ def _render(res: dict[str, Any]) -> None:
                   f"{m['warm_up_s']:.2f} s once per process)")
     if "baseline" in res:
         bl = res["baseline"]
-        con.print(Text(f"baseline {bl['ref']}: old " +
+        con.print(Text(f"baseline {bl['ref']}: full match old " +
                        ", ".join(f"{x:.2f}" for x in bl["old_wall_s"]) + " s, new " +
                        ", ".join(f"{x:.2f}" for x in bl["new_wall_s"]) + " s"))
+        if "decision_speedup" in bl:
+            con.print(Text(f"baseline {bl['ref']}: GSS decision "
+                           f"{bl['decision_speedup']:.2f}× faster (old " +
+                           ", ".join(f"{x:.2f}" for x in bl["old_decision_ms"]) + " ms, new " +
+                           ", ".join(f"{x:.2f}" for x in bl["new_decision_ms"]) +
+                           f" ms), evaluations/s {bl['evals_grid_speedup']:.2f}× on a grid, "
+                           f"{bl['evals_100k_speedup']:.2f}× on 100k points"))
     if "table1" in res:
         tb = res["table1"]
         con.print(Text(f"{tb['tournament']}: {tb['workers_2_s']:.1f} s on 2 workers, "
