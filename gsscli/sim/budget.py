@@ -11,7 +11,7 @@ Two numbers are estimated (``docs/simulator.md``, "Budget"):
   ============  ==========================================================
   ``gss``       grid points × (300 + 60 × kicks) bytes; the Monte Carlo filter
                 adds grid points × ``mc_samples`` × 400 bytes
-  mc-priority   (``n_dir`` + 9 aimed) × kicks × ``n_samples`` × 350 bytes
+  mc-priority   (``n_dir`` + 9 aimed) × kicks × ``n_samples`` × 36 bytes
                 (every heading feasible: an upper bound)
   others        greedy and random need next to nothing; a plug-in's own
                 arrays are not known and not counted

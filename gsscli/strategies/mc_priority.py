@@ -69,8 +69,27 @@ from pydantic import Field
 
 from gsscli.model import libm
 from gsscli.model.geometry import FloatArray, wrap
-from gsscli.model.rules import GOAL_AGAINST, GOAL_FOR, ball_path
-from gsscli.model.scoring import ModelContext, reach_times
+from gsscli.model.native import kernels
+from gsscli.model.native.layout import (
+    K_MU_R,
+    K_MU_THETA,
+    K_SIGMA_R,
+    K_SIGMA_THETA,
+    M_CLEAR_X,
+    M_HAS_GAIN,
+    M_MARGIN,
+    M_MIN_GAIN,
+    M_OMEGA,
+    M_PASS_AHEAD,
+    M_RADIUS,
+    M_REACH,
+    M_V,
+    N_KICK_ROWS,
+    N_MC,
+    N_OPP_COLS,
+    N_WORK,
+)
+from gsscli.model.rules import field_vector
 from gsscli.strategies.base import Action, ReplayView, Strategy, StrategyParams, WorldView
 from gsscli.strategies.mc_priority_record import (
     OBJECTIVES,
@@ -79,7 +98,6 @@ from gsscli.strategies.mc_priority_record import (
     candidates_view,
     compact,
 )
-from gsscli.strategies.mc_priority_samples import _clear_of, _columns, _near_rolls, _pose_times
 
 Unit = Annotated[float, Field(ge=0, le=1)]
 
@@ -137,12 +155,14 @@ FIRST_READING: dict[str, Any] = {
 
 #: Peak bytes per sample (candidate × Monte Carlo draw) of one decision, measured
 #: with tracemalloc in a 4 vs 4 situation and rounded up; see :func:`decision_bytes`.
-#: The worst case is the rules that ask every sample who reaches it (no safety or
-#: gain filter first, as the first reading): ~205 measured (tracemalloc, the budget
-#: test's situation, after the speed work of issue 12 — chunked eq. 8 passes, rolls
-#: classified only when they leave the field); the second reading's filters need
-#: less (~98 in the same situation).
-BYTES_PER_SAMPLE = 225
+#: Since the per-sample work moved into one compiled pass
+#: (:mod:`gsscli.model.native.mc_priority_kernel`), a decision holds two (C, N, 2)
+#: float arrays: the normal draws z and the stop points (``Evaluation.finals``);
+#: 32.2 measured (the budget test's situation, the same for every rule set: the
+#: kernel's scratch is one (3, N) and one (m, 8) array, and a few hundred bytes that
+#: its pairwise sum allocates and frees per candidate). Before, the numpy code needed
+#: ~176 (first reading: every sample asked who reaches it) or ~100 (second reading).
+BYTES_PER_SAMPLE = 36
 
 #: Most aimed headings a kick gets in a 4 vs 4 match: the goal's three points, and
 #: three field teammates and their leads when the goalkeeper kicks.
@@ -153,8 +173,8 @@ def decision_bytes(params: MCPriorityParams, n_kicks: int) -> int:
     """Estimate the peak memory of one decision from above (bytes).
 
     Every one of the ``(n_dir + aimed) × n_kicks`` candidates feasible, ``n_samples``
-    draws each, all at once (:meth:`MCPriorityStrategy.evaluate` holds them as (C, N)
-    arrays).
+    draws each, all at once (:meth:`MCPriorityStrategy.evaluate` holds their draws and
+    stop points as (C, N, 2) arrays).
     """
     headings = params.n_dir + (MAX_AIMED if params.aimed else 0)
     return headings * n_kicks * params.n_samples * BYTES_PER_SAMPLE
@@ -208,7 +228,7 @@ class MCPriorityStrategy(Strategy):
             toward = libm.arctan2(pts[:, 1] - by, pts[:, 0] - bx)
             np.subtract(toward[None, :], mu_theta[:, None], out=headings[:, n_dir:])
         else:
-            headings = np.broadcast_to(fixed, (len(mu_theta), n_dir))
+            headings = np.tile(fixed, (len(mu_theta), 1))  # writable: the JIT kernels need it
         rot = wrap(headings - float(view.own[view.holder, 2]))
         turn_t = np.abs(rot) / self.team.model.omega
         ok = turn_t <= self.team.model.t_hold - view.held_s
@@ -223,98 +243,44 @@ class MCPriorityStrategy(Strategy):
     def evaluate(self, view: WorldView, rng: np.random.Generator) -> Evaluation:
         """Sample every candidate ``n_samples`` times and score the objectives (steps 1-3).
 
-        All per-sample work is on flat (C·N,) arrays, sample s belonging to candidate
-        s // N; safety and who reaches the ball are asked only of the samples that could
-        still count as a pass or a self-pass.
+        Step 1 here; the C × N normal pairs of step 2 from one generator call; the rest
+        of steps 2-3 in one compiled pass over candidates and samples
+        (:mod:`gsscli.model.native.mc_priority_kernel`), which asks safety and who
+        reaches the ball only of the samples that could still count as a pass or a
+        self-pass.
         """
         view = view.active_only()  # sent-off robots neither pass nor intercept
-        ctx, ka, p = self.team.model, self.team.kick_arrays, self.p
-        geo = ctx.geo
-        b0 = np.asarray(view.ball, dtype=np.float64).reshape(2)
-        bx, by = float(b0[0]), float(b0[1])
+        ctx, p = self.team.model, self.p
+        b0 = np.array(view.ball, dtype=np.float64).reshape(2)  # copies: the JIT needs writable
         kick, heading, rotation = self.candidates(view)  # step 1
         c, n = len(kick), p.n_samples
-
         # Step 2: r ~ N(mu_r, sigma_r^2) clipped at 0, theta ~ N(mu_theta, sigma_theta^2)
         # relative to the heading; all C x N (r, theta) pairs from one generator call.
         z = rng.standard_normal((c, n, 2))
-        r = ka.sigma_r[kick, None] * z[..., 0]
-        r += ka.mu_r[kick, None]
-        np.maximum(r, 0.0, out=r)
-        ang = ka.sigma_theta[kick, None] * z[..., 1]
-        ang += (heading + ka.mu_theta[kick])[:, None]
-        # p = b0 + r (cos, sin)(h + theta): rows x and y of xy (2, C·N), sample s of
-        # candidate s // N; rep() below turns it into the stop point in place.
-        xy = np.empty((2, c * n))
-        x, y = xy
-        libm.cos(ang.ravel(), out=x)
-        x *= r.ravel()
-        x += bx
-        libm.sin(ang.ravel(), out=y)
-        y *= r.ravel()
-        y += by
-        # The scorer's goal and rep() rules, asked only of the rolls that leave the
-        # field (rules.ball_path classifies each roll on its own).
-        leave = np.flatnonzero(~geo.in_field(xy.T))
-        goal_at = own_goal_at = leave[:0]
-        crossing = xy
-        if len(leave):
-            path = ball_path(geo, b0, xy[:, leave].T)
-            goal_at = leave[path.code == GOAL_FOR]
-            own_goal_at = leave[path.code == GOAL_AGAINST]
-            if p.intercept_radius_m > 0:
-                crossing = xy.copy()
-                crossing[:, leave] = path.crossing.T
-            xy[:, leave] = path.final.T
-        fx = xy[0]
+        opp = np.array(view.opponents, dtype=np.float64).reshape(-1, 3)
+        consts = np.empty(N_MC)
+        consts[[M_V, M_OMEGA, M_RADIUS, M_MARGIN, M_REACH, M_CLEAR_X]] = (
+            ctx.v, ctx.omega, p.intercept_radius_m, p.pass_margin_s,
+            self.team.robot.radius_m + self.team.field.ball_radius_m,
+            -ctx.geo.half_length / 3.0)
+        consts[M_MIN_GAIN] = 0.0 if p.min_gain_m is None else p.min_gain_m
+        consts[M_HAS_GAIN] = p.min_gain_m is not None
+        consts[M_PASS_AHEAD] = p.pass_ahead
+        prob, finals, value = np.empty((c, 4)), np.empty((c, n, 2)), np.empty(c)
+        kernels().mc_priority_rows(
+            z, kick.astype(np.int64, copy=False), heading, self._kick_rows(), b0, opp,
+            self.receivers(view), field_vector(ctx.geo), consts, np.empty((len(opp), N_OPP_COLS)),
+            np.empty((N_WORK, n)), prob, finals, value)
+        return Evaluation(kick=kick, heading=heading, rotation=rotation, prob=prob,
+                          finals=finals, value=value)
 
-        # Step 3, per sample: goal, safe, gain, pass, self-pass, value, clear line.
-        open_ = np.ones(c * n, dtype=bool)  # neither a goal nor an own goal
-        open_[goal_at] = False
-        open_[own_goal_at] = False
-        beyond = fx > bx
-        gain = beyond if p.min_gain_m is None else fx >= bx + p.min_gain_m
-        self_ok = open_ & gain
-        pass_ok = open_ if p.min_gain_m is None else self_ok
-        if p.pass_ahead:
-            pass_ok = pass_ok & beyond
-        ask = np.flatnonzero(pass_ok | self_ok)
-        if p.intercept_radius_m > 0:  # safe: no opponent centre near the roll
-            near = _near_rolls(b0, view.opponents, p.intercept_radius_m, ang.min(axis=1),
-                               ang.max(axis=1), r.max(axis=1))
-            ask = ask[_clear_of(_columns(crossing, ask), b0, view.opponents,
-                                 p.intercept_radius_m, np.take(near, ask // n, axis=1))]
-        pts, cand = _columns(xy, ask), ask // n
-        # Eq. 8 times of the fastest opponent and receiver to the stop points (two calls:
-        # one (6, P) call would hold more memory than BYTES_PER_SAMPLE allows).
-        t_opp = _fastest(ctx, pts, view.opponents)
-        t_rec = _fastest(ctx, pts, self.receivers(view))
-        margin = p.pass_margin_s
-        passed = pass_ok[ask] & (t_rec + margin <= t_opp)
-        # The kicker pivots about the ball (``sim.behaviour.execute_plan``), so after
-        # the kick it stands behind b0 facing h.
-        reach = self.team.robot.radius_m + self.team.field.ball_radius_m
-        kicker = np.empty((3, c))  # one pose a candidate, then one a sample
-        kicker[0] = bx - reach * libm.cos(heading)
-        kicker[1] = by - reach * libm.sin(heading)
-        kicker[2] = heading
-        kicker = _columns(kicker, cand)
-        selfp = self_ok[ask] & (_pose_times(ctx, pts, kicker) + margin <= t_opp)
-        clear = fx > -geo.half_length / 3.0
-        clear[own_goal_at] = False
-        value = fx.copy()
-        value[goal_at] = geo.half_length + 1.0
-        value[own_goal_at] = -geo.half_length - 5.0
-
-        # Fractions of samples: exact counts over N, as a mean of 0/1 values is.
-        counts = np.empty((c, 4))
-        counts[:, 0] = np.bincount(goal_at // n, minlength=c)
-        counts[:, 1] = np.bincount(cand[passed], minlength=c)
-        counts[:, 2] = np.bincount(cand[selfp], minlength=c)
-        counts[:, 3] = clear.reshape(c, n).sum(axis=1)
-        return Evaluation(kick=kick, heading=heading, rotation=rotation, prob=counts / n,
-                          finals=xy.T.reshape(c, n, 2),
-                          value=value.reshape(c, n).mean(axis=1))
+    def _kick_rows(self) -> FloatArray:
+        """Return the kick table as the kernel's (4, K) rows ``K_*``."""
+        ka = self.team.kick_arrays
+        rows = np.empty((N_KICK_ROWS, len(ka.mu_r)))
+        rows[K_MU_R], rows[K_SIGMA_R] = ka.mu_r, ka.sigma_r
+        rows[K_MU_THETA], rows[K_SIGMA_THETA] = ka.mu_theta, ka.sigma_theta
+        return rows
 
     def choose(self, ev: Evaluation) -> Choice:
         """Apply the priority rule with the thresholds (step 4)."""
@@ -354,11 +320,3 @@ class MCPriorityStrategy(Strategy):
         """Draw the candidates (:func:`compact`) at their mean stop points, by P(objective)."""
         return candidates_view(record, kicks)
 
-
-def _fastest(ctx: ModelContext, points: FloatArray, robots: FloatArray) -> FloatArray:
-    """Smallest eq. 8 time of ``robots`` (n, 3) to each point (P, 2); inf if n = 0."""
-    if len(robots) == 0:
-        return np.full(len(points), np.inf)
-    t, _ = reach_times(ctx, points, np.asarray(robots, dtype=np.float64).reshape(-1, 3))
-    fastest: FloatArray = t.min(axis=0)
-    return fastest

@@ -26,6 +26,7 @@ from gsscli.strategies import mc_priority as mcp
 from gsscli.strategies.catalog import describe_params
 from gsscli.strategies.mc_priority import FIRST_READING, Evaluation, decision_bytes
 from gsscli.strategies.registry import MCPrioritySpec, parse_strategy_spec
+from tests.strategies import mc_priority_reference as ref
 
 ROOT = Path(__file__).resolve().parents[2]
 TEAM = TeamContext()
@@ -157,9 +158,9 @@ def test_clear_of_measures_distance_to_the_segment() -> None:
     b0 = np.array([0.0, 0.0])
     ends = np.array([[2.0, 0.0], [0.5, 0.0], [2.0, 2.0]])
     robot = np.array([[1.0, 0.15, 0.0]])
-    np.testing.assert_array_equal(mcp._clear_of(ends, b0, robot, 0.2), [False, True, True])
-    np.testing.assert_array_equal(mcp._clear_of(ends, b0, robot, 0.1), [True, True, True])
-    assert mcp._clear_of(ends, b0, np.zeros((0, 3)), 0.2).all()
+    np.testing.assert_array_equal(ref._clear_of(ends, b0, robot, 0.2), [False, True, True])
+    np.testing.assert_array_equal(ref._clear_of(ends, b0, robot, 0.1), [True, True, True])
+    assert ref._clear_of(ends, b0, np.zeros((0, 3)), 0.2).all()
 
 
 def test_a_pass_must_gain_ground() -> None:

@@ -16,8 +16,8 @@ import numpy as np
 import pytest
 
 from gsscli.strategies import MCPriorityParams, MCPriorityStrategy, TeamContext, WorldView
-from gsscli.strategies import mc_priority_samples as mcp
 from gsscli.strategies.mc_priority import FIRST_READING
+from tests.strategies import mc_priority_reference as mcp
 
 TEAM = TeamContext()
 REACH = TEAM.robot.radius_m + TEAM.field.ball_radius_m

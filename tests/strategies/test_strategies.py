@@ -30,8 +30,9 @@ from gsscli.strategies import (
     WorldView,
     parse_strategy_spec,
 )
-from gsscli.strategies.mc_priority import FIRST_READING, OBJECTIVES, Evaluation, _pose_times
+from gsscli.strategies.mc_priority import FIRST_READING, OBJECTIVES, Evaluation
 from gsscli.strategies.registry import MCPrioritySpec
+from tests.strategies.mc_priority_reference import _pose_times
 
 ROOT = Path(__file__).resolve().parents[2]
 TEAM = TeamContext()

@@ -39,7 +39,8 @@ __all__ = ["KERNEL_MODULES", "cache_dir", "kernels", "module_name"]
 
 # The kernel sources (gsscli/model/native/<name>.py), each with an ``EXPORTS`` table.
 KERNEL_MODULES = (
-    "scorer_kernel", "filter_kernel", "rules_kernel", "dribble_kernel", "libm_kernel")
+    "scorer_kernel", "filter_kernel", "rules_kernel", "dribble_kernel", "libm_kernel",
+    "mc_priority_kernel")
 _HERE = Path(__file__).parent
 
 

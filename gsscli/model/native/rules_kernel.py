@@ -128,32 +128,36 @@ def replacement_rows(line: np.ndarray, crossing: FloatArray, attacks_plus: np.nd
                                             attacks_plus[i], g)
 
 
+@_jit
+def _path(bx: float, by: float, px: float, py: float,
+          g: FloatArray) -> tuple[int, int, float, float, float, float]:
+    """Classify one free roll b0 → p for the own team (attacking +x, last toucher).
+
+    Returns (code, line, crossing x, crossing y, final x, final y): a roll that ends
+    inside the (convex) field never left it (in play, crossing and final p).
+    Otherwise the first line crossed decides: the attacked goal line between the
+    posts scores, the own one concedes (final p), any other crossing is out and play
+    goes on at rep(p).
+    """
+    if abs(px) <= g[G_HALF_LENGTH] and abs(py) <= g[G_HALF_WIDTH]:
+        return IN_PLAY, LINE_NONE, px, py, px, py
+    ln, cx, cy = _first_crossing(bx, by, px, py, g)
+    between_posts = abs(cy) < g[G_HALF_GOAL]
+    if ln == LINE_END_PLUS and between_posts:
+        return GOAL_FOR, ln, cx, cy, px, py
+    if ln == LINE_END_MINUS and between_posts:
+        return GOAL_AGAINST, ln, cx, cy, px, py
+    if ln != LINE_NONE:
+        fx, fy = _replacement(ln, cx, cy, True, g)
+        return OUT, ln, cx, cy, fx, fy
+    return IN_PLAY, ln, cx, cy, px, py
+
+
 def path_rows(b0: FloatArray, p: FloatArray, g: FloatArray, code: np.ndarray, line: np.ndarray,
               crossing: FloatArray, final: FloatArray) -> None:
-    """Classify the free rolls b0 → p for the own team (attacking +x, last toucher).
-
-    A roll that ends inside the (convex) field never left it: in play. Otherwise the
-    first line crossed decides: the attacked goal line between the posts scores, the
-    own one concedes, any other crossing is out and play goes on at rep(p).
-    """
+    """Classify the free rolls b0 → p for the own team (:func:`_path`, row by row)."""
     one = b0.shape[0] == 1
-    hl, hw, hg = g[G_HALF_LENGTH], g[G_HALF_WIDTH], g[G_HALF_GOAL]
     for i in range(p.shape[0]):
-        px, py = p[i, 0], p[i, 1]
-        code[i], line[i] = IN_PLAY, LINE_NONE
-        crossing[i, 0], crossing[i, 1] = px, py
-        final[i, 0], final[i, 1] = px, py
-        if abs(px) <= hl and abs(py) <= hw:
-            continue
         j = 0 if one else i
-        ln, cx, cy = _first_crossing(b0[j, 0], b0[j, 1], px, py, g)
-        line[i] = ln
-        crossing[i, 0], crossing[i, 1] = cx, cy
-        between_posts = abs(cy) < hg
-        if ln == LINE_END_PLUS and between_posts:
-            code[i] = GOAL_FOR
-        elif ln == LINE_END_MINUS and between_posts:
-            code[i] = GOAL_AGAINST
-        elif ln != LINE_NONE:
-            code[i] = OUT
-            final[i, 0], final[i, 1] = _replacement(ln, cx, cy, True, g)
+        code[i], line[i], crossing[i, 0], crossing[i, 1], final[i, 0], final[i, 1] = _path(
+            b0[j, 0], b0[j, 1], p[i, 0], p[i, 1], g)
