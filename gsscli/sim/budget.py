@@ -44,9 +44,13 @@ MB = 1024 * 1024
 #: Simulator steps a second on one core, measured with the built-in strategies
 #: (only to put a time on an estimate in messages).
 STEPS_PER_SECOND = 10_000
-GSS_BYTES_PER_POINT = 320
-GSS_BYTES_PER_POINT_KICK = 64
-MC_FILTER_BYTES_PER_SAMPLE = 420
+#: One GSS decision (tracemalloc peaks, tests/tournament/test_budget.py; re-measured
+#: when the decision core became compiled kernels, issue 12): ~190 B a grid point (the
+#: scorer's rows and the map's arrays), the angular filter kernels (n_θ² floats a kick
+#: in use) and ~273 B a Monte Carlo filter sample.
+GSS_BYTES_PER_POINT = 200
+GSS_BYTES_PER_KICK_HEADING2 = 8
+MC_FILTER_BYTES_PER_SAMPLE = 280
 
 
 # What an estimate reads of a config; sim.config checks what it loads with this
@@ -120,7 +124,8 @@ def match_steps(half_length_s: float, halves: int, dt_s: float) -> int:
 def gss_map_bytes(model: ModelParams, n_kicks: int) -> float:
     """Peak bytes of one GSS decision map (:func:`gsscli.model.decision.decide`)."""
     points = model.grid_radii * model.grid_headings
-    total = points * (GSS_BYTES_PER_POINT + GSS_BYTES_PER_POINT_KICK * n_kicks)
+    total = (points * GSS_BYTES_PER_POINT
+             + n_kicks * model.grid_headings ** 2 * GSS_BYTES_PER_KICK_HEADING2)
     if model.filter == "montecarlo":
         total += points * model.mc_samples * MC_FILTER_BYTES_PER_SAMPLE
     return float(total)

@@ -16,7 +16,15 @@ from gsscli.cli import app
 from gsscli.configs.models import DEFAULT_MAX_MEMORY_MB, DEFAULT_MAX_STEPS, ModelParams
 from gsscli.errors import BudgetError, exit_code
 from gsscli.model.team import TeamContext
-from gsscli.sim.budget import MB, gss_map_bytes, match_estimate, match_steps
+from gsscli.sim.budget import (
+    GSS_BYTES_PER_KICK_HEADING2,
+    GSS_BYTES_PER_POINT,
+    MB,
+    MC_FILTER_BYTES_PER_SAMPLE,
+    gss_map_bytes,
+    match_estimate,
+    match_steps,
+)
 from gsscli.sim.config import MatchConfig, load_match_config
 from gsscli.strategies.base import WorldView
 from gsscli.strategies.mc_priority import (
@@ -79,9 +87,10 @@ def test_memory_is_the_largest_decision() -> None:
     params = MCPriorityParams(n_dir=10, n_samples=20)
     assert decision_bytes(params, 7) == (10 + 9) * 7 * 20 * BYTES_PER_SAMPLE  # 9: aimed headings
     model = ModelParams(grid_radii=10, grid_headings=20)
-    assert gss_map_bytes(model, 7) == 200 * (320 + 64 * 7)
+    map_bytes = 200 * GSS_BYTES_PER_POINT + 7 * 20**2 * GSS_BYTES_PER_KICK_HEADING2
+    assert gss_map_bytes(model, 7) == map_bytes
     mc = ModelParams(grid_radii=10, grid_headings=20, filter="montecarlo", mc_samples=5)
-    assert gss_map_bytes(mc, 7) == 200 * (320 + 64 * 7) + 200 * 5 * 420
+    assert gss_map_bytes(mc, 7) == map_bytes + 200 * 5 * MC_FILTER_BYTES_PER_SAMPLE
     cfg = MatchConfig.model_validate({"teams": [
         {"name": "A", "strategy": {"strategy": "mc-priority", "n_dir": 10, "n_samples": 20}},
         {"name": "B", "strategy": "greedy"}]})
