@@ -31,11 +31,11 @@ from pydantic_core import PydanticCustomError
 from gsscli.configs.located import LocatedError
 from gsscli.configs.omit import OmitDefaults
 
-# Largest decision grid we agree to allocate: a point costs about 300 + 60 × kicks
-# bytes at the peak of one decision (measured), so 200k points of a 64-kick table
-# stay under a gigabyte.
+# Largest decision grid we agree to allocate: a point costs about 200 bytes at the
+# peak of one decision (measured), plus the angular filter kernels, kicks × headings²
+# × 8 bytes, which the memory budget counts (gsscli/sim/budget.py).
 MAX_GRID_POINTS = 200_000
-# The Monte Carlo filter costs about 400 bytes per sample (grid points × mc_samples)
+# The Monte Carlo filter costs about 280 bytes per sample (grid points × mc_samples)
 # at its peak (measured): 2,000,000 samples stay under a gigabyte.
 MAX_MC_FILTER_SAMPLES = 2_000_000
 

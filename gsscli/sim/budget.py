@@ -9,8 +9,9 @@ Two numbers are estimated (``docs/simulator.md``, "Budget"):
   ``tracemalloc`` (4 vs 4) and rounded up:
 
   ============  ==========================================================
-  ``gss``       grid points × (300 + 60 × kicks) bytes; the Monte Carlo filter
-                adds grid points × ``mc_samples`` × 400 bytes
+  ``gss``       grid points × 200 bytes + kicks × ``grid_headings``² × 8 bytes
+                (the angular filter kernels); the Monte Carlo filter adds grid
+                points × ``mc_samples`` × 280 bytes
   mc-priority   (``n_dir`` + 9 aimed) × kicks × ``n_samples`` × 36 bytes
                 (every heading feasible: an upper bound)
   others        greedy and random need next to nothing; a plug-in's own
