@@ -92,10 +92,11 @@ def _render(res: dict[str, Any]) -> None:
         v.add_row(Text(row["what"]), f"{val} {row['unit']}", f"{row['op']} {tgt} {row['unit']}",
                   Text("PASS", "green") if row["pass"] else Text("FAIL", "bold red"))
     con.print(v)
-    f = res["floor"]
-    con.print(Text(f"floor: the scorer's {f['atan2_per_position']:.0f} arctan2 a ball position "
-                   f"({f['atan2_ns']:.1f} ns each, the C library's) alone allow at most "
-                   f"{f['max_evals_per_s'] / 1e6:.2f} M evaluations/s on this CPU"))
+    if "floor" in res:
+        f = res["floor"]
+        con.print(Text(f"floor: the scorer's {f['atan2_per_position']:.0f} arctan2 a ball "
+                       f"position ({f['atan2_ns']:.1f} ns each, the C library's) alone allow "
+                       f"at most {f['max_evals_per_s'] / 1e6:.2f} M evaluations/s on this CPU"))
     c = res["cli"]
     numpy_s = f", `import numpy` {c['numpy_median_s']:.3f} s" if "numpy_median_s" in c else ""
     con.print(Text(f"`{c['command']}`: {c['median_s']:.3f} s median{numpy_s}"))

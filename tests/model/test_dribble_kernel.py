@@ -18,6 +18,7 @@ import pytest
 from gsscli.configs.models import ModelParams, default_kick_table
 from gsscli.model.dribble import KickArrays, KickChoice
 from gsscli.model.geometry import norm2, wrap
+from gsscli.model.native import dribble_cones as cones
 from gsscli.model.native import kernels
 from gsscli.model.scoring import ModelContext
 from tests.model.dribble_reference import (
@@ -451,8 +452,6 @@ def test_wrap_at_its_rounding_boundaries(kernel: Callable[..., None],
 
 
 def test_block_cosine_helper_is_bit_identical() -> None:
-
-    mod = _load_module()
     rng = np.random.default_rng(11)
     n = 20000
     radius = rng.uniform(0.01, 1.0, n)
@@ -461,16 +460,14 @@ def test_block_cosine_helper_is_bit_identical() -> None:
     mu = rng.uniform(0.05, 5.0, n)
     want = np.array([_block_cosines(rho[i:i + 1], mu[i:i + 1], float(radius[i]))[0]
                      for i in range(n)])
-    got = np.array([mod._block_cosine(rho[i], mu[i], radius[i]) for i in range(n)])
+    got = np.array([cones._block_cosine(rho[i], mu[i], radius[i]) for i in range(n)])
     np.testing.assert_array_equal(got.view(np.int64), want.view(np.int64))
 
 
 def test_first_free_offset_helper_matches_the_numpy_walk() -> None:
     # Many opponents' cones round one straight axis at a time: the walk over the runs,
-    # the ± order and the limit, against dribble._first_free_offset.
-
-    mod = _load_module()
-    walk, prepare = mod._first_free_offset, mod._prepare_cones
+    # the ± order and the limit, against the numpy reference's _first_free_offset.
+    walk, prepare = cones._first_free_offset, cones._prepare_cones
 
     @numba.njit
     def offsets(base: np.ndarray, qx: np.ndarray, qy: np.ndarray, rho: np.ndarray,

@@ -83,7 +83,7 @@ def test_an_edit_of_a_kernel_source_gives_a_new_module(tmp_path: Path,
     monkeypatch.setattr(native, "_HERE", copy)
     before = native.module_name()
     assert before == native.module_name()
-    for name in (*native.KERNEL_MODULES, "layout", "build"):
+    for name in (*native.KERNEL_MODULES, "layout", "build", "pairwise", "dribble_cones"):
         src = copy / f"{name}.py"
         text = src.read_text()
         src.write_text(text + "\n# edited\n")

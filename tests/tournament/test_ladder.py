@@ -55,16 +55,16 @@ def describe(s: PairingSummary) -> str:
 # ladder, second reading") has the full-length ladder on held-out seeds.
 GSS_MC_XFAIL = pytest.mark.xfail(strict=True, reason=(
     "GSS beats the tuned second reading of mc-priority, but not at α = 0.01 in short "
-    "matches: measured (20 seeds × 2 ends, 2 × 120 s) 40 matches W17 D19 L4, goals "
-    "34–14, mean difference +0.50 a match (95% t-interval +0.11 to +0.89), Wilcoxon "
-    "p = 0.024, sign p = 0.035. Full length (tournaments/ladder.yaml, base seed 90210): "
-    "16-2-2, +1.80 [+0.87, +2.73], Wilcoxon p = 0.008."))
+    "matches: measured (20 seeds × 2 ends, 2 × 120 s) 40 matches W16 D20 L4, goals "
+    "33–14, mean difference +0.47 a match (95% t-interval +0.08 to +0.87), Wilcoxon "
+    "p = 0.031, sign p = 0.035. Full length (tournaments/ladder.yaml, base seed 90210): "
+    "12-3-5, +0.95 [−0.12, +2.02], Wilcoxon p = 0.096."))
 MC_GREEDY_XFAIL = pytest.mark.xfail(strict=True, reason=(
     "the tuned second reading of mc-priority only draws with greedy: measured (20 "
     "seeds × 2 ends, 2 × 120 s) 40 matches W10 D19 L11, goals 31–32, mean difference "
     "−0.03 a match (95% t-interval −0.44 to +0.39), Wilcoxon p = 0.97. Full length "
-    "(tournaments/ladder.yaml, base seed 90210): 11-1-8, goals 81–81, +0.00 "
-    "[−2.09, +2.09], p = 0.98. (The first reading lost 0-1-39, −4.30.) See "
+    "(tournaments/ladder.yaml, base seed 90210): 11-1-8, goals 79–77, +0.10 "
+    "[−1.78, +1.98], p = 0.85. (The first reading lost 0-1-39, −4.30.) See "
     "docs/baselines.md, 'The ladder, second reading'."))
 
 

@@ -35,12 +35,10 @@ from pathlib import Path
 from types import ModuleType
 from typing import Any
 
+from gsscli.model.native.sources import KERNEL_MODULES
+
 __all__ = ["KERNEL_MODULES", "cache_dir", "kernels", "module_name"]
 
-# The kernel sources (gsscli/model/native/<name>.py), each with an ``EXPORTS`` table.
-KERNEL_MODULES = (
-    "scorer_kernel", "filter_kernel", "rules_kernel", "dribble_kernel", "libm_kernel",
-    "mc_priority_kernel")
 _HERE = Path(__file__).parent
 
 
@@ -52,10 +50,15 @@ def cache_dir() -> Path:
 
 
 def module_name() -> str:
-    """Return the extension's module name: a hash of the kernel sources, the builder and Python."""
+    """Return the extension's module name: a hash of this package's sources and Python.
+
+    Every ``.py`` file of the package counts (kernels, their helper modules, the
+    layout, the builder), so that any edit builds a fresh extension.
+    """
     digest = hashlib.sha256(sys.version.encode())
-    for name in (*KERNEL_MODULES, "layout", "build"):
-        digest.update((_HERE / f"{name}.py").read_bytes())
+    for path in sorted(_HERE.glob("*.py")):
+        digest.update(path.name.encode())
+        digest.update(path.read_bytes())
     return f"gss_kernels_{digest.hexdigest()[:16]}"
 
 

@@ -15,6 +15,8 @@ import tempfile
 from pathlib import Path
 from types import ModuleType, SimpleNamespace
 
+from gsscli.model.native.sources import KERNEL_MODULES
+
 __all__ = ["build_extension", "jit_kernels"]
 
 # Intel's SVML (when installed) would replace the C library's atan2, acos, … in the
@@ -23,8 +25,6 @@ os.environ.setdefault("NUMBA_DISABLE_INTEL_SVML", "1")
 
 
 def _kernel_modules() -> list[ModuleType]:
-    from gsscli.model.native import KERNEL_MODULES
-
     return [importlib.import_module(f"gsscli.model.native.{m}") for m in KERNEL_MODULES]
 
 
