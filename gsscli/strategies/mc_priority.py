@@ -228,7 +228,7 @@ class MCPriorityStrategy(Strategy):
             toward = libm.arctan2(pts[:, 1] - by, pts[:, 0] - bx)
             np.subtract(toward[None, :], mu_theta[:, None], out=headings[:, n_dir:])
         else:
-            headings = np.tile(fixed, (len(mu_theta), 1))  # writable: the JIT kernels need it
+            headings = np.tile(fixed, (len(mu_theta), 1))  # an array of its own
         rot = wrap(headings - float(view.own[view.holder, 2]))
         turn_t = np.abs(rot) / self.team.model.omega
         ok = turn_t <= self.team.model.t_hold - view.held_s
@@ -251,7 +251,7 @@ class MCPriorityStrategy(Strategy):
         """
         view = view.active_only()  # sent-off robots neither pass nor intercept
         ctx, p = self.team.model, self.p
-        b0 = np.array(view.ball, dtype=np.float64).reshape(2)  # copies: the JIT needs writable
+        b0 = np.array(view.ball, dtype=np.float64).reshape(2)  # float64, C-ordered
         kick, heading, rotation = self.candidates(view)  # step 1
         c, n = len(kick), p.n_samples
         # Step 2: r ~ N(mu_r, sigma_r^2) clipped at 0, theta ~ N(mu_theta, sigma_theta^2)

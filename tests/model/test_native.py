@@ -206,3 +206,14 @@ def test_libm_is_the_c_library_bit_for_bit_with_numpy_broadcasting() -> None:
     out = np.empty((2, 5))
     view = out[:, ::2]  # not contiguous: written all the same
     assert libm.cos(np.ones((2, 3)), out=view) is view and np.all(out[:, ::2] == math.cos(1.0))
+
+
+def test_both_builds_accept_read_only_inputs() -> None:
+    # A strategy's view of the world may be read-only; neither build may refuse it.
+    rng = np.random.default_rng(4)
+    ball, own, opp, c = next(_situations(rng, 1))
+    for a in (ball, own, opp, c):
+        a.setflags(write=False)
+    (ra, _), (rj, _) = _run(native.kernels(), ball, own, opp, c), _run(jit_kernels(), ball,
+                                                                         own, opp, c)
+    assert np.array_equal(ra.view(np.int64), rj.view(np.int64))

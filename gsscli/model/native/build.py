@@ -69,13 +69,18 @@ def _numpy_error_model(compiler: ModuleType) -> None:
 
 
 def jit_kernels() -> SimpleNamespace:
-    """Return the same kernels compiled by Numba's JIT (with its on-disk cache), by export name."""
+    """Return the same kernels compiled by Numba's JIT (with its on-disk cache), by export name.
+
+    Compiled for the argument types of each first call rather than for the ``EXPORTS``
+    signatures, so that read-only arrays (a strategy's view of the world) are accepted
+    as the ahead-of-time module accepts them.
+    """
     import numba
 
     out = {}
     for module in _kernel_modules():
-        for export, signature in module.EXPORTS.items():
-            jit = numba.njit(signature, cache=True, error_model="numpy")
+        for export in module.EXPORTS:
+            jit = numba.njit(cache=True, error_model="numpy")
             out[export] = jit(getattr(module, export))
     return SimpleNamespace(**out)
 
