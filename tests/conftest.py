@@ -27,6 +27,17 @@ ROOT = Path(__file__).resolve().parents[1]
 SITUATIONS = ROOT / "configs" / "situations"
 
 
+def pytest_configure(config: pytest.Config) -> None:
+    """Build the compiled kernels once, before any test (the first use after an install).
+
+    So that no test's own subprocess is the one that builds them (and prints the note
+    about it), whatever the order the tests run in.
+    """
+    from gsscli.model.native import kernels
+
+    kernels()
+
+
 @pytest.fixture
 def ctx() -> ModelContext:
     return make_context(FieldConfig(), RobotConfig(), ModelParams(), default_kick_table(),

@@ -130,11 +130,14 @@ def test_concurrent_first_uses_build_once_and_both_load(tmp_path: Path) -> None:
     code = ("from gsscli.model.native import kernels, cache_dir; import sys; k = kernels(); "
             "print(k.__file__); print('numba' in sys.modules)")
     env = {**__import__("os").environ, "GSSCLI_CACHE_DIR": str(tmp_path)}
-    procs = [subprocess.Popen([sys.executable, "-c", code], stdout=subprocess.PIPE, text=True,
-                              env=env) for _ in range(2)]
-    outs = [p.communicate(timeout=600)[0].split() for p in procs]
+    procs = [subprocess.Popen([sys.executable, "-c", code], stdout=subprocess.PIPE,
+                              stderr=subprocess.PIPE, text=True, env=env) for _ in range(2)]
+    done = [p.communicate(timeout=600) for p in procs]
+    outs = [out.split() for out, _ in done]
     assert all(p.returncode == 0 for p in procs)
     assert outs[0] == outs[1] and outs[0][1] == "False"
+    # One of them built (and said so on stderr); the other waited for it.
+    assert sum("compiling the decision kernels" in err for _, err in done) == 1
     built = [p for p in tmp_path.iterdir() if p.suffix != ".lock"]
     assert len(built) == 1 and str(built[0]) == outs[0][0]
 

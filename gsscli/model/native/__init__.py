@@ -86,6 +86,9 @@ def _build(name: str, path: Path) -> None:
             pass
         if path.exists():  # another process built it while this one waited
             return
+        sys.stderr.write("gsscli: compiling the decision kernels (once after an install or "
+                         "an update, about half a minute)...\n")
+        sys.stderr.flush()
         done = subprocess.run(
             [sys.executable, "-m", "gsscli.model.native.build", name, str(path)],
             stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True, check=False)
