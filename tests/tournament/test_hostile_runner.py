@@ -260,6 +260,12 @@ def test_a_hanging_strategy_is_stopped_at_match_timeout(tmp_path: Path, workers:
     assert _gone(proc.pid) == []
 
 
+def _hup_not_ignored() -> None:  # pragma: no cover - runs in the child
+    # gsscli keeps an ignored SIGHUP ignored (nohup), by design: a suite run under nohup
+    # would hand the child an ignored SIGHUP, and the parent would rightly play on.
+    signal.signal(signal.SIGHUP, signal.SIG_DFL)
+
+
 @pytest.mark.parametrize("sig", [signal.SIGKILL, signal.SIGHUP], ids=["kill-9", "hup"])
 def test_a_dying_parent_leaves_no_process_behind(tmp_path: Path, sig: signal.Signals) -> None:
     """Workers stuck in strategy code (the Hang plug-in, no timeout in sight) must
@@ -269,7 +275,8 @@ def test_a_dying_parent_leaves_no_process_behind(tmp_path: Path, sig: signal.Sig
     proc = subprocess.Popen(
         [sys.executable, "-m", "gsscli", "tournament", str(cfg), "--out", "out", "--workers",
          "2", "--json"], cwd=tmp_path, stdout=subprocess.PIPE, stderr=subprocess.PIPE,
-        text=True, start_new_session=True, env={**os.environ, "GSS_TEST_MARK": str(mark)})
+        text=True, start_new_session=True, env={**os.environ, "GSS_TEST_MARK": str(mark)},
+        preexec_fn=_hup_not_ignored)
     try:
         deadline = time.monotonic() + 60
         while time.monotonic() < deadline and proc.poll() is None and not mark.exists():
