@@ -43,12 +43,13 @@ def gaussian_filter(
     interpretation: the paper does not say how the filter treats the edges).
     """
     n_t = ideal.shape[1]
-    out = np.array(ideal, dtype=np.float64, order="C", copy=True)
+    src = np.ascontiguousarray(ideal, dtype=np.float64)
+    out = src.copy()  # π where no kick applies
     used = np.flatnonzero(np.bincount(kick[kick >= 0], minlength=len(kicks.names)))
     if len(used) == 0:
         return out
     kt = np.stack([_angular_kernel(n_t, float(kicks.sigma_theta[k])) for k in used])
-    kernels().gaussian_rows(out.copy(), np.ascontiguousarray(kick, dtype=np.int64),
+    kernels().gaussian_rows(src, np.ascontiguousarray(kick, dtype=np.int64),
                             float(r_max), kicks.sigma_r[used], kt, used.astype(np.int64), out)
     return out
 

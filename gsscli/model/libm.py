@@ -18,10 +18,12 @@ from gsscli.model.native import kernels
 __all__ = ["arcsin", "arctan2", "cos", "sin"]
 
 
-def _unary(name: str, x: ArrayLike, out: FloatArray | None) -> FloatArray:
-    a = np.ascontiguousarray(x, dtype=np.float64)
-    res = np.empty(a.shape) if out is None or not out.flags.c_contiguous else out
-    getattr(kernels(), name)(a.reshape(-1), res.reshape(-1))
+def _apply(name: str, args: tuple[ArrayLike, ...], out: FloatArray | None) -> FloatArray:
+    """Run kernel ``name`` over ``args`` broadcast together, into ``out`` or a new array."""
+    arrays = [np.ascontiguousarray(a) for a in
+              np.broadcast_arrays(*(np.asarray(a, dtype=np.float64) for a in args))]
+    res = np.empty(arrays[0].shape) if out is None or not out.flags.c_contiguous else out
+    getattr(kernels(), name)(*(a.reshape(-1) for a in arrays), res.reshape(-1))
     if out is not None and res is not out:
         out[...] = res
         return out
@@ -30,26 +32,19 @@ def _unary(name: str, x: ArrayLike, out: FloatArray | None) -> FloatArray:
 
 def arctan2(y: ArrayLike, x: ArrayLike, out: FloatArray | None = None) -> FloatArray:
     """``np.arctan2(y, x)``, by the C library's atan2."""
-    ya, xa = np.broadcast_arrays(np.asarray(y, dtype=np.float64), np.asarray(x, dtype=np.float64))
-    ya, xa = np.ascontiguousarray(ya), np.ascontiguousarray(xa)
-    res = np.empty(ya.shape) if out is None or not out.flags.c_contiguous else out
-    kernels().atan2_rows(ya.reshape(-1), xa.reshape(-1), res.reshape(-1))
-    if out is not None and res is not out:
-        out[...] = res
-        return out
-    return res
+    return _apply("atan2_rows", (y, x), out)
 
 
 def cos(x: ArrayLike, out: FloatArray | None = None) -> FloatArray:
     """``np.cos(x)``, by the C library's cos."""
-    return _unary("cos_rows", x, out)
+    return _apply("cos_rows", (x,), out)
 
 
 def sin(x: ArrayLike, out: FloatArray | None = None) -> FloatArray:
     """``np.sin(x)``, by the C library's sin."""
-    return _unary("sin_rows", x, out)
+    return _apply("sin_rows", (x,), out)
 
 
 def arcsin(x: ArrayLike, out: FloatArray | None = None) -> FloatArray:
     """``np.arcsin(x)``, by the C library's asin (NaN outside [−1, 1])."""
-    return _unary("asin_rows", x, out)
+    return _apply("asin_rows", (x,), out)
