@@ -244,25 +244,29 @@ def tournament(
     ] = False,
 ) -> None:
     """Play every match of a tournament, in parallel, and report the statistics."""
+    from gsscli.cli.tournament_views import check_flags, show_plan
+
+    check_flags(force, resume, plan_only, out)
+    if scheduler is not None and executor is ExecutorKind.local:
+        raise fail("--scheduler is a Dask scheduler's address; it needs --executor dask")
+    if not plan_only and executor is not ExecutorKind.dask and workers != 1 \
+            and (os.cpu_count() or 1) > 1:
+        from gsscli.tournament import forkserver
+
+        # First, before the runner's imports (scipy.stats, ~1.4 s): the workers' own
+        # imports and warm-up then run beside them (tournament/forkserver.py).
+        forkserver.start()
     from rich.console import Console
 
-    from gsscli.cli.tournament_views import check_flags, show_plan
     from gsscli.errors import EXIT_CRASH, StrategyCrash
     from gsscli.tournament import load_tournament_config, run_tournament
     from gsscli.tournament.stops import user_signals
 
-    check_flags(force, resume, plan_only, out)
     if plan_only:
         show_plan(load_tournament_config(config, seed=seed, max_steps=budget_steps,
                                           max_memory_mb=budget_memory_mb, budget_check=False),
                    json_out)
         return
-    if scheduler is not None and executor is ExecutorKind.local:
-        raise fail("--scheduler is a Dask scheduler's address; it needs --executor dask")
-    if executor is not ExecutorKind.dask and workers != 1 and (os.cpu_count() or 1) > 1:
-        from gsscli.tournament import forkserver
-
-        forkserver.start()  # the workers' imports then overlap ours (tournament/forkserver.py)
     folder = out
     try:
         with user_signals():
