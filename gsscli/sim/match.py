@@ -86,6 +86,7 @@ class _Match(MatchLogging):
         self.half_scores: list[tuple[int, int]] = []
         fi = cfg.log.frame_interval_s
         self.frame_every = max(1, round(fi / cfg.dt_s)) if fi > 0 else 0
+        self._before = np.zeros(2)  # the ball before the last step of quiet_steps()
 
     # ---- ball control --------------------------------------------------------
     def take(self, i: int) -> None:
@@ -235,7 +236,11 @@ class _Match(MatchLogging):
             self.kick()
         # One compiled call: both teams' behaviour, the free ball, who may take it; if
         # nobody does, contacts and what the referee has to look at (stepper.DUE_*).
-        due = stepper.step(w, c)
+        self.after_step(stepper.step(w, c), x0, y0)
+
+    def after_step(self, due: int, x0: float, y0: float) -> None:
+        """Finish a step after its compiled call returned ``due``; (x0, y0): the ball before it."""
+        w, c = self.w, self.c
         lk = self.last_kick
         if lk >= 0 and not self.kick_touched and w.holder < 0:
             lt = w.last_touch
@@ -251,6 +256,29 @@ class _Match(MatchLogging):
         if self.pos_team >= 0:
             self.tally[self.pos_team].possession_s += c.dt
 
+    def quiet_steps(self, k: int, n_max: int) -> int:
+        """Play up to ``n_max`` steps, from step ``k``, in one compiled call; return how many.
+
+        For a free ball (no holder, so no plan to execute) and no ball contests: the
+        compiled loop (:func:`stepper.quiet_steps`) plays steps for as long as nothing
+        needs Python — no take, nothing for the referee, no first touch of a rolling
+        kick by the other team — and stops after the step that does; that last step is
+        finished here as :meth:`step` finishes one. The same calls on the same values
+        as ``n`` calls of :meth:`step`, so the same bits; only the Python around each
+        step is saved.
+        """
+        w, c = self.w, self.c
+        lk = self.last_kick
+        watch = team_of(lk) if lk >= 0 and not self.kick_touched else -1
+        n, due = stepper.quiet_steps(w, c, k, n_max, self.cfg.dt_s, watch, self._before)
+        if self.pos_team >= 0:
+            tally = self.tally[self.pos_team]
+            for _ in range(n - 1):  # one addition a step, as step() adds: the same sum
+                tally.possession_s += c.dt
+        w.t = (k + n - 1) * self.cfg.dt_s
+        self.after_step(due, float(self._before[0]), float(self._before[1]))
+        return n
+
     def settle(self) -> None:
         """Resolve contacts and the field's limits, alternately until nothing moves.
 
@@ -260,13 +288,21 @@ class _Match(MatchLogging):
         settle(self.w, self.c, self.cfg.behaviour.area_margin_m)
 
     def run(self, seed: int | None) -> MatchResult:
-        for _ in self.steps(seed):
+        for _ in self.steps(seed, every_step=False):
             pass
         return self.result()
 
-    def steps(self, seed: int | None) -> Iterator[None]:
-        """Play the match, yielding after every step (:class:`gsscli.env` steps it)."""
+    def steps(self, seed: int | None, every_step: bool = True) -> Iterator[None]:
+        """Play the match, yielding after every step (:class:`gsscli.env` steps it).
+
+        With ``every_step`` False, stretches of a free ball are played by
+        :meth:`quiet_steps` (a stretch ends where a frame is due) and the generator
+        yields after each stretch (with invariants checked or ball contests on: step
+        by step).
+        """
         cfg, w = self.cfg, self.w
+        quiet = not (every_step or self.debug or self.contest)
+        fe = self.frame_every if self.sink is not None else 0  # a stretch ends at a frame
         self.seed = seed
         self.header()
         steps_half = round(cfg.half_length_s / cfg.dt_s)
@@ -281,9 +317,16 @@ class _Match(MatchLogging):
             w.t = k * cfg.dt_s
             self.event("half", None, half=half, attacks_plus=self.names[0 if w.sign[0] > 0 else 1])
             self.kickoff(half % 2, "half")
-            for _ in range(steps_half):
-                k += 1
-                self.step()
+            done = 0
+            while done < steps_half:
+                if quiet and w.holder < 0:
+                    n = self.quiet_steps(k, min(steps_half - done, fe - k % fe if fe else
+                                                steps_half))
+                else:
+                    n = 1
+                    self.step()
+                done += n
+                k += n
                 w.t = k * cfg.dt_s
                 if self.frame_every and k % self.frame_every == 0:
                     self.frame()

@@ -25,10 +25,21 @@ from gsscli.sim.behaviour import _step_robots
 from gsscli.sim.dynamics import _settle
 from gsscli.sim.jit import njit
 from gsscli.sim.referee import _ball_outside, _holding_due, _illegal_defenders, _returning
-from gsscli.sim.state import K_AREA_MARGIN, R_HOLD_LIMIT, R_HOLDING, R_ILLEGAL, Consts, World
+from gsscli.sim.state import (
+    BX,
+    BY,
+    K_AREA_MARGIN,
+    LAST_TOUCH,
+    N_TEAM,
+    R_HOLD_LIMIT,
+    R_HOLDING,
+    R_ILLEGAL,
+    Consts,
+    World,
+)
 
-__all__ = ["DUE_BALL", "DUE_HOLD", "DUE_ILLEGAL", "DUE_RETURN", "TAKE", "referee_due",
-           "settle_due", "step"]
+__all__ = ["DUE_BALL", "DUE_HOLD", "DUE_ILLEGAL", "DUE_RETURN", "TAKE", "quiet_steps",
+           "referee_due", "settle_due", "step"]
 
 DUE_BALL = 1  # the ball is past a line: goal or out
 DUE_RETURN = 2  # a removed robot's penalty is over
@@ -76,6 +87,44 @@ def _step(rob: np.ndarray, act: np.ndarray, ball: np.ndarray, ints: np.ndarray,
     if taker >= 0:
         return TAKE + taker
     return _settle_due(rob, act, ball, ints, sgn, k, rr, ref, pen, t, hold_start)
+
+
+@njit
+def _quiet_steps(rob: np.ndarray, act: np.ndarray, ball: np.ndarray, ints: np.ndarray,
+                 sgn: np.ndarray, k: np.ndarray, rr: np.ndarray, posts: np.ndarray,
+                 ref: np.ndarray, pen: np.ndarray, k0: int, n_max: int, dt: float,
+                 hold_start: float, watch: int, before: np.ndarray) -> tuple[int, int]:
+    """Run :func:`_step` for steps k0, k0 + 1, … (time (k0 + s)·dt) while nothing needs Python.
+
+    Stops after at most ``n_max`` steps, after a step whose ``due`` is not 0, or, with
+    ``watch`` ≥ 0, after a step that leaves the last touch of the ball with a robot not
+    of team ``watch``. Returns (steps played, the last ``due``); ``before`` is written:
+    the ball before the last step.
+    """
+    for s in range(n_max):
+        before[0] = ball[BX]
+        before[1] = ball[BY]
+        due = _step(rob, act, ball, ints, sgn, k, rr, posts, ref, pen, (k0 + s) * dt,
+                    hold_start)
+        if due != 0:
+            return s + 1, due
+        lt = ints[LAST_TOUCH]
+        if watch >= 0 and lt >= 0 and lt // N_TEAM != watch:
+            return s + 1, 0
+    return n_max, 0
+
+
+def quiet_steps(world: World, consts: Consts, k0: int, n_max: int, dt: float, watch: int,
+                before: np.ndarray) -> tuple[int, int]:
+    """Play steps with :func:`_quiet_steps` while nothing needs Python (``Match.quiet_steps``).
+
+    The world must have no holder (the holder's plan runs in Python). Returns (steps
+    played, ``due`` of the last one), and writes the ball before the last one to ``before``.
+    """
+    n, due = _quiet_steps(world.rob, world.act, world.ball, world.ints, world.sgn, consts.k,
+                          consts.rr, consts.post_xyr, consts.ref, world.pen, k0, n_max, dt,
+                          world.hold_start, watch, before)
+    return int(n), int(due)
 
 
 def step(world: World, consts: Consts) -> int:

@@ -235,8 +235,46 @@ def test_compiled_step_equals_behaviour_then_contacts_bit_for_bit():
         original()
 
     m.step = checked_step  # type: ignore[method-assign]
-    m.run(4)
+    for _ in m.steps(4):  # every step through step() (run() plays free-ball stretches)
+        pass
     assert takes > 0
+
+
+@pytest.mark.parametrize(("frames", "seed"), [(0.0, 5), (0.1, 6)])
+def test_free_ball_stretches_play_the_same_match_as_step_by_step(frames, seed):
+    # run() plays a free ball in compiled stretches (Match.quiet_steps); the match,
+    # its log and the final world must be those of one step() after another.
+    cfg = config("gss", "greedy", half_length_s=60.0)
+    cfg = cfg.model_copy(update={"log": cfg.log.model_copy(update={"frame_interval_s": frames})})
+    played = []
+    for every_step in (True, False):
+        log = MemoryLog()
+        m = _Match(cfg, np.random.default_rng(seed), log, False, False, False)
+        stretches = 0
+        for _ in m.steps(seed, every_step=every_step):
+            stretches += 1
+        played.append((m, log.records, stretches))
+    (one, rec1, n1), (two, rec2, n2) = played
+    assert n2 < n1, "some stretches were longer than one step"
+    assert rec1 == rec2
+    assert one.result() == two.result()
+    for name in ("rob", "act", "ball", "ints", "pen"):
+        assert np.array_equal(getattr(one.w, name), getattr(two.w, name)), name
+    assert one.w.t == two.w.t
+
+
+@pytest.mark.parametrize(("watch", "played"), [(-1, 20), (0, 1), (1, 20)])
+def test_a_stretch_stops_once_the_other_team_has_touched_the_kick(watch, played):
+    # The match's first touch of a rolling kick by the other team (kick_touched) is
+    # Python's to note: a stretch watching team 0's kick stops after the step that
+    # leaves the last touch with robot 5 (team 1); one not watching, or watching
+    # team 1's own kick, rolls on.
+    w, c, cfg = parked_world()
+    w.bvx, w.last_touch = 0.3, 5
+    before = np.zeros(2)
+    n, due = stepper.quiet_steps(w, c, 0, 20, cfg.dt_s, watch, before)
+    assert (n, due) == (played, 0)
+    assert w.bx > 0.0 and (played > 1 or before[0] == 0.0)  # the ball before the last step
 
 
 def test_settle_due_is_settle_then_the_referee_look():
@@ -280,6 +318,11 @@ class _EveryStep:
     @staticmethod
     def settle_due(w: World, c) -> int:
         return stepper.settle_due(w, c) | stepper.DUE_BALL
+
+    @staticmethod
+    def quiet_steps(w: World, c, k0, n_max, dt, watch, before) -> tuple[int, int]:
+        n, due = stepper.quiet_steps(w, c, k0, 1, dt, watch, before)  # one step, then look
+        return n, due if due >= stepper.TAKE else due | stepper.DUE_BALL
 
 
 def test_match_refereed_only_when_due_equals_the_match_refereed_every_step(monkeypatch):
