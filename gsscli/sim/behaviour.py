@@ -20,8 +20,8 @@ but for the strategy module):
 Targets are computed in the team's own frame (attacking +x) and turned into the
 world frame with ``World.sign``. All of it runs once per step for 8 robots, so it is
 compiled (:mod:`gsscli.sim.jit`) over the world's arrays: :func:`step_robots` is one
-call per step; what a strategy decides (:func:`make_plan`) and the holder's plan
-(:func:`execute_plan`) stay Python.
+call per step; what a strategy decides (:func:`make_plan`) stays Python, and the
+holder's plan is executed by :mod:`gsscli.sim.plan`.
 """
 
 from __future__ import annotations
@@ -343,52 +343,3 @@ def clearance(world: World, consts: Consts, robot: int, kicks: KickTable) -> Act
     away = math.atan2(world.by, world.bx + s * consts.half_length)
     rot = wrap(away - longest.mu_theta - world.th[robot])
     return Action(displacement=(0.0, 0.0), rotation=rot, kick=longest.name)
-
-
-def execute_plan(world: World, consts: Consts, budget: float) -> bool:
-    """Advance the holder's plan by ``budget`` seconds; True when it is time to kick.
-
-    Dribbling moves robot and ball together at v_R (omnidirectional walk), the turn
-    pivots the robot about the ball at ω_R, so an unobstructed plan takes exactly
-    the dribbling time t_d of eq. 20 (dribbling at ``dribble_speed_m_s`` when set).
-    GRAB and KICKING hold still; a kick with a kick time goes through KICKING first.
-    """
-    p = world.plan
-    i = world.holder
-    if p is None or i < 0:
-        return False
-    if p.phase is Phase.GRAB or p.phase is Phase.KICKING:
-        world.vx[i] = world.vy[i] = 0.0
-        return p.phase is Phase.KICKING and world.t >= p.until - 1e-9
-    x0, y0 = world.x[i], world.y[i]
-    if p.phase is Phase.DRIBBLE:
-        dx, dy = p.spot_x - world.bx, p.spot_y - world.by
-        d = math.hypot(dx, dy)
-        speed = consts.dribble_speed[i]
-        step = min(d, speed * budget)
-        if d > 1e-12:
-            world.x[i] += dx / d * step
-            world.y[i] += dy / d * step
-            world.bx += dx / d * step
-            world.by += dy / d * step
-        if step >= d - 1e-9:
-            p.phase = Phase.PIVOT
-            budget -= step / speed
-        else:
-            budget = 0.0
-    if p.phase is Phase.PIVOT and budget > 0.0:
-        err = wrap(p.heading - world.th[i])
-        turn = min(abs(err), consts.omega[i] * budget)
-        th = wrap(world.th[i] + math.copysign(turn, err))
-        reach = consts.robot_r[i] + consts.ball_r
-        world.th[i] = th
-        world.x[i] = world.bx - reach * math.cos(th)
-        world.y[i] = world.by - reach * math.sin(th)
-        if turn >= abs(err) - 1e-9:
-            p.phase = Phase.KICK
-    world.vx[i] = (world.x[i] - x0) / consts.dt
-    world.vy[i] = (world.y[i] - y0) / consts.dt
-    if p.phase is Phase.KICK and p.kick_s > 0.0:
-        p.phase, p.until = Phase.KICKING, world.t + p.kick_s  # the ball leaves at `until`
-        return False
-    return p.phase is Phase.KICK

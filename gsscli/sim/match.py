@@ -37,6 +37,7 @@ from gsscli.sim.invariants import check_world
 from gsscli.sim.kickmodel import kick_stop
 from gsscli.sim.log import EventSink, JsonlWriter
 from gsscli.sim.matchlog import MatchLogging
+from gsscli.sim.plan import execute_plan
 from gsscli.sim.result import MatchResult, TeamTally
 from gsscli.sim.state import (
     Consts,
@@ -49,6 +50,7 @@ from gsscli.sim.state import (
     team_of,
     view_for,
 )
+from gsscli.sim.stretches import Stretches
 from gsscli.strategies.base import NO_KICK, Action, Strategy
 
 __all__ = ["Match", "MatchResult", "play_match"]
@@ -61,7 +63,7 @@ def _r(v: float) -> float:
 _GRAB = Action(displacement=(0.0, 0.0), rotation=0.0, kick=NO_KICK)  # the plan of a grab
 
 
-class _Match(MatchLogging):
+class _Match(MatchLogging, Stretches):
     """One match in progress (internal; use :func:`play_match`)."""
 
     def __init__(self, cfg: MatchConfig, rng: np.random.Generator, sink: EventSink | None,
@@ -86,7 +88,7 @@ class _Match(MatchLogging):
         self.half_scores: list[tuple[int, int]] = []
         fi = cfg.log.frame_interval_s
         self.frame_every = max(1, round(fi / cfg.dt_s)) if fi > 0 else 0
-        self._before = np.zeros(2)  # the ball before the last step of quiet_steps()
+        self._before = np.zeros(2)  # the ball before the last step of a stretch
 
     # ---- ball control --------------------------------------------------------
     def take(self, i: int) -> None:
@@ -232,7 +234,7 @@ class _Match(MatchLogging):
         if w.holder >= 0 and w.plan is not None and w.plan.phase is Phase.GRAB \
                 and w.t >= w.plan.until - 1e-9:
             self.decide(w.holder)  # the grab is over (physics.grab_time_s)
-        if w.holder >= 0 and bh.execute_plan(w, c, c.dt):
+        if w.holder >= 0 and execute_plan(w, c, c.dt):
             self.kick()
         # One compiled call: both teams' behaviour, the free ball, who may take it; if
         # nobody does, contacts and what the referee has to look at (stepper.DUE_*).
@@ -256,29 +258,6 @@ class _Match(MatchLogging):
         if self.pos_team >= 0:
             self.tally[self.pos_team].possession_s += c.dt
 
-    def quiet_steps(self, k: int, n_max: int) -> int:
-        """Play up to ``n_max`` steps, from step ``k``, in one compiled call; return how many.
-
-        For a free ball (no holder, so no plan to execute) and no ball contests: the
-        compiled loop (:func:`stepper.quiet_steps`) plays steps for as long as nothing
-        needs Python — no take, nothing for the referee, no first touch of a rolling
-        kick by the other team — and stops after the step that does; that last step is
-        finished here as :meth:`step` finishes one. The same calls on the same values
-        as ``n`` calls of :meth:`step`, so the same bits; only the Python around each
-        step is saved.
-        """
-        w, c = self.w, self.c
-        lk = self.last_kick
-        watch = team_of(lk) if lk >= 0 and not self.kick_touched else -1
-        n, due = stepper.quiet_steps(w, c, k, n_max, self.cfg.dt_s, watch, self._before)
-        if self.pos_team >= 0:
-            tally = self.tally[self.pos_team]
-            for _ in range(n - 1):  # one addition a step, as step() adds: the same sum
-                tally.possession_s += c.dt
-        w.t = (k + n - 1) * self.cfg.dt_s
-        self.after_step(due, float(self._before[0]), float(self._before[1]))
-        return n
-
     def settle(self) -> None:
         """Resolve contacts and the field's limits, alternately until nothing moves.
 
@@ -295,10 +274,10 @@ class _Match(MatchLogging):
     def steps(self, seed: int | None, every_step: bool = True) -> Iterator[None]:
         """Play the match, yielding after every step (:class:`gsscli.env` steps it).
 
-        With ``every_step`` False, stretches of a free ball are played by
-        :meth:`quiet_steps` (a stretch ends where a frame is due) and the generator
-        yields after each stretch (with invariants checked or ball contests on: step
-        by step).
+        With ``every_step`` False, stretches of a free ball or of the holder's plan
+        are played in one compiled call each (:class:`~gsscli.sim.stretches.Stretches`;
+        a stretch ends where a frame is due) and the generator yields after each
+        stretch (with invariants checked or ball contests on: step by step).
         """
         cfg, w = self.cfg, self.w
         quiet = not (every_step or self.debug or self.contest)
@@ -319,10 +298,12 @@ class _Match(MatchLogging):
             self.kickoff(half % 2, "half")
             done = 0
             while done < steps_half:
-                if quiet and w.holder < 0:
-                    n = self.quiet_steps(k, min(steps_half - done, fe - k % fe if fe else
-                                                steps_half))
-                else:
+                n = 0
+                if quiet:
+                    n_max = min(steps_half - done, fe - k % fe if fe else steps_half)
+                    n = (self.quiet_steps(k, n_max) if w.holder < 0 else
+                         self.held_steps(k, n_max) if w.plan is not None else 0)
+                if n == 0:
                     n = 1
                     self.step()
                 done += n

@@ -15,7 +15,7 @@ that the compiled functions read and write in place: ``World.rob`` (rows
 ATT0, ATT1``), ``World.sgn`` and ``World.pen`` (penalised until); the attributes
 (``world.x``, ``world.bx``, ``world.holder`` …) are views of, or properties over,
 those arrays. The constants come as arrays too (``Consts.k``, indexed by the ``K_*``
-names; ``Consts.rr``, rows ``RADIUS, SPEED, OMEGA``; ``Consts.ref``, the referee's
+names; ``Consts.rr``, rows ``RADIUS, SPEED, OMEGA, DRIBBLE_V``; ``Consts.ref``, the referee's
 ``R_*``). See docs/performance.md.
 """
 
@@ -41,7 +41,7 @@ X, Y, TH, VX, VY, NO_TAKE = range(6)
 BX, BY, BVX, BVY = range(4)
 HOLDER, IMMUNE, LAST_TOUCH, ATT0 = range(4)
 # Rows of Consts.rr.
-RADIUS, SPEED, OMEGA = range(3)
+RADIUS, SPEED, OMEGA, DRIBBLE_V = range(4)
 # Entries of Consts.k: the field, the physics, then the base behaviour.
 (K_DT, K_HL, K_HW, K_HG, K_CX, K_CY, K_AX, K_AY, K_CIRCLE, K_BALL_R, K_DECEL, K_E_ROBOT,
  K_E_POST, K_TAKE_MARGIN, K_TAKE_COS, K_TAKE_SPEED, K_MAX_R, K_ROLE_HYST, K_FACE_DIST,
@@ -95,7 +95,7 @@ class Consts:
     geo: Geometry  # world-frame geometry for rules.first_crossing / replacement
     posts: tuple[tuple[float, float, float, int], ...]  # (x, y, contact radius, −1)
     k: np.ndarray  # (N_K,) the floats above and the base behaviour's, for compiled code
-    rr: np.ndarray  # (3, 8) robot_r, speed, omega
+    rr: np.ndarray  # (4, 8) robot_r, speed, omega, dribble_speed
     post_xyr: np.ndarray  # (n_posts, 3) x, y, contact radius
     ref: np.ndarray  # (3,) holding on, hold_limit_s, illegal_defender on (R_* entries)
     dribble_speed: tuple[float, ...] = ()  # per robot: walking with the ball (default v_R)
@@ -146,7 +146,8 @@ def make_consts(cfg: MatchConfig) -> Consts:
         geo=make_geometry(f, cfg.referee),
         posts=posts,
         k=k,
-        rr=np.array([robot_r, [r.speed_m_s for r in robots], [r.turn_rate_rad_s for r in robots]]),
+        rr=np.array([robot_r, [r.speed_m_s for r in robots], [r.turn_rate_rad_s for r in robots],
+                     [r.dribble_speed for r in robots]]),
         post_xyr=np.array([p[:3] for p in posts], dtype=np.float64).reshape(-1, 3),
         ref=np.array([float(cfg.referee.holding), cfg.referee.hold_limit_s,
                       float(cfg.referee.illegal_defender)]),

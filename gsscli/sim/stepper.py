@@ -24,11 +24,14 @@ import numpy as np
 from gsscli.sim.behaviour import _step_robots
 from gsscli.sim.dynamics import _settle
 from gsscli.sim.jit import njit
+from gsscli.sim.plan import GRAB, P_PHASE, P_UNTIL, _execute_plan
 from gsscli.sim.referee import _ball_outside, _holding_due, _illegal_defenders, _returning
 from gsscli.sim.state import (
     BX,
     BY,
+    HOLDER,
     K_AREA_MARGIN,
+    K_DT,
     LAST_TOUCH,
     N_TEAM,
     R_HOLD_LIMIT,
@@ -38,8 +41,8 @@ from gsscli.sim.state import (
     World,
 )
 
-__all__ = ["DUE_BALL", "DUE_HOLD", "DUE_ILLEGAL", "DUE_RETURN", "TAKE", "quiet_steps",
-           "referee_due", "settle_due", "step"]
+__all__ = ["DUE_BALL", "DUE_HOLD", "DUE_ILLEGAL", "DUE_RETURN", "TAKE", "held_steps",
+           "quiet_steps", "referee_due", "settle_due", "step"]
 
 DUE_BALL = 1  # the ball is past a line: goal or out
 DUE_RETURN = 2  # a removed robot's penalty is over
@@ -125,6 +128,47 @@ def quiet_steps(world: World, consts: Consts, k0: int, n_max: int, dt: float, wa
                           consts.rr, consts.post_xyr, consts.ref, world.pen, k0, n_max, dt,
                           world.hold_start, watch, before)
     return int(n), int(due)
+
+
+@njit
+def _held_steps(rob: np.ndarray, act: np.ndarray, ball: np.ndarray, ints: np.ndarray,
+                sgn: np.ndarray, k: np.ndarray, rr: np.ndarray, posts: np.ndarray,
+                ref: np.ndarray, pen: np.ndarray, pl: np.ndarray, k0: int, n_max: int,
+                dt: float, hold_start: float, before: np.ndarray) -> tuple[int, int, bool]:
+    """Run the holder's plan ``pl`` and :func:`_step` for steps k0, k0 + 1, … (see below).
+
+    Stops before a step whose GRAB is over (the strategy decides: not played here),
+    after a step whose plan says kick (played up to the kick: the kick and that step's
+    :func:`_step` are the caller's), after a step whose ``due`` is not 0, or after
+    ``n_max`` steps. Returns (steps played, the last ``due``, kick now); ``before`` is
+    written: the ball before the last step.
+    """
+    i = ints[HOLDER]
+    for s in range(n_max):
+        t = (k0 + s) * dt
+        if int(pl[P_PHASE]) == GRAB and t >= pl[P_UNTIL] - 1e-9:
+            return s, 0, False
+        before[0] = ball[BX]
+        before[1] = ball[BY]
+        if _execute_plan(rob, ball, k, rr, pl, i, t, k[K_DT]):
+            return s + 1, 0, True
+        due = _step(rob, act, ball, ints, sgn, k, rr, posts, ref, pen, t, hold_start)
+        if due != 0:
+            return s + 1, due, False
+    return n_max, 0, False
+
+
+def held_steps(world: World, consts: Consts, pl: np.ndarray, k0: int, n_max: int, dt: float,
+               before: np.ndarray) -> tuple[int, int, bool]:
+    """Play the holder's plan while nothing needs Python (``Match.held_steps``).
+
+    ``pl``: the plan's array (:func:`gsscli.sim.plan.plan_array`), updated in place.
+    Returns (steps played, ``due`` of the last one, whether its kick is due).
+    """
+    n, due, kick = _held_steps(world.rob, world.act, world.ball, world.ints, world.sgn, consts.k,
+                               consts.rr, consts.post_xyr, consts.ref, world.pen, pl, k0, n_max,
+                               dt, world.hold_start, before)
+    return int(n), int(due), bool(kick)
 
 
 def step(world: World, consts: Consts) -> int:

@@ -14,10 +14,10 @@ from gsscli.configs.models import FieldConfig, ModelParams, RobotConfig, default
 from gsscli.model.dribble import KickArrays, kick_per_point
 from gsscli.model.scoring import make_context
 from gsscli.sim import load_match_config, play_match
-from gsscli.sim.behaviour import execute_plan
 from gsscli.sim.invariants import InvariantError, check_world
 from gsscli.sim.log import MemoryLog
 from gsscli.sim.match import Match
+from gsscli.sim.plan import execute_plan
 from gsscli.sim.state import Phase, Plan, make_consts
 from gsscli.strategies.base import Action
 from tests.sim.sim_helpers import config, parked_world

@@ -13,6 +13,7 @@ from gsscli.sim import behaviour as bh
 from gsscli.sim.dynamics import constrain, drive, launch, roll_ball, separate
 from gsscli.sim.log import MemoryLog
 from gsscli.sim.match import _Match
+from gsscli.sim.plan import execute_plan
 from gsscli.sim.state import N_ROBOTS, Phase, Plan, view_for
 from gsscli.strategies.base import Action
 from tests.sim.sim_helpers import config, parked_world
@@ -79,7 +80,7 @@ def test_holder_executes_the_action_in_the_eq20_dribbling_time():
     w.plan = Plan(i, w.bx + dx, w.by + dy, w.th[i] + rot, 0, Action((dx, dy), rot, "forward"))
     t_d = math.hypot(dx, dy) / c.speed[i] + abs(rot) / c.omega[i]
     steps = 0
-    while not bh.execute_plan(w, c, c.dt):
+    while not execute_plan(w, c, c.dt):
         steps += 1
         assert steps < 1000
     assert (steps + 1) * c.dt == pytest.approx(t_d, abs=c.dt)  # kicks in the step it ends
@@ -96,7 +97,7 @@ def test_plan_phases_run_dribble_pivot_kick_and_a_plan_without_a_kick_holds():
     kicks = config().teams[0].kicks
     w.plan = bh.make_plan(w, i, Action((0.2, 0.0), 1.0, "forward"), kicks)
     seen = [w.plan.phase]
-    while not bh.execute_plan(w, c, c.dt):
+    while not execute_plan(w, c, c.dt):
         if w.plan.phase is not seen[-1]:
             seen.append(w.plan.phase)
     assert [*seen, w.plan.phase] == [Phase.DRIBBLE, Phase.PIVOT, Phase.KICK]
@@ -104,7 +105,7 @@ def test_plan_phases_run_dribble_pivot_kick_and_a_plan_without_a_kick_holds():
     w.plan = bh.make_plan(w, i, Action((0.2, 0.0), 1.0, "no-such-kick"), kicks)
     assert w.plan.phase is Phase.HOLD and w.plan.kick == -1
     pose = w.pose(i)
-    assert not any(bh.execute_plan(w, c, c.dt) for _ in range(200))
+    assert not any(execute_plan(w, c, c.dt) for _ in range(200))
     assert w.pose(i) == pose
 
 

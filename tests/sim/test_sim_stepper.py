@@ -17,7 +17,7 @@ import pytest
 
 from gsscli.configs.models import RefereeConfig
 from gsscli.sim import behaviour as bh
-from gsscli.sim import jit, stepper
+from gsscli.sim import jit, stepper, stretches
 from gsscli.sim import match as match_module
 from gsscli.sim import referee as rf
 from gsscli.sim.dynamics import settle
@@ -240,11 +240,13 @@ def test_compiled_step_equals_behaviour_then_contacts_bit_for_bit():
     assert takes > 0
 
 
-@pytest.mark.parametrize(("frames", "seed"), [(0.0, 5), (0.1, 6)])
-def test_free_ball_stretches_play_the_same_match_as_step_by_step(frames, seed):
-    # run() plays a free ball in compiled stretches (Match.quiet_steps); the match,
-    # its log and the final world must be those of one step() after another.
-    cfg = config("gss", "greedy", half_length_s=60.0)
+@pytest.mark.parametrize(("frames", "seed", "physics"), [
+    (0.0, 5, {}), (0.1, 6, {}), (0.1, 7, {"grab_time_s": 0.8, "kick_time_s": 0.7})])
+def test_stretches_play_the_same_match_as_step_by_step(frames, seed, physics):
+    # run() plays a free ball and the holder's plan in compiled stretches (sim/stretches.py;
+    # with a grab and kick times too); the match, its log and the final world must be
+    # those of one step() after another.
+    cfg = config("gss", "greedy", half_length_s=60.0, physics=physics)
     cfg = cfg.model_copy(update={"log": cfg.log.model_copy(update={"frame_interval_s": frames})})
     played = []
     for every_step in (True, False):
@@ -324,6 +326,11 @@ class _EveryStep:
         n, due = stepper.quiet_steps(w, c, k0, 1, dt, watch, before)  # one step, then look
         return n, due if due >= stepper.TAKE else due | stepper.DUE_BALL
 
+    @staticmethod
+    def held_steps(w: World, c, pl, k0, n_max, dt, before) -> tuple[int, int, bool]:
+        n, due, kick = stepper.held_steps(w, c, pl, k0, 1, dt, before)  # one step, then look
+        return n, due if kick or due >= stepper.TAKE else due | stepper.DUE_BALL, kick
+
 
 def test_match_refereed_only_when_due_equals_the_match_refereed_every_step(monkeypatch):
     cfg = config("random", "random", half_length_s=120.0,
@@ -331,6 +338,7 @@ def test_match_refereed_only_when_due_equals_the_match_refereed_every_step(monke
     gated = MemoryLog()
     ra = match_module.play_match(cfg, 2, log=gated)
     monkeypatch.setattr(match_module, "stepper", _EveryStep)
+    monkeypatch.setattr(stretches, "stepper", _EveryStep)
     every = MemoryLog()
     rb = match_module.play_match(cfg, 2, log=every)
     assert gated.lines() == every.lines()

@@ -1,0 +1,157 @@
+"""The holder's plan, compiled (sim/plan.py), against the Python it replaced, bit for bit.
+
+:func:`reference_execute_plan` is ``sim.behaviour.execute_plan`` as it was before it
+was compiled (the fourth speed round), kept here as the oracle; random plans in every
+phase, with and without kick times, at and around the phases' boundaries, must give
+the same world, the same plan and the same answer, bit for bit.
+"""
+
+from __future__ import annotations
+
+import copy
+import math
+
+import numpy as np
+import pytest
+
+from gsscli.sim import stepper
+from gsscli.sim.config import MatchConfig
+from gsscli.sim.plan import PHASES, execute_plan, plan_array, plan_update
+from gsscli.sim.state import Phase, Plan, World, wrap
+from gsscli.strategies.base import Action
+from tests.sim.sim_helpers import parked_world
+
+_ACTION = Action((0.0, 0.0), 0.0, "forward")
+
+
+def reference_execute_plan(world: World, consts, budget: float) -> bool:
+    """``execute_plan`` in Python, as before it was compiled."""
+    p = world.plan
+    i = world.holder
+    if p is None or i < 0:
+        return False
+    if p.phase is Phase.GRAB or p.phase is Phase.KICKING:
+        world.vx[i] = world.vy[i] = 0.0
+        return p.phase is Phase.KICKING and world.t >= p.until - 1e-9
+    x0, y0 = world.x[i], world.y[i]
+    if p.phase is Phase.DRIBBLE:
+        dx, dy = p.spot_x - world.bx, p.spot_y - world.by
+        d = math.hypot(dx, dy)
+        speed = consts.dribble_speed[i]
+        step = min(d, speed * budget)
+        if d > 1e-12:
+            world.x[i] += dx / d * step
+            world.y[i] += dy / d * step
+            world.bx += dx / d * step
+            world.by += dy / d * step
+        if step >= d - 1e-9:
+            p.phase = Phase.PIVOT
+            budget -= step / speed
+        else:
+            budget = 0.0
+    if p.phase is Phase.PIVOT and budget > 0.0:
+        err = wrap(p.heading - world.th[i])
+        turn = min(abs(err), consts.omega[i] * budget)
+        th = wrap(world.th[i] + math.copysign(turn, err))
+        reach = consts.robot_r[i] + consts.ball_r
+        world.th[i] = th
+        world.x[i] = world.bx - reach * math.cos(th)
+        world.y[i] = world.by - reach * math.sin(th)
+        if turn >= abs(err) - 1e-9:
+            p.phase = Phase.KICK
+    world.vx[i] = (world.x[i] - x0) / consts.dt
+    world.vy[i] = (world.y[i] - y0) / consts.dt
+    if p.phase is Phase.KICK and p.kick_s > 0.0:
+        p.phase, p.until = Phase.KICKING, world.t + p.kick_s
+        return False
+    return p.phase is Phase.KICK
+
+
+def random_plan(rng: np.random.Generator, w: World, c, budget: float) -> None:
+    """A holder anywhere, the ball at its front, a plan in any phase near its end or not,
+    or at a phase's boundary (a step's walk or turn ± a nanometre or nanoradian)."""
+    i = int(rng.integers(0, 8))
+    w.x[i], w.y[i], w.th[i] = rng.uniform(-2, 2), rng.uniform(-1.5, 1.5), rng.uniform(-4, 4)
+    w.holder = i
+    w.attach_ball(c)
+    w.t = float(rng.uniform(0, 600))
+    near = rng.random() < 0.5  # within a step of the spot / the heading / the end
+    d = rng.uniform(0, 0.02) if near else rng.uniform(0, 1.5)
+    ang = rng.uniform(-math.pi, math.pi)
+    rot = rng.uniform(-0.06, 0.06) if near else rng.uniform(-4, 4)
+    if rng.random() < 0.2:  # the 1e-9 tolerances: just inside, just outside
+        eps = float(rng.choice([-2e-9, -5e-10, 5e-10, 2e-9]))
+        if rng.random() < 0.5:  # the turn's end
+            d, rot = 0.0, float(rng.choice([-1.0, 1.0])) * (c.omega[i] * budget + eps)
+        else:  # the walk's end
+            d = c.dribble_speed[i] * budget + eps
+    until = w.t + (rng.uniform(-0.06, 0.06) if near else rng.uniform(-1, 1))
+    w.plan = Plan(i, w.bx + d * math.cos(ang), w.by + d * math.sin(ang), w.th[i] + rot, 0,
+                  _ACTION, phase=PHASES[int(rng.integers(0, len(PHASES)))],
+                  kick_s=float(rng.choice([0.0, 0.7])), until=until)
+
+
+def clone(w: World, cfg: MatchConfig) -> World:
+    """A world of the same numbers (a deep copy would cut the attributes from the arrays)."""
+    ref, _, _ = parked_world(cfg)
+    for name in ("rob", "act", "ball", "ints", "sgn", "pen"):
+        getattr(ref, name)[...] = getattr(w, name)
+    ref.t, ref.plan = w.t, copy.copy(w.plan)
+    return ref
+
+
+def test_the_compiled_plan_is_the_python_plan_bit_for_bit():
+    cfg = MatchConfig(teams=[{"name": "A", "strategy": "greedy",  # dribbles slower
+                              "robot": {"speed_m_s": 0.4, "dribble_speed_m_s": 0.27}},
+                             {"name": "B", "strategy": "greedy"}])
+    rng = np.random.default_rng(12)
+    seen: dict[tuple[Phase, Phase, bool], int] = {}
+    for _ in range(3000):
+        w, c, _ = parked_world(cfg)
+        budget = c.dt * float(rng.choice([1.0, 0.5, 2.0]))
+        random_plan(rng, w, c, budget)
+        ref = clone(w, cfg)
+        start = w.plan.phase
+        got, want = execute_plan(w, c, budget), reference_execute_plan(ref, c, budget)
+        assert got == want
+        for name in ("rob", "ball", "ints"):
+            assert np.array_equal(getattr(w, name), getattr(ref, name)), name
+        assert (w.plan.phase, w.plan.until) == (ref.plan.phase, ref.plan.until)
+        key = (start, w.plan.phase, got)
+        seen[key] = seen.get(key, 0) + 1
+    # Every transition happened: dribble → pivot → kick in one step, a kick time's
+    # KICKING, a KICKING that ends, a grab held, a plan without a kick held.
+    for key in [(Phase.DRIBBLE, Phase.DRIBBLE, False), (Phase.DRIBBLE, Phase.PIVOT, False),
+                (Phase.DRIBBLE, Phase.KICK, True), (Phase.PIVOT, Phase.KICK, True),
+                (Phase.PIVOT, Phase.KICKING, False), (Phase.KICKING, Phase.KICKING, True),
+                (Phase.KICKING, Phase.KICKING, False), (Phase.GRAB, Phase.GRAB, False),
+                (Phase.HOLD, Phase.HOLD, False), (Phase.KICK, Phase.KICK, True)]:
+        assert seen.get(key, 0) > 10, key
+
+
+def test_a_plan_array_round_trips_its_plan():
+    p = Plan(3, 0.1, -0.2, 1.5, 0, _ACTION, phase=Phase.KICKING, kick_s=0.7, until=12.35)
+    q = Plan(3, 0.0, 0.0, 0.0, 0, _ACTION)
+    plan_update(q, plan_array(p))
+    assert (q.phase, q.until) == (p.phase, p.until)
+
+
+def _held(w: World, c, n_max: int) -> tuple[int, int, bool]:
+    pl = plan_array(w.plan)
+    out = stepper.held_steps(w, c, pl, 0, n_max, c.dt, np.zeros(2))
+    plan_update(w.plan, pl)
+    return out
+
+
+@pytest.mark.parametrize(("phase", "until", "want"), [
+    (Phase.GRAB, 0.0, (0, 0, False)),  # the grab is over at once: step() decides
+    (Phase.GRAB, 0.3, (6, 0, False)),  # … after the 6 steps at t = 0 … 0.25 s
+    (Phase.KICKING, 0.3, (7, 0, True)),  # the ball leaves in the step at t = 0.30 s
+    (Phase.HOLD, 0.0, (10, 0, False)),  # nothing to stop for in 10 steps
+])
+def test_a_held_stretch_stops_where_python_is_needed(phase, until, want):
+    w, c, _ = parked_world()
+    w.holder = 1
+    w.attach_ball(c)
+    w.plan = Plan(1, w.bx, w.by, w.th[1], 0, _ACTION, phase=phase, until=until)
+    assert _held(w, c, 10) == want
