@@ -37,7 +37,7 @@ from gsscli.sim.invariants import check_world
 from gsscli.sim.kickmodel import kick_stop
 from gsscli.sim.log import EventSink, JsonlWriter
 from gsscli.sim.matchlog import MatchLogging
-from gsscli.sim.plan import execute_plan
+from gsscli.sim.plan import plan_array, plan_update
 from gsscli.sim.result import MatchResult, TeamTally
 from gsscli.sim.state import (
     Consts,
@@ -234,11 +234,21 @@ class _Match(MatchLogging, Stretches):
         if w.holder >= 0 and w.plan is not None and w.plan.phase is Phase.GRAB \
                 and w.t >= w.plan.until - 1e-9:
             self.decide(w.holder)  # the grab is over (physics.grab_time_s)
-        if w.holder >= 0 and execute_plan(w, c, c.dt):
-            self.kick()
-        # One compiled call: both teams' behaviour, the free ball, who may take it; if
-        # nobody does, contacts and what the referee has to look at (stepper.DUE_*).
-        self.after_step(stepper.step(w, c), x0, y0)
+        # One compiled call: the holder's plan (sim/plan.py), both teams' behaviour, the
+        # free ball, who may take it; if nobody does, contacts and what the referee has
+        # to look at (stepper.DUE_*). A plan that kicks stops it before the behaviour.
+        plan = w.plan if w.holder >= 0 else None
+        if plan is None:
+            due = stepper.step(w, c)
+        else:
+            pl = plan_array(plan)
+            n, due, kick = stepper.held_steps(w, c, pl, 0, 1, c.dt, self._before)
+            plan_update(plan, pl)
+            assert n == 1, "a grab that is over was decided above"
+            if kick:
+                self.kick()
+                due = stepper.step(w, c)
+        self.after_step(due, x0, y0)
 
     def after_step(self, due: int, x0: float, y0: float) -> None:
         """Finish a step after its compiled call returned ``due``; (x0, y0): the ball before it."""
@@ -277,10 +287,12 @@ class _Match(MatchLogging, Stretches):
         With ``every_step`` False, stretches of a free ball or of the holder's plan
         are played in one compiled call each (:class:`~gsscli.sim.stretches.Stretches`;
         a stretch ends where a frame is due) and the generator yields after each
-        stretch (with invariants checked or ball contests on: step by step).
+        stretch (with invariants checked: step by step; with ball contests, a held
+        ball step by step).
         """
         cfg, w = self.cfg, self.w
-        quiet = not (every_step or self.debug or self.contest)
+        quiet = not (every_step or self.debug)
+        held = quiet and not self.contest  # a contest is looked at every step (steal())
         fe = self.frame_every if self.sink is not None else 0  # a stretch ends at a frame
         self.seed = seed
         self.header()
@@ -302,7 +314,7 @@ class _Match(MatchLogging, Stretches):
                 if quiet:
                     n_max = min(steps_half - done, fe - k % fe if fe else steps_half)
                     n = (self.quiet_steps(k, n_max) if w.holder < 0 else
-                         self.held_steps(k, n_max) if w.plan is not None else 0)
+                         self.held_steps(k, n_max) if held and w.plan is not None else 0)
                 if n == 0:
                     n = 1
                     self.step()

@@ -133,9 +133,12 @@ def quiet_steps(world: World, consts: Consts, k0: int, n_max: int, dt: float, wa
 @njit
 def _held_steps(rob: np.ndarray, act: np.ndarray, ball: np.ndarray, ints: np.ndarray,
                 sgn: np.ndarray, k: np.ndarray, rr: np.ndarray, posts: np.ndarray,
-                ref: np.ndarray, pen: np.ndarray, pl: np.ndarray, k0: int, n_max: int,
-                dt: float, hold_start: float, before: np.ndarray) -> tuple[int, int, bool]:
+                ref: np.ndarray, pen: np.ndarray, pl: np.ndarray, t0: float, k0: int,
+                n_max: int, dt: float, hold_start: float, before: np.ndarray
+                ) -> tuple[int, int, bool]:
     """Run the holder's plan ``pl`` and :func:`_step` for steps k0, k0 + 1, … (see below).
+
+    The steps' times are the match loop's: t0 (the world's clock), then (k0 + s)·dt.
 
     Stops before a step whose GRAB is over (the strategy decides: not played here),
     after a step whose plan says kick (played up to the kick: the kick and that step's
@@ -145,7 +148,7 @@ def _held_steps(rob: np.ndarray, act: np.ndarray, ball: np.ndarray, ints: np.nda
     """
     i = ints[HOLDER]
     for s in range(n_max):
-        t = (k0 + s) * dt
+        t = t0 if s == 0 else (k0 + s) * dt
         if int(pl[P_PHASE]) == GRAB and t >= pl[P_UNTIL] - 1e-9:
             return s, 0, False
         before[0] = ball[BX]
@@ -162,12 +165,14 @@ def held_steps(world: World, consts: Consts, pl: np.ndarray, k0: int, n_max: int
                before: np.ndarray) -> tuple[int, int, bool]:
     """Play the holder's plan while nothing needs Python (``Match.held_steps``).
 
-    ``pl``: the plan's array (:func:`gsscli.sim.plan.plan_array`), updated in place.
-    Returns (steps played, ``due`` of the last one, whether its kick is due).
+    ``pl``: the plan's array (:func:`gsscli.sim.plan.plan_array`), updated in place; the
+    first step is at the world's time (``k0``·``dt`` in the match loop). Returns (steps
+    played, ``due`` of the last one, whether its kick is due); ``n_max`` = 1 is
+    ``Match.step``'s one held step.
     """
     n, due, kick = _held_steps(world.rob, world.act, world.ball, world.ints, world.sgn, consts.k,
-                               consts.rr, consts.post_xyr, consts.ref, world.pen, pl, k0, n_max,
-                               dt, world.hold_start, before)
+                               consts.rr, consts.post_xyr, consts.ref, world.pen, pl, world.t,
+                               k0, n_max, dt, world.hold_start, before)
     return int(n), int(due), bool(kick)
 
 

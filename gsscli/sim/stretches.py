@@ -52,8 +52,10 @@ class Stretches:
     def quiet_steps(self, k: int, n_max: int) -> int:
         """Play a free ball for up to ``n_max`` steps from step ``k``; return how many.
 
-        For no holder and no ball contests: stops after a take, anything for the
-        referee, or a touch of a rolling kick by the other team.
+        For no holder (with ball contests too: nobody holds a ball to contest): stops
+        after a take, anything for the referee, or a touch of a rolling kick by the
+        other team. (With contests ``Match.after_step`` calls the referee every step;
+        with a free ball and nothing due it has nothing to call.)
         """
         lk = self.last_kick
         watch = team_of(lk) if lk >= 0 and not self.kick_touched else -1

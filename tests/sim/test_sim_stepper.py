@@ -241,11 +241,12 @@ def test_compiled_step_equals_behaviour_then_contacts_bit_for_bit():
 
 
 @pytest.mark.parametrize(("frames", "seed", "physics"), [
-    (0.0, 5, {}), (0.1, 6, {}), (0.1, 7, {"grab_time_s": 0.8, "kick_time_s": 0.7})])
+    (0.0, 5, {}), (0.1, 6, {}), (0.1, 7, {"grab_time_s": 0.8, "kick_time_s": 0.7}),
+    (0.1, 8, {"grab_time_s": 0.8, "kick_time_s": 0.7, "contest": True, "steal_time_s": 1.0})])
 def test_stretches_play_the_same_match_as_step_by_step(frames, seed, physics):
     # run() plays a free ball and the holder's plan in compiled stretches (sim/stretches.py;
-    # with a grab and kick times too); the match, its log and the final world must be
-    # those of one step() after another.
+    # with a grab and kick times too; with ball contests, the free ball only); the match,
+    # its log and the final world must be those of one step() after another.
     cfg = config("gss", "greedy", half_length_s=60.0, physics=physics)
     cfg = cfg.model_copy(update={"log": cfg.log.model_copy(update={"frame_interval_s": frames})})
     played = []
