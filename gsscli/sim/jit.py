@@ -40,7 +40,7 @@ os.environ.setdefault("NUMBA_DISABLE_INTEL_SVML", "1")
 import numba
 
 _COMPILED_SOURCES = ("jit.py", "state.py", "dynamics.py", "ball.py", "behaviour.py", "referee.py",
-                     "plan.py", "stepper.py")
+                     "plan.py", "contest.py", "stepper.py")
 
 
 def _cache_dir() -> str:

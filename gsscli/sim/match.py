@@ -242,7 +242,7 @@ class _Match(MatchLogging, Stretches):
             due = stepper.step(w, c)
         else:
             pl = plan_array(plan)
-            n, due, kick = stepper.held_steps(w, c, pl, 0, 1, c.dt, self._before)
+            n, due, kick = stepper.held_steps(w, c, pl, 0, 1, c.dt, -1.0, self._before)
             plan_update(plan, pl)
             assert n == 1, "a grab that is over was decided above"
             if kick:
@@ -287,12 +287,10 @@ class _Match(MatchLogging, Stretches):
         With ``every_step`` False, stretches of a free ball or of the holder's plan
         are played in one compiled call each (:class:`~gsscli.sim.stretches.Stretches`;
         a stretch ends where a frame is due) and the generator yields after each
-        stretch (with invariants checked: step by step; with ball contests, a held
-        ball step by step).
+        stretch (with invariants checked: step by step).
         """
         cfg, w = self.cfg, self.w
         quiet = not (every_step or self.debug)
-        held = quiet and not self.contest  # a contest is looked at every step (steal())
         fe = self.frame_every if self.sink is not None else 0  # a stretch ends at a frame
         self.seed = seed
         self.header()
@@ -314,7 +312,7 @@ class _Match(MatchLogging, Stretches):
                 if quiet:
                     n_max = min(steps_half - done, fe - k % fe if fe else steps_half)
                     n = (self.quiet_steps(k, n_max) if w.holder < 0 else
-                         self.held_steps(k, n_max) if held and w.plan is not None else 0)
+                         self.held_steps(k, n_max) if w.plan is not None else 0)
                 if n == 0:
                     n = 1
                     self.step()

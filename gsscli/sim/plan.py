@@ -8,7 +8,8 @@ with a kick time goes through KICKING first (:class:`gsscli.sim.state.Phase`).
 The plan itself (:class:`gsscli.sim.state.Plan`) stays a Python object, made by
 :func:`gsscli.sim.behaviour.make_plan` from what the strategy decided; its numbers
 go to the compiled code as one small float array (:func:`plan_array`, entries
-``P_*``, the phase as its code ``DRIBBLE`` … ``KICKING``) and the phase and its end
+``P_*``, the phase as its code ``DRIBBLE`` … ``KICKING``, then the opponents' touches
+of the held ball, :mod:`gsscli.sim.contest`) and the phase, its end and the touches
 come back (:func:`plan_update`). The same compiled function runs one step from
 :func:`execute_plan` (``Match.step``) and many in a row from
 :func:`gsscli.sim.stepper.held_steps`.
@@ -28,6 +29,7 @@ from gsscli.sim.state import (
     DRIBBLE_V,
     K_BALL_R,
     K_DT,
+    N_ROBOTS,
     OMEGA,
     RADIUS,
     TH,
@@ -41,26 +43,37 @@ from gsscli.sim.state import (
     Y,
 )
 
-__all__ = ["DRIBBLE", "GRAB", "HOLD", "KICK", "KICKING", "PIVOT", "P_PHASE", "P_UNTIL",
-           "execute_plan", "plan_array", "plan_update"]
+__all__ = ["DRIBBLE", "GRAB", "HOLD", "KICK", "KICKING", "PIVOT", "P_PHASE", "P_TOUCH",
+           "P_UNTIL", "execute_plan", "plan_array", "plan_update"]
 
-# Entries of a plan's array (plan_array).
-P_PHASE, P_SPOT_X, P_SPOT_Y, P_HEADING, P_KICK_S, P_UNTIL = range(6)
+# Entries of a plan's array (plan_array): P_TOUCH + j is since when robot j touches the
+# held ball (NaN: it does not), for the N_ROBOTS robots.
+P_PHASE, P_SPOT_X, P_SPOT_Y, P_HEADING, P_KICK_S, P_UNTIL, P_TOUCH = range(7)
 #: The phases in the order of their codes (``PHASES[DRIBBLE] is Phase.DRIBBLE``).
 PHASES = (Phase.DRIBBLE, Phase.PIVOT, Phase.KICK, Phase.HOLD, Phase.GRAB, Phase.KICKING)
 DRIBBLE, PIVOT, KICK, HOLD, GRAB, KICKING = range(6)
 _CODE = {p: float(i) for i, p in enumerate(PHASES)}
 
 
+_NO_TOUCH = [math.nan] * N_ROBOTS
+
+
 def plan_array(p: Plan) -> np.ndarray:
     """Return the numbers of plan ``p`` as the compiled code reads them (``P_*`` entries)."""
-    return np.array([_CODE[p.phase], p.spot_x, p.spot_y, p.heading, p.kick_s, p.until])
+    touch = _NO_TOUCH
+    if p.touch:
+        touch = _NO_TOUCH.copy()
+        for j, since in p.touch.items():
+            touch[j] = since
+    return np.array([_CODE[p.phase], p.spot_x, p.spot_y, p.heading, p.kick_s, p.until, *touch])
 
 
 def plan_update(p: Plan, pl: np.ndarray) -> None:
-    """Write back what the compiled code changes: the phase and the end of GRAB/KICKING."""
+    """Write back what the compiled code changes: phase, end of GRAB/KICKING, touches."""
     p.phase = PHASES[int(pl[P_PHASE])]
     p.until = float(pl[P_UNTIL])
+    touch = pl[P_TOUCH:].tolist()
+    p.touch = {j: since for j, since in enumerate(touch) if since == since}  # not NaN
 
 
 @njit

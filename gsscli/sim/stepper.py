@@ -22,6 +22,7 @@ from __future__ import annotations
 import numpy as np
 
 from gsscli.sim.behaviour import _step_robots
+from gsscli.sim.contest import _contest
 from gsscli.sim.dynamics import _settle
 from gsscli.sim.jit import njit
 from gsscli.sim.plan import GRAB, P_PHASE, P_UNTIL, _execute_plan
@@ -134,17 +135,19 @@ def quiet_steps(world: World, consts: Consts, k0: int, n_max: int, dt: float, wa
 def _held_steps(rob: np.ndarray, act: np.ndarray, ball: np.ndarray, ints: np.ndarray,
                 sgn: np.ndarray, k: np.ndarray, rr: np.ndarray, posts: np.ndarray,
                 ref: np.ndarray, pen: np.ndarray, pl: np.ndarray, t0: float, k0: int,
-                n_max: int, dt: float, hold_start: float, before: np.ndarray
-                ) -> tuple[int, int, bool]:
+                n_max: int, dt: float, hold_start: float, steal_time: float,
+                before: np.ndarray) -> tuple[int, int, bool]:
     """Run the holder's plan ``pl`` and :func:`_step` for steps k0, k0 + 1, … (see below).
 
     The steps' times are the match loop's: t0 (the world's clock), then (k0 + s)·dt.
 
     Stops before a step whose GRAB is over (the strategy decides: not played here),
     after a step whose plan says kick (played up to the kick: the kick and that step's
-    :func:`_step` are the caller's), after a step whose ``due`` is not 0, or after
-    ``n_max`` steps. Returns (steps played, the last ``due``, kick now); ``before`` is
-    written: the ball before the last step.
+    :func:`_step` are the caller's), after a step whose ``due`` is not 0, after a step
+    that ends with an opponent taking the ball (with ``steal_time`` ≥ 0, ball contests:
+    the touches are timed at the step's end as ``Match.steal`` times them, which then
+    finds the same thief), or after ``n_max`` steps. Returns (steps played, the last
+    ``due``, kick now); ``before`` is written: the ball before the last step.
     """
     i = ints[HOLDER]
     for s in range(n_max):
@@ -156,23 +159,27 @@ def _held_steps(rob: np.ndarray, act: np.ndarray, ball: np.ndarray, ints: np.nda
         if _execute_plan(rob, ball, k, rr, pl, i, t, k[K_DT]):
             return s + 1, 0, True
         due = _step(rob, act, ball, ints, sgn, k, rr, posts, ref, pen, t, hold_start)
+        if steal_time >= 0.0 and _contest(rob, act, ball, ints, k, rr, pl, t + k[K_DT],
+                                          steal_time) >= 0:
+            return s + 1, due, False
         if due != 0:
             return s + 1, due, False
     return n_max, 0, False
 
 
 def held_steps(world: World, consts: Consts, pl: np.ndarray, k0: int, n_max: int, dt: float,
-               before: np.ndarray) -> tuple[int, int, bool]:
+               steal_time: float, before: np.ndarray) -> tuple[int, int, bool]:
     """Play the holder's plan while nothing needs Python (``Match.held_steps``).
 
     ``pl``: the plan's array (:func:`gsscli.sim.plan.plan_array`), updated in place; the
     first step is at the world's time (``k0``·``dt`` in the match loop). Returns (steps
     played, ``due`` of the last one, whether its kick is due); ``n_max`` = 1 is
-    ``Match.step``'s one held step.
+    ``Match.step``'s one held step. ``steal_time``: ``physics.steal_time_s`` with ball
+    contests, else −1.
     """
     n, due, kick = _held_steps(world.rob, world.act, world.ball, world.ints, world.sgn, consts.k,
                                consts.rr, consts.post_xyr, consts.ref, world.pen, pl, world.t,
-                               k0, n_max, dt, world.hold_start, before)
+                               k0, n_max, dt, world.hold_start, steal_time, before)
     return int(n), int(due), bool(kick)
 
 

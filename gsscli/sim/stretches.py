@@ -1,7 +1,8 @@
 """Stretches of steps in one compiled call, while nothing needs Python (a mixin of the match).
 
 Most steps of a match call no strategy and no rule: the ball rolls free and nobody
-takes it, or the holder dribbles and pivots towards its kick. :class:`Stretches`
+takes it, or the holder dribbles and pivots towards its kick (or holds still in a
+grab, an opponent pressing it). :class:`Stretches`
 plays such steps in one compiled call each — a free ball with
 :func:`gsscli.sim.stepper.quiet_steps`, the holder's plan with
 :func:`gsscli.sim.stepper.held_steps` — and returns to Python at the first step that
@@ -67,15 +68,19 @@ class Stretches:
     def held_steps(self, k: int, n_max: int) -> int:
         """Play the holder's plan for up to ``n_max`` steps from step ``k``; return how many.
 
-        For a holder with a plan and no ball contests: stops after the step whose plan
-        kicks (the kick is made here, then that step's compiled call) or that has
-        anything for the referee; a step whose grab is over is played by ``step``
-        (the strategy decides).
+        For a holder with a plan: stops after the step whose plan kicks (the kick is
+        made here, then that step's compiled call), that has anything for the referee
+        or, with ball contests, that ends with an opponent taking the ball (the steal is
+        ``Match.after_step``'s); a step whose grab is over is played by ``step`` (the
+        strategy decides).
         """
         w, plan = self.w, self.w.plan
         assert plan is not None
         pl = plan_array(plan)
-        n, due, kick = stepper.held_steps(w, self.c, pl, k, n_max, self.cfg.dt_s, self._before)
+        ph = self.cfg.physics
+        steal = ph.steal_time_s if ph.contest else -1.0
+        n, due, kick = stepper.held_steps(w, self.c, pl, k, n_max, self.cfg.dt_s, steal,
+                                          self._before)
         plan_update(plan, pl)
         if n == 0:
             self.step()

@@ -1,9 +1,11 @@
-"""The holder's plan, compiled (sim/plan.py), against the Python it replaced, bit for bit.
+"""The holder's plan and the ball contest, compiled, against the Python they replaced.
 
-:func:`reference_execute_plan` is ``sim.behaviour.execute_plan`` as it was before it
-was compiled (the fourth speed round), kept here as the oracle; random plans in every
-phase, with and without kick times, at and around the phases' boundaries, must give
-the same world, the same plan and the same answer, bit for bit.
+:func:`reference_execute_plan` is ``sim.behaviour.execute_plan`` and
+:func:`reference_update_contest` ``sim.contest.update_contest`` as they were before
+they were compiled (the fourth speed round), kept here as the oracles: random plans in
+every phase, with and without kick times, at and around the phases' boundaries, and
+random presses on a held ball must give the same world, the same plan and the same
+answer, bit for bit.
 """
 
 from __future__ import annotations
@@ -16,8 +18,9 @@ import pytest
 
 from gsscli.sim import stepper
 from gsscli.sim.config import MatchConfig
+from gsscli.sim.contest import STEAL_EPS_S, update_contest
 from gsscli.sim.plan import PHASES, execute_plan, plan_array, plan_update
-from gsscli.sim.state import Phase, Plan, World, wrap
+from gsscli.sim.state import Phase, Plan, World, team_of, team_robots, wrap
 from gsscli.strategies.base import Action
 from tests.sim.sim_helpers import parked_world
 
@@ -130,15 +133,16 @@ def test_the_compiled_plan_is_the_python_plan_bit_for_bit():
 
 
 def test_a_plan_array_round_trips_its_plan():
-    p = Plan(3, 0.1, -0.2, 1.5, 0, _ACTION, phase=Phase.KICKING, kick_s=0.7, until=12.35)
-    q = Plan(3, 0.0, 0.0, 0.0, 0, _ACTION)
+    p = Plan(3, 0.1, -0.2, 1.5, 0, _ACTION, phase=Phase.KICKING, kick_s=0.7, until=12.35,
+             touch={6: 10.25, 4: 11.0})
+    q = Plan(3, 0.0, 0.0, 0.0, 0, _ACTION, touch={5: 1.0})
     plan_update(q, plan_array(p))
-    assert (q.phase, q.until) == (p.phase, p.until)
+    assert (q.phase, q.until, q.touch) == (p.phase, p.until, p.touch)
 
 
 def _held(w: World, c, n_max: int) -> tuple[int, int, bool]:
     pl = plan_array(w.plan)
-    out = stepper.held_steps(w, c, pl, 0, n_max, c.dt, np.zeros(2))
+    out = stepper.held_steps(w, c, pl, 0, n_max, c.dt, -1.0, np.zeros(2))
     plan_update(w.plan, pl)
     return out
 
@@ -155,3 +159,66 @@ def test_a_held_stretch_stops_where_python_is_needed(phase, until, want):
     w.attach_ball(c)
     w.plan = Plan(1, w.bx, w.by, w.th[1], 0, _ACTION, phase=phase, until=until)
     assert _held(w, c, 10) == want
+
+
+def reference_touching(world: World, consts, robot: int, now: float) -> bool:
+    """``sim.contest.touching`` in Python, as before it was compiled."""
+    if not world.active[robot] or now < world.no_take_until[robot]:
+        return False
+    dx, dy = world.bx - world.x[robot], world.by - world.y[robot]
+    d = math.hypot(dx, dy)
+    if d < 1e-12 or d > consts.robot_r[robot] + consts.ball_r + consts.take_margin:
+        return False
+    th = world.th[robot]
+    return (dx * math.cos(th) + dy * math.sin(th)) / d >= consts.take_cos
+
+
+def reference_update_contest(world: World, consts, now: float, steal_time: float):
+    """``sim.contest.update_contest`` in Python, as before it was compiled."""
+    plan, h = world.plan, world.holder
+    if plan is None or h < 0:
+        return None
+    for j in team_robots(1 - team_of(h)):
+        if reference_touching(world, consts, j, now):
+            plan.touch.setdefault(j, now)
+        else:
+            plan.touch.pop(j, None)
+    if not plan.touch:
+        return None
+    j, since = min(plan.touch.items(), key=lambda item: (item[1], item[0]))
+    if now - since >= steal_time - STEAL_EPS_S:
+        return j, now - since
+    return None
+
+
+def test_the_compiled_contest_is_the_python_contest_bit_for_bit():
+    rng = np.random.default_rng(21)
+    calls = {"steal": 0, "touch": 0, "none": 0}
+    for _ in range(3000):
+        w, c, cfg = parked_world()
+        h = int(rng.integers(0, 8))
+        w.holder = h
+        w.x[h], w.y[h], w.th[h] = rng.uniform(-1, 1), rng.uniform(-1, 1), rng.uniform(-4, 4)
+        w.attach_ball(c)
+        w.t = float(rng.uniform(1, 100))
+        now = w.t + c.dt
+        touch = {}
+        for j in team_robots(1 - team_of(h)):  # pressing the ball, at or near its front
+            ang = rng.uniform(-math.pi, math.pi)
+            d = c.robot_r[j] + c.ball_r + rng.uniform(-0.01, 1.5 * c.take_margin)
+            w.x[j], w.y[j] = w.bx - d * math.cos(ang), w.by - d * math.sin(ang)
+            w.th[j] = ang + rng.normal(0.0, 0.6)
+            w.active[j] = rng.random() < 0.9
+            w.no_take_until[j] = now + float(rng.choice([-1.0, 0.0, 1.0]))
+            if rng.random() < 0.5:  # touching since: long ago, just now, at the limit
+                touch[j] = float(now - rng.choice([0.0, 0.3, 1.0, 1.0 + 2e-10, 5.0]))
+        w.plan = Plan(h, w.bx, w.by, w.th[h], 0, _ACTION, phase=Phase.GRAB, until=w.t + 1,
+                      touch=touch)
+        ref = clone(w, cfg)
+        ref.plan.touch = dict(touch)
+        steal = float(rng.choice([0.5, 1.0]))
+        got, want = update_contest(w, c, now, steal), reference_update_contest(ref, c, now, steal)
+        assert got == want
+        assert w.plan.touch == ref.plan.touch
+        calls["steal" if got else "touch" if w.plan.touch else "none"] += 1
+    assert min(calls.values()) > 100, calls

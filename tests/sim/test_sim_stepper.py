@@ -328,8 +328,8 @@ class _EveryStep:
         return n, due if due >= stepper.TAKE else due | stepper.DUE_BALL
 
     @staticmethod
-    def held_steps(w: World, c, pl, k0, n_max, dt, before) -> tuple[int, int, bool]:
-        n, due, kick = stepper.held_steps(w, c, pl, k0, 1, dt, before)  # one step, then look
+    def held_steps(w: World, c, pl, k0, n_max, dt, steal, before) -> tuple[int, int, bool]:
+        n, due, kick = stepper.held_steps(w, c, pl, k0, 1, dt, steal, before)  # one, then look
         return n, due if kick or due >= stepper.TAKE else due | stepper.DUE_BALL, kick
 
 
