@@ -39,7 +39,7 @@ from gsscli.sim.state import (
     Y,
 )
 
-__all__ = ["STEAL_EPS_S", "touching", "update_contest"]
+__all__ = ["STEAL_EPS_S", "update_contest"]
 
 #: Tolerance on "touched for steal_time_s" (the clock advances in steps of dt).
 STEAL_EPS_S = 1e-9
@@ -48,7 +48,7 @@ STEAL_EPS_S = 1e-9
 @njit
 def _touching(rob: np.ndarray, act: np.ndarray, ball: np.ndarray, k: np.ndarray,
               rr: np.ndarray, robot: int, now: float) -> bool:
-    """Whether ``robot`` touches the ball at its front at ``now`` (see :func:`touching`)."""
+    """Whether ``robot`` touches the ball at its front at ``now`` as a take would need."""
     if not act[robot] or now < rob[NO_TAKE, robot]:
         return False
     dx, dy = ball[BX] - rob[X, robot], ball[BY] - rob[Y, robot]
@@ -81,11 +81,6 @@ def _contest(rob: np.ndarray, act: np.ndarray, ball: np.ndarray, ints: np.ndarra
     if best >= 0 and now - best_since >= steal_time - STEAL_EPS_S:
         return best
     return -1
-
-
-def touching(world: World, consts: Consts, robot: int, now: float) -> bool:
-    """Tell whether ``robot`` touches the ball at its front at ``now`` as a take would need."""
-    return bool(_touching(world.rob, world.act, world.ball, consts.k, consts.rr, robot, now))
 
 
 def update_contest(world: World, consts: Consts, now: float,

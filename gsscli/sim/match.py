@@ -242,7 +242,7 @@ class _Match(MatchLogging, Stretches):
             due = stepper.step(w, c)
         else:
             pl = plan_array(plan)
-            n, due, kick = stepper.held_steps(w, c, pl, 0, 1, c.dt, -1.0, self._before)
+            n, due, kick = stepper.held_steps(w, c, pl, 0, 1, -1.0, self._before)
             plan_update(plan, pl)
             assert n == 1, "a grab that is over was decided above"
             if kick:

@@ -10,9 +10,9 @@ The plan itself (:class:`gsscli.sim.state.Plan`) stays a Python object, made by
 go to the compiled code as one small float array (:func:`plan_array`, entries
 ``P_*``, the phase as its code ``DRIBBLE`` … ``KICKING``, then the opponents' touches
 of the held ball, :mod:`gsscli.sim.contest`) and the phase, its end and the touches
-come back (:func:`plan_update`). The same compiled function runs one step from
-:func:`execute_plan` (``Match.step``) and many in a row from
-:func:`gsscli.sim.stepper.held_steps`.
+come back (:func:`plan_update`). :func:`_execute_plan` runs in
+:func:`gsscli.sim.stepper.held_steps`, for one step (``Match.step``) or many in a row
+(``Match.held_steps``).
 """
 
 from __future__ import annotations
@@ -35,16 +35,14 @@ from gsscli.sim.state import (
     TH,
     VX,
     VY,
-    Consts,
     Phase,
     Plan,
-    World,
     X,
     Y,
 )
 
 __all__ = ["DRIBBLE", "GRAB", "HOLD", "KICK", "KICKING", "PIVOT", "P_PHASE", "P_TOUCH",
-           "P_UNTIL", "execute_plan", "plan_array", "plan_update"]
+           "P_UNTIL", "plan_array", "plan_update"]
 
 # Entries of a plan's array (plan_array): P_TOUCH + j is since when robot j touches the
 # held ball (NaN: it does not), for the N_ROBOTS robots.
@@ -121,14 +119,3 @@ def _execute_plan(rob: np.ndarray, ball: np.ndarray, k: np.ndarray, rr: np.ndarr
         pl[P_UNTIL] = t + pl[P_KICK_S]  # the ball leaves at `until`
         return False
     return phase == KICK
-
-
-def execute_plan(world: World, consts: Consts, budget: float) -> bool:
-    """Advance the holder's plan by ``budget`` seconds; True when it is time to kick."""
-    p, i = world.plan, world.holder
-    if p is None or i < 0:
-        return False
-    pl = plan_array(p)
-    kick = _execute_plan(world.rob, world.ball, consts.k, consts.rr, pl, i, world.t, budget)
-    plan_update(p, pl)
-    return bool(kick)

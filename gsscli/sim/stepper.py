@@ -96,8 +96,8 @@ def _step(rob: np.ndarray, act: np.ndarray, ball: np.ndarray, ints: np.ndarray,
 @njit
 def _quiet_steps(rob: np.ndarray, act: np.ndarray, ball: np.ndarray, ints: np.ndarray,
                  sgn: np.ndarray, k: np.ndarray, rr: np.ndarray, posts: np.ndarray,
-                 ref: np.ndarray, pen: np.ndarray, k0: int, n_max: int, dt: float,
-                 hold_start: float, watch: int, before: np.ndarray) -> tuple[int, int]:
+                 ref: np.ndarray, pen: np.ndarray, k0: int, n_max: int, hold_start: float,
+                 watch: int, before: np.ndarray) -> tuple[int, int]:
     """Run :func:`_step` for steps k0, k0 + 1, … (time (k0 + s)·dt) while nothing needs Python.
 
     Stops after at most ``n_max`` steps, after a step whose ``due`` is not 0, or, with
@@ -108,7 +108,7 @@ def _quiet_steps(rob: np.ndarray, act: np.ndarray, ball: np.ndarray, ints: np.nd
     for s in range(n_max):
         before[0] = ball[BX]
         before[1] = ball[BY]
-        due = _step(rob, act, ball, ints, sgn, k, rr, posts, ref, pen, (k0 + s) * dt,
+        due = _step(rob, act, ball, ints, sgn, k, rr, posts, ref, pen, (k0 + s) * k[K_DT],
                     hold_start)
         if due != 0:
             return s + 1, due
@@ -118,15 +118,15 @@ def _quiet_steps(rob: np.ndarray, act: np.ndarray, ball: np.ndarray, ints: np.nd
     return n_max, 0
 
 
-def quiet_steps(world: World, consts: Consts, k0: int, n_max: int, dt: float, watch: int,
+def quiet_steps(world: World, consts: Consts, k0: int, n_max: int, watch: int,
                 before: np.ndarray) -> tuple[int, int]:
-    """Play steps with :func:`_quiet_steps` while nothing needs Python (``Match.quiet_steps``).
+    """Play a free ball while nothing needs Python (``Match.quiet_steps``).
 
-    The world must have no holder (the holder's plan runs in Python). Returns (steps
+    The world must have no holder (a held ball is :func:`held_steps`'). Returns (steps
     played, ``due`` of the last one), and writes the ball before the last one to ``before``.
     """
     n, due = _quiet_steps(world.rob, world.act, world.ball, world.ints, world.sgn, consts.k,
-                          consts.rr, consts.post_xyr, consts.ref, world.pen, k0, n_max, dt,
+                          consts.rr, consts.post_xyr, consts.ref, world.pen, k0, n_max,
                           world.hold_start, watch, before)
     return int(n), int(due)
 
@@ -135,8 +135,8 @@ def quiet_steps(world: World, consts: Consts, k0: int, n_max: int, dt: float, wa
 def _held_steps(rob: np.ndarray, act: np.ndarray, ball: np.ndarray, ints: np.ndarray,
                 sgn: np.ndarray, k: np.ndarray, rr: np.ndarray, posts: np.ndarray,
                 ref: np.ndarray, pen: np.ndarray, pl: np.ndarray, t0: float, k0: int,
-                n_max: int, dt: float, hold_start: float, steal_time: float,
-                before: np.ndarray) -> tuple[int, int, bool]:
+                n_max: int, hold_start: float, steal_time: float, before: np.ndarray
+                ) -> tuple[int, int, bool]:
     """Run the holder's plan ``pl`` and :func:`_step` for steps k0, k0 + 1, … (see below).
 
     The steps' times are the match loop's: t0 (the world's clock), then (k0 + s)·dt.
@@ -149,17 +149,17 @@ def _held_steps(rob: np.ndarray, act: np.ndarray, ball: np.ndarray, ints: np.nda
     finds the same thief), or after ``n_max`` steps. Returns (steps played, the last
     ``due``, kick now); ``before`` is written: the ball before the last step.
     """
-    i = ints[HOLDER]
+    i, dt = ints[HOLDER], k[K_DT]
     for s in range(n_max):
         t = t0 if s == 0 else (k0 + s) * dt
         if int(pl[P_PHASE]) == GRAB and t >= pl[P_UNTIL] - 1e-9:
             return s, 0, False
         before[0] = ball[BX]
         before[1] = ball[BY]
-        if _execute_plan(rob, ball, k, rr, pl, i, t, k[K_DT]):
+        if _execute_plan(rob, ball, k, rr, pl, i, t, dt):
             return s + 1, 0, True
         due = _step(rob, act, ball, ints, sgn, k, rr, posts, ref, pen, t, hold_start)
-        if steal_time >= 0.0 and _contest(rob, act, ball, ints, k, rr, pl, t + k[K_DT],
+        if steal_time >= 0.0 and _contest(rob, act, ball, ints, k, rr, pl, t + dt,
                                           steal_time) >= 0:
             return s + 1, due, False
         if due != 0:
@@ -167,19 +167,19 @@ def _held_steps(rob: np.ndarray, act: np.ndarray, ball: np.ndarray, ints: np.nda
     return n_max, 0, False
 
 
-def held_steps(world: World, consts: Consts, pl: np.ndarray, k0: int, n_max: int, dt: float,
+def held_steps(world: World, consts: Consts, pl: np.ndarray, k0: int, n_max: int,
                steal_time: float, before: np.ndarray) -> tuple[int, int, bool]:
     """Play the holder's plan while nothing needs Python (``Match.held_steps``).
 
     ``pl``: the plan's array (:func:`gsscli.sim.plan.plan_array`), updated in place; the
-    first step is at the world's time (``k0``·``dt`` in the match loop). Returns (steps
+    first step is at the world's time (``k0``·dt in the match loop). Returns (steps
     played, ``due`` of the last one, whether its kick is due); ``n_max`` = 1 is
     ``Match.step``'s one held step. ``steal_time``: ``physics.steal_time_s`` with ball
     contests, else −1.
     """
     n, due, kick = _held_steps(world.rob, world.act, world.ball, world.ints, world.sgn, consts.k,
                                consts.rr, consts.post_xyr, consts.ref, world.pen, pl, world.t,
-                               k0, n_max, dt, world.hold_start, steal_time, before)
+                               k0, n_max, world.hold_start, steal_time, before)
     return int(n), int(due), bool(kick)
 
 

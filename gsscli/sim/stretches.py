@@ -15,6 +15,8 @@ round").
 
 from __future__ import annotations
 
+from collections.abc import Callable
+
 import numpy as np
 
 from gsscli.sim import stepper
@@ -37,18 +39,10 @@ class Stretches:
     last_kick: int
     kick_touched: bool
     _before: np.ndarray  # (2,): the ball before the last step of a stretch
-
-    def step(self) -> None:  # pragma: no cover - the match's
-        """Play one step (``Match.step``)."""
-        raise NotImplementedError
-
-    def kick(self) -> None:  # pragma: no cover - the match's
-        """Kick the holder's planned kick (``Match.kick``)."""
-        raise NotImplementedError
-
-    def after_step(self, due: int, x0: float, y0: float) -> None:  # pragma: no cover
-        """Finish a step whose compiled call returned ``due`` (``Match.after_step``)."""
-        raise NotImplementedError
+    # The match's own methods: one step, the holder's kick, the end of a step.
+    step: Callable[[], None]
+    kick: Callable[[], None]
+    after_step: Callable[[int, float, float], None]
 
     def quiet_steps(self, k: int, n_max: int) -> int:
         """Play a free ball for up to ``n_max`` steps from step ``k``; return how many.
@@ -60,8 +54,7 @@ class Stretches:
         """
         lk = self.last_kick
         watch = team_of(lk) if lk >= 0 and not self.kick_touched else -1
-        n, due = stepper.quiet_steps(self.w, self.c, k, n_max, self.cfg.dt_s, watch,
-                                     self._before)
+        n, due = stepper.quiet_steps(self.w, self.c, k, n_max, watch, self._before)
         self._finish(k, n, due)
         return n
 
@@ -79,8 +72,7 @@ class Stretches:
         pl = plan_array(plan)
         ph = self.cfg.physics
         steal = ph.steal_time_s if ph.contest else -1.0
-        n, due, kick = stepper.held_steps(w, self.c, pl, k, n_max, self.cfg.dt_s, steal,
-                                          self._before)
+        n, due, kick = stepper.held_steps(w, self.c, pl, k, n_max, steal, self._before)
         plan_update(plan, pl)
         if n == 0:
             self.step()

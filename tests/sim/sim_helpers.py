@@ -5,6 +5,7 @@ from __future__ import annotations
 from typing import Any
 
 from gsscli.sim.config import MatchConfig
+from gsscli.sim.plan import _execute_plan, plan_array, plan_update
 from gsscli.sim.state import N_ROBOTS, Consts, World, make_consts, new_world
 
 
@@ -23,3 +24,14 @@ def parked_world(cfg: MatchConfig | None = None) -> tuple[World, Consts, MatchCo
     for i in range(N_ROBOTS):
         w.x[i], w.y[i], w.th[i] = -2.0 + 0.5 * i, -1.6, 0.0
     return w, c, cfg
+
+
+def execute_plan(world: World, consts: Consts, budget: float) -> bool:
+    """Advance the holder's plan by ``budget`` s with the compiled plan alone; True: kick now."""
+    p, i = world.plan, world.holder
+    if p is None or i < 0:
+        return False
+    pl = plan_array(p)
+    kick = _execute_plan(world.rob, world.ball, consts.k, consts.rr, pl, i, world.t, budget)
+    plan_update(p, pl)
+    return bool(kick)

@@ -19,10 +19,10 @@ import pytest
 from gsscli.sim import stepper
 from gsscli.sim.config import MatchConfig
 from gsscli.sim.contest import STEAL_EPS_S, update_contest
-from gsscli.sim.plan import PHASES, execute_plan, plan_array, plan_update
+from gsscli.sim.plan import PHASES, plan_array, plan_update
 from gsscli.sim.state import Phase, Plan, World, team_of, team_robots, wrap
 from gsscli.strategies.base import Action
-from tests.sim.sim_helpers import parked_world
+from tests.sim.sim_helpers import execute_plan, parked_world
 
 _ACTION = Action((0.0, 0.0), 0.0, "forward")
 
@@ -142,7 +142,7 @@ def test_a_plan_array_round_trips_its_plan():
 
 def _held(w: World, c, n_max: int) -> tuple[int, int, bool]:
     pl = plan_array(w.plan)
-    out = stepper.held_steps(w, c, pl, 0, n_max, c.dt, -1.0, np.zeros(2))
+    out = stepper.held_steps(w, c, pl, 0, n_max, -1.0, np.zeros(2))
     plan_update(w.plan, pl)
     return out
 

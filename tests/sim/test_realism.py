@@ -17,10 +17,9 @@ from gsscli.sim import load_match_config, play_match
 from gsscli.sim.invariants import InvariantError, check_world
 from gsscli.sim.log import MemoryLog
 from gsscli.sim.match import Match
-from gsscli.sim.plan import execute_plan
 from gsscli.sim.state import Phase, Plan, make_consts
 from gsscli.strategies.base import Action
-from tests.sim.sim_helpers import config, parked_world
+from tests.sim.sim_helpers import config, execute_plan, parked_world
 
 ROOT = Path(__file__).resolve().parents[2]
 ALL_ON = {"grab_time_s": 0.8, "kick_time_s": 0.6, "contest": True, "steal_time_s": 1.0}

@@ -13,10 +13,9 @@ from gsscli.sim import behaviour as bh
 from gsscli.sim.dynamics import constrain, drive, launch, roll_ball, separate
 from gsscli.sim.log import MemoryLog
 from gsscli.sim.match import _Match
-from gsscli.sim.plan import execute_plan
 from gsscli.sim.state import N_ROBOTS, Phase, Plan, view_for
 from gsscli.strategies.base import Action
-from tests.sim.sim_helpers import config, parked_world
+from tests.sim.sim_helpers import config, execute_plan, parked_world
 
 
 def roll_until_rest(w, c, max_steps=10_000) -> int:

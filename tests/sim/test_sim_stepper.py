@@ -272,10 +272,10 @@ def test_a_stretch_stops_once_the_other_team_has_touched_the_kick(watch, played)
     # Python's to note: a stretch watching team 0's kick stops after the step that
     # leaves the last touch with robot 5 (team 1); one not watching, or watching
     # team 1's own kick, rolls on.
-    w, c, cfg = parked_world()
+    w, c, _ = parked_world()
     w.bvx, w.last_touch = 0.3, 5
     before = np.zeros(2)
-    n, due = stepper.quiet_steps(w, c, 0, 20, cfg.dt_s, watch, before)
+    n, due = stepper.quiet_steps(w, c, 0, 20, watch, before)
     assert (n, due) == (played, 0)
     assert w.bx > 0.0 and (played > 1 or before[0] == 0.0)  # the ball before the last step
 
@@ -323,13 +323,13 @@ class _EveryStep:
         return stepper.settle_due(w, c) | stepper.DUE_BALL
 
     @staticmethod
-    def quiet_steps(w: World, c, k0, n_max, dt, watch, before) -> tuple[int, int]:
-        n, due = stepper.quiet_steps(w, c, k0, 1, dt, watch, before)  # one step, then look
+    def quiet_steps(w: World, c, k0, n_max, watch, before) -> tuple[int, int]:
+        n, due = stepper.quiet_steps(w, c, k0, 1, watch, before)  # one step, then look
         return n, due if due >= stepper.TAKE else due | stepper.DUE_BALL
 
     @staticmethod
-    def held_steps(w: World, c, pl, k0, n_max, dt, steal, before) -> tuple[int, int, bool]:
-        n, due, kick = stepper.held_steps(w, c, pl, k0, 1, dt, steal, before)  # one, then look
+    def held_steps(w: World, c, pl, k0, n_max, steal, before) -> tuple[int, int, bool]:
+        n, due, kick = stepper.held_steps(w, c, pl, k0, 1, steal, before)  # one, then look
         return n, due if kick or due >= stepper.TAKE else due | stepper.DUE_BALL, kick
 
 
