@@ -98,7 +98,7 @@ def evaluate(self: MCPriorityStrategy, view: WorldView, rng: np.random.Generator
     t_rec = _fastest(ctx, pts, self.receivers(view))
     margin = p.pass_margin_s
     passed = pass_ok[ask] & (t_rec + margin <= t_opp)
-    # The kicker pivots about the ball (``sim.plan.execute_plan``), so after
+    # The kicker pivots about the ball (``sim.plan._execute_plan``), so after
     # the kick it stands behind b0 facing h.
     reach = self.team.robot.radius_m + self.team.field.ball_radius_m
     kicker = np.empty((3, c))  # one pose a candidate, then one a sample
