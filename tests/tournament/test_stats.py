@@ -160,6 +160,39 @@ def test_wilcoxon_agrees_with_exact_enumeration(n: int) -> None:
         assert wilcoxon_test(d) == pytest.approx(_wilcoxon_by_enumeration(d), rel=1e-9)
 
 
+def _scipy_wilcoxon(d: np.ndarray) -> float:
+    d = d[d != 0]
+    return 1.0 if d.size == 0 else float(sps.wilcoxon(d, zero_method="wilcox").pvalue)
+
+
+def test_wilcoxon_with_ties_is_scipys_p_value_exactly() -> None:
+    # Goal differences tie: scipy then runs its exact permutation test (n <= 13), which
+    # wilcoxon_test runs vectorised. The p-values must be scipy's to the bit, with ties,
+    # zeros and half goals (paired units), up to n = 13 and past it (the normal approximation).
+    rng = np.random.default_rng(2007)
+    cases = [rng.integers(-4, 7, int(rng.integers(2, 12))).astype(float) for _ in range(40)]
+    cases += [rng.integers(-8, 9, int(rng.integers(2, 12))) / 2.0 for _ in range(20)]
+    cases += [np.array([3, 3, 1, 2, 2, -1, 4, 5, 3, 1, 2, 6], dtype=float),  # 12, ties
+              np.array([2, 2, 1, 3, -1, 4, 2, 5, 1, 3, 2, 6, 7], dtype=float),  # 13, ties
+              np.array([1, 1, 2, 3, -2, 4, 5, 1, 6, 2, 3, 7, 8, 2], dtype=float)]  # 14: approx
+    for d in cases:
+        assert wilcoxon_test(d) == _scipy_wilcoxon(d), d
+
+
+def test_wilcoxon_with_ties_does_not_take_scipys_slow_path(monkeypatch: pytest.MonkeyPatch
+                                                           ) -> None:
+    from gsscli.tournament.analysis import stats as mod
+
+    def refuse(*args: object, **kwargs: object) -> None:
+        raise AssertionError("scipy.stats.wilcoxon called for a tied sample of 13")
+
+    expected = _scipy_wilcoxon(np.array([2, 2, 1, 3, -1, 4, 2, 5, 1, 3, 2, 6, 7.0]))
+    monkeypatch.setattr(mod.stats, "wilcoxon", refuse)
+    assert wilcoxon_test([2, 2, 1, 3, -1, 4, 2, 5, 1, 3, 2, 6, 7]) == expected
+    with pytest.raises(AssertionError, match="tied sample"):
+        wilcoxon_test([1, 2, 3, 4, 5])  # no ties: scipy's exact distribution, as before
+
+
 def test_wilcoxon_no_nonzero_is_one() -> None:
     assert wilcoxon_test([0, 0, 0]) == 1.0
     assert wilcoxon_test([]) == 1.0

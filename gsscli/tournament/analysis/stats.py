@@ -137,16 +137,46 @@ def sign_test(diffs: ArrayLike) -> float:
     return float(stats.binomtest(int((d > 0).sum()), int(d.size), 0.5).pvalue)
 
 
+#: With tied magnitudes and at most this many non-zero differences, ``scipy.stats.wilcoxon``
+#: (``method="auto"``) takes its p-value from the exact permutation distribution over all
+#: 2^m sign patterns (2^13 < its 9999 resamples); above it, the normal approximation.
+WILCOXON_PERMUTATION_MAX = 13
+
+
 def wilcoxon_test(diffs: ArrayLike) -> float:
     """Two-sided Wilcoxon signed-rank p-value (``scipy.stats.wilcoxon``).
 
     ``zero_method="wilcox"``: zero differences are dropped before ranking. If no
     difference is non-zero there is no evidence either way and the p-value is ``1.0``.
+
+    Where scipy would run its exact permutation test (tied magnitudes, at most
+    :data:`WILCOXON_PERMUTATION_MAX` differences — goal differences tie often), the same
+    ``scipy.stats.permutation_test`` is run with the statistic vectorised over the sign
+    patterns (:func:`_signed_rank_sum`): scipy's own call evaluates it once per pattern
+    in Python, 0.1 s for 10 differences and 1.7 s for 13. Same null distribution, same
+    p-value formula, the same p-value (tests/tournament/test_stats.py compares the two).
     """
     d = _nonzero(diffs)
     if d.size == 0:
         return 1.0
+    if (d.size <= WILCOXON_PERMUTATION_MAX and np.isfinite(d).all()
+            and np.unique(np.abs(d)).size < d.size):
+        res = stats.permutation_test((d,), _signed_rank_sum, permutation_type="samples",
+                                     vectorized=True, n_resamples=9999,
+                                     alternative="two-sided", axis=-1)
+        return float(res.pvalue)
     return float(stats.wilcoxon(d, zero_method="wilcox").pvalue)
+
+
+def _signed_rank_sum(d: FloatArray, axis: int = -1) -> FloatArray:
+    """W+ along ``axis``: the sum of the (average) ranks of |d| where d > 0, as scipy's.
+
+    Ranks are multiples of 1/2 and their sums small, so every order of summation gives
+    the same, exact value.
+    """
+    ranks = stats.rankdata(np.abs(d), axis=axis)
+    out: FloatArray = np.sum((d > 0) * ranks, axis=axis)
+    return out
 
 
 @dataclass(frozen=True)
