@@ -48,10 +48,19 @@ def gaussian_filter(
     used = np.flatnonzero(np.bincount(kick[kick >= 0], minlength=len(kicks.names)))
     if len(used) == 0:
         return out
-    kt = np.stack([_angular_kernel(n_t, float(kicks.sigma_theta[k])) for k in used])
+    sigmas = tuple(kicks.sigma_theta[used].tolist())
     kernels().gaussian_rows(src, np.ascontiguousarray(kick, dtype=np.int64),
-                            float(r_max), kicks.sigma_r[used], kt, used.astype(np.int64), out)
+                            float(r_max), kicks.sigma_r[used], _angular_kernels(n_t, sigmas),
+                            np.asarray(used, dtype=np.int64), out)
     return out
+
+
+@lru_cache(maxsize=32)  # ≤ 32 × K × n_θ² × 8 B (4 MB for 7 kicks and 48 headings)
+def _angular_kernels(n_theta: int, sigmas: tuple[float, ...]) -> FloatArray:
+    """Return the K_θ of each σ_θ in ``sigmas``, stacked (read-only; once per kick set)."""
+    kt = np.stack([_angular_kernel(n_theta, s) for s in sigmas])
+    kt.setflags(write=False)
+    return kt
 
 
 def montecarlo_filter(
