@@ -138,8 +138,9 @@ def sign_test(diffs: ArrayLike) -> float:
 
 
 #: With tied magnitudes and at most this many non-zero differences, ``scipy.stats.wilcoxon``
-#: (``method="auto"``) takes its p-value from the exact permutation distribution over all
-#: 2^m sign patterns (2^13 < its 9999 resamples); above it, the normal approximation.
+#: (``method="auto"``, scipy ≥ 1.15) takes its p-value from the exact permutation
+#: distribution over all 2^m sign patterns (2^13 < its 9999 resamples); above it, the
+#: normal approximation.
 WILCOXON_PERMUTATION_MAX = 13
 
 
@@ -153,7 +154,7 @@ def wilcoxon_test(diffs: ArrayLike) -> float:
     :data:`WILCOXON_PERMUTATION_MAX` differences — goal differences tie often), the same
     ``scipy.stats.permutation_test`` is run with the statistic vectorised over the sign
     patterns (:func:`_signed_rank_sum`): scipy's own call evaluates it once per pattern
-    in Python, 0.1 s for 10 differences and 1.7 s for 13. Same null distribution, same
+    in Python, 0.2 s for 10 differences and 1.5 s for 13. Same null distribution, same
     p-value formula, the same p-value (tests/tournament/test_stats.py compares the two).
     """
     d = _nonzero(diffs)
