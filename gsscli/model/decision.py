@@ -212,12 +212,9 @@ def _ideal_and_now(
     The scorer has a fixed cost of a few hundred numpy calls, worth sharing.
     """
     path = ball_path(ctx.geo, b0, points)
+    val = np.empty(len(points))
     goal = path.code == GOAL_FOR
     against = path.code == GOAL_AGAINST
-    if not (goal.any() or against.any()):  # every roll stays in play: nothing to mask
-        g = gss(ctx, np.concatenate([path.final, b0[None, :]]), own, opp).gss
-        return g[:-1].copy(), path.code, path.final, float(g[-1])  # not a view of the scorer's rows
-    val = np.empty(len(points))
     play = ~(goal | against)
     val[goal] = 1.0
     val[against] = -1.0
