@@ -92,13 +92,63 @@ def test_an_edit_of_a_kernel_source_gives_a_new_module(tmp_path: Path,
     assert native.module_name() == before
 
 
+_V2 = frozenset({"fpu", "sse", "sse2", "pni", "ssse3", "sse4_1", "sse4_2", "popcnt", "cx16",
+                 "lahf_lm", "avx2"})
+
+
+@pytest.mark.parametrize(("machine", "flags", "want"), [
+    ("x86_64", _V2, "x86-64-v2"),
+    ("AMD64", _V2, "x86-64-v2"),
+    ("x86_64", _V2 - {"sse4_1"}, ""),  # a VM that masks SSE4.1: the generic build
+    ("x86_64", _V2 - {"popcnt"}, ""),
+    ("x86_64", None, ""),  # no /proc/cpuinfo (macOS, Windows): generic
+    ("aarch64", _V2, ""),
+    ("arm64", frozenset(), ""),
+])
+def test_the_cpu_level_is_x86_64_v2_only_when_the_machine_lists_every_flag(
+        machine: str, flags: frozenset[str] | None, want: str,
+        monkeypatch: pytest.MonkeyPatch) -> None:
+    monkeypatch.delenv("GSSCLI_NATIVE_CPU", raising=False)
+    monkeypatch.setattr(native, "_cpu_flags", lambda: flags)
+    assert native.cpu_level(machine) == want
+    monkeypatch.setenv("GSSCLI_NATIVE_CPU", "generic")
+    assert native.cpu_level(machine) == ""
+    monkeypatch.setenv("GSSCLI_NATIVE_CPU", "x86-64-v2")
+    if want:
+        assert native.cpu_level(machine) == want
+    else:  # asked for, not there: an error now rather than an illegal instruction later
+        with pytest.raises(ValueError, match="does not list the CPU flags"):
+            native.cpu_level(machine)
+
+
+def test_a_bad_cpu_level_is_refused(monkeypatch: pytest.MonkeyPatch) -> None:
+    monkeypatch.setenv("GSSCLI_NATIVE_CPU", "host")
+    with pytest.raises(ValueError, match="auto, generic, x86-64-v2"):
+        native.cpu_level()
+
+
+def test_the_cpu_flags_are_read_from_the_first_processor(tmp_path: Path) -> None:
+    info = tmp_path / "cpuinfo"
+    info.write_text("processor\t: 0\nmodel name\t: Some CPU\nflags\t\t: fpu sse4_1 popcnt\n\n"
+                    "processor\t: 1\nflags\t\t: fpu\n")
+    assert native._cpu_flags(info) == {"fpu", "sse4_1", "popcnt"}
+    info.write_text("processor\t: 0\nFeatures\t: fp asimd\n")  # aarch64 names them so
+    assert native._cpu_flags(info) is None
+    assert native._cpu_flags(tmp_path / "missing") is None
+
+
+def test_each_cpu_level_has_its_own_module_name() -> None:
+    generic, v2 = native.module_name(), native.module_name("x86-64-v2")
+    assert v2 == generic + "_x86_64_v2"  # one build per level in a shared cache folder
+
+
 def test_a_bad_mode_is_refused(monkeypatch: pytest.MonkeyPatch, fresh_loader: None) -> None:
     monkeypatch.setenv("GSSCLI_NATIVE", "fast")
     with pytest.raises(ValueError, match="auto, aot or jit"):
         native.kernels()
 
 
-def _failing_build(name: str, path: Path) -> None:
+def _failing_build(name: str, path: Path, cpu: str = "") -> None:
     raise RuntimeError("no C compiler")
 
 
@@ -140,6 +190,51 @@ def test_concurrent_first_uses_build_once_and_both_load(tmp_path: Path) -> None:
     assert sum("compiling the decision kernels" in err for _, err in done) == 1
     built = [p for p in tmp_path.iterdir() if p.suffix != ".lock"]
     assert len(built) == 1 and str(built[0]) == outs[0][0]
+
+
+_MAPS = """
+import hashlib, sys
+from pathlib import Path
+import numpy as np
+from gsscli import api
+from gsscli.model import native
+from gsscli.strategies import MCPriorityParams, MCPriorityStrategy, WorldView
+digest = hashlib.sha256()
+for path in sorted(Path("configs/situations").glob("*.yaml")):
+    sit = api.load_situation(path)
+    m = api.decide(sit)
+    for name in ("code", "replaced", "ideal", "filtered", "score", "kick", "dribble_time",
+                 "axis", "spot", "rotation", "feasible"):
+        digest.update(np.ascontiguousarray(getattr(m, name)).tobytes())
+    view = WorldView(ball=np.asarray(sit.ball, float), own=np.asarray(sit.own, float),
+                     opponents=np.asarray(sit.opponents, float), holder=sit.holder)
+    act = MCPriorityStrategy(sit.team, MCPriorityParams()).decide(view, np.random.default_rng(1))
+    digest.update(repr(act).encode())
+print(Path(native.kernels().__file__).name, digest.hexdigest())
+"""
+
+
+@pytest.mark.slow
+def test_the_generic_and_the_x86_64_v2_builds_give_the_same_bits(tmp_path: Path) -> None:
+    # Every shipped decision map (scorer, kick choice, filter, rules) and mc-priority's
+    # choice, from a generic build and from this machine's level, must be the same bits.
+    if native.cpu_level() == "":
+        pytest.skip("this machine does not list the x86-64-v2 flags: one build only")
+    root = Path(__file__).resolve().parents[2]
+    outs = []
+    for level in ("generic", "auto"):
+        env = {**__import__("os").environ, "GSSCLI_CACHE_DIR": str(tmp_path),
+               "GSSCLI_NATIVE_CPU": level, "GSSCLI_NATIVE": "aot"}
+        done = subprocess.run([sys.executable, "-c", _MAPS], capture_output=True, text=True,
+                              env=env, cwd=root, timeout=600, check=True)
+        outs.append(done.stdout.split())
+    (generic, h_generic), (v2, h_v2) = outs
+    assert v2 == generic.replace(".cpython", "_x86_64_v2.cpython", 1) and generic != v2
+    assert h_generic == h_v2
+    # And the two really are different code: SSE4.1's roundsd (66 0F 3A 0B) in v2 only.
+    roundsd = bytes.fromhex("660f3a0b")
+    assert roundsd in (tmp_path / v2).read_bytes()
+    assert roundsd not in (tmp_path / generic).read_bytes()
 
 
 def test_the_gaussian_filter_sums_in_one_documented_order() -> None:

@@ -19,6 +19,19 @@ of time, and Numba's just-in-time compiler with its on-disk cache if that build
 fails, e.g. without a C compiler — with one warning), ``aot`` (ahead of time or an
 error) or ``jit`` (always just in time; imports Numba in the process). The same
 functions, compiled either way, give the same bits (tests/model/test_native.py).
+
+**Which CPU the ahead-of-time build is for** (:func:`cpu_level`): the x86-64-v2
+level (SSE3, SSSE3, SSE4.1/4.2, POPCNT, CMPXCHG16B, LAHF/SAHF: every x86-64 CPU
+since about 2009) when this machine says it has all of them — read from
+``/proc/cpuinfo``'s flags, on Linux — else the generic baseline of the platform.
+The level is in the extension's name, so a cache folder that machines share (a
+network home, a container image) holds one build per level and no machine loads
+code its CPU lacks. x86-64-v2 gains mostly SSE4.1's ``roundsd``: the generic build
+calls the C library's ``floor`` for every angle wrapped (eqs. 8, 11, 12, 20), the v2
+build has it as one instruction — the same bits (floor is exact; no FMA, no
+fast-math in either; tested), decisions about 5 % faster (docs/performance.md).
+``GSSCLI_NATIVE_CPU=generic`` forces the baseline build; ``x86-64-v2`` asks for
+that level, refused on a machine that does not say it has it.
 """
 
 from __future__ import annotations
@@ -37,9 +50,50 @@ from typing import Any
 
 from gsscli.model.native.sources import KERNEL_MODULES
 
-__all__ = ["KERNEL_MODULES", "cache_dir", "kernels", "module_name"]
+__all__ = ["KERNEL_MODULES", "cache_dir", "cpu_level", "kernels", "module_name"]
 
 _HERE = Path(__file__).parent
+
+#: The CPU flags (as Linux's /proc/cpuinfo names them) of the x86-64-v2 level.
+X86_64_V2_FLAGS = frozenset({"cx16", "lahf_lm", "popcnt", "pni", "sse4_1", "sse4_2", "ssse3"})
+X86_64_V2 = "x86-64-v2"
+_LEVELS = ("auto", "generic", X86_64_V2)
+
+
+def _cpu_flags(cpuinfo: Path = Path("/proc/cpuinfo")) -> frozenset[str] | None:
+    """Return the first processor's flags in ``cpuinfo`` (Linux), None if unreadable."""
+    try:
+        with open(cpuinfo, encoding="ascii", errors="replace") as f:
+            for line in f:
+                key, sep, value = line.partition(":")
+                if sep and key.strip() == "flags":
+                    return frozenset(value.split())
+    except OSError:
+        return None
+    return None
+
+
+def cpu_level(machine: str | None = None, flags: frozenset[str] | None = None) -> str:
+    """Return the CPU the ahead-of-time build targets: ``"x86-64-v2"``, or ``""`` (generic).
+
+    ``machine`` (default ``os.uname().machine``) and ``flags`` (default: this
+    machine's, :func:`_cpu_flags`) are for tests. ``$GSSCLI_NATIVE_CPU`` (``auto``,
+    ``generic``, ``x86-64-v2``) overrides the choice; asking for x86-64-v2 on a
+    machine that does not list its flags is an error, not a crash later.
+    """
+    want = os.environ.get("GSSCLI_NATIVE_CPU", "auto")
+    if want not in _LEVELS:
+        raise ValueError(f"GSSCLI_NATIVE_CPU must be one of {', '.join(_LEVELS)}, not {want!r}")
+    if want == "generic":
+        return ""
+    if machine is None:  # os.uname where there is one: platform's import costs 2 ms
+        machine = os.uname().machine if hasattr(os, "uname") else ""
+    has_v2 = machine.lower() in ("x86_64", "amd64") and X86_64_V2_FLAGS <= (
+        (_cpu_flags() if flags is None else flags) or frozenset())
+    if want == X86_64_V2 and not has_v2:
+        raise ValueError(f"GSSCLI_NATIVE_CPU={X86_64_V2}, but this machine does not list the "
+                         f"CPU flags of that level ({', '.join(sorted(X86_64_V2_FLAGS))})")
+    return X86_64_V2 if has_v2 else ""
 
 
 def cache_dir() -> Path:
@@ -49,17 +103,19 @@ def cache_dir() -> Path:
     return Path(base)
 
 
-def module_name() -> str:
+def module_name(cpu: str = "") -> str:
     """Return the extension's module name: a hash of this package's sources and Python.
 
     Every ``.py`` file of the package counts (kernels, their helper modules, the
-    layout, the builder), so that any edit builds a fresh extension.
+    layout, the builder), so that any edit builds a fresh extension; a build for a
+    CPU level (:func:`cpu_level`) has the level in its name.
     """
     digest = hashlib.sha256(sys.version.encode())
     for path in sorted(_HERE.glob("*.py")):
         digest.update(path.name.encode())
         digest.update(path.read_bytes())
-    return f"gss_kernels_{digest.hexdigest()[:16]}"
+    level = "_" + cpu.replace("-", "_") if cpu else ""
+    return f"gss_kernels_{digest.hexdigest()[:16]}{level}"
 
 
 def _extension_path(name: str) -> Path:
@@ -75,8 +131,8 @@ def _load_extension(name: str, path: Path) -> ModuleType:
     return module
 
 
-def _build(name: str, path: Path) -> None:
-    """Build the extension in a child process (which imports Numba), under a lock."""
+def _build(name: str, path: Path, cpu: str = "") -> None:
+    """Build the extension for ``cpu`` in a child process (which imports Numba), under a lock."""
     path.parent.mkdir(parents=True, exist_ok=True)
     with open(path.with_suffix(".lock"), "w") as lock:
         try:
@@ -90,7 +146,7 @@ def _build(name: str, path: Path) -> None:
                          "an update, about half a minute)...\n")
         sys.stderr.flush()
         done = subprocess.run(
-            [sys.executable, "-m", "gsscli.model.native.build", name, str(path)],
+            [sys.executable, "-m", "gsscli.model.native.build", name, str(path), cpu],
             stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True, check=False)
         if done.returncode != 0 or not path.exists():
             raise RuntimeError(f"building the compiled kernels failed:\n{done.stdout[-2000:]}")
@@ -106,11 +162,12 @@ def kernels() -> Any:
     if mode not in ("auto", "aot", "jit"):
         raise ValueError(f"GSSCLI_NATIVE must be auto, aot or jit, not {mode!r}")
     if mode != "jit":
-        name = module_name()
+        cpu = cpu_level()
+        name = module_name(cpu)
         path = _extension_path(name)
         try:
             if not path.exists():
-                _build(name, path)
+                _build(name, path, cpu)
             return _load_extension(name, path)
         except (OSError, ImportError, RuntimeError) as exc:
             if mode == "aot":

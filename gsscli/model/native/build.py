@@ -1,8 +1,10 @@
 """Compile the kernel modules: ahead of time with ``numba.pycc`` or just in time.
 
-``python -m gsscli.model.native.build NAME PATH`` writes the extension module
-``NAME`` to ``PATH`` (what :func:`gsscli.model.native.kernels` runs, in a child
-process, the first time after an install). Numba is imported here and only here.
+``python -m gsscli.model.native.build NAME PATH [CPU]`` writes the extension module
+``NAME``, built for ``CPU`` (an LLVM CPU name such as ``x86-64-v2``; empty or absent:
+the platform's generic baseline), to ``PATH`` (what :func:`gsscli.model.native.kernels`
+runs, in a child process, the first time after an install). Numba is imported here
+and only here.
 """
 
 from __future__ import annotations
@@ -28,12 +30,14 @@ def _kernel_modules() -> list[ModuleType]:
     return [importlib.import_module(f"gsscli.model.native.{m}") for m in KERNEL_MODULES]
 
 
-def build_extension(name: str, path: Path) -> None:
+def build_extension(name: str, path: Path, cpu: str = "") -> None:
     """Compile every kernel's ``EXPORTS`` into one extension module ``name`` at ``path``.
 
     Built in a temporary folder and moved into place, so that a reader never sees a
-    half-written file. Generic x86-64 (or the platform's baseline) code, no fast-math:
-    the same IEEE arithmetic as numpy.
+    half-written file. Code for ``cpu``, a named level whose features LLVM implies
+    (``x86-64-v2``; never ``host``, which would be the CPU *model* with every feature
+    it implies, not those the machine exposes), or the platform's generic baseline
+    (``""``); no fast-math: the same IEEE arithmetic as numpy.
     """
     from numba.pycc import CC, compiler
 
@@ -42,6 +46,7 @@ def build_extension(name: str, path: Path) -> None:
         cc = CC(name)
         cc.output_dir = tmp
         cc.verbose = False
+        cc.target_cpu = cpu
         for module in _kernel_modules():
             for export, signature in module.EXPORTS.items():
                 cc.export(export, signature)(getattr(module, export))
@@ -86,4 +91,4 @@ def jit_kernels() -> SimpleNamespace:
 
 
 if __name__ == "__main__":  # pragma: no cover - run by gsscli.model.native in a child
-    build_extension(sys.argv[1], Path(sys.argv[2]))
+    build_extension(sys.argv[1], Path(sys.argv[2]), sys.argv[3] if len(sys.argv) > 3 else "")
