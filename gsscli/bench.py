@@ -153,6 +153,23 @@ def bench_gss(paths: list[Path], repeats: int = 200) -> dict[str, float]:
             "evals_per_s_100k": len(big) / t_big}
 
 
+def kernel_build() -> dict[str, str]:
+    """Which build of the compiled kernels this process runs (the figures depend on it).
+
+    ``build`` is ``aot`` (the extension module, ``module`` its file name, ``cpu`` the
+    level it was built for, read from its name) or ``jit`` (Numba's, for this CPU).
+    """
+    from gsscli.model.native import X86_64_V2, kernels
+
+    path = getattr(kernels(), "__file__", None)
+    if not path:
+        return {"build": "jit", "cpu": "host", "module": ""}
+    name = Path(path).name
+    level = "_" + X86_64_V2.replace("-", "_")
+    return {"build": "aot", "cpu": X86_64_V2 if name.split(".")[0].endswith(level) else "generic",
+            "module": name}
+
+
 def bench_floor(paths: list[Path]) -> dict[str, float]:
     """Time the scorer's arctan2 calls alone: a floor under any evaluation of eqs. 6–16.
 

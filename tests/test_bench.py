@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+from pathlib import Path
+
 from gsscli.bench import TARGETS, verdicts
 
 
@@ -58,3 +60,22 @@ def test_the_baseline_comparison_pairs_old_and_new_runs(monkeypatch) -> None:
     assert out["speedup"] == 4.0 and out["decision_speedup"] == 4.0
     assert out["evals_grid_speedup"] == 3.0 and out["evals_100k_speedup"] == 4.0
     assert out["old_decision_ms"] == [2.0, 2.0] and out["new_decision_ms"] == [0.5, 0.5]
+
+
+def test_the_kernel_build_is_reported(monkeypatch) -> None:
+    # The figures depend on the build: bench says which one ran, its level from its name.
+    from types import SimpleNamespace
+
+    from gsscli import bench
+    from gsscli.model import native
+
+    loaded = bench.kernel_build()
+    if loaded["build"] == "aot":
+        assert loaded["module"] == Path(native.kernels().__file__).name
+    for name, cpu in (("gss_kernels_0123_x86_64_v2.cpython-311-x86_64-linux-gnu.so", "x86-64-v2"),
+                      ("gss_kernels_0123.cpython-311-x86_64-linux-gnu.so", "generic")):
+        module = SimpleNamespace(__file__=f"/cache/{name}")
+        monkeypatch.setattr(native, "kernels", lambda m=module: m)
+        assert bench.kernel_build() == {"build": "aot", "cpu": cpu, "module": name}
+    monkeypatch.setattr(native, "kernels", lambda: SimpleNamespace())  # the JIT's namespace
+    assert bench.kernel_build() == {"build": "jit", "cpu": "host", "module": ""}

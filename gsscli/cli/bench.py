@@ -52,6 +52,7 @@ def bench(
     res["mc_priority"] = b.bench_mc_priority(paths, reps)
     res["gss"] = b.bench_gss(paths, reps)
     res["floor"] = b.bench_floor(paths)
+    res["kernels"] = b.kernel_build()
     res["cli"] = b.bench_cli(paths[0], 3 if quick else 7)
     if not quick:
         res["match"] = b.bench_match()
@@ -92,11 +93,23 @@ def _render(res: dict[str, Any]) -> None:
         v.add_row(Text(row["what"]), f"{val} {row['unit']}", f"{row['op']} {tgt} {row['unit']}",
                   Text("PASS", "green") if row["pass"] else Text("FAIL", "bold red"))
     con.print(v)
+    _render_notes(con, res)
+
+
+def _render_notes(con: Any, res: dict[str, Any]) -> None:
+    """Print the lines under the tables: the floor, the build, start-up, match, baseline."""
+    from rich.text import Text
+
     if "floor" in res:
         f = res["floor"]
         con.print(Text(f"floor: the scorer's {f['atan2_per_position']:.0f} arctan2 a ball "
                        f"position ({f['atan2_ns']:.1f} ns each, the C library's) alone allow "
                        f"at most {f['max_evals_per_s'] / 1e6:.2f} M evaluations/s on this CPU"))
+    if "kernels" in res:
+        k = res["kernels"]
+        built = (f"ahead of time for {k['cpu']} ({k['module']})" if k["build"] == "aot"
+                 else "by Numba's just-in-time compiler, for this CPU")
+        con.print(Text(f"decision kernels: compiled {built}"))
     c = res["cli"]
     numpy_s = f", `import numpy` {c['numpy_median_s']:.3f} s" if "numpy_median_s" in c else ""
     con.print(Text(f"`{c['command']}`: {c['median_s']:.3f} s median{numpy_s}"))

@@ -19,6 +19,7 @@ from pathlib import Path
 import numpy as np
 import pytest
 
+from gsscli.errors import ConfigError
 from gsscli.model import native
 from gsscli.model.native.build import jit_kernels
 from gsscli.model.native.layout import N_CONSTS, ROWS
@@ -117,13 +118,13 @@ def test_the_cpu_level_is_x86_64_v2_only_when_the_machine_lists_every_flag(
     if want:
         assert native.cpu_level(machine) == want
     else:  # asked for, not there: an error now rather than an illegal instruction later
-        with pytest.raises(ValueError, match="does not list the CPU flags"):
+        with pytest.raises(ConfigError, match="does not list the CPU flags"):
             native.cpu_level(machine)
 
 
 def test_a_bad_cpu_level_is_refused(monkeypatch: pytest.MonkeyPatch) -> None:
     monkeypatch.setenv("GSSCLI_NATIVE_CPU", "host")
-    with pytest.raises(ValueError, match="auto, generic, x86-64-v2"):
+    with pytest.raises(ConfigError, match="auto, generic, x86-64-v2"):
         native.cpu_level()
 
 
@@ -144,7 +145,7 @@ def test_each_cpu_level_has_its_own_module_name() -> None:
 
 def test_a_bad_mode_is_refused(monkeypatch: pytest.MonkeyPatch, fresh_loader: None) -> None:
     monkeypatch.setenv("GSSCLI_NATIVE", "fast")
-    with pytest.raises(ValueError, match="auto, aot or jit"):
+    with pytest.raises(ConfigError, match="auto, aot or jit"):
         native.kernels()
 
 

@@ -48,6 +48,7 @@ from pathlib import Path
 from types import ModuleType
 from typing import Any
 
+from gsscli.errors import ConfigError
 from gsscli.model.native.sources import KERNEL_MODULES
 
 __all__ = ["KERNEL_MODULES", "cache_dir", "cpu_level", "kernels", "module_name"]
@@ -79,11 +80,12 @@ def cpu_level(machine: str | None = None, flags: frozenset[str] | None = None) -
     ``machine`` (default ``os.uname().machine``) and ``flags`` (default: this
     machine's, :func:`_cpu_flags`) are for tests. ``$GSSCLI_NATIVE_CPU`` (``auto``,
     ``generic``, ``x86-64-v2``) overrides the choice; asking for x86-64-v2 on a
-    machine that does not list its flags is an error, not a crash later.
+    machine that does not list its flags is an error (:class:`~gsscli.errors.ConfigError`,
+    like any other bad value), not a crash later.
     """
     want = os.environ.get("GSSCLI_NATIVE_CPU", "auto")
     if want not in _LEVELS:
-        raise ValueError(f"GSSCLI_NATIVE_CPU must be one of {', '.join(_LEVELS)}, not {want!r}")
+        raise ConfigError(f"GSSCLI_NATIVE_CPU must be one of {', '.join(_LEVELS)}, not {want!r}")
     if want == "generic":
         return ""
     if machine is None:  # os.uname where there is one: platform's import costs 2 ms
@@ -91,7 +93,7 @@ def cpu_level(machine: str | None = None, flags: frozenset[str] | None = None) -
     has_v2 = machine.lower() in ("x86_64", "amd64") and X86_64_V2_FLAGS <= (
         (_cpu_flags() if flags is None else flags) or frozenset())
     if want == X86_64_V2 and not has_v2:
-        raise ValueError(f"GSSCLI_NATIVE_CPU={X86_64_V2}, but this machine does not list the "
+        raise ConfigError(f"GSSCLI_NATIVE_CPU={X86_64_V2}, but this machine does not list the "
                          f"CPU flags of that level ({', '.join(sorted(X86_64_V2_FLAGS))})")
     return X86_64_V2 if has_v2 else ""
 
@@ -160,7 +162,7 @@ def kernels() -> Any:
     """
     mode = os.environ.get("GSSCLI_NATIVE", "auto")
     if mode not in ("auto", "aot", "jit"):
-        raise ValueError(f"GSSCLI_NATIVE must be auto, aot or jit, not {mode!r}")
+        raise ConfigError(f"GSSCLI_NATIVE must be auto, aot or jit, not {mode!r}")
     if mode != "jit":
         cpu = cpu_level()
         name = module_name(cpu)
