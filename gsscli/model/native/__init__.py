@@ -21,8 +21,8 @@ error) or ``jit`` (always just in time; imports Numba in the process). The same
 functions, compiled either way, give the same bits (tests/model/test_native.py).
 
 **Which CPU the ahead-of-time build is for** (:func:`cpu_level`): the x86-64-v2
-level (SSE3, SSSE3, SSE4.1/4.2, POPCNT, CMPXCHG16B, LAHF/SAHF: every x86-64 CPU
-since about 2009) when this machine says it has all of them — read from
+level (SSE3, SSSE3, SSE4.1/4.2, POPCNT, CMPXCHG16B, LAHF/SAHF: Intel's CPUs since
+Nehalem, 2008, AMD's since Bulldozer, 2011) when this machine says it has all of them — read from
 ``/proc/cpuinfo``'s flags, on Linux — else the generic baseline of the platform.
 The level is in the extension's name, so a cache folder that machines share (a
 network home, a container image) holds one build per level and no machine loads
@@ -74,11 +74,11 @@ def _cpu_flags(cpuinfo: Path = Path("/proc/cpuinfo")) -> frozenset[str] | None:
     return None
 
 
-def cpu_level(machine: str | None = None, flags: frozenset[str] | None = None) -> str:
+def cpu_level(machine: str | None = None) -> str:
     """Return the CPU the ahead-of-time build targets: ``"x86-64-v2"``, or ``""`` (generic).
 
-    ``machine`` (default ``os.uname().machine``) and ``flags`` (default: this
-    machine's, :func:`_cpu_flags`) are for tests. ``$GSSCLI_NATIVE_CPU`` (``auto``,
+    ``machine`` (default ``os.uname().machine``) is for tests; the flags are this
+    machine's (:func:`_cpu_flags`). ``$GSSCLI_NATIVE_CPU`` (``auto``,
     ``generic``, ``x86-64-v2``) overrides the choice; asking for x86-64-v2 on a
     machine that does not list its flags is an error (:class:`~gsscli.errors.ConfigError`,
     like any other bad value), not a crash later.
@@ -91,7 +91,7 @@ def cpu_level(machine: str | None = None, flags: frozenset[str] | None = None) -
     if machine is None:  # os.uname where there is one: platform's import costs 2 ms
         machine = os.uname().machine if hasattr(os, "uname") else ""
     has_v2 = machine.lower() in ("x86_64", "amd64") and X86_64_V2_FLAGS <= (
-        (_cpu_flags() if flags is None else flags) or frozenset())
+        _cpu_flags() or frozenset())
     if want == X86_64_V2 and not has_v2:
         raise ConfigError(f"GSSCLI_NATIVE_CPU={X86_64_V2}, but this machine does not list the "
                          f"CPU flags of that level ({', '.join(sorted(X86_64_V2_FLAGS))})")
