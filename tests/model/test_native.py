@@ -10,6 +10,7 @@ from __future__ import annotations
 
 import importlib.machinery
 import math
+import os
 import shutil
 import subprocess
 import sys
@@ -211,7 +212,7 @@ for path in sorted(Path("configs/situations").glob("*.yaml")):
                      opponents=np.asarray(sit.opponents, float), holder=sit.holder)
     act = MCPriorityStrategy(sit.team, MCPriorityParams()).decide(view, np.random.default_rng(1))
     digest.update(repr(act).encode())
-print(Path(native.kernels().__file__).name, digest.hexdigest())
+print(native.kernels().__file__, digest.hexdigest())
 """
 
 
@@ -222,20 +223,22 @@ def test_the_generic_and_the_x86_64_v2_builds_give_the_same_bits(tmp_path: Path)
     if native.cpu_level() == "":
         pytest.skip("this machine does not list the x86-64-v2 flags: one build only")
     root = Path(__file__).resolve().parents[2]
-    outs = []
-    for level in ("generic", "auto"):
-        env = {**__import__("os").environ, "GSSCLI_CACHE_DIR": str(tmp_path),
-               "GSSCLI_NATIVE_CPU": level, "GSSCLI_NATIVE": "aot"}
+    env = {k: v for k, v in os.environ.items() if k != "GSSCLI_NATIVE_CPU"}
+    env["GSSCLI_NATIVE"] = "aot"
+    runs = {"generic": {**env, "GSSCLI_CACHE_DIR": str(tmp_path), "GSSCLI_NATIVE_CPU": "generic"},
+            "auto": env}  # the suite's own cache: the v2 build is there already, or built once
+    outs = {}
+    for level, run_env in runs.items():
         done = subprocess.run([sys.executable, "-c", _MAPS], capture_output=True, text=True,
-                              env=env, cwd=root, timeout=600, check=True)
-        outs.append(done.stdout.split())
-    (generic, h_generic), (v2, h_v2) = outs
-    assert v2 == generic.replace(".cpython", "_x86_64_v2.cpython", 1) and generic != v2
+                              env=run_env, cwd=root, timeout=600, check=True)
+        outs[level] = done.stdout.split()
+    (generic, h_generic), (v2, h_v2) = outs["generic"], outs["auto"]
+    assert Path(v2).name == Path(generic).name.replace(".cpython", "_x86_64_v2.cpython", 1)
     assert h_generic == h_v2
     # And the two really are different code: SSE4.1's roundsd (66 0F 3A 0B) in v2 only.
     roundsd = bytes.fromhex("660f3a0b")
-    assert roundsd in (tmp_path / v2).read_bytes()
-    assert roundsd not in (tmp_path / generic).read_bytes()
+    assert roundsd in Path(v2).read_bytes()
+    assert roundsd not in Path(generic).read_bytes()
 
 
 def test_the_gaussian_filter_sums_in_one_documented_order() -> None:
