@@ -159,15 +159,12 @@ def kernel_build() -> dict[str, str]:
     ``build`` is ``aot`` (the extension module, ``module`` its file name, ``cpu`` the
     level it was built for, read from its name) or ``jit`` (Numba's, for this CPU).
     """
-    from gsscli.model.native import X86_64_V2, kernels
+    from gsscli.model.native import kernels, level_of
 
     path = getattr(kernels(), "__file__", None)
     if not path:
         return {"build": "jit", "cpu": "host", "module": ""}
-    name = Path(path).name
-    level = "_" + X86_64_V2.replace("-", "_")
-    return {"build": "aot", "cpu": X86_64_V2 if name.split(".")[0].endswith(level) else "generic",
-            "module": name}
+    return {"build": "aot", "cpu": level_of(path) or "generic", "module": Path(path).name}
 
 
 def bench_floor(paths: list[Path]) -> dict[str, float]:

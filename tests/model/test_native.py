@@ -142,6 +142,9 @@ def test_the_cpu_flags_are_read_from_the_first_processor(tmp_path: Path) -> None
 def test_each_cpu_level_has_its_own_module_name() -> None:
     generic, v2 = native.module_name(), native.module_name("x86-64-v2")
     assert v2 == generic + "_x86_64_v2"  # one build per level in a shared cache folder
+    suffix = importlib.machinery.EXTENSION_SUFFIXES[0]
+    assert native.level_of(f"/cache/{v2}{suffix}") == "x86-64-v2"
+    assert native.level_of(f"/cache/{generic}{suffix}") == ""
 
 
 def test_a_bad_mode_is_refused(monkeypatch: pytest.MonkeyPatch, fresh_loader: None) -> None:

@@ -51,7 +51,7 @@ from typing import Any
 from gsscli.errors import ConfigError
 from gsscli.model.native.sources import KERNEL_MODULES
 
-__all__ = ["KERNEL_MODULES", "cache_dir", "cpu_level", "kernels", "module_name"]
+__all__ = ["KERNEL_MODULES", "cache_dir", "cpu_level", "kernels", "level_of", "module_name"]
 
 _HERE = Path(__file__).parent
 
@@ -116,8 +116,18 @@ def module_name(cpu: str = "") -> str:
     for path in sorted(_HERE.glob("*.py")):
         digest.update(path.name.encode())
         digest.update(path.read_bytes())
-    level = "_" + cpu.replace("-", "_") if cpu else ""
-    return f"gss_kernels_{digest.hexdigest()[:16]}{level}"
+    return f"gss_kernels_{digest.hexdigest()[:16]}{_suffix(cpu)}"
+
+
+def _suffix(cpu: str) -> str:
+    """Return the module name's ending for a CPU level (``""`` for the generic build)."""
+    return "_" + cpu.replace("-", "_") if cpu else ""
+
+
+def level_of(path: str | Path) -> str:
+    """Return the level an extension module was built for, from its file name (``""``: generic)."""
+    stem = Path(path).name.split(".")[0]
+    return X86_64_V2 if stem.endswith(_suffix(X86_64_V2)) else ""
 
 
 def _extension_path(name: str) -> Path:
