@@ -71,6 +71,8 @@ COMMANDS: dict[str, str] = {
 GROUPS: dict[str, tuple[str, dict[str, str]]] = {
     "kicks": ("Kick tables: where a kick stops the ball (μ, σ in polar coordinates).",
               {"show": "gsscli.cli.kicks:show", "fit": "gsscli.cli.kicks:fit"}),
+    "cache": ("The compiled code gsscli keeps on disk: list it, remove old versions' builds.",
+              {"show": "gsscli.cli.cache:show", "clean": "gsscli.cli.cache:clean"}),
 }
 
 

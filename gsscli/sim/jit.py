@@ -7,12 +7,13 @@ use after an install compiles it (tens of seconds, once) and stores it in Numba'
 on-disk cache; later processes load it (a fraction of a second).
 
 The cache lives in ``$NUMBA_CACHE_DIR`` (default ``~/.cache/gsscli/numba``), in a
-folder named by a hash of the compiled modules' sources. Numba itself checks only
-the time stamp of the file a cached function is defined in, not of the files of
-the functions it calls (``behaviour._step_robots`` calls ``dynamics._drive``), so
-without the hash an edit to ``dynamics.py`` could leave a stale compiled
-behaviour in use; with it, any edit gives a fresh cache. Every module that defines
-a compiled function must be in ``_COMPILED_SOURCES`` (a test checks).
+folder named by a hash of the compiled modules' sources (:mod:`gsscli.sim.jitcache`).
+Numba itself checks only the time stamp of the file a cached function is defined in,
+not of the files of the functions it calls (``behaviour._step_robots`` calls
+``dynamics._drive``), so without the hash an edit to ``dynamics.py`` could leave a
+stale compiled behaviour in use; with it, any edit gives a fresh cache. Every module
+that defines a compiled function must be in ``jitcache.COMPILED_SOURCES`` (a test
+checks); ``gss cache clean`` removes the folders of other versions.
 ``NUMBA_DISABLE_JIT=1`` runs the same functions as plain Python (slow; for
 debugging). Only the simulator imports this module: ``gss decide`` and the scorer
 never load Numba.
@@ -27,11 +28,9 @@ equal to ``math.hypot`` on millions of values (tests/sim/test_sim_jit.py).
 
 from __future__ import annotations
 
-import hashlib
 import math
 import os
 from collections.abc import Callable
-from pathlib import Path
 from typing import Any, TypeVar
 
 # The C library's functions, never Intel's SVML (other bits): before Numba is imported.
@@ -39,22 +38,9 @@ os.environ.setdefault("NUMBA_DISABLE_INTEL_SVML", "1")
 
 import numba
 
-_COMPILED_SOURCES = ("jit.py", "state.py", "dynamics.py", "ball.py", "behaviour.py", "referee.py",
-                     "plan.py", "contest.py", "stepper.py")
+from gsscli.sim.jitcache import cache_dir
 
-
-def _cache_dir() -> str:
-    """Numba's cache folder for this version of the compiled sources (module docstring)."""
-    digest = hashlib.sha256()
-    here = Path(__file__).parent
-    for name in _COMPILED_SOURCES:
-        digest.update((here / name).read_bytes())
-    base = os.environ.get("NUMBA_CACHE_DIR") or os.path.join(
-        os.environ.get("XDG_CACHE_HOME") or os.path.expanduser("~/.cache"), "gsscli", "numba")
-    return os.path.join(base, digest.hexdigest()[:16])
-
-
-numba.config.CACHE_DIR = _cache_dir()  # type: ignore[attr-defined]
+numba.config.CACHE_DIR = str(cache_dir())  # type: ignore[attr-defined]
 
 F = TypeVar("F", bound=Callable[..., Any])
 

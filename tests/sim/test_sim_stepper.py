@@ -17,7 +17,7 @@ import pytest
 
 from gsscli.configs.models import RefereeConfig
 from gsscli.sim import behaviour as bh
-from gsscli.sim import jit, stepper, stretches
+from gsscli.sim import jit, jitcache, stepper, stretches
 from gsscli.sim import match as match_module
 from gsscli.sim import referee as rf
 from gsscli.sim.dynamics import settle
@@ -354,5 +354,5 @@ def test_match_refereed_only_when_due_equals_the_match_refereed_every_step(monke
 def test_every_module_with_compiled_functions_is_in_the_cache_hash():
     sim = Path(jit.__file__).parent
     compiled = {p.name for p in sim.glob("*.py") if re.search(r"^@njit", p.read_text(), re.M)}
-    assert compiled <= set(jit._COMPILED_SOURCES)
+    assert compiled <= set(jitcache.COMPILED_SOURCES)
     assert {"referee.py", "stepper.py"} <= compiled
