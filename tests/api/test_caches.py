@@ -46,7 +46,7 @@ def fake(tmp_path: Path, monkeypatch: pytest.MonkeyPatch) -> dict[str, Path]:
         "old": _write(kdir / (OLD + ABI), 800),
         "old_lock": _write(kdir / (OLD + ABI[:-3] + ".lock"), 0),
         "old_v2": _write(kdir / (OLD + "_x86_64_v2" + ABI), 700),
-        "py312": _write(kdir / "gss_kernels_fedcba9876543210.cpython-312-x86_64-linux-gnu.so", 600),
+        "py312": _write(kdir / "gss_kernels_fedcba9876543210.cpython-399-fake-abi.so", 600),
         "orphan_lock": _write(kdir / "gss_kernels_00000000000000ff.cpython-311-x.lock", 0),
         "stale_tmp": _write(kdir / "tmpabc" / "gss_kernels_x.so", 50),
         "young_tmp": _write(kdir / "tmpxyz" / "gss_kernels_y.so", 40),
