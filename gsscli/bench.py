@@ -168,11 +168,12 @@ def kernel_build() -> dict[str, str]:
 
 
 def bench_floor(paths: list[Path]) -> dict[str, float]:
-    """Time the scorer's arctan2 calls alone: a floor under any evaluation of eqs. 6–16.
+    """Time the scorer's arc tangents alone: a floor under any evaluation of eqs. 6–16.
 
     Each ball position needs one atan2 per robot (eq. 8), one per team for the bearing
-    (eq. 11) and two per team for the posts (eq. 12), by the C library (as the kernels
-    call it, for the same bits on every machine). Timed over 100k random arguments.
+    (eq. 11) and two per team for the posts (eq. 12): the scorer's own, vectorised
+    (``atan2_ns``), timed over 100k random arguments beside the C library's
+    (``libm_atan2_ns``), which the scorer called until the seventh round.
     """
     from gsscli.model.native import kernels
 
@@ -181,10 +182,10 @@ def bench_floor(paths: list[Path]) -> dict[str, float]:
     rng = np.random.default_rng(0)
     y, x, out = rng.normal(size=100_000), rng.normal(size=100_000), np.empty(100_000)
     k = kernels()
-    t = _median_time(lambda: k.atan2_rows(y, x, out), 20, warmup=2)
-    ns = t / len(out) * 1e9
-    return {"atan2_ns": ns, "atan2_per_position": float(per_position),
-            "max_evals_per_s": 1e9 / (ns * per_position)}
+    own = _median_time(lambda: k.own_atan2_rows(y, x, out), 20, warmup=2) / len(out) * 1e9
+    libm = _median_time(lambda: k.atan2_rows(y, x, out), 20, warmup=2) / len(out) * 1e9
+    return {"atan2_ns": own, "libm_atan2_ns": libm, "atan2_per_position": float(per_position),
+            "max_evals_per_s": 1e9 / (own * per_position)}
 
 
 def _wall(cmd: list[str], **kw: Any) -> float:

@@ -79,3 +79,13 @@ def test_the_kernel_build_is_reported(monkeypatch) -> None:
         assert bench.kernel_build() == {"build": "aot", "cpu": cpu, "module": name}
     monkeypatch.setattr(native, "kernels", lambda: SimpleNamespace())  # the JIT's namespace
     assert bench.kernel_build() == {"build": "jit", "cpu": "host", "module": ""}
+
+
+def test_the_floor_is_the_scorers_own_arc_tangent() -> None:
+    from gsscli import bench
+
+    paths = sorted((Path(__file__).resolve().parents[1] / "configs/situations").glob("*.yaml"))[:1]
+    f = bench.bench_floor(paths)
+    assert f["atan2_per_position"] == 14.0  # 4 + 4 robots (eq. 8), 2 bearings, 4 posts
+    assert 0.0 < f["atan2_ns"] and 0.0 < f["libm_atan2_ns"]
+    assert f["max_evals_per_s"] == 1e9 / (f["atan2_ns"] * 14.0)

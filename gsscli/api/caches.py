@@ -83,7 +83,7 @@ def _size(path: Path) -> int:
 def _kernel_entries(root: Path, now: float) -> list[CacheEntry]:
     level = native.cpu_level()
     abi = importlib.machinery.EXTENSION_SUFFIXES[0]
-    mine = {native.module_name(cpu): cpu for cpu in ("", native.X86_64_V2)}
+    mine = {native.module_name(cpu): cpu for cpu in native.BUILD_LEVELS}
     groups: dict[str, list[Path]] = {}
     out = []
     for path in sorted(root.iterdir()) if root.is_dir() else []:

@@ -102,9 +102,10 @@ def _render_notes(con: Any, res: dict[str, Any]) -> None:
 
     if "floor" in res:
         f = res["floor"]
-        con.print(Text(f"floor: the scorer's {f['atan2_per_position']:.0f} arctan2 a ball "
-                       f"position ({f['atan2_ns']:.1f} ns each, the C library's) alone allow "
-                       f"at most {f['max_evals_per_s'] / 1e6:.2f} M evaluations/s on this CPU"))
+        con.print(Text(f"floor: the scorer's {f['atan2_per_position']:.0f} arc tangents a ball "
+                       f"position ({f['atan2_ns']:.2f} ns each, its own, vectorised; the C "
+                       f"library's: {f['libm_atan2_ns']:.1f} ns) alone allow at most "
+                       f"{f['max_evals_per_s'] / 1e6:.1f} M evaluations/s on this CPU"))
     if "kernels" in res:
         k = res["kernels"]
         built = (f"ahead of time for {k['cpu']} ({k['module']})" if k["build"] == "aot"

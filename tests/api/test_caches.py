@@ -39,7 +39,9 @@ def fake(tmp_path: Path, monkeypatch: pytest.MonkeyPatch) -> dict[str, Path]:
     monkeypatch.setenv("GSSCLI_CACHE_DIR", str(kdir))
     monkeypatch.setenv("NUMBA_CACHE_DIR", str(sdir))
     v2, generic = native.module_name(native.X86_64_V2), native.module_name("")
+    v3 = native.module_name(native.X86_64_V3)
     paths = {
+        "v3": _write(kdir / (v3 + ABI), 1100),
         "v2": _write(kdir / (v2 + ABI), 1000),
         "v2_lock": _write(kdir / (v2 + ABI[:-3] + ".lock"), 0),
         "generic": _write(kdir / (generic + ABI), 900),
@@ -67,8 +69,9 @@ def _by_name() -> dict[str, caches.CacheEntry]:
 def test_this_installs_builds_are_current_and_the_rest_are_not(fake: dict[str, Path]) -> None:
     got = _by_name()
     v2, generic = native.module_name(native.X86_64_V2), native.module_name("")
+    v3 = native.module_name(native.X86_64_V3)
     current = {n for n, e in got.items() if e.current}
-    assert current == {v2, generic, "tmpxyz", jitcache.source_hash()}
+    assert current == {v3, v2, generic, "tmpxyz", jitcache.source_hash()}
     assert set(got) == current | {OLD, OLD + "_x86_64_v2", "gss_kernels_fedcba9876543210",
                                   "gss_kernels_00000000000000ff", "tmpabc", "00112233445566aa"}
     assert set(got[v2].paths) == {fake["v2"], fake["v2_lock"]} and got[v2].size == 1000
@@ -76,7 +79,7 @@ def test_this_installs_builds_are_current_and_the_rest_are_not(fake: dict[str, P
     assert got["gss_kernels_fedcba9876543210"].note == "other Python"
     assert got["gss_kernels_00000000000000ff"].note == "lock only"
     assert got["tmpabc"].note == "interrupted build" and got["tmpabc"].size == 50
-    in_use = v2 if native.cpu_level() == native.X86_64_V2 else generic
+    in_use = native.module_name(native.cpu_level())
     assert got[in_use].note.endswith(", in use")
     assert got[jitcache.source_hash()].cache == caches.SIMULATOR
 
@@ -87,7 +90,7 @@ def test_clean_removes_only_other_versions_builds(fake: dict[str, Path]) -> None
     removable = 800 + 700 + 600 + 50 + 200
     assert sum(e.size for e in caches.clean()) == sum(e.size for e in gone) == removable
     survivors = {k for k, p in fake.items() if p.exists()}
-    assert survivors == {"v2", "v2_lock", "generic", "young_tmp", "not_ours", "sim_now",
+    assert survivors == {"v3", "v2", "v2_lock", "generic", "young_tmp", "not_ours", "sim_now",
                          "sim_not_ours"}
     assert caches.clean() == []
 

@@ -27,7 +27,9 @@ SHIPPED = sorted(SITUATIONS.glob("*.yaml"))
 #: printed by the code before the start-up work (revision fe5fd23); the JSON as printed
 #: since the Gaussian filter sums in one fixed order (docs/performance.md) — before, its
 #: BLAS matrix products gave filtered scores whose last bits depended on the CPU, so that
-#: fe5fd23's JSON differed between an AVX-512 and an AVX2 machine (the text did not).
+#: fe5fd23's JSON differed between an AVX-512 and an AVX2 machine (the text did not);
+#: three JSON files again since the scorer's arc tangent is its own (issue 12, seventh
+#: round): their scores moved by at most 2.2e-16, the text and every choice did not.
 BEFORE = Path(__file__).parent / "decide_output"
 
 #: Runs ENTRY ("module:function") as the `gss` console script with the arguments after it.

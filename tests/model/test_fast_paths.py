@@ -7,6 +7,11 @@ code must give the very same bits over random situations, including robots on th
 ball, balls in a goal or on a goal centre, teams of different sizes and many
 positions. The vectorised offset walk of the numpy kick choice (now the oracle of the
 compiled one, tests/model/dribble_reference.py) is checked against the plain walk.
+
+The arc tangent of eqs. 8, 11 and 12 is the kernels' own (``scorer_kernel._atan2``,
+since the seventh round of issue 12), not the C library's: :func:`own_atan2` writes the
+same operations in numpy, so that the bits can still be compared; that the arc tangent
+itself is within 3 ulp of the C library's is tested in tests/model/test_native.py.
 """
 
 from __future__ import annotations
@@ -17,8 +22,35 @@ import numpy as np
 import pytest
 
 from gsscli.model.geometry import FloatArray, norm2, wrap
+from gsscli.model.native import scorer_kernel as sk
 from gsscli.model.scoring import ModelContext, gss, reach_times
 from tests.model import dribble_reference
+
+
+def own_atan2(y: FloatArray, x: FloatArray) -> FloatArray:
+    """The kernels' arc tangent (:func:`gsscli.model.native.scorer_kernel._atan2`) in numpy.
+
+    Each operation is an IEEE one (or a select), so numpy gives the kernel's bits.
+    """
+    y, x = np.broadcast_arrays(np.asarray(y, dtype=float), np.asarray(x, dtype=float))
+    ax, ay = np.abs(x), np.abs(y)
+    steep = ay > ax
+    big, small = np.where(steep, ay, ax), np.where(steep, ax, ay)
+    with np.errstate(invalid="ignore", divide="ignore"):
+        t = small / big
+        reduced = t > sk._TAN_PI_8
+        u = np.where(reduced, (t - 1.0) / (t + 1.0), t)
+        z = u * u
+        p = (((sk._P0 * z + sk._P1) * z + sk._P2) * z + sk._P3) * z + sk._P4
+        q = ((((z + sk._Q0) * z + sk._Q1) * z + sk._Q2) * z + sk._Q3) * z + sk._Q4
+        r = u + u * (z * p / q)
+    r = r + np.where(reduced, sk._PI_4, 0.0)
+    r = np.where(steep, sk._PI_2 - r, r)
+    west = np.copysign(1.0, x) < 0.0
+    r = np.where(west, np.pi - r, r)
+    r = np.where(big == 0.0, np.where(west, np.pi, 0.0), r)
+    r = r + (x - x) + (y - y)
+    return np.copysign(r, y)
 
 
 def _reference_gss(ctx: ModelContext, ball: FloatArray, own: FloatArray,
@@ -31,16 +63,16 @@ def _reference_gss(ctx: ModelContext, ball: FloatArray, own: FloatArray,
         dx = ball[None, :, 0] - robots[:, 0:1]
         dy = ball[None, :, 1] - robots[:, 1:2]
         dist = norm2(dx, dy)
-        heading = np.where(dist < 1e-9, robots[:, 2:3], np.arctan2(dy, dx))
+        heading = np.where(dist < 1e-9, robots[:, 2:3], own_atan2(dy, dx))
         return dist / ctx.v + np.abs(wrap(heading - robots[:, 2:3])) / ctx.omega, heading
 
     def bearing(goal_x: float, attack: float) -> FloatArray:
         dx, dy = goal_x - ball[:, 0], -ball[:, 1]
-        return np.where((dx == 0.0) & (dy == 0.0), attack, np.arctan2(dy, dx))
+        return np.where((dx == 0.0) & (dy == 0.0), attack, own_atan2(dy, dx))
 
     def opening(goal_x: float) -> FloatArray:
-        a1 = np.arctan2(geo.half_goal - ball[:, 1], goal_x - ball[:, 0])
-        a2 = np.arctan2(-geo.half_goal - ball[:, 1], goal_x - ball[:, 0])
+        a1 = own_atan2(geo.half_goal - ball[:, 1], goal_x - ball[:, 0])
+        a2 = own_atan2(-geo.half_goal - ball[:, 1], goal_x - ball[:, 0])
         return np.abs(wrap(a1 - a2))
 
     def given_catch(t_f: FloatArray, t_a: FloatArray, phi: FloatArray, d: FloatArray,

@@ -95,19 +95,23 @@ def test_an_edit_of_a_kernel_source_gives_a_new_module(tmp_path: Path,
 
 
 _V2 = frozenset({"fpu", "sse", "sse2", "pni", "ssse3", "sse4_1", "sse4_2", "popcnt", "cx16",
-                 "lahf_lm", "avx2"})
+                 "lahf_lm"})
+_V3 = _V2 | {"avx", "avx2", "bmi1", "bmi2", "f16c", "fma", "abm", "movbe", "xsave"}
 
 
 @pytest.mark.parametrize(("machine", "flags", "want"), [
-    ("x86_64", _V2, "x86-64-v2"),
+    ("x86_64", _V3, "x86-64-v3"),
+    ("x86_64", _V3 - {"fma"}, "x86-64-v2"),  # a VM that masks one of v3's: v2
+    ("x86_64", _V3 - {"avx"}, "x86-64-v2"),
+    ("x86_64", _V2 | {"avx2"}, "x86-64-v2"),
     ("AMD64", _V2, "x86-64-v2"),
-    ("x86_64", _V2 - {"sse4_1"}, ""),  # a VM that masks SSE4.1: the generic build
+    ("x86_64", _V3 - {"sse4_1"}, ""),  # a VM that masks SSE4.1: the generic build
     ("x86_64", _V2 - {"popcnt"}, ""),
     ("x86_64", None, ""),  # no /proc/cpuinfo (macOS, Windows): generic
-    ("aarch64", _V2, ""),
+    ("aarch64", _V3, ""),
     ("arm64", frozenset(), ""),
 ])
-def test_the_cpu_level_is_x86_64_v2_only_when_the_machine_lists_every_flag(
+def test_the_cpu_level_is_the_highest_whose_every_flag_the_machine_lists(
         machine: str, flags: frozenset[str] | None, want: str,
         monkeypatch: pytest.MonkeyPatch) -> None:
     monkeypatch.delenv("GSSCLI_NATIVE_CPU", raising=False)
@@ -115,17 +119,18 @@ def test_the_cpu_level_is_x86_64_v2_only_when_the_machine_lists_every_flag(
     assert native.cpu_level(machine) == want
     monkeypatch.setenv("GSSCLI_NATIVE_CPU", "generic")
     assert native.cpu_level(machine) == ""
-    monkeypatch.setenv("GSSCLI_NATIVE_CPU", "x86-64-v2")
-    if want:
-        assert native.cpu_level(machine) == want
-    else:  # asked for, not there: an error now rather than an illegal instruction later
-        with pytest.raises(ConfigError, match="does not list the CPU flags"):
-            native.cpu_level(machine)
+    for level in ("x86-64-v2", "x86-64-v3"):
+        monkeypatch.setenv("GSSCLI_NATIVE_CPU", level)
+        if level <= (want or "x86-64-v0"):  # the machine's level or one below it
+            assert native.cpu_level(machine) == level
+        else:  # asked for, not there: an error now rather than an illegal instruction later
+            with pytest.raises(ConfigError, match="does not list the CPU flags"):
+                native.cpu_level(machine)
 
 
 def test_a_bad_cpu_level_is_refused(monkeypatch: pytest.MonkeyPatch) -> None:
     monkeypatch.setenv("GSSCLI_NATIVE_CPU", "host")
-    with pytest.raises(ConfigError, match="auto, generic, x86-64-v2"):
+    with pytest.raises(ConfigError, match="auto, generic, x86-64-v2, x86-64-v3"):
         native.cpu_level()
 
 
@@ -141,8 +146,11 @@ def test_the_cpu_flags_are_read_from_the_first_processor(tmp_path: Path) -> None
 
 def test_each_cpu_level_has_its_own_module_name() -> None:
     generic, v2 = native.module_name(), native.module_name("x86-64-v2")
+    v3 = native.module_name("x86-64-v3")
     assert v2 == generic + "_x86_64_v2"  # one build per level in a shared cache folder
+    assert v3 == generic + "_x86_64_v3"
     suffix = importlib.machinery.EXTENSION_SUFFIXES[0]
+    assert native.level_of(f"/cache/{v3}{suffix}") == "x86-64-v3"
     assert native.level_of(f"/cache/{v2}{suffix}") == "x86-64-v2"
     assert native.level_of(f"/cache/{generic}{suffix}") == ""
 
@@ -219,29 +227,47 @@ print(native.kernels().__file__, digest.hexdigest())
 """
 
 
+def _instructions(path: str) -> str | None:
+    """The disassembly of a built module (None without objdump)."""
+    try:
+        return subprocess.run(["objdump", "-d", "--no-show-raw-insn", path], capture_output=True,
+                              text=True, check=True, timeout=120).stdout
+    except (OSError, subprocess.SubprocessError):
+        return None
+
+
 @pytest.mark.slow
-def test_the_generic_and_the_x86_64_v2_builds_give_the_same_bits(tmp_path: Path) -> None:
+def test_every_cpu_level_gives_the_same_bits(tmp_path: Path) -> None:
     # Every shipped decision map (scorer, kick choice, filter, rules) and mc-priority's
-    # choice, from a generic build and from this machine's level, must be the same bits.
-    if native.cpu_level() == "":
-        pytest.skip("this machine does not list the x86-64-v2 flags: one build only")
+    # choice must be the same bits from a build for each level this machine has: the
+    # generic one, x86-64-v2, and the suite's own (this machine's level).
+    level = native.cpu_level()
+    if level == "":
+        pytest.skip("this machine lists no x86-64 level's flags: one build only")
     root = Path(__file__).resolve().parents[2]
     env = {k: v for k, v in os.environ.items() if k != "GSSCLI_NATIVE_CPU"}
     env["GSSCLI_NATIVE"] = "aot"
-    runs = {"generic": {**env, "GSSCLI_CACHE_DIR": str(tmp_path), "GSSCLI_NATIVE_CPU": "generic"},
-            "auto": env}  # the suite's own cache: the v2 build is there already, or built once
+    below = [lv for lv in native.BUILD_LEVELS if lv != level and lv <= (level or "~")]
+    runs = {lv: {**env, "GSSCLI_CACHE_DIR": str(tmp_path), "GSSCLI_NATIVE_CPU": lv or "generic"}
+            for lv in below}
+    runs[level] = env  # the suite's own cache: this level's build is there, or built once
     outs = {}
-    for level, run_env in runs.items():
+    for lv, run_env in runs.items():
         done = subprocess.run([sys.executable, "-c", _MAPS], capture_output=True, text=True,
                               env=run_env, cwd=root, timeout=600, check=True)
-        outs[level] = done.stdout.split()
-    (generic, h_generic), (v2, h_v2) = outs["generic"], outs["auto"]
-    assert Path(v2).name == Path(generic).name.replace(".cpython", "_x86_64_v2.cpython", 1)
-    assert h_generic == h_v2
-    # And the two really are different code: SSE4.1's roundsd (66 0F 3A 0B) in v2 only.
-    roundsd = bytes.fromhex("660f3a0b")
-    assert roundsd in Path(v2).read_bytes()
-    assert roundsd not in Path(generic).read_bytes()
+        outs[lv] = done.stdout.split()
+    assert {native.level_of(path) for path, _ in outs.values()} == set(runs)
+    assert len({digest for _, digest in outs.values()}) == 1, outs
+    # And the builds really are different code: generic x86-64 calls floor; v2 rounds
+    # with SSE4.1's roundsd; v3's scorer works on 4 doubles at a time (ymm registers).
+    code = {lv: _instructions(path) for lv, (path, _) in outs.items()}
+    if code[level] is None:
+        pytest.skip("no objdump to look at the instructions")
+    assert "roundsd" not in code[""] and "floor" in code[""]
+    if native.X86_64_V2 in code:
+        assert "roundsd" in code[native.X86_64_V2] and "ymm" not in code[native.X86_64_V2]
+    if native.X86_64_V3 in code:
+        assert "ymm" in code[native.X86_64_V3]
 
 
 def test_the_gaussian_filter_sums_in_one_documented_order() -> None:
@@ -322,3 +348,64 @@ def test_both_builds_accept_read_only_inputs() -> None:
     (ra, _), (rj, _) = _run(native.kernels(), ball, own, opp, c), _run(jit_kernels(), ball,
                                                                          own, opp, c)
     assert np.array_equal(ra.view(np.int64), rj.view(np.int64))
+
+
+# ------------------------------------------------------------- the own arc tangent
+
+
+def _own_atan2_over(y: np.ndarray, x: np.ndarray) -> np.ndarray:
+    import numba
+
+    from gsscli.model.native.scorer_kernel import _atan2
+
+    @numba.njit(error_model="numpy")  # as the kernels are compiled: 0 / 0 is NaN
+    def apply(y: np.ndarray, x: np.ndarray, out: np.ndarray) -> None:
+        for i in range(x.size):
+            out[i] = _atan2(y[i], x[i])
+
+    out = np.empty_like(x)
+    apply(y, x, out)
+    return out
+
+
+@pytest.mark.parametrize("scale", [1e-300, 1e-3, 1.0, 7.0, 1e8])
+def test_the_own_atan2_is_within_3_ulp_of_the_c_library(scale: float) -> None:
+    rng = np.random.default_rng(int(math.log10(scale)) + 400)
+    y, x = rng.uniform(-scale, scale, (2, 200_000))
+    x[:1000] = y[:1000] * rng.choice([-1.0, 1.0], 1000)  # the diagonals |x| = |y|
+    x[1000:2000] = y[1000:2000] * 0.41421356237309503  # where the reduction starts
+    got = _own_atan2_over(y, x)
+    want = np.array([math.atan2(a, b) for a, b in zip(y.tolist(), x.tolist(), strict=True)])
+    ulp = np.abs(got - want) / np.spacing(np.abs(want))
+    assert ulp.max() <= 3.0
+    assert np.all(np.abs(got) <= math.pi)
+    assert (got == want).mean() > 0.6  # mostly the very same value
+
+
+def test_the_own_atan2_has_the_c_librarys_special_values() -> None:
+    special = [0.0, -0.0, 1.0, -1.0, 1e-310, -1e-310, 3.5, -2.25, math.nan]
+    y, x = np.array([(a, b) for a in special for b in special]).T.copy()
+    got = _own_atan2_over(y, x)
+    want = np.array([math.atan2(a, b) for a, b in zip(y.tolist(), x.tolist(), strict=True)])
+    np.testing.assert_array_equal(np.isnan(got), np.isnan(want))
+    ok = ~np.isnan(want)
+    ulp = np.abs(got[ok] - want[ok]) / np.spacing(np.abs(want[ok]))
+    assert ulp.max() <= 3.0
+    zeros = want == 0.0  # ±0 and ±π exactly, signs too
+    np.testing.assert_array_equal(np.copysign(1.0, got[zeros]), np.copysign(1.0, want[zeros]))
+    exact = (x == 0.0) | (y == 0.0)
+    np.testing.assert_array_equal(got[exact], want[exact])
+
+
+def test_the_built_arc_tangent_vectorised_gives_the_scalar_bits() -> None:
+    # The suite's build runs own_atan2_rows over contiguous arrays: LLVM vectorises it
+    # (2 or 4 lanes); Numba's JIT of a scalar call gives the reference. Equal bits.
+    rng = np.random.default_rng(11)
+    y, x = rng.normal(size=(2, 100_003))
+    y[:7] = [0.0, -0.0, 0.0, -0.0, math.nan, 1.0, -1.0]
+    x[:7] = [0.0, 0.0, -0.0, -0.0, 1.0, math.nan, -1.0]
+    out = np.empty_like(x)
+    native.kernels().own_atan2_rows(y, x, out)
+    want = _own_atan2_over(y, x)
+    np.testing.assert_array_equal(out, want)
+    np.testing.assert_array_equal(np.copysign(1.0, out), np.copysign(1.0, want))

@@ -20,18 +20,21 @@ fails, e.g. without a C compiler — with one warning), ``aot`` (ahead of time o
 error) or ``jit`` (always just in time; imports Numba in the process). The same
 functions, compiled either way, give the same bits (tests/model/test_native.py).
 
-**Which CPU the ahead-of-time build is for** (:func:`cpu_level`): the x86-64-v2
-level (SSE3, SSSE3, SSE4.1/4.2, POPCNT, CMPXCHG16B, LAHF/SAHF: Intel's CPUs since
-Nehalem, 2008, AMD's since Bulldozer, 2011) when this machine says it has all of them — read from
-``/proc/cpuinfo``'s flags, on Linux — else the generic baseline of the platform.
-The level is in the extension's name, so a cache folder that machines share (a
-network home, a container image) holds one build per level and no machine loads
-code its CPU lacks. x86-64-v2 gains mostly SSE4.1's ``roundsd``: the generic build
-calls the C library's ``floor`` for every angle wrapped (eqs. 8, 11, 12, 20), the v2
-build has it as one instruction — the same bits (floor is exact; no FMA, no
-fast-math in either; tested), decisions about 5 % faster (docs/performance.md).
-``GSSCLI_NATIVE_CPU=generic`` forces the baseline build; ``x86-64-v2`` asks for
-that level, refused on a machine that does not say it has it.
+**Which CPU the ahead-of-time build is for** (:func:`cpu_level`): the highest of the
+x86-64 levels this machine says it has — read from ``/proc/cpuinfo``'s flags, on Linux
+— of x86-64-v3 (AVX, AVX2, FMA, BMI1/2, F16C, LZCNT, MOVBE, XSAVE on top of v2:
+Intel's CPUs since Haswell, 2013, AMD's since Excavator, 2015), x86-64-v2 (SSE3,
+SSSE3, SSE4.1/4.2, POPCNT, CMPXCHG16B, LAHF/SAHF: Intel's since Nehalem, 2008, AMD's
+since Bulldozer, 2011), else the generic baseline of the platform. The level is in the
+extension's name, so a cache folder that machines share (a network home, a container
+image) holds one build per level and no machine loads code its CPU lacks. x86-64-v2
+gains SSE4.1's ``roundsd``: the generic build calls the C library's ``floor`` for
+every angle wrapped (eqs. 8, 11, 12, 20), v2 has it as one instruction; x86-64-v3
+gains 4-wide vectors for the scorer's vectorised arc tangents (eqs. 8, 11, 12). Every
+level gives the same bits: only IEEE operations and exact ones (floor, sqrt), no
+fused multiply-add (nothing is compiled with fast-math) — tested by building each
+level. ``GSSCLI_NATIVE_CPU=generic`` forces the baseline build; ``x86-64-v2`` or
+``x86-64-v3`` asks for that level, refused on a machine that does not say it has it.
 """
 
 from __future__ import annotations
@@ -57,8 +60,16 @@ _HERE = Path(__file__).parent
 
 #: The CPU flags (as Linux's /proc/cpuinfo names them) of the x86-64-v2 level.
 X86_64_V2_FLAGS = frozenset({"cx16", "lahf_lm", "popcnt", "pni", "sse4_1", "sse4_2", "ssse3"})
+#: And of x86-64-v3: v2's and AVX, AVX2, BMI1, BMI2, F16C, FMA, LZCNT (``abm``), MOVBE, XSAVE.
+X86_64_V3_FLAGS = X86_64_V2_FLAGS | frozenset({"avx", "avx2", "bmi1", "bmi2", "f16c", "fma",
+                                               "abm", "movbe", "xsave"})
 X86_64_V2 = "x86-64-v2"
-_LEVELS = ("auto", "generic", X86_64_V2)
+X86_64_V3 = "x86-64-v3"
+#: Each named level and its flags, the highest first.
+_NAMED = ((X86_64_V3, X86_64_V3_FLAGS), (X86_64_V2, X86_64_V2_FLAGS))
+#: The levels a build can be for: the named ones, then ``""`` (generic).
+BUILD_LEVELS = (X86_64_V3, X86_64_V2, "")
+_LEVELS = ("auto", "generic", X86_64_V2, X86_64_V3)
 
 
 def _cpu_flags(cpuinfo: Path = Path("/proc/cpuinfo")) -> frozenset[str] | None:
@@ -75,13 +86,13 @@ def _cpu_flags(cpuinfo: Path = Path("/proc/cpuinfo")) -> frozenset[str] | None:
 
 
 def cpu_level(machine: str | None = None) -> str:
-    """Return the CPU the ahead-of-time build targets: ``"x86-64-v2"``, or ``""`` (generic).
+    """Return the CPU the ahead-of-time build targets: ``"x86-64-v3"``, ``"x86-64-v2"`` or ``""``.
 
-    ``machine`` (default ``os.uname().machine``) is for tests; the flags are this
-    machine's (:func:`_cpu_flags`). ``$GSSCLI_NATIVE_CPU`` (``auto``,
-    ``generic``, ``x86-64-v2``) overrides the choice; asking for x86-64-v2 on a
-    machine that does not list its flags is an error (:class:`~gsscli.errors.ConfigError`,
-    like any other bad value), not a crash later.
+    ``""`` is the generic baseline. ``machine`` (default ``os.uname().machine``) is for
+    tests; the flags are this machine's (:func:`_cpu_flags`). ``$GSSCLI_NATIVE_CPU``
+    (``auto``, ``generic``, ``x86-64-v2``, ``x86-64-v3``) overrides the choice; asking
+    for a level on a machine that does not list its flags is an error
+    (:class:`~gsscli.errors.ConfigError`, like any other bad value), not a crash later.
     """
     want = os.environ.get("GSSCLI_NATIVE_CPU", "auto")
     if want not in _LEVELS:
@@ -90,12 +101,15 @@ def cpu_level(machine: str | None = None) -> str:
         return ""
     if machine is None:  # os.uname where there is one: platform's import costs 2 ms
         machine = os.uname().machine if hasattr(os, "uname") else ""
-    has_v2 = machine.lower() in ("x86_64", "amd64") and X86_64_V2_FLAGS <= (
-        _cpu_flags() or frozenset())
-    if want == X86_64_V2 and not has_v2:
-        raise ConfigError(f"GSSCLI_NATIVE_CPU={X86_64_V2}, but this machine does not list the "
-                         f"CPU flags of that level ({', '.join(sorted(X86_64_V2_FLAGS))})")
-    return X86_64_V2 if has_v2 else ""
+    flags = (_cpu_flags() or frozenset()) if machine.lower() in ("x86_64", "amd64") else frozenset()
+    has = [level for level, needs in _NAMED if needs <= flags]
+    if want == "auto":
+        return has[0] if has else ""
+    if want not in has:
+        needs = dict(_NAMED)[want]
+        raise ConfigError(f"GSSCLI_NATIVE_CPU={want}, but this machine does not list the "
+                          f"CPU flags of that level ({', '.join(sorted(needs))})")
+    return want
 
 
 def cache_dir() -> Path:
@@ -127,7 +141,7 @@ def _suffix(cpu: str) -> str:
 def level_of(path: str | Path) -> str:
     """Return the level an extension module was built for, from its file name (``""``: generic)."""
     stem = Path(path).name.split(".")[0]
-    return X86_64_V2 if stem.endswith(_suffix(X86_64_V2)) else ""
+    return next((level for level, _ in _NAMED if stem.endswith(_suffix(level))), "")
 
 
 def _extension_path(name: str) -> Path:

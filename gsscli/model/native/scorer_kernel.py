@@ -1,10 +1,22 @@
-"""The scorer's inner pass (eqs. 6–16) and eq. 8, as scalar kernels compiled to machine code.
+"""The scorer's inner pass (eqs. 6–16) and eq. 8, as kernels compiled to machine code.
 
-One loop over ball positions; for each, both teams' terms in the order of
-``spec/gss.md`` (items 1–10). The arithmetic is the numpy pass's it replaced, step
-for step and in the same association (the same bits, tested against the plain
-formulas in ``tests/model/test_fast_paths.py``); ``math.atan2``, ``sqrt`` and ``floor``
-are the C library's, which numpy calls too.
+Positions are taken in blocks of :data:`_BLOCK`. For each block, :func:`_angle_pass`
+computes what needs an arc tangent — eq. 8's time and arrival heading for every robot
+of both teams, eq. 11's bearing and eq. 12's opening of both goals — in loops over the
+positions that have no branches, so that LLVM vectorises them; then one loop over the
+block's positions takes both teams' terms in the order of ``spec/gss.md`` (items
+1–10). The arithmetic is the numpy pass's it replaced, step for step and in the same
+association, tested against the plain formulas in ``tests/model/test_fast_paths.py``.
+
+**The arc tangent is our own** (:func:`_atan2`, Cephes' rational approximation),
+not the C library's: the C library's ``atan2`` is a call LLVM cannot vectorise, and at
+14 calls per position it capped the scorer at ~3 M positions/s. Ours is within a few
+ulp of the C library's (tests/model/test_native.py); the GSS it gives differs from the
+C library's by at most ~1e-14 (none of the shipped tournaments' matches changed:
+docs/performance.md, "Seventh round"). Being plain IEEE arithmetic (no fused
+multiply-add: Numba's code is compiled without fast-math), it gives the same bits at
+every CPU level and vector width, and with every C library. ``sqrt`` (exact) and
+``floor`` (exact) are the C library's or the CPU's.
 
 Compiled by :mod:`gsscli.model.native` (ahead of time, or by Numba's JIT as a fallback);
 only that package imports this module.
@@ -50,10 +62,13 @@ _INV_TWO_PI = 1.0 / _TWO_PI
 
 # numpy's error model: x / 0 is ±inf or NaN, as in the numpy code, not ZeroDivisionError.
 _jit = numba.njit(cache=False, error_model="numpy")
+_inline = numba.njit(cache=False, error_model="numpy", inline="always")
 
 EXPORTS = {
     "score_rows": "void(f8[:], f8[:], f8[:, :], f8[:, :], f8[:], f8[:, :, :], i8[:, :])",
     "reach_rows": "void(f8[:], f8[:], f8[:, :], f8, f8, f8[:, :], f8[:, :])",
+    # contiguous arrays (``::1``): a loop over any-layout ones is not vectorised
+    "own_atan2_rows": "void(f8[::1], f8[::1], f8[::1])",
 }
 
 
@@ -69,13 +84,57 @@ def _max(a: float, b: float) -> float:
     return a if (a >= b or a != a) else b
 
 
-@_jit
+@_inline
 def _wrap(a: float) -> float:
     """Map an angle into (−π, π], as :func:`gsscli.model.geometry.wrap_into`."""
     return a + math.floor((_PI - a) * _INV_TWO_PI) * _TWO_PI
 
 
-@_jit
+# Cephes' atan (S. L. Moshier, ``atan.c``): its rational approximation
+# t + t·z·P(z)/Q(z), z = t², for |t| ≤ 0.66, after reducing t ∈ (tan π/8, 1] to
+# (t − 1)/(t + 1) with π/4 added back.
+_P0, _P1, _P2, _P3, _P4 = (-8.750608600031904122785e-1, -1.615753718733365076637e1,
+                           -7.500855792314704667340e1, -1.228866684490136173410e2,
+                           -6.485021904942025371773e1)
+_Q0, _Q1, _Q2, _Q3, _Q4 = (2.485846490142306297962e1, 1.650270098316988542046e2,
+                           4.328810604912902668951e2, 4.853903996359136964868e2,
+                           1.945506571482613964425e2)
+_TAN_PI_8 = 0.41421356237309503
+_PI_2 = 0.5 * math.pi
+_PI_4 = 0.25 * math.pi
+
+
+@_inline
+def _atan2(y: float, x: float) -> float:
+    """atan2(y, x) in [−π, π], with no branch (selects only), so that loops vectorise.
+
+    The first octant's arc tangent t = min/max of |x|, |y|, then the octant's
+    symmetries: π/2 − r if |y| > |x|, π − r for x < 0 (−0 too), the sign of y
+    (−0 too). atan2(±0, ±0) is 0 or ±π as in C; a NaN gives NaN; an infinite
+    argument gives NaN (positions are finite).
+    """
+    ax = abs(x)
+    ay = abs(y)
+    steep = ay > ax
+    big = ay if steep else ax
+    small = ax if steep else ay
+    t = small / big
+    reduced = t > _TAN_PI_8
+    u = (t - 1.0) / (t + 1.0) if reduced else t
+    z = u * u
+    p = (((_P0 * z + _P1) * z + _P2) * z + _P3) * z + _P4
+    q = ((((z + _Q0) * z + _Q1) * z + _Q2) * z + _Q3) * z + _Q4
+    r = u + u * (z * p / q)
+    r = r + (_PI_4 if reduced else 0.0)
+    r = _PI_2 - r if steep else r
+    west = math.copysign(1.0, x) < 0.0
+    r = _PI - r if west else r
+    r = (_PI if west else 0.0) if big == 0.0 else r
+    r = r + (x - x) + (y - y)  # a NaN argument gives NaN (finite ones add +0)
+    return math.copysign(r, y)
+
+
+@_inline
 def _reach(bx: float, by: float, x: float, y: float, theta: float, v: float,
            omega: float) -> tuple[float, float]:
     """Eq. 8: a robot's time to the ball, and its heading when it arrives.
@@ -85,82 +144,23 @@ def _reach(bx: float, by: float, x: float, y: float, theta: float, v: float,
     """
     dx = bx - x
     dy = by - y
-    heading = math.atan2(dy, dx)
+    heading = _atan2(dy, dx)
     dist = math.sqrt(dx * dx + dy * dy)
-    if dist < _AT_BALL:
-        heading = theta
+    heading = theta if dist < _AT_BALL else heading
     return dist / v + abs(_wrap(heading - theta)) / omega, heading
 
 
-@_jit
-def _catcher_plain(bx: float, by: float, robots: FloatArray, v: float,
-                   omega: float) -> tuple[float, float, int]:
-    """Eq. 8's catcher by evaluating every robot in turn (the definition; NaN-safe)."""
-    t_c, h_c = _reach(bx, by, robots[0, 0], robots[0, 1], robots[0, 2], v, omega)
-    index = 0
-    for i in range(1, robots.shape[0]):
-        t, h = _reach(bx, by, robots[i, 0], robots[i, 1], robots[i, 2], v, omega)
-        if t < t_c:
-            index = i
-            h_c = h
-        t_c = _min(t_c, t)
-    return t_c, h_c, index
-
-
-@_jit
-def _distance(bx: float, by: float, robots: FloatArray, i: int) -> float:
-    """|b − x_i|, as :func:`_reach` computes it."""
-    dx = bx - robots[i, 0]
-    dy = by - robots[i, 1]
-    return math.sqrt(dx * dx + dy * dy)
-
-
-@_jit
-def _catcher(bx: float, by: float, robots: FloatArray, v: float,
-             omega: float) -> tuple[float, float, int]:
-    """Eq. 8: the fastest robot of a team (the first one on a tie): its time, heading, index.
-
-    The same result as :func:`_catcher_plain`, bit for bit, with fewer atan2: the
-    nearest robot goes first, and a robot whose walk alone, |b − x|/v_R (a lower bound
-    of its t, as the turning term is ≥ 0 and a rounded sum never falls below an
-    addend), cannot beat the best t so far — or only tie it with a larger index — is
-    not evaluated.
-    """
-    near, d_near = 0, _distance(bx, by, robots, 0)
-    for i in range(1, robots.shape[0]):
-        d = _distance(bx, by, robots, i)
-        if d != d:  # NaN positions: the definition, which propagates them
-            return _catcher_plain(bx, by, robots, v, omega)
-        if d < d_near:
-            near, d_near = i, d
-    if d_near != d_near:
-        return _catcher_plain(bx, by, robots, v, omega)
-    t_c, h_c = _reach(bx, by, robots[near, 0], robots[near, 1], robots[near, 2], v, omega)
-    index = near
-    for i in range(robots.shape[0]):
-        if i == near:
-            continue
-        walk = _distance(bx, by, robots, i) / v
-        if walk > t_c or (walk == t_c and i > index):
-            continue
-        t, h = _reach(bx, by, robots[i, 0], robots[i, 1], robots[i, 2], v, omega)
-        if t < t_c or (t == t_c and i < index):
-            t_c, h_c, index = t, h, i
-    return t_c, h_c, index
-
-
-@_jit
+@_inline
 def _bearing(gx: float, by: float, attack: float) -> float:
     """Eq. 11: direction from the ball to the attacked goal's centre (``attack`` on it)."""
-    if gx == 0.0 and by == 0.0:
-        return attack
-    return math.atan2(-by, gx)
+    a = _atan2(-by, gx)
+    return attack if (gx == 0.0 and by == 0.0) else a
 
 
-@_jit
+@_inline
 def _opening(gx: float, by: float, half_goal: float) -> float:
     """Eq. 12: the opening angle between the goal posts, seen from the ball."""
-    return abs(_wrap(math.atan2(half_goal - by, gx) - math.atan2(-half_goal - by, gx)))
+    return abs(_wrap(_atan2(half_goal - by, gx) - _atan2(-half_goal - by, gx)))
 
 
 @_jit
@@ -193,6 +193,53 @@ def _after_rival(t_free_rival: float, d: float, tau_mu: float, tau_ok: bool) -> 
     return out
 
 
+#: Ball positions per block: the angle passes' rows stay in the L1 cache.
+_BLOCK = 256
+
+
+@_jit
+def _angle_pass(bx: FloatArray, by: FloatArray, lo: int, cnt: int, rob: FloatArray,
+                c: FloatArray, px: FloatArray, py: FloatArray, t: FloatArray, h: FloatArray,
+                ang: FloatArray) -> None:
+    """Eq. 8 for every robot and eqs. 11–12's angles, for positions lo … lo + cnt − 1.
+
+    Loops over positions innermost and without branches, so that LLVM vectorises
+    them (with the own :func:`_atan2`). Rows of ``t``/``h``: own robots, then opponents;
+    rows of ``ang``: the bearings (eq. 11) and openings (eq. 12) of both teams.
+    """
+    v, om = c[C_V], c[C_OMEGA]
+    # Copies into contiguous buffers first: the exported bx, by are any-layout arrays
+    # (strided views of the (N, 2) positions), and LLVM does not vectorise loads of an
+    # unknown stride (the scorer ran at 3.8 M/s instead of 6.4 M/s on x86-64-v2).
+    for k in range(cnt):
+        px[k] = bx[lo + k]
+        py[k] = by[lo + k]
+    for j in range(rob.shape[0]):
+        x, y, th = rob[j, 0], rob[j, 1], rob[j, 2]
+        for k in range(cnt):
+            t[j, k], h[j, k] = _reach(px[k], py[k], x, y, th, v, om)
+    hl, hg = c[C_HALF_LENGTH], c[C_HALF_GOAL]
+    for k in range(cnt):
+        y = py[k]
+        gx0, gx1 = hl - px[k], -hl - px[k]
+        ang[0, k] = _bearing(gx0, y, 0.0)
+        ang[1, k] = _bearing(gx1, y, _PI)
+        ang[2, k] = _opening(gx0, y, hg)
+        ang[3, k] = _opening(gx1, y, hg)
+
+
+@_jit
+def _fastest(t: FloatArray, lo: int, hi: int, k: int) -> int:
+    """Eq. 8's catcher among rows lo … hi − 1 of ``t`` at column k (the first on a tie)."""
+    best = lo
+    t_c = t[lo, k]
+    for j in range(lo + 1, hi):
+        if t[j, k] < t_c:
+            best = j
+        t_c = _min(t_c, t[j, k])
+    return best
+
+
 def score_rows(bx: FloatArray, by: FloatArray, own: FloatArray, opp: FloatArray, c: FloatArray,
                res: FloatArray, catcher: np.ndarray) -> None:
     """Eqs. 6–16 for N ball positions into ``res`` (ROWS, 2, N) and ``catcher`` (2, N).
@@ -200,37 +247,51 @@ def score_rows(bx: FloatArray, by: FloatArray, own: FloatArray, opp: FloatArray,
     ``own`` (n, 3) and ``opp`` (m, 3) are poses, n, m ≥ 1; ``c`` the constants
     (``C_*``). Column 0 of each row is the own team's term, column 1 the opponents'.
     """
-    hl, hg = c[C_HALF_LENGTH], c[C_HALF_GOAL]
+    n, m = own.shape[0], opp.shape[0]
+    rob = np.empty((n + m, 3))
+    rob[:n] = own
+    rob[n:] = opp
+    t = np.empty((n + m, _BLOCK))
+    h = np.empty((n + m, _BLOCK))
+    ang = np.empty((4, _BLOCK))
+    px = np.empty(_BLOCK)
+    py = np.empty(_BLOCK)
+    hl = c[C_HALF_LENGTH]
     tau_ok = min(c[C_TAU_MU], c[C_TAU_MU_OPP]) > 0.0
-    for i in range(bx.shape[0]):
-        x, y = bx[i], by[i]
-        t0, h0, i0 = _catcher(x, y, own, c[C_V], c[C_OMEGA])  # eq. 8
-        t1, h1, i1 = _catcher(x, y, opp, c[C_V], c[C_OMEGA])
-        catcher[0, i], catcher[1, i] = i0, i1
-        res[CATCH, 0, i], res[CATCH, 1, i] = t0, t1
-        tot = t0 + t1  # eq. 7
-        p0 = t1 / tot if tot > 0.0 else 0.5
-        res[P_CATCH, 0, i], res[P_CATCH, 1, i] = p0, 1.0 - p0
-        f0, f1 = _max(0.0, t1 - t0), _max(0.0, t0 - t1)  # eq. 10
-        res[FREE, 0, i], res[FREE, 1, i] = f0, f1
-        gx0, gx1 = hl - x, -hl - x  # goal centre − ball, x: own team attacks +x
-        a0 = abs(_wrap(h0 - _bearing(gx0, y, 0.0))) / c[C_OMEGA]  # eq. 11
-        a1 = abs(_wrap(h1 - _bearing(gx1, y, _PI))) / c[C_OMEGA]
-        res[ALIGN, 0, i], res[ALIGN, 1, i] = a0, a1
-        phi0, phi1 = _opening(gx0, y, hg), _opening(gx1, y, hg)  # eq. 12
-        res[OPENING, 0, i], res[OPENING, 1, i] = phi0, phi1
-        d0 = _max(math.sqrt(gx0 * gx0 + y * y), _TINY)  # eqs. 13, 16
-        d1 = _max(math.sqrt(gx1 * gx1 + y * y), _TINY)
-        g0 = _given_catch(f0 - a0, phi0, d0, c, c[C_MU_MAX], c[C_SIGMA])
-        g1 = _given_catch(f1 - a1, phi1, d1, c, c[C_MU_MAX_OPP], c[C_SIGMA_OPP])
-        res[GIVEN_CATCH, 0, i], res[GIVEN_CATCH, 1, i] = g0, g1
-        r0 = _after_rival(f1, d0, c[C_TAU_MU], tau_ok)
-        r1 = _after_rival(f0, d1, c[C_TAU_MU_OPP], tau_ok)
-        res[AFTER_RIVAL, 0, i], res[AFTER_RIVAL, 1, i] = r0, r1
-        q0 = p0 * g0 + (1.0 - p0) * r0  # eq. 6
-        q1 = (1.0 - p0) * g1 + p0 * r1
-        res[P_TEAM, 0, i], res[P_TEAM, 1, i] = q0, q1
-        res[GSS, 0, i], res[GSS, 1, i] = q0 - q1, q1 - q0  # eq. 3
+    for lo in range(0, bx.shape[0], _BLOCK):
+        cnt = min(_BLOCK, bx.shape[0] - lo)
+        _angle_pass(bx, by, lo, cnt, rob, c, px, py, t, h, ang)  # eqs. 8, 11, 12
+        for k in range(cnt):
+            i = lo + k
+            x, y = bx[i], by[i]
+            j0 = _fastest(t, 0, n, k)  # eq. 8
+            j1 = _fastest(t, n, n + m, k)
+            t0, h0, t1, h1 = t[j0, k], h[j0, k], t[j1, k], h[j1, k]
+            catcher[0, i], catcher[1, i] = j0, j1 - n
+            res[CATCH, 0, i], res[CATCH, 1, i] = t0, t1
+            tot = t0 + t1  # eq. 7
+            p0 = t1 / tot if tot > 0.0 else 0.5
+            res[P_CATCH, 0, i], res[P_CATCH, 1, i] = p0, 1.0 - p0
+            f0, f1 = _max(0.0, t1 - t0), _max(0.0, t0 - t1)  # eq. 10
+            res[FREE, 0, i], res[FREE, 1, i] = f0, f1
+            gx0, gx1 = hl - x, -hl - x  # goal centre − ball, x: own team attacks +x
+            a0 = abs(_wrap(h0 - ang[0, k])) / c[C_OMEGA]  # eq. 11
+            a1 = abs(_wrap(h1 - ang[1, k])) / c[C_OMEGA]
+            res[ALIGN, 0, i], res[ALIGN, 1, i] = a0, a1
+            phi0, phi1 = ang[2, k], ang[3, k]  # eq. 12
+            res[OPENING, 0, i], res[OPENING, 1, i] = phi0, phi1
+            d0 = _max(math.sqrt(gx0 * gx0 + y * y), _TINY)  # eqs. 13, 16
+            d1 = _max(math.sqrt(gx1 * gx1 + y * y), _TINY)
+            g0 = _given_catch(f0 - a0, phi0, d0, c, c[C_MU_MAX], c[C_SIGMA])
+            g1 = _given_catch(f1 - a1, phi1, d1, c, c[C_MU_MAX_OPP], c[C_SIGMA_OPP])
+            res[GIVEN_CATCH, 0, i], res[GIVEN_CATCH, 1, i] = g0, g1
+            r0 = _after_rival(f1, d0, c[C_TAU_MU], tau_ok)
+            r1 = _after_rival(f0, d1, c[C_TAU_MU_OPP], tau_ok)
+            res[AFTER_RIVAL, 0, i], res[AFTER_RIVAL, 1, i] = r0, r1
+            q0 = p0 * g0 + (1.0 - p0) * r0  # eq. 6
+            q1 = (1.0 - p0) * g1 + p0 * r1
+            res[P_TEAM, 0, i], res[P_TEAM, 1, i] = q0, q1
+            res[GSS, 0, i], res[GSS, 1, i] = q0 - q1, q1 - q0  # eq. 3
 
 
 def reach_rows(bx: FloatArray, by: FloatArray, robots: FloatArray, v: float, omega: float,
@@ -240,3 +301,9 @@ def reach_rows(bx: FloatArray, by: FloatArray, robots: FloatArray, v: float, ome
         for i in range(bx.shape[0]):
             t[j, i], heading[j, i] = _reach(bx[i], by[i], robots[j, 0], robots[j, 1],
                                             robots[j, 2], v, omega)
+
+
+def own_atan2_rows(y: FloatArray, x: FloatArray, out: FloatArray) -> None:
+    """``out[i] = _atan2(y[i], x[i])`` (the scorer's arc tangent, for ``gss bench``)."""
+    for i in range(x.shape[0]):
+        out[i] = _atan2(y[i], x[i])
