@@ -8,6 +8,7 @@ failed build must fall back to the JIT in ``auto`` mode and fail in ``aot`` mode
 
 from __future__ import annotations
 
+import functools
 import importlib.machinery
 import math
 import os
@@ -16,6 +17,7 @@ import subprocess
 import sys
 from collections.abc import Iterator
 from pathlib import Path
+from typing import Any
 
 import numpy as np
 import pytest
@@ -251,11 +253,14 @@ def test_every_cpu_level_gives_the_same_bits(tmp_path: Path) -> None:
     runs = {lv: {**env, "GSSCLI_CACHE_DIR": str(tmp_path), "GSSCLI_NATIVE_CPU": lv or "generic"}
             for lv in below}
     runs[level] = env  # the suite's own cache: this level's build is there, or built once
+    procs = {lv: subprocess.Popen([sys.executable, "-c", _MAPS], stdout=subprocess.PIPE,
+                                  stderr=subprocess.PIPE, text=True, env=run_env, cwd=root)
+             for lv, run_env in runs.items()}  # side by side: each builds its level
     outs = {}
-    for lv, run_env in runs.items():
-        done = subprocess.run([sys.executable, "-c", _MAPS], capture_output=True, text=True,
-                              env=run_env, cwd=root, timeout=600, check=True)
-        outs[lv] = done.stdout.split()
+    for lv, proc in procs.items():
+        stdout, stderr = proc.communicate(timeout=600)
+        assert proc.returncode == 0, stderr
+        outs[lv] = stdout.split()
     assert {native.level_of(path) for path, _ in outs.values()} == set(runs)
     assert len({digest for _, digest in outs.values()}) == 1, outs
     # And the builds really are different code: generic x86-64 calls floor; v2 rounds
@@ -353,7 +358,8 @@ def test_both_builds_accept_read_only_inputs() -> None:
 # ------------------------------------------------------------- the own arc tangent
 
 
-def _own_atan2_over(y: np.ndarray, x: np.ndarray) -> np.ndarray:
+@functools.cache
+def _atan2_loop() -> Any:
     import numba
 
     from gsscli.model.native.scorer_kernel import _atan2
@@ -363,8 +369,13 @@ def _own_atan2_over(y: np.ndarray, x: np.ndarray) -> np.ndarray:
         for i in range(x.size):
             out[i] = _atan2(y[i], x[i])
 
+    return apply
+
+
+def _own_atan2_over(y: np.ndarray, x: np.ndarray) -> np.ndarray:
+    """The scorer's ``_atan2`` of each pair, by Numba's JIT (a scalar call each)."""
     out = np.empty_like(x)
-    apply(y, x, out)
+    _atan2_loop()(y, x, out)
     return out
 
 

@@ -150,6 +150,12 @@ def _reach(bx: float, by: float, x: float, y: float, theta: float, v: float,
     return dist / v + abs(_wrap(heading - theta)) / omega, heading
 
 
+#: Eq. 8 again, the same function compiled as a call rather than inlined, for
+#: mc-priority's kernel: inlined at Numba's level into its many inlined helpers, it
+#: doubled the kernels' build time (45 s against 25 s) for 2–5 % of mc-priority's time.
+reach_called = _jit(_reach.py_func)
+
+
 @_inline
 def _bearing(gx: float, by: float, attack: float) -> float:
     """Eq. 11: direction from the ball to the attacked goal's centre (``attack`` on it)."""
