@@ -174,33 +174,22 @@ def gss(
     -------
     GSSBreakdown with (N,) arrays; ``gss`` is in [−1, 1].
 
-    Eqs. 6–16 are one compiled loop over the positions
-    (:func:`gsscli.model.native.scorer_kernel.score_rows`); eq. 4 is decided here.
+    Eqs. 3–16 are one compiled loop over the positions
+    (:func:`gsscli.model.native.scorer_kernel.score_rows`), eq. 4 (a ball in a goal)
+    included.
     """
     ball = np.asarray(ball, dtype=np.float64).reshape(-1, 2)
     own = np.asarray(own, dtype=np.float64).reshape(-1, 3)
     opp = np.asarray(opp, dtype=np.float64).reshape(-1, 3)
     if len(own) == 0 or len(opp) == 0:
         raise ValueError("the GSS needs at least one robot in each team")
-    geo = ctx.geo
     n = len(ball)
     res = np.empty((ROWS, 2, n))
     catcher = np.empty((2, n), dtype=np.int64)
+    in_goal = np.zeros(n, dtype=np.int8)  # eq. 4, in the kernel
     if n:
-        kernels().score_rows(ball[:, 0], ball[:, 1], own, opp, _constants(ctx), res, catcher)
-
-    # eq. 4: a ball in a goal decides the segment.
-    in_goal = np.zeros(n, dtype=np.int8)
-    if n and np.abs(ball[:, 0]).max() > geo.half_length:
-        in_goal = geo.in_opp_goal(ball).astype(np.int8) - geo.in_own_goal(ball).astype(np.int8)
-        scored = in_goal != 0
-        if scored.any():
-            res[:P_TEAM, :, scored] = np.nan
-            res[P_CATCH, 0, scored] = np.nan
-            p_team = res[P_TEAM]
-            p_team[0, scored] = in_goal[scored] == 1
-            p_team[1, scored] = in_goal[scored] == -1
-            res[GSS, 0, scored] = p_team[0, scored] - p_team[1, scored]
+        kernels().score_rows(ball[:, 0], ball[:, 1], own, opp, _constants(ctx), res, catcher,
+                             in_goal)
 
     return GSSBreakdown(
         gss=res[GSS, 0],  # eq. 3

@@ -52,7 +52,8 @@ def _run(k: object, ball: np.ndarray, own: np.ndarray, opp: np.ndarray,
          c: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
     res = np.zeros((ROWS, 2, len(ball)))
     catcher = np.zeros((2, len(ball)), dtype=np.int64)
-    k.score_rows(ball[:, 0], ball[:, 1], own, opp, c, res, catcher)  # type: ignore[attr-defined]
+    k.score_rows(ball[:, 0], ball[:, 1], own, opp, c, res, catcher,  # type: ignore[attr-defined]
+                 np.zeros(len(ball), dtype=np.int8))
     return res, catcher
 
 

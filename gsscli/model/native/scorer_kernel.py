@@ -65,7 +65,7 @@ _jit = numba.njit(cache=False, error_model="numpy")
 _inline = numba.njit(cache=False, error_model="numpy", inline="always")
 
 EXPORTS = {
-    "score_rows": "void(f8[:], f8[:], f8[:, :], f8[:, :], f8[:], f8[:, :, :], i8[:, :])",
+    "score_rows": "void(f8[:], f8[:], f8[:, :], f8[:, :], f8[:], f8[:, :, :], i8[:, :], i1[:])",
     "reach_rows": "void(f8[:], f8[:], f8[:, :], f8, f8, f8[:, :], f8[:, :])",
     # contiguous arrays (``::1``): a loop over any-layout ones is not vectorised
     "own_atan2_rows": "void(f8[::1], f8[::1], f8[::1])",
@@ -247,11 +247,15 @@ def _fastest(t: FloatArray, lo: int, hi: int, k: int) -> int:
 
 
 def score_rows(bx: FloatArray, by: FloatArray, own: FloatArray, opp: FloatArray, c: FloatArray,
-               res: FloatArray, catcher: np.ndarray) -> None:
-    """Eqs. 6–16 for N ball positions into ``res`` (ROWS, 2, N) and ``catcher`` (2, N).
+               res: FloatArray, catcher: np.ndarray, in_goal: np.ndarray) -> None:
+    """Eqs. 3–16 for N ball positions into ``res`` (ROWS, 2, N), ``catcher``, ``in_goal``.
 
     ``own`` (n, 3) and ``opp`` (m, 3) are poses, n, m ≥ 1; ``c`` the constants
     (``C_*``). Column 0 of each row is the own team's term, column 1 the opponents'.
+    Eq. 4: a ball beyond a goal line between the posts (``in_goal`` +1 in the attacked
+    goal, −1 in the own one, else 0) decides the segment: P(own) = 1 and P(opp) = 0 or
+    the reverse, GSS ±1, the terms of eqs. 7–16 NaN (the catchers, the opponents'
+    P(catch) and GSS row as computed).
     """
     n, m = own.shape[0], opp.shape[0]
     rob = np.empty((n + m, 3))
@@ -262,7 +266,7 @@ def score_rows(bx: FloatArray, by: FloatArray, own: FloatArray, opp: FloatArray,
     ang = np.empty((4, _BLOCK))
     px = np.empty(_BLOCK)
     py = np.empty(_BLOCK)
-    hl = c[C_HALF_LENGTH]
+    hl, hg = c[C_HALF_LENGTH], c[C_HALF_GOAL]
     tau_ok = min(c[C_TAU_MU], c[C_TAU_MU_OPP]) > 0.0
     for lo in range(0, bx.shape[0], _BLOCK):
         cnt = min(_BLOCK, bx.shape[0] - lo)
@@ -298,6 +302,16 @@ def score_rows(bx: FloatArray, by: FloatArray, own: FloatArray, opp: FloatArray,
             q1 = (1.0 - p0) * g1 + p0 * r1
             res[P_TEAM, 0, i], res[P_TEAM, 1, i] = q0, q1
             res[GSS, 0, i], res[GSS, 1, i] = q0 - q1, q1 - q0  # eq. 3
+            goal = 1 if (x > hl and abs(y) < hg) else (-1 if (x < -hl and abs(y) < hg) else 0)
+            in_goal[i] = goal
+            if goal != 0:  # eq. 4
+                for row in range(P_TEAM):
+                    res[row, 0, i] = np.nan
+                    res[row, 1, i] = np.nan
+                res[P_CATCH, 0, i] = np.nan
+                q0, q1 = (1.0, 0.0) if goal == 1 else (0.0, 1.0)
+                res[P_TEAM, 0, i], res[P_TEAM, 1, i] = q0, q1
+                res[GSS, 0, i] = q0 - q1
 
 
 def reach_rows(bx: FloatArray, by: FloatArray, robots: FloatArray, v: float, omega: float,
