@@ -152,7 +152,7 @@ def _reach(bx: float, by: float, x: float, y: float, theta: float, v: float,
 
 #: Eq. 8 again, the same function compiled as a call rather than inlined, for
 #: mc-priority's kernel: inlined at Numba's level into its many inlined helpers, it
-#: doubled the kernels' build time (45 s against 25 s) for 2–5 % of mc-priority's time.
+#: doubled the kernels' build time (45 s against 25 s) for no measurable gain there.
 reach_called = _jit(_reach.py_func)
 
 
