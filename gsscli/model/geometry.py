@@ -94,14 +94,6 @@ class Geometry:
     border_end: float
     goal_depth: float
 
-    def in_opp_goal(self, xy: FloatArray) -> NDArray[np.bool_]:
-        """Ball beyond the attacked goal line between the posts (eq. 4)."""
-        return (xy[..., 0] > self.half_length) & (np.abs(xy[..., 1]) < self.half_goal)
-
-    def in_own_goal(self, xy: FloatArray) -> NDArray[np.bool_]:
-        """Ball beyond the own goal line between the posts (eq. 4)."""
-        return (xy[..., 0] < -self.half_length) & (np.abs(xy[..., 1]) < self.half_goal)
-
     def in_field(self, xy: FloatArray) -> NDArray[np.bool_]:
         """Inside the lines (inclusive)."""
         return (np.abs(xy[..., 0]) <= self.half_length) & (

@@ -106,7 +106,9 @@ def _reference_gss(ctx: ModelContext, ball: FloatArray, own: FloatArray,
     oaw = after_rival(t_f, ctx.mu_max_opp, d_own)
     p_own = p_catch * ooo + (1.0 - p_catch) * ooa  # eq. 6
     p_opp = (1.0 - p_catch) * oao + p_catch * oaw
-    in_goal = (geo.in_opp_goal(ball).astype(np.int8) - geo.in_own_goal(ball).astype(np.int8))
+    between_posts = np.abs(ball[:, 1]) < geo.half_goal  # eq. 4: beyond a goal line
+    in_goal = ((ball[:, 0] > geo.half_length) & between_posts).astype(np.int8) - (
+        (ball[:, 0] < -geo.half_length) & between_posts).astype(np.int8)
     scored = in_goal != 0
     p_own = np.where(in_goal == 1, 1.0, np.where(scored, 0.0, p_own))  # eq. 4
     p_opp = np.where(in_goal == -1, 1.0, np.where(scored, 0.0, p_opp))

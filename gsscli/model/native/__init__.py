@@ -68,8 +68,9 @@ X86_64_V3 = "x86-64-v3"
 #: Each named level and its flags, the highest first.
 _NAMED = ((X86_64_V3, X86_64_V3_FLAGS), (X86_64_V2, X86_64_V2_FLAGS))
 #: The levels a build can be for: the named ones, then ``""`` (generic).
-BUILD_LEVELS = (X86_64_V3, X86_64_V2, "")
-_LEVELS = ("auto", "generic", X86_64_V2, X86_64_V3)
+BUILD_LEVELS = (*(level for level, _ in _NAMED), "")
+#: What ``$GSSCLI_NATIVE_CPU`` accepts.
+_LEVELS = ("auto", "generic", *sorted(level for level, _ in _NAMED))
 
 
 def _cpu_flags(cpuinfo: Path = Path("/proc/cpuinfo")) -> frozenset[str] | None:
