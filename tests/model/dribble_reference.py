@@ -9,15 +9,22 @@ against the plain pre-issue-12 formula (tests/model/test_fast_paths.py).
 
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass
 
 import numpy as np
 from numpy.typing import NDArray
 
 from gsscli.configs.models import ModelParams
+from gsscli.model import libm
 from gsscli.model.dribble import KickArrays, KickChoice
 from gsscli.model.geometry import FloatArray, norm2, wrap
 from gsscli.model.scoring import ModelContext
+
+#: acos by the C library, as the kernel calls it: numpy's own arccos (and its arctan2,
+#: cos and sin, hence :mod:`gsscli.model.libm` above) differ from the C library's in the
+#: last bit on CPUs with AVX-512, where numpy dispatches SIMD versions of its own.
+c_acos = np.vectorize(math.acos, otypes=[np.float64])
 
 
 def _block_cosines(rho: FloatArray, mu: FloatArray, radius: float) -> FloatArray:
@@ -121,7 +128,7 @@ def kick_per_point(
     """
     n_p = len(points)
     rel = points - b0
-    base = np.arctan2(rel[:, 1], rel[:, 0])  # (P,)
+    base = libm.arctan2(rel[:, 1], rel[:, 0])  # (P,)
     d_m = norm2(rel[:, 0], rel[:, 1])
     # Straight axis for every kick and point (eq. 20): (K, P), points innermost.
     rot = wrap(base - kicks.mu_theta[:, None] - theta0)
@@ -151,8 +158,8 @@ def kick_per_point(
     ax = base if axis is None else axis.ravel()[flat]
     mu = kicks.mu_r[best]
     spot = np.empty((n_p, 2))
-    np.subtract(points[:, 0], mu * np.cos(ax), out=spot[:, 0])
-    np.subtract(points[:, 1], mu * np.sin(ax), out=spot[:, 1])
+    np.subtract(points[:, 0], mu * libm.cos(ax), out=spot[:, 0])
+    np.subtract(points[:, 1], mu * libm.sin(ax), out=spot[:, 1])
     return KickChoice(kick=kick, dribble_time=t_best, axis=ax, spot=spot,
                       rotation=rot.ravel()[flat])
 
@@ -180,7 +187,7 @@ def _avoid_obstacles(
     # end of that stretch lies ahead of p). So a kick is blocked iff its μ_r exceeds
     # the shortest such length over the opponents: one (O, P) computation, not
     # (K, O, P).
-    along = -(qx * np.cos(base) + qy * np.sin(base))
+    along = -(qx * libm.cos(base) + qy * libm.sin(base))
     h2 = rho * rho - along * along
     reach = np.sqrt(np.maximum(radius * radius - h2, 0.0))
     first_contact = np.where((h2 < radius * radius) & (along + reach > 0), along - reach,
@@ -202,15 +209,15 @@ def _avoid_obstacles(
         return _Detours(blocked.T, pb, kb, none, none, none)
     step = np.radians(params.avoid_step_deg)
     n_steps = int(np.floor(params.avoid_max_deg / params.avoid_step_deg + 1e-9))
-    beta = np.arctan2(qy[:, pb], qx[:, pb])  # (O, B) direction from p to each opponent
+    beta = libm.arctan2(qy[:, pb], qx[:, pb])  # (O, B) direction from p to each opponent
     cos_hw = _block_cosines(rho[:, pb], kicks.mu_r[kb], radius)  # (O, B)
     k = _first_free_offset(base[pb], cos_hw, beta, step, n_steps)
     ok = k != 0
     pf, kf = pb[ok], kb[ok]
     alpha = base[pf] + k[ok] * step
     mu = kicks.mu_r[kf]
-    walk = norm2(points[pf, 0] - mu * np.cos(alpha) - b0[0],
-                 points[pf, 1] - mu * np.sin(alpha) - b0[1])
+    walk = norm2(points[pf, 0] - mu * libm.cos(alpha) - b0[0],
+                 points[pf, 1] - mu * libm.sin(alpha) - b0[1])
     r = wrap(alpha - kicks.mu_theta[kf] - theta0)
     return _Detours(blocked.T, pf, kf, alpha, r, dribble_time(ctx, walk, r))  # eq. 20
 
@@ -227,7 +234,7 @@ def _first_free_offset(
     finds the first free one on each side; the nearer wins, + on a tie. Returns 0 where
     no offset within ±n is free. Every step is over all opponents and pairs at once.
     """
-    w = np.arccos(np.clip(cos_hw, -1.0, 1.0))
+    w = c_acos(np.clip(cos_hw, -1.0, 1.0))
     # The cone's axis: α with α + π pointing at the opponent.
     centre = wrap(beta + np.pi - base)
     none = cos_hw >= 1.0  # this opponent blocks no axis of this pair

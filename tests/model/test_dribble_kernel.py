@@ -16,6 +16,7 @@ import numpy as np
 import pytest
 
 from gsscli.configs.models import ModelParams, default_kick_table
+from gsscli.model import libm
 from gsscli.model.dribble import KickArrays, KickChoice
 from gsscli.model.geometry import norm2, wrap
 from gsscli.model.native import dribble_cones as cones
@@ -169,7 +170,7 @@ def _random_situation(rng: np.random.Generator, ctx: ModelContext) -> tuple[Any,
 def _tally(counts: dict[str, int], sit: tuple[Any, ...], c: KickChoice) -> None:
     """Count the cases the random situations reach (so that the test shows it tests them)."""
     ctx, params, kicks, b0, theta0, points, opp = sit
-    base = np.arctan2(points[:, 1] - b0[1], points[:, 0] - b0[0])
+    base = libm.arctan2(points[:, 1] - b0[1], points[:, 0] - b0[0])
     off = np.rint((c.axis - base) / np.radians(params.avoid_step_deg))
     counts["points"] += len(points)
     counts["no kick"] += int(np.sum(c.kick < 0))
@@ -201,7 +202,7 @@ def _t_straight(ctx: ModelContext, kicks: KickArrays, b0: np.ndarray, theta0: fl
                 points: np.ndarray) -> np.ndarray:
     """Straight-axis t_d, (P, K), as kick_per_point computes it."""
     rel = points - b0
-    base = np.arctan2(rel[:, 1], rel[:, 0])
+    base = libm.arctan2(rel[:, 1], rel[:, 0])
     rot = wrap(base - kicks.mu_theta[:, None] - theta0)
     t: np.ndarray = dribble_time(ctx, np.abs(norm2(rel[:, 0], rel[:, 1])
                                              - kicks.mu_r[:, None]), rot).T
@@ -250,7 +251,7 @@ ON_PATHS = np.array([[1.0, 0.0, 0.0], [0.05, 1.2, 0.0], [-0.7, -0.5, 1.0]])
 def test_no_opponents(kernel: Callable[..., None], ctx: ModelContext) -> None:
     c = _check(kernel, ctx, ModelParams(), KICKS, [0.0, 0.0], 0.4, POINTS, np.empty((0, 3)))
     assert np.all(c.kick >= 0)
-    np.testing.assert_array_equal(c.axis, np.arctan2(POINTS[:, 1], POINTS[:, 0]))
+    np.testing.assert_array_equal(c.axis, libm.arctan2(POINTS[:, 1], POINTS[:, 0]))
 
 
 def test_zero_block_radius_ignores_the_opponents(kernel: Callable[..., None],
@@ -267,7 +268,7 @@ def test_zero_block_radius_ignores_the_opponents(kernel: Callable[..., None],
 def test_nothing_blocked(kernel: Callable[..., None], ctx: ModelContext) -> None:
     far = np.array([[-3.0, 2.5, 0.0], [-2.0, -2.8, 0.0]])
     c = _check(kernel, ctx, ModelParams(), KICKS, [0.0, 0.0], -0.2, POINTS, far)
-    np.testing.assert_array_equal(c.axis, np.arctan2(POINTS[:, 1], POINTS[:, 0]))
+    np.testing.assert_array_equal(c.axis, libm.arctan2(POINTS[:, 1], POINTS[:, 0]))
 
 
 @pytest.mark.parametrize("step, top", [(5.0, 90.0), (90.0, 180.0), (45.0, 180.0)])
@@ -381,7 +382,7 @@ def test_the_pruning_decides_a_tie(kernel: Callable[..., None], ctx: ModelContex
     assert c.kick[0] == 1 and c.dribble_time[0] == 1.0
     # The detour it skipped: on the axis 30°, exactly 1 s.
     mu, a = 1.0, 0.0 + 1 * np.radians(step)
-    walk = np.sqrt((0.0 - mu * np.cos(a)) ** 2 + (0.0 - mu * np.sin(a)) ** 2)
+    walk = np.sqrt((0.0 - mu * libm.cos(a)) ** 2 + (0.0 - mu * libm.sin(a)) ** 2)
     assert walk / ctx.v_dribble == 1.0
 
 
@@ -496,7 +497,7 @@ def test_first_free_offset_helper_matches_the_numpy_walk() -> None:
                         rng.uniform(-np.pi, np.pi, (n_o, n_b)))
         rho = radius * (1.0 + rng.uniform(1e-9, 8.0, (n_o, n_b)))
         qx, qy = rho * np.cos(beta), rho * np.sin(beta)  # opponent relative to p
-        beta = np.arctan2(qy, qx)  # as _avoid_obstacles
+        beta = libm.arctan2(qy, qx)  # as _avoid_obstacles
         mu = rng.uniform(0.2, 4.0, n_b)
         step = np.radians(step_deg)
         want = _first_free_offset(base, _block_cosines(rho, mu, radius), beta, step, n_steps)

@@ -167,7 +167,7 @@ def _reference_first_free_offset(base: FloatArray, cos_hw: FloatArray, beta: Flo
     lo = np.empty((n_o, n_b), dtype=np.int64)
     hi = np.empty((n_o, n_b), dtype=np.int64)
     for o in range(n_o):
-        w = np.arccos(np.clip(cos_hw[o], -1.0, 1.0))
+        w = dribble_reference.c_acos(np.clip(cos_hw[o], -1.0, 1.0))
         centre = wrap(beta[o] + np.pi - base)
         none = cos_hw[o] >= 1.0
         lo[o] = np.where(none, 1, np.floor((centre - w) / step).astype(np.int64) + 1)
