@@ -280,10 +280,14 @@ def test_the_gaussian_filter_sums_in_one_documented_order() -> None:
     # A plain Python loop in the documented order (A = K_r·π by increasing radius, then
     # A·K_θ^T by increasing heading) must give the kernel's very bits: no BLAS, whose
     # order depends on the CPU.
+    # Row 0 all kick 0 and row 1 mostly kick 2: the kernel's sums four at a time and
+    # those left over.
     rng = np.random.default_rng(5)
-    n_r, n_t = 5, 8
+    n_r, n_t = 5, 13
     ideal = rng.uniform(-1, 1, (n_r, n_t))
     kick = rng.integers(-1, 3, (n_r, n_t))
+    kick[0] = 0
+    kick[1, :10] = 2
     used = np.array([0, 2], dtype=np.int64)
     sigma_r, kt = np.array([0.3, 0.7]), rng.uniform(0, 1, (2, n_t, n_t))
     kr = np.empty((2, n_r, n_r))

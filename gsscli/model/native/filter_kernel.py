@@ -44,27 +44,28 @@ def _normalise_rows(k: FloatArray) -> None:
 
 
 @_jit
-def _radial_kernel(r_max: float, sigma: float, k: FloatArray) -> None:
-    """K_r (n_r, n_r): exp(−½((r_i − r_j)/σ_r)²) over the grid's radii r_i = r_max·i/n_r.
+def _radial_kernel_row(r_max: float, sigma: float, i: int, row: FloatArray) -> None:
+    """Row i of K_r (n_r = len(row)): exp(−½((r_i − r_j)/σ_r)²), r_i = r_max·(i + 1)/n_r.
 
-    Cut at the grid's ends and renormalised (each row sums to 1).
+    Cut at the grid's ends and renormalised: divided by its sum (summed in increasing j).
     """
-    n_r = k.shape[0]
-    for i in range(n_r):
-        ri = r_max * (i + 1) / n_r
-        for j in range(n_r):
-            z = (ri - r_max * (j + 1) / n_r) / sigma
-            k[i, j] = math.exp(-0.5 * (z * z))
-    _normalise_rows(k)
+    n_r = row.shape[0]
+    ri = r_max * (i + 1) / n_r
+    for j in range(n_r):
+        z = (ri - r_max * (j + 1) / n_r) / sigma
+        row[j] = math.exp(-0.5 * (z * z))
+    total = 0.0
+    for j in range(n_r):
+        total += row[j]
+    for j in range(n_r):
+        row[j] /= total
 
 
 @_jit
-def _has_kick(kick: np.ndarray, i: int, k: int) -> bool:
-    """Whether some point of radius index i takes kick k."""
-    for t in range(kick.shape[1]):
-        if kick[i, t] == k:
-            return True
-    return False
+def _radial_kernel(r_max: float, sigma: float, k: FloatArray) -> None:
+    """K_r (n_r, n_r), row by row (:func:`_radial_kernel_row`)."""
+    for i in range(k.shape[0]):
+        _radial_kernel_row(r_max, sigma, i, k[i])
 
 
 def radial_rows(r_max: float, sigma: float, k: FloatArray) -> None:
@@ -88,15 +89,57 @@ def angular_rows(sigma: float, k: FloatArray) -> None:
 
 
 @_jit
-def _radial_row(kr: FloatArray, ideal: FloatArray, i: int, out: FloatArray) -> None:
-    """Row i of K_r · π into ``out[i]``, each sum over the radii in increasing order."""
+def _radial_row(kr_i: FloatArray, ideal: FloatArray, row: FloatArray) -> None:
+    """Write row i of K_r · π into ``row``, given row i of K_r (``kr_i``); sums by radius."""
     n_r, n_t = ideal.shape
     for s in range(n_t):
-        out[i, s] = 0.0
+        row[s] = 0.0
     for j in range(n_r):
-        w = kr[i, j]
+        w = kr_i[j]
         for s in range(n_t):
-            out[i, s] += w * ideal[j, s]
+            row[s] += w * ideal[j, s]
+
+
+@_jit
+def _four_dots(row: FloatArray, kt: FloatArray, u: int, at: np.ndarray, c: int
+               ) -> tuple[float, float, float, float]:
+    """Σ_s row[s]·K_θ[t, s] for the four headings t = at[c:c + 4], side by side.
+
+    Four independent sums, each in increasing s: the bits of one after the other, in
+    about the time of one (a single sum waits on each addition before the next).
+    """
+    t0, t1, t2, t3 = at[c], at[c + 1], at[c + 2], at[c + 3]
+    a0 = a1 = a2 = a3 = 0.0
+    for s in range(row.shape[0]):
+        w = row[s]
+        a0 += w * kt[u, t0, s]
+        a1 += w * kt[u, t1, s]
+        a2 += w * kt[u, t2, s]
+        a3 += w * kt[u, t3, s]
+    return a0, a1, a2, a3
+
+
+@_jit
+def _filtered_row(row: FloatArray, kt: FloatArray, u: int, at: np.ndarray, n: int,
+                  out_i: FloatArray) -> None:
+    """Write Σ_s row[s]·K_θ[t, s] into out_i[t] for the n headings t = at[:n].
+
+    Four headings at a time (:func:`_four_dots`), then the rest one by one.
+    """
+    c = 0
+    while c + 4 <= n:
+        a0, a1, a2, a3 = _four_dots(row, kt, u, at, c)
+        out_i[at[c]] = a0
+        out_i[at[c + 1]] = a1
+        out_i[at[c + 2]] = a2
+        out_i[at[c + 3]] = a3
+        c += 4
+    for d in range(c, n):
+        t = at[d]
+        acc = 0.0
+        for s in range(row.shape[0]):
+            acc += row[s] * kt[u, t, s]
+        out_i[t] = acc
 
 
 def gaussian_rows(ideal: FloatArray, kick: np.ndarray, r_max: float, sigma_r: FloatArray,
@@ -107,20 +150,28 @@ def gaussian_rows(ideal: FloatArray, kick: np.ndarray, r_max: float, sigma_r: Fl
     grid's outer radius; ``sigma_r`` (U,) and ``kt`` (U, n_θ, n_θ, from
     :func:`angular_rows`) the σ_r and angular kernels of the U kicks ``used`` that
     occur in ``kick``, in that order.
+
+    π is copied into a contiguous buffer first, so that the rows of K_r·π run on
+    vectors (the compiler does not vectorise loads whose stride it does not know).
     """
     n_r, n_t = ideal.shape
-    a = np.empty((n_r, n_t))
-    kr = np.empty((n_r, n_r))
+    src = np.empty((n_r, n_t))  # π, contiguous
+    for i in range(n_r):
+        for s in range(n_t):
+            src[i, s] = ideal[i, s]
+    row = np.empty(n_t)  # row i of A = K_r·π
+    at = np.empty(n_t, dtype=np.int64)  # the headings of row i whose point takes kick k
+    kr_i = np.empty(n_r)  # row i of K_r, computed only where it is used
     for u in range(used.shape[0]):
         k = used[u]
-        _radial_kernel(r_max, sigma_r[u], kr)
         for i in range(n_r):
-            if not _has_kick(kick, i, k):
-                continue  # no point of this radius takes kick k: row i of K_r·π unused
-            _radial_row(kr, ideal, i, a)
+            n = 0
             for t in range(n_t):
                 if kick[i, t] == k:
-                    acc = 0.0
-                    for s in range(n_t):
-                        acc += a[i, s] * kt[u, t, s]
-                    out[i, t] = acc
+                    at[n] = t
+                    n += 1
+            if n == 0:
+                continue  # no point of this radius takes kick k: row i of K_r·π unused
+            _radial_kernel_row(r_max, sigma_r[u], i, kr_i)
+            _radial_row(kr_i, src, row)
+            _filtered_row(row, kt, u, at, n, out[i])
