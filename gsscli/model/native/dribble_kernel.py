@@ -44,6 +44,8 @@ import math
 import numba
 import numpy as np
 
+from gsscli.model.native.borrow import borrowed, keep
+from gsscli.model.native.dribble_block import BLOCK, _any_blocked, _first_contacts, _straight_best
 from gsscli.model.native.dribble_cones import (
     AVOID_MAX_DEG,
     AVOID_STEP_DEG,
@@ -301,25 +303,76 @@ def kick_choice(points: np.ndarray, b0: np.ndarray, theta0: float, opp: np.ndarr
     out_axis : (P,) written: the kick axis' angle (rad; NaN if blocked with no detour).
     out_spot : (P, 2) written: the kick spot, μ_r,l before p_m on the axis.
     out_rot : (P,) written: Δθ, the turn the kick needs (rad).
+
+    In blocks of :data:`BLOCK` points: the straight axis of each point (the C library's
+    atan2, cos and sin, one point after the other), then the straight axes' best kick
+    and the opponents' first contacts for the whole block (:func:`_straight_best`,
+    :func:`_first_contacts`, on vectors); a point with a blocked kick then takes the
+    point-by-point path (:func:`_straight_axes`, :func:`_avoid_obstacles`,
+    :func:`_choose`), every other point its straight best.
     """
+    # Views without reference counts (:mod:`gsscli.model.native.borrow`): the caller
+    # holds the arguments, and the scratch arrays are kept to the end.
+    points, b0, opp, mu_r, mu_theta, consts = (borrowed(points), borrowed(b0), borrowed(opp),
+                                               borrowed(mu_r), borrowed(mu_theta),
+                                               borrowed(consts))
+    out_kick, out_t, out_axis, out_spot, out_rot = (borrowed(out_kick), borrowed(out_t),
+                                                    borrowed(out_axis), borrowed(out_spot),
+                                                    borrowed(out_rot))
     n_k, n_o = len(mu_r), len(opp)
-    kv = np.empty((5, n_k))  # t_d, Δθ, axis, cos, sin of each kick's axis, per point
-    ov = np.empty((7, n_o))  # qx, qy, ρ and the cone of each opponent, per point
-    runs = np.empty((2, n_o), dtype=np.int64)  # lo, hi of each opponent's blocked run
-    blocked = np.empty(n_k, dtype=np.bool_)
-    found = np.empty(n_k, dtype=np.int64)  # the offset found for each kick, per point
+    scratch = np.empty(5 * n_k + 7 * n_o + 9 * BLOCK)
+    counts = np.empty(2 * n_o + n_k + BLOCK, dtype=np.int64)
+    blocked_own = np.empty(n_k, dtype=np.bool_)
+    work, iwork, blocked = borrowed(scratch), borrowed(counts), borrowed(blocked_own)
+    kv = work[:5 * n_k].reshape((5, n_k))  # t_d, Δθ, axis, cos, sin of each kick's axis
+    ov = work[5 * n_k:5 * n_k + 7 * n_o].reshape((7, n_o))  # qx, qy, ρ, the cone, per opponent
+    runs = iwork[:2 * n_o].reshape((2, n_o))  # lo, hi of each opponent's blocked run
+    found = iwork[2 * n_o:2 * n_o + n_k]  # the offset found for each kick, per point
+    best = iwork[2 * n_o + n_k:]
+    at = 5 * n_k + 7 * n_o
+    px, py = work[at:at + BLOCK], work[at + BLOCK:at + 2 * BLOCK]  # the block's points
+    base = work[at + 2 * BLOCK:at + 3 * BLOCK]  # direction and distance from b0
+    dist = work[at + 3 * BLOCK:at + 4 * BLOCK]
+    cb = work[at + 4 * BLOCK:at + 5 * BLOCK]  # cos and sin of the direction
+    sb = work[at + 5 * BLOCK:at + 6 * BLOCK]
+    t_best = work[at + 6 * BLOCK:at + 7 * BLOCK]
+    rot_best = work[at + 7 * BLOCK:at + 8 * BLOCK]
+    first = work[at + 8 * BLOCK:at + 9 * BLOCK]
     search = n_o > 0 and consts[BLOCK_RADIUS] > 0
-    for p in range(len(points)):
-        px, py = points[p, 0], points[p, 1]
-        relx = px - b0[0]
-        rely = py - b0[1]
-        base = math.atan2(rely, relx)
-        d_m = math.sqrt(relx * relx + rely * rely)
-        cb = math.cos(base)
-        sb = math.sin(base)
-        _straight_axes(base, cb, sb, d_m, theta0, mu_r, mu_theta, consts[V_DRIBBLE],
-                       consts[OMEGA], kv)
+    v_d, omega = consts[V_DRIBBLE], consts[OMEGA]
+    for start in range(0, len(points), BLOCK):
+        n = min(BLOCK, len(points) - start)
+        for q in range(n):
+            px[q] = points[start + q, 0]
+            py[q] = points[start + q, 1]
+            relx = px[q] - b0[0]
+            rely = py[q] - b0[1]
+            base[q] = math.atan2(rely, relx)
+            dist[q] = math.sqrt(relx * relx + rely * rely)
+            cb[q] = math.cos(base[q])
+            sb[q] = math.sin(base[q])
+        _straight_best(n, base, dist, theta0, mu_r, mu_theta, v_d, omega, best, t_best,
+                       rot_best)
         if search:
-            _avoid_obstacles(px, py, b0, base, cb, sb, d_m, theta0, opp, mu_r, mu_theta,
-                             consts, kv, blocked, found, ov, runs)
-        _choose(p, px, py, mu_r, kv, out_kick, out_t, out_axis, out_spot, out_rot)
+            _first_contacts(n, px, py, cb, sb, opp, consts[BLOCK_RADIUS], first)
+        for q in range(n):
+            p = start + q
+            if search and _any_blocked(mu_r, first[q]):
+                _straight_axes(base[q], cb[q], sb[q], dist[q], theta0, mu_r, mu_theta, v_d,
+                               omega, kv)
+                _avoid_obstacles(px[q], py[q], b0, base[q], cb[q], sb[q], dist[q], theta0,
+                                 opp, mu_r, mu_theta, consts, kv, blocked, found, ov, runs)
+                _choose(p, px[q], py[q], mu_r, kv, out_kick, out_t, out_axis, out_spot,
+                        out_rot)
+                continue
+            k = best[q]
+            t = t_best[q]
+            out_kick[p] = k if math.isfinite(t) else -1
+            out_t[p] = t
+            out_axis[p] = base[q]
+            out_spot[p, 0] = px[q] - mu_r[k] * cb[q]  # p − μ_r,l (cos, sin)(axis)
+            out_spot[p, 1] = py[q] - mu_r[k] * sb[q]
+            out_rot[p] = rot_best[q]
+    keep(scratch)
+    keep(counts)
+    keep(blocked_own)
