@@ -27,6 +27,7 @@ from numpy.typing import NDArray
 from gsscli.model.dribble import KickArrays, KickChoice, kick_per_point
 from gsscli.model.filters import gaussian_filter, montecarlo_filter
 from gsscli.model.geometry import FloatArray
+from gsscli.model.native import kernels
 from gsscli.model.possession import Possession
 from gsscli.model.rules import GOAL_AGAINST, GOAL_FOR, OUT, ball_path
 from gsscli.model.scoring import ModelContext, gss
@@ -174,11 +175,11 @@ def polar_grid(
 
     Returns radii (n_r,), headings (n_θ,), points (n_r, n_θ, 2).
     """
-    radii = r_max * np.arange(1, n_r + 1) / n_r
     headings, cos_h, sin_h = _headings(n_theta)
-    pts = np.empty((n_r, n_theta, 2))
-    pts[..., 0] = ball[0] + radii[:, None] * cos_h
-    pts[..., 1] = ball[1] + radii[:, None] * sin_h
+    radii, pts = np.empty(n_r), np.empty((n_r, n_theta, 2))
+    # radius i: r_max·(i + 1)/n_r; points ball + radius·(cos, sin)(heading)
+    kernels().grid_rows(np.asarray(ball, dtype=np.float64).reshape(2), float(r_max), cos_h,
+                        sin_h, radii, pts)
     return radii, headings.copy(), pts
 
 
@@ -209,18 +210,21 @@ def _ideal_and_now(
 ) -> tuple[FloatArray, NDArray[np.int8], FloatArray, float]:
     """Return :func:`ideal_scores` plus GSS at b0 itself, in one scorer call.
 
-    The scorer has a fixed cost of a few hundred numpy calls, worth sharing.
+    The scorer has a fixed cost, worth sharing; it scores every replaced point, those
+    of goal crossings too (each position's score is its own, so the others' are the
+    same bits), and eq. 17's ±1 then overwrites those: cheaper than picking out the
+    points in play and putting their scores back.
     """
     path = ball_path(ctx.geo, b0, points)
-    val = np.empty(len(points))
-    goal = path.code == GOAL_FOR
-    against = path.code == GOAL_AGAINST
-    play = ~(goal | against)
-    val[goal] = 1.0
-    val[against] = -1.0
-    g = gss(ctx, np.concatenate([path.final[play], b0[None, :]]), own, opp).gss
-    val[play] = g[:-1]
-    return val, path.code, path.final, float(g[-1])
+    n = len(points)
+    balls = np.empty((n + 1, 2))
+    balls[:n] = path.final
+    balls[n] = b0
+    g = gss(ctx, balls, own, opp).gss
+    val = g[:n]
+    val[path.code == GOAL_FOR] = 1.0
+    val[path.code == GOAL_AGAINST] = -1.0
+    return val, path.code, path.final, float(g[n])
 
 
 def decide(
@@ -260,8 +264,10 @@ def decide(
         mc = montecarlo_filter(ctx, kicks, choice, own, opp, params.mc_samples, gen)  # eq. 18
         filtered = mc.reshape(shape)
     t_d_g = t_d.reshape(shape)
-    feasible = t_d_g < remaining
-    score = np.where(feasible, filtered - ctx.nu2 * t_d_g, -1.0)  # eq. 21
+    score, feasible = np.empty(shape), np.empty(shape, dtype=np.bool_)
+    # eq. 21: π̂ = π̃ − ν₂·t_d where t_d < T_hold − t_held, else −1; and the best point
+    best = kernels().choice_rows(filtered.reshape(-1), t_d, float(remaining), float(ctx.nu2),
+                                 score.reshape(-1), feasible.reshape(-1))
     return DecisionMap(
         ball=b0,
         heading=theta0,
@@ -280,15 +286,7 @@ def decide(
         rotation=choice.rotation.reshape(shape),
         feasible=feasible,
         kick_names=kicks.names,
-        best=_best(score.ravel(), t_d),
+        # −1: a π̂ is NaN (never, the model's terms being finite); the sort then decides
+        best=best if best >= 0 else int(np.lexsort((t_d, -score.ravel()))[0]),
         gss_now=gss_now,
     )
-
-
-def _best(score: FloatArray, t_d: FloatArray) -> int:
-    """Return the first of :attr:`DecisionMap.order` without sorting (π̂, then t_d)."""
-    top = score.max()
-    if np.isnan(top):  # pragma: no cover - π̂ is never NaN; the sort knows what to do
-        return int(np.lexsort((t_d, -score))[0])
-    tied = np.flatnonzero(score == top)
-    return int(tied[np.argmin(t_d[tied])])

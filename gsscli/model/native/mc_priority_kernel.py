@@ -35,6 +35,7 @@ import numba
 import numpy as np
 
 from gsscli.model.geometry import FloatArray
+from gsscli.model.native.borrow import borrowed
 from gsscli.model.native.layout import (
     G_HALF_LENGTH,
     G_HALF_WIDTH,
@@ -339,6 +340,13 @@ def mc_priority_rows(z: FloatArray, kick: np.ndarray, heading: FloatArray, kicks
     prob : (C, 4) written: P(goal), P(pass), P(self-pass), P(clear line).
     finals : (C, N, 2) written: the stop points; value : (C,) written: the mean value.
     """
+    # Views without reference counts (:mod:`gsscli.model.native.borrow`): the caller
+    # holds every argument for the call.
+    z, kick, heading, kicks, b0 = (borrowed(z), borrowed(kick), borrowed(heading),
+                                   borrowed(kicks), borrowed(b0))
+    opp, rec, g, consts = borrowed(opp), borrowed(rec), borrowed(g), borrowed(consts)
+    opp_work, work, prob = borrowed(opp_work), borrowed(work), borrowed(prob)
+    finals, value = borrowed(finals), borrowed(value)
     c, n = z.shape[0], z.shape[1]
     bx, by = b0[0], b0[1]
     hl, hw = g[G_HALF_LENGTH], g[G_HALF_WIDTH]
