@@ -52,6 +52,7 @@ from gsscli.model.native.layout import (
     OPENING,
     P_CATCH,
     P_TEAM,
+    ROWS,
 )
 
 _AT_BALL = 1e-9  # below this distance a robot is "at the ball": no turning term (eq. 8)
@@ -65,7 +66,9 @@ _jit = numba.njit(cache=False, error_model="numpy")
 _inline = numba.njit(cache=False, error_model="numpy", inline="always")
 
 EXPORTS = {
-    "score_rows": "void(f8[:], f8[:], f8[:, :], f8[:, :], f8[:], f8[:, :, :], i8[:, :], i1[:])",
+    # res and catcher contiguous (``::1``): the terms' loop stores to them on vectors
+    "score_rows": ("void(f8[:], f8[:], f8[:, :], f8[:, :], f8[:], f8[:, :, ::1], i8[:, ::1], "
+                   "i1[:])"),
     "reach_rows": "void(f8[:], f8[:], f8[:, :], f8, f8, f8[:, :], f8[:, :])",
     # contiguous arrays (``::1``): a loop over any-layout ones is not vectorised
     "own_atan2_rows": "void(f8[::1], f8[::1], f8[::1])",
@@ -82,6 +85,12 @@ def _min(a: float, b: float) -> float:
 def _max(a: float, b: float) -> float:
     """``np.maximum(a, b)``: the larger, NaN if ``a`` or ``b`` is NaN."""
     return a if (a >= b or a != a) else b
+
+
+#: The same two, inlined in Numba's IR: the scorer's loops over positions must have no
+#: call left in them to run on vectors (the other kernels call them per point).
+_min_v = _inline(_min.py_func)
+_max_v = _inline(_max.py_func)
 
 
 @_inline
@@ -169,33 +178,32 @@ def _opening(gx: float, by: float, half_goal: float) -> float:
     return abs(_wrap(_atan2(half_goal - by, gx) - _atan2(-half_goal - by, gx)))
 
 
-@_jit
-def _given_catch(margin: float, opening: float, d: float, c: FloatArray,
+@_inline
+def _given_catch(margin: float, opening: float, d: float, t_hold: float, nu1: float,
                  mu_max: float, sigma: float) -> float:
     """Eqs. 9, 12, 13: P(team scores | its catcher gets the ball).
 
     ``margin`` is t_f − t_a; its lower clip 0 is taken once here, since both factors
-    that use it grow with it.
+    that use it grow with it. Selects only, no branch (the terms' loop runs on vectors).
     """
-    margin = _max(margin, 0.0)
-    now = _min(margin / c[C_T_HOLD], 1.0)  # eq. 12: time to shoot before a rival
-    now = now * _min(opening / sigma, 1.0)  # eq. 12: goal wide vs kick spread
-    if mu_max < d:
-        now = 0.0  # eq. 12: step u, the goal is within reach
-    later = _min(margin * c[C_NU1] * mu_max / d, 1.0)  # eq. 13
+    margin = _max_v(margin, 0.0)
+    now = _min_v(margin / t_hold, 1.0)  # eq. 12: time to shoot before a rival
+    now = now * _min_v(opening / sigma, 1.0)  # eq. 12: goal wide vs kick spread
+    now = 0.0 if mu_max < d else now  # eq. 12: step u, the goal is within reach
+    later = _min_v(margin * nu1 * mu_max / d, 1.0)  # eq. 13
     return now + (1.0 - now) * later  # eq. 9
 
 
-@_jit
+@_inline
 def _after_rival(t_free_rival: float, d: float, tau_mu: float, tau_ok: bool) -> float:
     """Eqs. 14–16: P(team scores later | the rival catches) = τ·μ_max / (t'_f · d), clipped.
 
     1 when the rival has no free time (τ·μ_max / 0 = ∞ clips to 1 by itself when
     τ·μ_max > 0; ``tau_ok`` is whether both teams' τ·μ_max are > 0).
     """
-    out = _min(tau_mu / (t_free_rival * d), 1.0)  # eq. 16
+    out = _min_v(tau_mu / (t_free_rival * d), 1.0)  # eq. 16
     if not tau_ok:
-        out = _max(out, 0.0) if t_free_rival > 0.0 else 1.0
+        out = _max_v(out, 0.0) if t_free_rival > 0.0 else 1.0
     return out
 
 
@@ -235,15 +243,89 @@ def _angle_pass(bx: FloatArray, by: FloatArray, lo: int, cnt: int, rob: FloatArr
 
 
 @_jit
-def _fastest(t: FloatArray, lo: int, hi: int, k: int) -> int:
-    """Eq. 8's catcher among rows lo … hi − 1 of ``t`` at column k (the first on a tie)."""
-    best = lo
-    t_c = t[lo, k]
+def _catchers(t: FloatArray, h: FloatArray, lo: int, hi: int, cnt: int, sel: FloatArray,
+              team: int) -> None:
+    """Eq. 8's catcher among rows lo … hi − 1 of ``t``, for the block's cnt positions.
+
+    The first of least time on a tie (as the numpy code's argmin: the running least
+    time is what the next row compares with), written to ``sel`` at
+    [(3·team + q)·B + k], B = :data:`_BLOCK`: its time (q = 0), its heading (1) and
+    its row (2; an integer, exact in a float64). The positions innermost, selects
+    only, rows at constant distances, so that the loop runs on vectors.
+    """
+    b = _BLOCK
+    at = 3 * team * b
+    least = 6 * b  # the running least time, after the two teams' rows
+    for k in range(cnt):
+        sel[at + k] = t[lo, k]
+        sel[at + b + k] = h[lo, k]
+        sel[at + 2 * b + k] = float(lo)
+        sel[least + k] = t[lo, k]
     for j in range(lo + 1, hi):
-        if t[j, k] < t_c:
-            best = j
-        t_c = _min(t_c, t[j, k])
-    return best
+        for k in range(cnt):
+            tj = t[j, k]
+            take = tj < sel[least + k]
+            sel[at + k] = tj if take else sel[at + k]
+            sel[at + b + k] = h[j, k] if take else sel[at + b + k]
+            sel[at + 2 * b + k] = float(j) if take else sel[at + 2 * b + k]
+            sel[least + k] = _min_v(sel[least + k], tj)
+
+
+@_jit
+def _terms(cnt: int, n: int, px: FloatArray, py: FloatArray, ang: FloatArray,
+           sel: FloatArray, c: FloatArray, tau_ok: bool, blk: FloatArray) -> None:
+    """Eqs. 3, 6, 7, 9–16 for the block's positions, both teams, into ``blk``.
+
+    ``blk`` holds row r, column col of ``res`` at [(2r + col)·B + k], B = :data:`_BLOCK`.
+    The positions' loop has no branch and no call, and all rows are at constant
+    distances in one buffer, so that it runs on vectors; the operations are the ones
+    of ``spec/gss.md``'s items 1–10, in its order.
+    """
+    hl, om = c[C_HALF_LENGTH], c[C_OMEGA]
+    t_hold, nu1 = c[C_T_HOLD], c[C_NU1]
+    mu0, mu1, sig0, sig1 = c[C_MU_MAX], c[C_MU_MAX_OPP], c[C_SIGMA], c[C_SIGMA_OPP]
+    tau0, tau1 = c[C_TAU_MU], c[C_TAU_MU_OPP]
+    b = _BLOCK
+    for k in range(cnt):
+        x, y = px[k], py[k]
+        t0, h0, t1, h1 = sel[k], sel[b + k], sel[3 * b + k], sel[4 * b + k]  # eq. 8
+        blk[2 * CATCH * b + k], blk[(2 * CATCH + 1) * b + k] = t0, t1
+        tot = t0 + t1  # eq. 7
+        p0 = t1 / tot if tot > 0.0 else 0.5
+        blk[2 * P_CATCH * b + k], blk[(2 * P_CATCH + 1) * b + k] = p0, 1.0 - p0
+        f0, f1 = _max_v(0.0, t1 - t0), _max_v(0.0, t0 - t1)  # eq. 10
+        blk[2 * FREE * b + k], blk[(2 * FREE + 1) * b + k] = f0, f1
+        gx0, gx1 = hl - x, -hl - x  # goal centre − ball, x: own team attacks +x
+        a0 = abs(_wrap(h0 - ang[0, k])) / om  # eq. 11
+        a1 = abs(_wrap(h1 - ang[1, k])) / om
+        blk[2 * ALIGN * b + k], blk[(2 * ALIGN + 1) * b + k] = a0, a1
+        phi0, phi1 = ang[2, k], ang[3, k]  # eq. 12
+        blk[2 * OPENING * b + k], blk[(2 * OPENING + 1) * b + k] = phi0, phi1
+        d0 = _max_v(math.sqrt(gx0 * gx0 + y * y), _TINY)  # eqs. 13, 16
+        d1 = _max_v(math.sqrt(gx1 * gx1 + y * y), _TINY)
+        g0 = _given_catch(f0 - a0, phi0, d0, t_hold, nu1, mu0, sig0)
+        g1 = _given_catch(f1 - a1, phi1, d1, t_hold, nu1, mu1, sig1)
+        blk[2 * GIVEN_CATCH * b + k], blk[(2 * GIVEN_CATCH + 1) * b + k] = g0, g1
+        r0 = _after_rival(f1, d0, tau0, tau_ok)
+        r1 = _after_rival(f0, d1, tau1, tau_ok)
+        blk[2 * AFTER_RIVAL * b + k], blk[(2 * AFTER_RIVAL + 1) * b + k] = r0, r1
+        q0 = p0 * g0 + (1.0 - p0) * r0  # eq. 6
+        q1 = (1.0 - p0) * g1 + p0 * r1
+        blk[2 * P_TEAM * b + k], blk[(2 * P_TEAM + 1) * b + k] = q0, q1
+        blk[2 * GSS * b + k], blk[(2 * GSS + 1) * b + k] = q0 - q1, q1 - q0  # eq. 3
+
+
+@_jit
+def _store(lo: int, cnt: int, n: int, blk: FloatArray, sel: FloatArray, res: FloatArray,
+           catcher: np.ndarray) -> None:
+    """Copy the block's terms (:func:`_terms`) and catchers into ``res`` and ``catcher``."""
+    for r in range(res.shape[0]):
+        for col in range(2):
+            at = (2 * r + col) * _BLOCK
+            res[r, col, lo:lo + cnt] = blk[at:at + cnt]
+    for k in range(cnt):
+        catcher[0, lo + k] = int(sel[2 * _BLOCK + k])
+        catcher[1, lo + k] = int(sel[5 * _BLOCK + k]) - n
 
 
 def score_rows(bx: FloatArray, by: FloatArray, own: FloatArray, opp: FloatArray, c: FloatArray,
@@ -256,6 +338,10 @@ def score_rows(bx: FloatArray, by: FloatArray, own: FloatArray, opp: FloatArray,
     goal, −1 in the own one, else 0) decides the segment: P(own) = 1 and P(opp) = 0 or
     the reverse, GSS ±1, the terms of eqs. 7–16 NaN (the catchers, the opponents'
     P(catch) and GSS row as computed).
+
+    Per block of positions: the angles (:func:`_angle_pass`), each team's catcher
+    (:func:`_catchers`) and the terms (:func:`_terms`), each a loop over the positions
+    on vectors; then eq. 4 where a ball is in a goal.
     """
     n, m = own.shape[0], opp.shape[0]
     rob = np.empty((n + m, 3))
@@ -266,42 +352,20 @@ def score_rows(bx: FloatArray, by: FloatArray, own: FloatArray, opp: FloatArray,
     ang = np.empty((4, _BLOCK))
     px = np.empty(_BLOCK)
     py = np.empty(_BLOCK)
+    sel = np.empty(7 * _BLOCK)  # per team: the catcher's time, heading, row (:func:`_catchers`)
+    blk = np.empty(2 * ROWS * _BLOCK)  # the block's terms (:func:`_terms`)
     hl, hg = c[C_HALF_LENGTH], c[C_HALF_GOAL]
     tau_ok = min(c[C_TAU_MU], c[C_TAU_MU_OPP]) > 0.0
     for lo in range(0, bx.shape[0], _BLOCK):
         cnt = min(_BLOCK, bx.shape[0] - lo)
         _angle_pass(bx, by, lo, cnt, rob, c, px, py, t, h, ang)  # eqs. 8, 11, 12
+        _catchers(t, h, 0, n, cnt, sel, 0)  # eq. 8
+        _catchers(t, h, n, n + m, cnt, sel, 1)
+        _terms(cnt, n, px, py, ang, sel, c, tau_ok, blk)
+        _store(lo, cnt, n, blk, sel, res, catcher)
         for k in range(cnt):
             i = lo + k
-            x, y = bx[i], by[i]
-            j0 = _fastest(t, 0, n, k)  # eq. 8
-            j1 = _fastest(t, n, n + m, k)
-            t0, h0, t1, h1 = t[j0, k], h[j0, k], t[j1, k], h[j1, k]
-            catcher[0, i], catcher[1, i] = j0, j1 - n
-            res[CATCH, 0, i], res[CATCH, 1, i] = t0, t1
-            tot = t0 + t1  # eq. 7
-            p0 = t1 / tot if tot > 0.0 else 0.5
-            res[P_CATCH, 0, i], res[P_CATCH, 1, i] = p0, 1.0 - p0
-            f0, f1 = _max(0.0, t1 - t0), _max(0.0, t0 - t1)  # eq. 10
-            res[FREE, 0, i], res[FREE, 1, i] = f0, f1
-            gx0, gx1 = hl - x, -hl - x  # goal centre − ball, x: own team attacks +x
-            a0 = abs(_wrap(h0 - ang[0, k])) / c[C_OMEGA]  # eq. 11
-            a1 = abs(_wrap(h1 - ang[1, k])) / c[C_OMEGA]
-            res[ALIGN, 0, i], res[ALIGN, 1, i] = a0, a1
-            phi0, phi1 = ang[2, k], ang[3, k]  # eq. 12
-            res[OPENING, 0, i], res[OPENING, 1, i] = phi0, phi1
-            d0 = _max(math.sqrt(gx0 * gx0 + y * y), _TINY)  # eqs. 13, 16
-            d1 = _max(math.sqrt(gx1 * gx1 + y * y), _TINY)
-            g0 = _given_catch(f0 - a0, phi0, d0, c, c[C_MU_MAX], c[C_SIGMA])
-            g1 = _given_catch(f1 - a1, phi1, d1, c, c[C_MU_MAX_OPP], c[C_SIGMA_OPP])
-            res[GIVEN_CATCH, 0, i], res[GIVEN_CATCH, 1, i] = g0, g1
-            r0 = _after_rival(f1, d0, c[C_TAU_MU], tau_ok)
-            r1 = _after_rival(f0, d1, c[C_TAU_MU_OPP], tau_ok)
-            res[AFTER_RIVAL, 0, i], res[AFTER_RIVAL, 1, i] = r0, r1
-            q0 = p0 * g0 + (1.0 - p0) * r0  # eq. 6
-            q1 = (1.0 - p0) * g1 + p0 * r1
-            res[P_TEAM, 0, i], res[P_TEAM, 1, i] = q0, q1
-            res[GSS, 0, i], res[GSS, 1, i] = q0 - q1, q1 - q0  # eq. 3
+            x, y = px[k], py[k]
             goal = 1 if (x > hl and abs(y) < hg) else (-1 if (x < -hl and abs(y) < hg) else 0)
             in_goal[i] = goal
             if goal != 0:  # eq. 4
