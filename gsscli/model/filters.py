@@ -49,10 +49,26 @@ def gaussian_filter(
     if len(used) == 0:
         return out
     sigmas = tuple(kicks.sigma_theta[used].tolist())
-    kernels().gaussian_rows(src, np.ascontiguousarray(kick, dtype=np.int64),
-                            float(r_max), kicks.sigma_r[used], _angular_kernels(n_t, sigmas),
-                            np.asarray(used, dtype=np.int64), out)
+    kr = _radial_kernels(ideal.shape[0], float(r_max), tuple(kicks.sigma_r.tolist()))
+    kernels().gaussian_rows(src, np.ascontiguousarray(kick, dtype=np.int64), kr,
+                            _angular_kernels(n_t, sigmas), np.asarray(used, dtype=np.int64),
+                            out)
     return out
+
+
+@lru_cache(maxsize=64)  # ≤ 64 × K × n_r² × 8 B (2 MB for 7 kicks and 24 radii)
+def _radial_kernels(n_r: int, r_max: float, sigmas: tuple[float, ...]) -> FloatArray:
+    """Return the K_r of each σ_r in ``sigmas`` for outer radius ``r_max``, stacked.
+
+    Read-only, and kept: the grid's outer radius is max μ_r + v_D·(T_hold − t_held), the
+    same float for every decision taken as the ball is reached (every decision of the
+    shipped match, 397 of 397; docs/performance.md, "Eighth round").
+    """
+    kr = np.empty((len(sigmas), n_r, n_r))
+    for k, sigma in enumerate(sigmas):
+        kernels().radial_rows(r_max, sigma, kr[k])
+    kr.setflags(write=False)
+    return kr
 
 
 @lru_cache(maxsize=32)  # ≤ 32 × K × n_θ² × 8 B (4 MB for 7 kicks and 48 headings)

@@ -289,19 +289,19 @@ def test_the_gaussian_filter_sums_in_one_documented_order() -> None:
     kick[0] = 0
     kick[1, :10] = 2
     used = np.array([0, 2], dtype=np.int64)
-    sigma_r, kt = np.array([0.3, 0.7]), rng.uniform(0, 1, (2, n_t, n_t))
-    kr = np.empty((2, n_r, n_r))
-    for u in range(2):
-        native.kernels().radial_rows(2.0, sigma_r[u], kr[u])
+    sigma_r, kt = np.array([0.3, 0.5, 0.7]), rng.uniform(0, 1, (2, n_t, n_t))
+    kr = np.empty((3, n_r, n_r))  # every kick's K_r; kick 1 is not used
+    for k in range(3):
+        native.kernels().radial_rows(2.0, sigma_r[k], kr[k])
     out = ideal.copy()
-    native.kernels().gaussian_rows(ideal, kick, 2.0, sigma_r, kt, used, out)
+    native.kernels().gaussian_rows(ideal, kick, kr, kt, used, out)
     want = ideal.copy()
     for u, k in enumerate(used):
         a = [[0.0] * n_t for _ in range(n_r)]
         for i in range(n_r):
             for j in range(n_r):
                 for s in range(n_t):
-                    a[i][s] += kr[u, i, j] * ideal[j, s]
+                    a[i][s] += kr[k, i, j] * ideal[j, s]
         for i in range(n_r):
             for t in range(n_t):
                 if kick[i, t] == k:

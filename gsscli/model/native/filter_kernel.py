@@ -22,7 +22,7 @@ from gsscli.model.geometry import FloatArray
 _jit = numba.njit(cache=False, error_model="numpy")
 
 EXPORTS = {
-    "gaussian_rows": "void(f8[:, :], i8[:, :], f8, f8[:], f8[:, :, :], i8[:], f8[:, :])",
+    "gaussian_rows": "void(f8[:, :], i8[:, :], f8[:, :, :], f8[:, :, :], i8[:], f8[:, :])",
     "angular_rows": "void(f8, f8[:, :])",
     "radial_rows": "void(f8, f8, f8[:, :])",
 }
@@ -142,14 +142,14 @@ def _filtered_row(row: FloatArray, kt: FloatArray, u: int, at: np.ndarray, n: in
         out_i[t] = acc
 
 
-def gaussian_rows(ideal: FloatArray, kick: np.ndarray, r_max: float, sigma_r: FloatArray,
-                  kt: FloatArray, used: np.ndarray, out: FloatArray) -> None:
+def gaussian_rows(ideal: FloatArray, kick: np.ndarray, kr: FloatArray, kt: FloatArray,
+                  used: np.ndarray, out: FloatArray) -> None:
     """Eq. 18 by the Gaussian filter into ``out`` (n_r, n_θ), which holds π on entry.
 
-    ``kick`` (n_r, n_θ) is each point's kick l(p_m) (−1: none, π kept); ``r_max`` the
-    grid's outer radius; ``sigma_r`` (U,) and ``kt`` (U, n_θ, n_θ, from
-    :func:`angular_rows`) the σ_r and angular kernels of the U kicks ``used`` that
-    occur in ``kick``, in that order.
+    ``kick`` (n_r, n_θ) is each point's kick l(p_m) (−1: none, π kept); ``kr``
+    (K, n_r, n_r, from :func:`radial_rows`) the radial kernel of every kick of the
+    table, for the grid's outer radius; ``kt`` (U, n_θ, n_θ, from :func:`angular_rows`)
+    the angular kernels of the U kicks ``used`` that occur in ``kick``, in that order.
 
     π is copied into a contiguous buffer first, so that the rows of K_r·π run on
     vectors (the compiler does not vectorise loads whose stride it does not know).
@@ -161,7 +161,6 @@ def gaussian_rows(ideal: FloatArray, kick: np.ndarray, r_max: float, sigma_r: Fl
             src[i, s] = ideal[i, s]
     row = np.empty(n_t)  # row i of A = K_r·π
     at = np.empty(n_t, dtype=np.int64)  # the headings of row i whose point takes kick k
-    kr_i = np.empty(n_r)  # row i of K_r, computed only where it is used
     for u in range(used.shape[0]):
         k = used[u]
         for i in range(n_r):
@@ -172,6 +171,5 @@ def gaussian_rows(ideal: FloatArray, kick: np.ndarray, r_max: float, sigma_r: Fl
                     n += 1
             if n == 0:
                 continue  # no point of this radius takes kick k: row i of K_r·π unused
-            _radial_kernel_row(r_max, sigma_r[u], i, kr_i)
-            _radial_row(kr_i, src, row)
+            _radial_row(kr[k, i], src, row)
             _filtered_row(row, kt, u, at, n, out[i])
