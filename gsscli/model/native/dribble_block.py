@@ -15,62 +15,73 @@ import numba
 import numpy as np
 
 from gsscli.model.native.dribble_cones import INF
-from gsscli.model.native.scorer_kernel import _max, _min, _wrap
+from gsscli.model.native.scorer_kernel import _max_v, _min_v, _wrap
 
-__all__ = ["BLOCK", "_any_blocked", "_first_contacts", "_straight_best"]
+__all__ = ["BASE", "BEST", "BLOCK", "CB", "DIST", "FIRST", "N_ROWS", "PX", "PY", "ROT_BEST", "SB",
+           "T_BEST", "_any_blocked", "_first_contacts", "_straight_best"]
 
 #: Points per block of :func:`kick_choice`'s passes.
 BLOCK = 256
+#: Rows of the block buffer (each :data:`BLOCK` long, row q at q·BLOCK): the point,
+#: the straight axis (direction from b0, distance, cos, sin), its best kick, that
+#: kick's t_d and Δθ, and the opponents' first contact with the straight kick path.
+PX, PY, BASE, DIST, CB, SB, BEST, T_BEST, ROT_BEST, FIRST = range(10)
+N_ROWS = 10
 
 
 @numba.njit(cache=False, inline="always")
-def _straight_best(n: int, base: np.ndarray, dist: np.ndarray, theta0: float,
-                   mu_r: np.ndarray, mu_theta: np.ndarray, v_d: float, omega: float,
-                   best: np.ndarray, t_best: np.ndarray, rot_best: np.ndarray) -> None:
+def _straight_best(n: int, blk: np.ndarray, theta0: float, mu_r: np.ndarray,
+                   mu_theta: np.ndarray, v_d: float, omega: float) -> None:
     """Eqs. 19–20 on the straight axes of n points at once: the kick of least t_d.
 
     What the kernel's ``_straight_axes`` and ``_choose`` give a point none of whose
-    kicks is blocked, with the same operations (the first kick on a tie, NaN as np.minimum):
-    ``best``, ``t_best`` and ``rot_best`` (Δθ of that kick) written for points 0 … n−1.
-    Loops over the points innermost, without branches, so that they run on vectors.
+    kicks is blocked, with the same operations (the first kick on a tie, NaN as
+    np.minimum): rows BEST (the kick's index, exact in a float64), T_BEST and ROT_BEST
+    (Δθ of that kick) of ``blk``, from its rows BASE and DIST, for points 0 … n−1.
+    Loops over the points innermost, without branches and with rows at constant
+    distances in one buffer, so that they run on vectors.
     """
+    b = BLOCK
     for p in range(n):
-        r = _wrap(base[p] - mu_theta[0] - theta0)
-        best[p] = 0
-        rot_best[p] = r
-        t_best[p] = abs(dist[p] - mu_r[0]) / v_d + abs(r) / omega  # eq. 20
+        r = _wrap(blk[BASE * b + p] - mu_theta[0] - theta0)
+        blk[BEST * b + p] = 0.0
+        blk[ROT_BEST * b + p] = r
+        blk[T_BEST * b + p] = abs(blk[DIST * b + p] - mu_r[0]) / v_d + abs(r) / omega  # eq. 20
     for k in range(1, len(mu_r)):
+        mt, mr, kf = mu_theta[k], mu_r[k], float(k)
         for p in range(n):
-            r = _wrap(base[p] - mu_theta[k] - theta0)
-            t = abs(dist[p] - mu_r[k]) / v_d + abs(r) / omega  # eq. 20
-            take = t < t_best[p]  # eq. 19
-            best[p] = k if take else best[p]
-            rot_best[p] = r if take else rot_best[p]
-            t_best[p] = _min(t_best[p], t)
+            r = _wrap(blk[BASE * b + p] - mt - theta0)
+            t = abs(blk[DIST * b + p] - mr) / v_d + abs(r) / omega  # eq. 20
+            t_b = blk[T_BEST * b + p]
+            take = t < t_b  # eq. 19
+            blk[BEST * b + p] = kf if take else blk[BEST * b + p]
+            blk[ROT_BEST * b + p] = r if take else blk[ROT_BEST * b + p]
+            blk[T_BEST * b + p] = _min_v(t_b, t)
 
 
 @numba.njit(cache=False, inline="always")
-def _first_contacts(n: int, px: np.ndarray, py: np.ndarray, cb: np.ndarray, sb: np.ndarray,
-                    opp: np.ndarray, radius: float, first: np.ndarray) -> None:
-    """Write the first contact of the kernel's ``_opponents`` for n points into ``first``.
+def _first_contacts(n: int, blk: np.ndarray, opp: np.ndarray, radius: float) -> None:
+    """Write the first contact of the kernel's ``_opponents`` for n points into row FIRST.
 
     The same operations per point and opponent, the opponents in the same order;
     without branches (the points innermost), so that the loop runs on vectors.
     """
+    b = BLOCK
     r2 = radius * radius
     for p in range(n):
-        first[p] = INF
+        blk[FIRST * b + p] = INF
     for o in range(len(opp)):
         ox, oy = opp[o, 0], opp[o, 1]
         for p in range(n):
-            x = ox - px[p]
-            y = oy - py[p]
+            x = ox - blk[PX * b + p]
+            y = oy - blk[PY * b + p]
             d = math.sqrt(x * x + y * y)
-            along = -(x * cb[p] + y * sb[p])
+            along = -(x * blk[CB * b + p] + y * blk[SB * b + p])
             h2 = d * d - along * along
-            reach = math.sqrt(_max(r2 - h2, 0.0))
+            reach = math.sqrt(_max_v(r2 - h2, 0.0))
             hit = (h2 < r2) & (along + reach > 0)
-            first[p] = _min(first[p], along - reach) if hit else first[p]
+            f = blk[FIRST * b + p]
+            blk[FIRST * b + p] = _min_v(f, along - reach) if hit else f
 
 
 @numba.njit(cache=False, inline="always")

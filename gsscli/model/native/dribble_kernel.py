@@ -45,7 +45,23 @@ import numba
 import numpy as np
 
 from gsscli.model.native.borrow import borrowed, keep
-from gsscli.model.native.dribble_block import BLOCK, _any_blocked, _first_contacts, _straight_best
+from gsscli.model.native.dribble_block import (
+    BASE,
+    BEST,
+    BLOCK,
+    CB,
+    DIST,
+    FIRST,
+    N_ROWS,
+    PX,
+    PY,
+    ROT_BEST,
+    SB,
+    T_BEST,
+    _any_blocked,
+    _first_contacts,
+    _straight_best,
+)
 from gsscli.model.native.dribble_cones import (
     AVOID_MAX_DEG,
     AVOID_STEP_DEG,
@@ -320,59 +336,56 @@ def kick_choice(points: np.ndarray, b0: np.ndarray, theta0: float, opp: np.ndarr
                                                     borrowed(out_axis), borrowed(out_spot),
                                                     borrowed(out_rot))
     n_k, n_o = len(mu_r), len(opp)
-    scratch = np.empty(5 * n_k + 7 * n_o + 9 * BLOCK)
-    counts = np.empty(2 * n_o + n_k + BLOCK, dtype=np.int64)
+    scratch = np.empty(5 * n_k + 7 * n_o)
+    counts = np.empty(2 * n_o + n_k, dtype=np.int64)
     blocked_own = np.empty(n_k, dtype=np.bool_)
+    block_own = np.empty(N_ROWS * BLOCK)  # the block's rows (dribble_block.PX …)
     work, iwork, blocked = borrowed(scratch), borrowed(counts), borrowed(blocked_own)
+    blk = borrowed(block_own)
     kv = work[:5 * n_k].reshape((5, n_k))  # t_d, Δθ, axis, cos, sin of each kick's axis
-    ov = work[5 * n_k:5 * n_k + 7 * n_o].reshape((7, n_o))  # qx, qy, ρ, the cone, per opponent
+    ov = work[5 * n_k:].reshape((7, n_o))  # qx, qy, ρ, the cone, per opponent
     runs = iwork[:2 * n_o].reshape((2, n_o))  # lo, hi of each opponent's blocked run
-    found = iwork[2 * n_o:2 * n_o + n_k]  # the offset found for each kick, per point
-    best = iwork[2 * n_o + n_k:]
-    at = 5 * n_k + 7 * n_o
-    px, py = work[at:at + BLOCK], work[at + BLOCK:at + 2 * BLOCK]  # the block's points
-    base = work[at + 2 * BLOCK:at + 3 * BLOCK]  # direction and distance from b0
-    dist = work[at + 3 * BLOCK:at + 4 * BLOCK]
-    cb = work[at + 4 * BLOCK:at + 5 * BLOCK]  # cos and sin of the direction
-    sb = work[at + 5 * BLOCK:at + 6 * BLOCK]
-    t_best = work[at + 6 * BLOCK:at + 7 * BLOCK]
-    rot_best = work[at + 7 * BLOCK:at + 8 * BLOCK]
-    first = work[at + 8 * BLOCK:at + 9 * BLOCK]
+    found = iwork[2 * n_o:]  # the offset found for each kick, per point
     search = n_o > 0 and consts[BLOCK_RADIUS] > 0
     v_d, omega = consts[V_DRIBBLE], consts[OMEGA]
+    b = BLOCK
     for start in range(0, len(points), BLOCK):
         n = min(BLOCK, len(points) - start)
         for q in range(n):
-            px[q] = points[start + q, 0]
-            py[q] = points[start + q, 1]
-            relx = px[q] - b0[0]
-            rely = py[q] - b0[1]
-            base[q] = math.atan2(rely, relx)
-            dist[q] = math.sqrt(relx * relx + rely * rely)
-            cb[q] = math.cos(base[q])
-            sb[q] = math.sin(base[q])
-        _straight_best(n, base, dist, theta0, mu_r, mu_theta, v_d, omega, best, t_best,
-                       rot_best)
+            x = points[start + q, 0]
+            y = points[start + q, 1]
+            relx = x - b0[0]
+            rely = y - b0[1]
+            base = math.atan2(rely, relx)
+            blk[PX * b + q] = x
+            blk[PY * b + q] = y
+            blk[BASE * b + q] = base
+            blk[DIST * b + q] = math.sqrt(relx * relx + rely * rely)
+            blk[CB * b + q] = math.cos(base)
+            blk[SB * b + q] = math.sin(base)
+        _straight_best(n, blk, theta0, mu_r, mu_theta, v_d, omega)
         if search:
-            _first_contacts(n, px, py, cb, sb, opp, consts[BLOCK_RADIUS], first)
+            _first_contacts(n, blk, opp, consts[BLOCK_RADIUS])
         for q in range(n):
             p = start + q
-            if search and _any_blocked(mu_r, first[q]):
-                _straight_axes(base[q], cb[q], sb[q], dist[q], theta0, mu_r, mu_theta, v_d,
-                               omega, kv)
-                _avoid_obstacles(px[q], py[q], b0, base[q], cb[q], sb[q], dist[q], theta0,
-                                 opp, mu_r, mu_theta, consts, kv, blocked, found, ov, runs)
-                _choose(p, px[q], py[q], mu_r, kv, out_kick, out_t, out_axis, out_spot,
-                        out_rot)
+            px, py = blk[PX * b + q], blk[PY * b + q]
+            base, dist = blk[BASE * b + q], blk[DIST * b + q]
+            cb, sb = blk[CB * b + q], blk[SB * b + q]
+            if search and _any_blocked(mu_r, blk[FIRST * b + q]):
+                _straight_axes(base, cb, sb, dist, theta0, mu_r, mu_theta, v_d, omega, kv)
+                _avoid_obstacles(px, py, b0, base, cb, sb, dist, theta0, opp, mu_r, mu_theta,
+                                 consts, kv, blocked, found, ov, runs)
+                _choose(p, px, py, mu_r, kv, out_kick, out_t, out_axis, out_spot, out_rot)
                 continue
-            k = best[q]
-            t = t_best[q]
+            k = int(blk[BEST * b + q])
+            t = blk[T_BEST * b + q]
             out_kick[p] = k if math.isfinite(t) else -1
             out_t[p] = t
-            out_axis[p] = base[q]
-            out_spot[p, 0] = px[q] - mu_r[k] * cb[q]  # p − μ_r,l (cos, sin)(axis)
-            out_spot[p, 1] = py[q] - mu_r[k] * sb[q]
-            out_rot[p] = rot_best[q]
+            out_axis[p] = base
+            out_spot[p, 0] = px - mu_r[k] * cb  # p − μ_r,l (cos, sin)(axis)
+            out_spot[p, 1] = py - mu_r[k] * sb
+            out_rot[p] = blk[ROT_BEST * b + q]
     keep(scratch)
+    keep(block_own)
     keep(counts)
     keep(blocked_own)
