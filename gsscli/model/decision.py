@@ -30,7 +30,7 @@ from gsscli.model.geometry import FloatArray
 from gsscli.model.native import kernels
 from gsscli.model.possession import Possession
 from gsscli.model.rules import GOAL_AGAINST, GOAL_FOR, OUT, ball_path
-from gsscli.model.scoring import ModelContext, gss
+from gsscli.model.scoring import ModelContext, gss_values
 from gsscli.model.team import TeamContext
 
 __all__ = [
@@ -220,7 +220,7 @@ def _ideal_and_now(
     balls = np.empty((n + 1, 2))
     balls[:n] = path.final
     balls[n] = b0
-    g = gss(ctx, balls, own, opp).gss
+    g = gss_values(ctx, balls, own, opp)
     val = g[:n]
     val[path.code == GOAL_FOR] = 1.0
     val[path.code == GOAL_AGAINST] = -1.0

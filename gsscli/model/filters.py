@@ -42,17 +42,12 @@ def gaussian_filter(
     machine). The radial kernel is cut at the grid's ends and renormalised (an
     interpretation: the paper does not say how the filter treats the edges).
     """
-    n_t = ideal.shape[1]
+    n_r, n_t = ideal.shape
     src = np.ascontiguousarray(ideal, dtype=np.float64)
     out = src.copy()  # π where no kick applies
-    used = np.flatnonzero(np.bincount(kick[kick >= 0], minlength=len(kicks.names)))
-    if len(used) == 0:
-        return out
-    sigmas = tuple(kicks.sigma_theta[used].tolist())
-    kr = _radial_kernels(ideal.shape[0], float(r_max), tuple(kicks.sigma_r.tolist()))
-    kernels().gaussian_rows(src, np.ascontiguousarray(kick, dtype=np.int64), kr,
-                            _angular_kernels(n_t, sigmas), np.asarray(used, dtype=np.int64),
-                            out)
+    kr = _radial_kernels(n_r, float(r_max), tuple(kicks.sigma_r.tolist()))
+    kt = _angular_kernels(n_t, tuple(kicks.sigma_theta.tolist()))
+    kernels().gaussian_rows(src, np.ascontiguousarray(kick, dtype=np.int64), kr, kt, out)
     return out
 
 
@@ -73,7 +68,7 @@ def _radial_kernels(n_r: int, r_max: float, sigmas: tuple[float, ...]) -> FloatA
 
 @lru_cache(maxsize=32)  # ≤ 32 × K × n_θ² × 8 B (4 MB for 7 kicks and 48 headings)
 def _angular_kernels(n_theta: int, sigmas: tuple[float, ...]) -> FloatArray:
-    """Return the K_θ of each σ_θ in ``sigmas``, stacked (read-only; once per kick set)."""
+    """Return the K_θ of each σ_θ in ``sigmas``, stacked (read-only; once per kick table)."""
     kt = np.stack([_angular_kernel(n_theta, s) for s in sigmas])
     kt.setflags(write=False)
     return kt

@@ -19,6 +19,7 @@ from __future__ import annotations
 from dataclasses import asdict, dataclass
 
 import numpy as np
+from numpy.typing import NDArray
 
 from gsscli.configs.models import FieldConfig, KickTable, ModelParams, RefereeConfig, RobotConfig
 from gsscli.model.context import ModelContext
@@ -159,6 +160,30 @@ def _constants(ctx: ModelContext) -> FloatArray:
     return c
 
 
+def _score(ctx: ModelContext, ball: FloatArray, own: FloatArray, opp: FloatArray
+           ) -> tuple[FloatArray, NDArray[np.int64], NDArray[np.int8]]:
+    """Run the scorer kernel: its rows (ROWS, 2, N), the catchers (2, N) and eq. 4's codes."""
+    ball = np.asarray(ball, dtype=np.float64).reshape(-1, 2)
+    own = np.asarray(own, dtype=np.float64).reshape(-1, 3)
+    opp = np.asarray(opp, dtype=np.float64).reshape(-1, 3)
+    if len(own) == 0 or len(opp) == 0:
+        raise ValueError("the GSS needs at least one robot in each team")
+    n = len(ball)
+    res = np.empty((ROWS, 2, n))
+    catcher = np.empty((2, n), dtype=np.int64)
+    in_goal = np.zeros(n, dtype=np.int8)  # eq. 4, in the kernel
+    if n:
+        kernels().score_rows(ball[:, 0], ball[:, 1], own, opp, _constants(ctx), res, catcher,
+                             in_goal)
+    return res, catcher, in_goal
+
+
+def gss_values(ctx: ModelContext, ball: FloatArray, own: FloatArray, opp: FloatArray
+               ) -> FloatArray:
+    """GSS (eq. 3) only, for N ball positions: :func:`gss`'s ``gss`` without the breakdown."""
+    return _score(ctx, ball, own, opp)[0][GSS, 0]
+
+
 def gss(
     ctx: ModelContext, ball: FloatArray, own: FloatArray, opp: FloatArray
 ) -> GSSBreakdown:
@@ -178,19 +203,7 @@ def gss(
     (:func:`gsscli.model.native.scorer_kernel.score_rows`), eq. 4 (a ball in a goal)
     included.
     """
-    ball = np.asarray(ball, dtype=np.float64).reshape(-1, 2)
-    own = np.asarray(own, dtype=np.float64).reshape(-1, 3)
-    opp = np.asarray(opp, dtype=np.float64).reshape(-1, 3)
-    if len(own) == 0 or len(opp) == 0:
-        raise ValueError("the GSS needs at least one robot in each team")
-    n = len(ball)
-    res = np.empty((ROWS, 2, n))
-    catcher = np.empty((2, n), dtype=np.int64)
-    in_goal = np.zeros(n, dtype=np.int8)  # eq. 4, in the kernel
-    if n:
-        kernels().score_rows(ball[:, 0], ball[:, 1], own, opp, _constants(ctx), res, catcher,
-                             in_goal)
-
+    res, catcher, in_goal = _score(ctx, ball, own, opp)
     return GSSBreakdown(
         gss=res[GSS, 0],  # eq. 3
         p_own=res[P_TEAM, 0],

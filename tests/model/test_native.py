@@ -288,15 +288,15 @@ def test_the_gaussian_filter_sums_in_one_documented_order() -> None:
     kick = rng.integers(-1, 3, (n_r, n_t))
     kick[0] = 0
     kick[1, :10] = 2
-    used = np.array([0, 2], dtype=np.int64)
-    sigma_r, kt = np.array([0.3, 0.5, 0.7]), rng.uniform(0, 1, (2, n_t, n_t))
-    kr = np.empty((3, n_r, n_r))  # every kick's K_r; kick 1 is not used
+    kick[kick == 1] = -1  # kicks 0 and 2 taken, kick 1 of the table by no point
+    sigma_r, kt = np.array([0.3, 0.5, 0.7]), rng.uniform(0, 1, (3, n_t, n_t))
+    kr = np.empty((3, n_r, n_r))  # every kick's K_r
     for k in range(3):
         native.kernels().radial_rows(2.0, sigma_r[k], kr[k])
     out = ideal.copy()
-    native.kernels().gaussian_rows(ideal, kick, kr, kt, used, out)
+    native.kernels().gaussian_rows(ideal, kick, kr, kt, out)
     want = ideal.copy()
-    for u, k in enumerate(used):
+    for k in (0, 2):
         a = [[0.0] * n_t for _ in range(n_r)]
         for i in range(n_r):
             for j in range(n_r):
@@ -307,10 +307,10 @@ def test_the_gaussian_filter_sums_in_one_documented_order() -> None:
                 if kick[i, t] == k:
                     acc = 0.0
                     for s in range(n_t):
-                        acc += a[i][s] * kt[u, t, s]
+                        acc += a[i][s] * kt[k, t, s]
                     want[i, t] = acc
     assert np.array_equal(out.view(np.int64), want.view(np.int64))
-    assert np.array_equal(out[kick == 1], ideal[kick == 1])  # a kick not in `used`: π kept
+    assert np.array_equal(out[kick == -1], ideal[kick == -1])  # no kick: π kept
     np.testing.assert_allclose(out[kick == 0], (kr[0] @ ideal @ kt[0].T)[kick == 0], rtol=1e-12)
 
 

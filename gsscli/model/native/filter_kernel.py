@@ -22,7 +22,7 @@ from gsscli.model.geometry import FloatArray
 _jit = numba.njit(cache=False, error_model="numpy")
 
 EXPORTS = {
-    "gaussian_rows": "void(f8[:, :], i8[:, :], f8[:, :, :], f8[:, :, :], i8[:], f8[:, :])",
+    "gaussian_rows": "void(f8[:, :], i8[:, :], f8[:, :, :], f8[:, :, :], f8[:, :])",
     "angular_rows": "void(f8, f8[:, :])",
     "radial_rows": "void(f8, f8, f8[:, :])",
 }
@@ -142,27 +142,42 @@ def _filtered_row(row: FloatArray, kt: FloatArray, u: int, at: np.ndarray, n: in
         out_i[t] = acc
 
 
+@_jit
+def _taken(kick: np.ndarray, n_k: int) -> np.ndarray:
+    """Return whether some point takes kick k, for 0 ≤ k < n_k (a kick −1: none)."""
+    taken = np.zeros(n_k, dtype=np.bool_)
+    for i in range(kick.shape[0]):
+        for t in range(kick.shape[1]):
+            k = kick[i, t]
+            if 0 <= k < n_k:
+                taken[k] = True
+    return taken
+
+
 def gaussian_rows(ideal: FloatArray, kick: np.ndarray, kr: FloatArray, kt: FloatArray,
-                  used: np.ndarray, out: FloatArray) -> None:
+                  out: FloatArray) -> None:
     """Eq. 18 by the Gaussian filter into ``out`` (n_r, n_θ), which holds π on entry.
 
     ``kick`` (n_r, n_θ) is each point's kick l(p_m) (−1: none, π kept); ``kr``
-    (K, n_r, n_r, from :func:`radial_rows`) the radial kernel of every kick of the
-    table, for the grid's outer radius; ``kt`` (U, n_θ, n_θ, from :func:`angular_rows`)
-    the angular kernels of the U kicks ``used`` that occur in ``kick``, in that order.
+    (K, n_r, n_r, from :func:`radial_rows`) and ``kt`` (K, n_θ, n_θ, from
+    :func:`angular_rows`) the radial kernel (for the grid's outer radius) and the
+    angular kernel of every kick of the table. Kicks that no point takes are skipped.
 
     π is copied into a contiguous buffer first, so that the rows of K_r·π run on
     vectors (the compiler does not vectorise loads whose stride it does not know).
     """
     n_r, n_t = ideal.shape
+    n_k = kr.shape[0]
+    taken = _taken(kick, n_k)
     src = np.empty((n_r, n_t))  # π, contiguous
     for i in range(n_r):
         for s in range(n_t):
             src[i, s] = ideal[i, s]
     row = np.empty(n_t)  # row i of A = K_r·π
     at = np.empty(n_t, dtype=np.int64)  # the headings of row i whose point takes kick k
-    for u in range(used.shape[0]):
-        k = used[u]
+    for k in range(n_k):
+        if not taken[k]:
+            continue
         for i in range(n_r):
             n = 0
             for t in range(n_t):
@@ -172,4 +187,4 @@ def gaussian_rows(ideal: FloatArray, kick: np.ndarray, kr: FloatArray, kt: Float
             if n == 0:
                 continue  # no point of this radius takes kick k: row i of K_r·π unused
             _radial_row(kr[k, i], src, row)
-            _filtered_row(row, kt, u, at, n, out[i])
+            _filtered_row(row, kt, k, at, n, out[i])
