@@ -84,3 +84,37 @@ def test_gaussian_filter_uses_each_points_own_kick(k: int) -> None:
     # The narrow kick (σ_r = 0.05 m against 0.3 m between radii) keeps the spike,
     # the wide one spreads it.
     assert (out[5, 6] > 0.99) == (k == 0)
+
+
+def _plain_gaussian(ideal: np.ndarray, kick: np.ndarray, kicks: KickArrays,
+                    r_max: float) -> np.ndarray:
+    """Eq. 18 by the formulas of docs: K_r π K_θᵀ with each point's own kick, in numpy."""
+    n_r, n_t = ideal.shape
+    r = r_max * np.arange(1, n_r + 1) / n_r
+    h = 2.0 * np.pi * np.arange(n_t) / n_t
+    out = ideal.copy()
+    for k in range(len(kicks.names)):
+        if not np.any(kick == k):
+            continue
+        kr = np.exp(-0.5 * ((r[:, None] - r[None, :]) / kicks.sigma_r[k]) ** 2)
+        kr /= kr.sum(axis=1, keepdims=True)
+        d = (h[:, None] - h[None, :] + np.pi) % (2 * np.pi) - np.pi
+        kt = np.exp(-0.5 * (d / kicks.sigma_theta[k]) ** 2)
+        kt /= kt.sum(axis=1, keepdims=True)
+        out[kick == k] = (kr @ ideal @ kt.T)[kick == k]
+    return out
+
+
+def test_gaussian_filter_follows_the_grid_radius_from_one_decision_to_the_next() -> None:
+    # The radial kernels are kept per outer radius (a decision's grid reaches
+    # max μ_r + v_D·(T_hold − t_held)): each radius must get its own, also when it
+    # comes back after another one.
+    rng = np.random.default_rng(8)
+    kicks = KickArrays(("a", "b", "c"), np.array([1.0, 2.0, 1.0]), np.zeros(3),
+                       np.array([0.2, 0.5, 0.35]), np.array([0.3, 0.1, 0.6]))
+    ideal = rng.uniform(-1, 1, (12, 16))
+    kick = rng.integers(-1, 3, (12, 16))
+    for r_max in (2.0, 3.4, 2.0, 1.0 + 1e-12, 1.0):
+        got = gaussian_filter(ideal, kick, kicks, r_max)
+        np.testing.assert_allclose(got, _plain_gaussian(ideal, kick, kicks, r_max),
+                                   rtol=1e-12, atol=1e-14)
