@@ -51,7 +51,7 @@ def gaussian_filter(
     return out
 
 
-@lru_cache(maxsize=64)  # ≤ 64 × K × n_r² × 8 B (2 MB for 7 kicks and 24 radii)
+@lru_cache(maxsize=16)  # ≤ 16 × K × n_r² × 8 B (0.5 MB for 7 kicks and 24 radii)
 def _radial_kernels(n_r: int, r_max: float, sigmas: tuple[float, ...]) -> FloatArray:
     """Return the K_r of each σ_r in ``sigmas`` for outer radius ``r_max``, stacked.
 

@@ -180,8 +180,11 @@ def _score(ctx: ModelContext, ball: FloatArray, own: FloatArray, opp: FloatArray
 
 def gss_values(ctx: ModelContext, ball: FloatArray, own: FloatArray, opp: FloatArray
                ) -> FloatArray:
-    """GSS (eq. 3) only, for N ball positions: :func:`gss`'s ``gss`` without the breakdown."""
-    return _score(ctx, ball, own, opp)[0][GSS, 0]
+    """GSS (eq. 3) only, for N ball positions: :func:`gss`'s ``gss`` without the breakdown.
+
+    A copy: a view would keep the scorer's whole (ROWS, 2, N) result alive with it.
+    """
+    return _score(ctx, ball, own, opp)[0][GSS, 0].copy()
 
 
 def gss(

@@ -48,9 +48,11 @@ STEPS_PER_SECOND = 10_000
 #: One GSS decision (tracemalloc peaks, tests/tournament/test_budget.py; re-measured
 #: when the decision core became compiled kernels, issue 12): ~190 B a grid point (the
 #: scorer's rows and the map's arrays), the angular filter kernels (n_θ² floats a kick
-#: in use) and ~273 B a Monte Carlo filter sample.
+#: of the table), the radial ones (n_r² floats a kick, kept per grid radius since issue
+#: 12's eighth round) and ~273 B a Monte Carlo filter sample.
 GSS_BYTES_PER_POINT = 200
 GSS_BYTES_PER_KICK_HEADING2 = 8
+GSS_BYTES_PER_KICK_RADIUS2 = 8
 MC_FILTER_BYTES_PER_SAMPLE = 280
 
 
@@ -126,7 +128,8 @@ def gss_map_bytes(model: ModelParams, n_kicks: int) -> float:
     """Peak bytes of one GSS decision map (:func:`gsscli.model.decision.decide`)."""
     points = model.grid_radii * model.grid_headings
     total = (points * GSS_BYTES_PER_POINT
-             + n_kicks * model.grid_headings ** 2 * GSS_BYTES_PER_KICK_HEADING2)
+             + n_kicks * model.grid_headings ** 2 * GSS_BYTES_PER_KICK_HEADING2
+             + n_kicks * model.grid_radii ** 2 * GSS_BYTES_PER_KICK_RADIUS2)
     if model.filter == "montecarlo":
         total += points * model.mc_samples * MC_FILTER_BYTES_PER_SAMPLE
     return float(total)

@@ -18,6 +18,7 @@ from gsscli.errors import BudgetError, exit_code
 from gsscli.model.team import TeamContext
 from gsscli.sim.budget import (
     GSS_BYTES_PER_KICK_HEADING2,
+    GSS_BYTES_PER_KICK_RADIUS2,
     GSS_BYTES_PER_POINT,
     MB,
     MC_FILTER_BYTES_PER_SAMPLE,
@@ -87,7 +88,8 @@ def test_memory_is_the_largest_decision() -> None:
     params = MCPriorityParams(n_dir=10, n_samples=20)
     assert decision_bytes(params, 7) == (10 + 9) * 7 * 20 * BYTES_PER_SAMPLE  # 9: aimed headings
     model = ModelParams(grid_radii=10, grid_headings=20)
-    map_bytes = 200 * GSS_BYTES_PER_POINT + 7 * 20**2 * GSS_BYTES_PER_KICK_HEADING2
+    map_bytes = (200 * GSS_BYTES_PER_POINT + 7 * 20**2 * GSS_BYTES_PER_KICK_HEADING2
+                 + 7 * 10**2 * GSS_BYTES_PER_KICK_RADIUS2)
     assert gss_map_bytes(model, 7) == map_bytes
     mc = ModelParams(grid_radii=10, grid_headings=20, filter="montecarlo", mc_samples=5)
     assert gss_map_bytes(mc, 7) == map_bytes + 200 * 5 * MC_FILTER_BYTES_PER_SAMPLE
