@@ -288,13 +288,24 @@ def _choose(p: int, px: float, py: float, mu_r: np.ndarray, kv: np.ndarray,
         if kv[T, k] < t_best:
             best = k
         t_best = _min(t_best, kv[T, k])
-    out_kick[p] = best if math.isfinite(t_best) else -1
-    out_t[p] = t_best
-    mu = mu_r[best]
-    out_axis[p] = kv[AXIS, best]
-    out_spot[p, 0] = px - mu * kv[COS, best]  # p − μ_r,l (cos, sin)(axis)
-    out_spot[p, 1] = py - mu * kv[SIN, best]
-    out_rot[p] = kv[ROT, best]
+    _write(p, px, py, best, t_best, kv[AXIS, best], kv[COS, best], kv[SIN, best],
+           kv[ROT, best], mu_r, out_kick, out_t, out_axis, out_spot, out_rot)
+
+
+@numba.njit(cache=False, inline="always")
+def _write(p: int, px: float, py: float, k: int, t: float, axis: float, ca: float, sa: float,
+           rot: float, mu_r: np.ndarray, out_kick: np.ndarray, out_t: np.ndarray,
+           out_axis: np.ndarray, out_spot: np.ndarray, out_rot: np.ndarray) -> None:
+    """Write row p: kick k (−1 where t_d is not finite), t_d, the axis, the spot, Δθ.
+
+    The spot is μ_r,l before p_m on the axis (``ca``, ``sa``: its cos and sin).
+    """
+    out_kick[p] = k if math.isfinite(t) else -1
+    out_t[p] = t
+    out_axis[p] = axis
+    out_spot[p, 0] = px - mu_r[k] * ca  # p − μ_r,l (cos, sin)(axis)
+    out_spot[p, 1] = py - mu_r[k] * sa
+    out_rot[p] = rot
 
 
 def kick_choice(points: np.ndarray, b0: np.ndarray, theta0: float, opp: np.ndarray,
@@ -377,14 +388,8 @@ def kick_choice(points: np.ndarray, b0: np.ndarray, theta0: float, opp: np.ndarr
                                  consts, kv, blocked, found, ov, runs)
                 _choose(p, px, py, mu_r, kv, out_kick, out_t, out_axis, out_spot, out_rot)
                 continue
-            k = int(blk[BEST * b + q])
-            t = blk[T_BEST * b + q]
-            out_kick[p] = k if math.isfinite(t) else -1
-            out_t[p] = t
-            out_axis[p] = base
-            out_spot[p, 0] = px - mu_r[k] * cb  # p − μ_r,l (cos, sin)(axis)
-            out_spot[p, 1] = py - mu_r[k] * sb
-            out_rot[p] = blk[ROT_BEST * b + q]
+            _write(p, px, py, int(blk[BEST * b + q]), blk[T_BEST * b + q], base, cb, sb,
+                   blk[ROT_BEST * b + q], mu_r, out_kick, out_t, out_axis, out_spot, out_rot)
     keep(scratch)
     keep(block_own)
     keep(counts)

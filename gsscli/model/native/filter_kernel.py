@@ -22,7 +22,8 @@ from gsscli.model.geometry import FloatArray
 _jit = numba.njit(cache=False, error_model="numpy")
 
 EXPORTS = {
-    "gaussian_rows": "void(f8[:, :], i8[:, :], f8[:, :, :], f8[:, :, :], f8[:, :])",
+    # π contiguous (``::1``): the rows of K_r·π are loaded on vectors only at a known stride
+    "gaussian_rows": "void(f8[:, ::1], i8[:, :], f8[:, :, :], f8[:, :, :], f8[:, :])",
     "angular_rows": "void(f8, f8[:, :])",
     "radial_rows": "void(f8, f8, f8[:, :])",
 }
@@ -44,28 +45,18 @@ def _normalise_rows(k: FloatArray) -> None:
 
 
 @_jit
-def _radial_kernel_row(r_max: float, sigma: float, i: int, row: FloatArray) -> None:
-    """Row i of K_r (n_r = len(row)): exp(−½((r_i − r_j)/σ_r)²), r_i = r_max·(i + 1)/n_r.
-
-    Cut at the grid's ends and renormalised: divided by its sum (summed in increasing j).
-    """
-    n_r = row.shape[0]
-    ri = r_max * (i + 1) / n_r
-    for j in range(n_r):
-        z = (ri - r_max * (j + 1) / n_r) / sigma
-        row[j] = math.exp(-0.5 * (z * z))
-    total = 0.0
-    for j in range(n_r):
-        total += row[j]
-    for j in range(n_r):
-        row[j] /= total
-
-
-@_jit
 def _radial_kernel(r_max: float, sigma: float, k: FloatArray) -> None:
-    """K_r (n_r, n_r), row by row (:func:`_radial_kernel_row`)."""
-    for i in range(k.shape[0]):
-        _radial_kernel_row(r_max, sigma, i, k[i])
+    """K_r (n_r, n_r): exp(−½((r_i − r_j)/σ_r)²) over the grid's radii r_i = r_max·i/n_r.
+
+    Cut at the grid's ends and renormalised (each row sums to 1).
+    """
+    n_r = k.shape[0]
+    for i in range(n_r):
+        ri = r_max * (i + 1) / n_r
+        for j in range(n_r):
+            z = (ri - r_max * (j + 1) / n_r) / sigma
+            k[i, j] = math.exp(-0.5 * (z * z))
+    _normalise_rows(k)
 
 
 def radial_rows(r_max: float, sigma: float, k: FloatArray) -> None:
@@ -101,9 +92,9 @@ def _radial_row(kr_i: FloatArray, ideal: FloatArray, row: FloatArray) -> None:
 
 
 @_jit
-def _four_dots(row: FloatArray, kt: FloatArray, u: int, at: np.ndarray, c: int
+def _four_dots(row: FloatArray, kt: FloatArray, k: int, at: np.ndarray, c: int
                ) -> tuple[float, float, float, float]:
-    """Σ_s row[s]·K_θ[t, s] for the four headings t = at[c:c + 4], side by side.
+    """Σ_s row[s]·K_θ[k, t, s] for the four headings t = at[c:c + 4], side by side.
 
     Four independent sums, each in increasing s: the bits of one after the other, in
     about the time of one (a single sum waits on each addition before the next).
@@ -112,23 +103,23 @@ def _four_dots(row: FloatArray, kt: FloatArray, u: int, at: np.ndarray, c: int
     a0 = a1 = a2 = a3 = 0.0
     for s in range(row.shape[0]):
         w = row[s]
-        a0 += w * kt[u, t0, s]
-        a1 += w * kt[u, t1, s]
-        a2 += w * kt[u, t2, s]
-        a3 += w * kt[u, t3, s]
+        a0 += w * kt[k, t0, s]
+        a1 += w * kt[k, t1, s]
+        a2 += w * kt[k, t2, s]
+        a3 += w * kt[k, t3, s]
     return a0, a1, a2, a3
 
 
 @_jit
-def _filtered_row(row: FloatArray, kt: FloatArray, u: int, at: np.ndarray, n: int,
+def _filtered_row(row: FloatArray, kt: FloatArray, k: int, at: np.ndarray, n: int,
                   out_i: FloatArray) -> None:
-    """Write Σ_s row[s]·K_θ[t, s] into out_i[t] for the n headings t = at[:n].
+    """Write Σ_s row[s]·K_θ[k, t, s] into out_i[t] for the n headings t = at[:n].
 
     Four headings at a time (:func:`_four_dots`), then the rest one by one.
     """
     c = 0
     while c + 4 <= n:
-        a0, a1, a2, a3 = _four_dots(row, kt, u, at, c)
+        a0, a1, a2, a3 = _four_dots(row, kt, k, at, c)
         out_i[at[c]] = a0
         out_i[at[c + 1]] = a1
         out_i[at[c + 2]] = a2
@@ -138,7 +129,7 @@ def _filtered_row(row: FloatArray, kt: FloatArray, u: int, at: np.ndarray, n: in
         t = at[d]
         acc = 0.0
         for s in range(row.shape[0]):
-            acc += row[s] * kt[u, t, s]
+            acc += row[s] * kt[k, t, s]
         out_i[t] = acc
 
 
@@ -162,17 +153,11 @@ def gaussian_rows(ideal: FloatArray, kick: np.ndarray, kr: FloatArray, kt: Float
     (K, n_r, n_r, from :func:`radial_rows`) and ``kt`` (K, n_θ, n_θ, from
     :func:`angular_rows`) the radial kernel (for the grid's outer radius) and the
     angular kernel of every kick of the table. Kicks that no point takes are skipped.
-
-    π is copied into a contiguous buffer first, so that the rows of K_r·π run on
-    vectors (the compiler does not vectorise loads whose stride it does not know).
+    ``ideal`` (π) is C-contiguous, so that the rows of K_r·π run on vectors.
     """
     n_r, n_t = ideal.shape
     n_k = kr.shape[0]
     taken = _taken(kick, n_k)
-    src = np.empty((n_r, n_t))  # π, contiguous
-    for i in range(n_r):
-        for s in range(n_t):
-            src[i, s] = ideal[i, s]
     row = np.empty(n_t)  # row i of A = K_r·π
     at = np.empty(n_t, dtype=np.int64)  # the headings of row i whose point takes kick k
     for k in range(n_k):
@@ -186,5 +171,5 @@ def gaussian_rows(ideal: FloatArray, kick: np.ndarray, kr: FloatArray, kt: Float
                     n += 1
             if n == 0:
                 continue  # no point of this radius takes kick k: row i of K_r·π unused
-            _radial_row(kr[k, i], src, row)
+            _radial_row(kr[k, i], ideal, row)
             _filtered_row(row, kt, k, at, n, out[i])
