@@ -467,20 +467,25 @@ def test_block_cosine_helper_is_bit_identical() -> None:
 
 def test_first_free_offset_helper_matches_the_numpy_walk() -> None:
     # Many opponents' cones round one straight axis at a time: the walk over the runs,
-    # the ± order and the limit, against the numpy reference's _first_free_offset.
+    # the ± order and the limit, against the numpy reference's _first_free_offset. Each
+    # point is searched for several kicks in turn, as the kernel does, with lengths
+    # repeated and beyond the opponents' tangents: _runs keeps an opponent's run while
+    # its min(μ, √(ρ² − R²)) is the last kick's, and computes its cone's centre once.
     walk, prepare = cones._first_free_offset, cones._prepare_cones
+    n_mu = 4
 
     @numba.njit
     def offsets(base: np.ndarray, qx: np.ndarray, qy: np.ndarray, rho: np.ndarray,
                 mu: np.ndarray, radius: float, step: float, n_steps: int) -> np.ndarray:
         n_o = qx.shape[0]
-        out = np.empty(len(base), dtype=np.int64)
-        ov = np.empty((7, n_o))
+        out = np.empty(mu.shape, dtype=np.int64)
+        ov = np.empty((cones.N_OV, n_o))
         runs = np.empty((2, n_o), dtype=np.int64)
         for j in range(len(base)):
             ov[0], ov[1], ov[2] = qx[:, j], qy[:, j], rho[:, j]  # rows QX, QY, RHO
-            prepare(base[j], radius, ov)
-            out[j] = walk(ov, mu[j], radius, step, n_steps, runs)
+            prepare(radius, ov)
+            for i in range(mu.shape[0]):
+                out[i, j] = walk(ov, base[j], mu[i, j], radius, step, n_steps, runs)
         return out
 
     rng = np.random.default_rng(5)
@@ -498,12 +503,16 @@ def test_first_free_offset_helper_matches_the_numpy_walk() -> None:
         rho = radius * (1.0 + rng.uniform(1e-9, 8.0, (n_o, n_b)))
         qx, qy = rho * np.cos(beta), rho * np.sin(beta)  # opponent relative to p
         beta = libm.arctan2(qy, qx)  # as _avoid_obstacles
-        mu = rng.uniform(0.2, 4.0, n_b)
+        mu = rng.uniform(0.2, 4.0, (n_mu, n_b))
+        mu[2] = mu[0]  # a length searched again after another
+        mu[3] = rng.choice([0.3, 6.0, 9.0], n_b)  # 6 and 9: beyond every tangent here
         step = np.radians(step_deg)
-        want = _first_free_offset(base, _block_cosines(rho, mu, radius), beta, step, n_steps)
         got = offsets(base, qx, qy, rho, mu, radius, float(step), n_steps)
-        np.testing.assert_array_equal(got, want)
-        seen.append(want)
+        for i in range(n_mu):
+            want = _first_free_offset(base, _block_cosines(rho, mu[i], radius), beta, step,
+                                      n_steps)
+            np.testing.assert_array_equal(got[i], want)
+            seen.append(want)
     k = np.concatenate(seen)
     # + and − detours, near and far (several runs walked past), and none.
     assert min(np.sum(k == 0), np.sum(k == 1), np.sum(k == -1), np.sum(k > 3),

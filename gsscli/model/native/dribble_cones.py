@@ -16,7 +16,7 @@ import numpy as np
 
 from gsscli.model.native.scorer_kernel import _max, _min, _wrap
 
-__all__ = ["_block_cosine", "_cone", "_cone_cosine", "_div", "_first_free_offset",
+__all__ = ["_block_cosine", "_centre", "_cone", "_cone_cosine", "_div", "_first_free_offset",
            "_prepare_cones", "_runs", "_walk"]
 
 PI = math.pi
@@ -34,8 +34,10 @@ NOT_SEARCHED = -(2**62)  # no offset found yet (offsets are within ±n_steps)
 T, ROT, AXIS, COS, SIN = range(5)
 # Rows of the per-opponent values of the current point: the opponent relative to p_m and
 # its distance ρ (:func:`_opponents`), its cone's centre and the parts 1/ρ, ρ² − R²,
-# √(ρ² − R²)⁺ of its cosine (:func:`_prepare_cones`); and of the runs: lo, hi.
-QX, QY, RHO, CENTRE, INV, RR, TANGENT = range(7)
+# √(ρ² − R²)⁺ of its cosine (:func:`_prepare_cones`), and the min(μ, √(ρ² − R²)⁺) its
+# run was last computed for (:func:`_runs`); and of the runs: lo, hi.
+QX, QY, RHO, CENTRE, INV, RR, TANGENT, RUN_MP = range(8)
+N_OV = 8
 LO, HI = range(2)
 
 
@@ -92,42 +94,67 @@ def _block_cosine(rho: float, mu: float, radius: float) -> float:
 
 
 @numba.njit(cache=False, inline="always")
-def _prepare_cones(base: float, radius: float, ov: np.ndarray) -> None:
+def _prepare_cones(radius: float, ov: np.ndarray) -> None:
     """Write, per opponent, what the obstacle search at p_m needs for every kick.
 
-    Rows of ``ov`` (7, O) read: QX, QY, RHO (:func:`_opponents`); written: CENTRE, the
-    centre c = wrap(β + π − α₀) of the opponent's cone relative to the straight axis α₀
-    (β = atan2(qy, qx), the direction from p_m to the opponent; the cone's axis is the α
-    with α + π pointing at it), and INV, RR, TANGENT: the parts 1/ρ, ρ² − R², √(ρ² − R²)⁺
-    of its cosine (:func:`_cone`).
+    Rows of ``ov`` (:data:`N_OV`, O) read: RHO (:func:`_opponents`); written: INV, RR,
+    TANGENT, the parts 1/ρ, ρ² − R², √(ρ² − R²)⁺ of its cosine (:func:`_cone`), and
+    CENTRE and RUN_MP NaN: not computed yet (:func:`_runs` computes them when needed).
     """
     for o in range(ov.shape[1]):
-        ov[CENTRE, o] = _wrap(math.atan2(ov[QY, o], ov[QX, o]) + PI - base)
         ov[INV, o], ov[RR, o], ov[TANGENT, o] = _cone(ov[RHO, o], radius)
+        ov[CENTRE, o] = NAN
+        ov[RUN_MP, o] = NAN
 
 
 @numba.njit(cache=False, inline="always")
-def _runs(ov: np.ndarray, mu: float, radius: float, step: float, runs: np.ndarray) -> None:
+def _centre(ov: np.ndarray, o: int, base: float) -> float:
+    """Return the centre c = wrap(β + π − α₀) of opponent o's cone relative to the axis α₀.
+
+    β = atan2(qy, qx) is the direction from p_m to the opponent (rows QX, QY of ``ov``);
+    the cone's axis is the α with α + π pointing at it. Computed the first time a kick's
+    run needs it, then kept in row CENTRE (never NaN once computed: β and α₀ are finite).
+    """
+    c = ov[CENTRE, o]
+    if c != c:
+        c = _wrap(math.atan2(ov[QY, o], ov[QX, o]) + PI - base)
+        ov[CENTRE, o] = c
+    return c
+
+
+@numba.njit(cache=False, inline="always")
+def _runs(ov: np.ndarray, base: float, mu: float, radius: float, step: float,
+          runs: np.ndarray) -> None:
     """Write the run of axis offsets [lo, hi] (axis = α₀ + kδ) each opponent blocks.
 
     An opponent blocks the open interval of offsets ((c − w)/δ, (c + w)/δ), with c the
-    centre of its cone relative to the straight axis α₀ and w its half-width
-    (:func:`_block_cosine`); an empty run (lo = 1, hi = 0) if it blocks no axis.
+    centre of its cone relative to the straight axis α₀ (:func:`_centre`) and w its
+    half-width (:func:`_block_cosine`); an empty run (lo = 1, hi = 0) if it blocks no axis.
+
+    The run depends on the kick only through μ' = min(μ, √(ρ² − R²)⁺) (what
+    :func:`_cone_cosine` takes of μ): an opponent whose μ' is the last searched kick's
+    at this point (row RUN_MP, bit for bit) keeps the run written then — kicks longer
+    than the opponent's tangent share it. So the same runs, with fewer arc cosines.
 
     Parameters
     ----------
-    ov : (7, O) the opponents' values (:func:`_prepare_cones`).
-    mu : the kick's μ_r,l; radius : R; step : δ (rad).
-    runs : (2, O) written: rows LO, HI.
+    ov : (:data:`N_OV`, O) the opponents' values (:func:`_prepare_cones`); updated.
+    base : α₀; mu : the kick's μ_r,l; radius : R; step : δ (rad).
+    runs : (2, O) rows LO, HI: written (kept where μ' is the last kick's).
     """
     for o in range(ov.shape[1]):
-        cos_hw = _cone_cosine(ov[INV, o], ov[RR, o], ov[TANGENT, o], ov[RHO, o], mu, radius)
+        mp = _min(mu, ov[TANGENT, o])
+        if mp == ov[RUN_MP, o]:  # this opponent's run of the last kick searched here
+            continue
+        ov[RUN_MP, o] = mp
+        # _cone_cosine takes min(mp, tangent) = mp again: the same bits as with μ
+        cos_hw = _cone_cosine(ov[INV, o], ov[RR, o], ov[TANGENT, o], ov[RHO, o], mp, radius)
         if cos_hw >= 1.0:  # this opponent blocks no axis of this kick
             runs[LO, o] = 1
             runs[HI, o] = 0
         else:
             w = math.acos(_min(_max(cos_hw, -1.0), 1.0))
-            centre = ov[CENTRE, o]
+            centre = _centre(ov, o, base)
             runs[LO, o] = int(np.floor((centre - w) / step)) + 1
             runs[HI, o] = int(np.ceil((centre + w) / step)) - 1
 
@@ -157,14 +184,15 @@ def _walk(runs: np.ndarray, sign: int) -> int:
 
 
 @numba.njit(cache=False, inline="always")
-def _first_free_offset(ov: np.ndarray, mu: float, radius: float, step: float, n_steps: int,
-                       runs: np.ndarray) -> int:
-    """First free axis offset k (axis = α₀ + kδ) in the order +1, −1, +2, −2, …, ±n.
+def _first_free_offset(ov: np.ndarray, base: float, mu: float, radius: float, step: float,
+                       n_steps: int, runs: np.ndarray) -> int:
+    """First free axis offset k (axis = α₀ + kδ, α₀ = ``base``) in the order +1, −1, +2, −2, …, ±n.
 
     The nearer free side wins, + on a tie; 0 when no offset within ±``n_steps`` is free.
-    ``ov``: (7, O) from :func:`_prepare_cones`; ``runs``: (2, O) integer scratch.
+    ``ov``: (:data:`N_OV`, O) from :func:`_prepare_cones`; ``runs``: (2, O) integer
+    scratch, kept between the kicks of one point (:func:`_runs`).
     """
-    _runs(ov, mu, radius, step, runs)
+    _runs(ov, base, mu, radius, step, runs)
     up = _walk(runs, 1)
     down = _walk(runs, -1)  # |offset| of the first free axis on the − side
     up_ok = up <= n_steps

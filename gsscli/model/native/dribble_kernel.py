@@ -70,6 +70,7 @@ from gsscli.model.native.dribble_cones import (
     COS,
     DEG2RAD,
     INF,
+    N_OV,
     NAN,
     NOT_SEARCHED,
     OMEGA,
@@ -133,7 +134,7 @@ def _opponents(px: float, py: float, cb: float, sb: float, opp: np.ndarray, radi
     ----------
     px, py : p_m; cb, sb : cosine and sine of the straight axis' angle.
     opp : (O, ≥2) opponents' positions; radius : the block radius R.
-    ov : (7, O) written: rows QX, QY (each opponent relative to p_m) and RHO (ρ).
+    ov : (N_OV, O) written: rows QX, QY (each opponent relative to p_m) and RHO (ρ).
 
     Returns
     -------
@@ -187,15 +188,14 @@ def _block(mu_r: np.ndarray, first: float, kv: np.ndarray, blocked: np.ndarray
 
 
 @numba.njit(cache=False, inline="always")
-def _detour(px: float, py: float, b0: np.ndarray, alpha: float, mu: float, mu_th: float,
-            theta0: float, v_d: float, omega: float, kv: np.ndarray, k: int) -> None:
+def _detour(px: float, py: float, b0: np.ndarray, alpha: float, ca: float, sa: float,
+            mu: float, mu_th: float, theta0: float, v_d: float, omega: float, kv: np.ndarray,
+            k: int) -> None:
     """Eq. 20 on the axis α: the robot walks from b0 to the spot μ before p_m on it, and turns.
 
     Writes column k of ``kv``: t_d = |spot − b0| / v_D + |Δθ| / ω_R, Δθ = wrap(α − μ_θ,l − θ0),
-    α, cos α and sin α.
+    α, cos α and sin α (``ca``, ``sa``: the C library's, computed by the caller).
     """
-    ca = math.cos(alpha)
-    sa = math.sin(alpha)
     wx = px - mu * ca - b0[0]
     wy = py - mu * sa - b0[1]
     walk = math.sqrt(wx * wx + wy * wy)
@@ -241,7 +241,7 @@ def _avoid_obstacles(px: float, py: float, b0: np.ndarray, base: float, cb: floa
     opp, mu_r, mu_theta, consts : as :func:`kick_choice`.
     kv : (5, K) the straight axes' values (:func:`_straight_axes`), updated in place.
     blocked : (K,) bool scratch; found : (K,) integer scratch (offsets found);
-    ov : (7, O) float scratch (the per-opponent rows QX … TANGENT);
+    ov : (N_OV, O) float scratch (the per-opponent rows QX … RUN_MP);
     runs : (2, O) integer scratch (lo, hi).
     """
     v_d, radius = consts[V_DRIBBLE], consts[BLOCK_RADIUS]
@@ -253,6 +253,7 @@ def _avoid_obstacles(px: float, py: float, b0: np.ndarray, base: float, cb: floa
     n_steps = int(np.floor(consts[AVOID_MAX_DEG] / consts[AVOID_STEP_DEG] + 1e-9))
     found[:] = NOT_SEARCHED
     prepared = False
+    cos_off, sin_off, last_off = NAN, NAN, 0  # cos, sin of the last detour's axis, its offset
     for k in range(len(mu_r)):
         if not blocked[k]:
             continue
@@ -263,14 +264,17 @@ def _avoid_obstacles(px: float, py: float, b0: np.ndarray, base: float, cb: floa
         if hopeless or not abs(d_m - mu_r[k]) / v_d < best_free:
             continue
         if not prepared:  # once per point, and only for a point that needs a search
-            _prepare_cones(base, radius, ov)
+            _prepare_cones(radius, ov)
             prepared = True
         off = _same_kick_length(mu_r, k, found)
         if off == NOT_SEARCHED:
-            off = _first_free_offset(ov, mu_r[k], radius, step, n_steps, runs)
+            off = _first_free_offset(ov, base, mu_r[k], radius, step, n_steps, runs)
         found[k] = off
         if off != 0:
-            _detour(px, py, b0, base + off * step, mu_r[k], mu_theta[k], theta0, v_d,
+            alpha = base + off * step
+            if off != last_off:  # kicks detouring by the same offset share the axis
+                cos_off, sin_off, last_off = math.cos(alpha), math.sin(alpha), off
+            _detour(px, py, b0, alpha, cos_off, sin_off, mu_r[k], mu_theta[k], theta0, v_d,
                     consts[OMEGA], kv, k)
 
 
@@ -347,14 +351,14 @@ def kick_choice(points: np.ndarray, b0: np.ndarray, theta0: float, opp: np.ndarr
                                                     borrowed(out_axis), borrowed(out_spot),
                                                     borrowed(out_rot))
     n_k, n_o = len(mu_r), len(opp)
-    scratch = np.empty(5 * n_k + 7 * n_o)
+    scratch = np.empty(5 * n_k + N_OV * n_o)
     counts = np.empty(2 * n_o + n_k, dtype=np.int64)
     blocked_own = np.empty(n_k, dtype=np.bool_)
     block_own = np.empty(N_ROWS * BLOCK)  # the block's rows (dribble_block.PX …)
     work, iwork, blocked = borrowed(scratch), borrowed(counts), borrowed(blocked_own)
     blk = borrowed(block_own)
     kv = work[:5 * n_k].reshape((5, n_k))  # t_d, Δθ, axis, cos, sin of each kick's axis
-    ov = work[5 * n_k:].reshape((7, n_o))  # qx, qy, ρ, the cone, per opponent
+    ov = work[5 * n_k:].reshape((N_OV, n_o))  # qx, qy, ρ, the cone, its run's μ', per opponent
     runs = iwork[:2 * n_o].reshape((2, n_o))  # lo, hi of each opponent's blocked run
     found = iwork[2 * n_o:]  # the offset found for each kick, per point
     search = n_o > 0 and consts[BLOCK_RADIUS] > 0
