@@ -95,8 +95,13 @@ _max_v = _inline(_max.py_func)
 
 @_inline
 def _wrap(a: float) -> float:
-    """Map an angle into (−π, π], as :func:`gsscli.model.geometry.wrap_into`."""
-    return a + math.floor((_PI - a) * _INV_TWO_PI) * _TWO_PI
+    """Map an angle into (−π, π], as :func:`gsscli.model.geometry.wrap_into`.
+
+    ``np.floor``, a float, not ``math.floor``: Numba's ``math.floor`` returns an integer,
+    and the round trip float → int64 → float (the same value for every finite angle
+    the model meets) was taken one lane at a time, a fifth of the scorer's angle pass.
+    """
+    return a + np.floor((_PI - a) * _INV_TWO_PI) * _TWO_PI
 
 
 # Cephes' atan (S. L. Moshier, ``atan.c``): its rational approximation
