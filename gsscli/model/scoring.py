@@ -160,14 +160,21 @@ def _constants(ctx: ModelContext) -> FloatArray:
     return c
 
 
-def _score(ctx: ModelContext, ball: FloatArray, own: FloatArray, opp: FloatArray
-           ) -> tuple[FloatArray, NDArray[np.int64], NDArray[np.int8]]:
-    """Run the scorer kernel: its rows (ROWS, 2, N), the catchers (2, N) and eq. 4's codes."""
+def _inputs(ball: FloatArray, own: FloatArray, opp: FloatArray
+            ) -> tuple[FloatArray, FloatArray, FloatArray]:
+    """Return the scorer's inputs as float arrays (N, 2), (n, 3), (m, 3); n, m ≥ 1."""
     ball = np.asarray(ball, dtype=np.float64).reshape(-1, 2)
     own = np.asarray(own, dtype=np.float64).reshape(-1, 3)
     opp = np.asarray(opp, dtype=np.float64).reshape(-1, 3)
     if len(own) == 0 or len(opp) == 0:
         raise ValueError("the GSS needs at least one robot in each team")
+    return ball, own, opp
+
+
+def _score(ctx: ModelContext, ball: FloatArray, own: FloatArray, opp: FloatArray
+           ) -> tuple[FloatArray, NDArray[np.int64], NDArray[np.int8]]:
+    """Run the scorer kernel: its rows (ROWS, 2, N), the catchers (2, N) and eq. 4's codes."""
+    ball, own, opp = _inputs(ball, own, opp)
     n = len(ball)
     res = np.empty((ROWS, 2, n))
     catcher = np.empty((2, n), dtype=np.int64)
@@ -182,9 +189,16 @@ def gss_values(ctx: ModelContext, ball: FloatArray, own: FloatArray, opp: FloatA
                ) -> FloatArray:
     """GSS (eq. 3) only, for N ball positions: :func:`gss`'s ``gss`` without the breakdown.
 
-    A copy: a view would keep the scorer's whole (ROWS, 2, N) result alive with it.
+    The same bits; the kernel stores the GSS row alone
+    (:func:`gsscli.model.native.scorer_kernel.gss_rows`).
     """
-    return _score(ctx, ball, own, opp)[0][GSS, 0].copy()
+    ball, own, opp = _inputs(ball, own, opp)
+    n = len(ball)
+    out = np.empty(n)
+    if n:
+        kernels().gss_rows(ball[:, 0], ball[:, 1], own, opp, _constants(ctx),
+                           out.reshape(1, 1, n))
+    return out
 
 
 def gss(

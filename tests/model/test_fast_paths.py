@@ -23,7 +23,7 @@ import pytest
 
 from gsscli.model.geometry import FloatArray, norm2, wrap
 from gsscli.model.native import scorer_kernel as sk
-from gsscli.model.scoring import ModelContext, gss, reach_times
+from gsscli.model.scoring import ModelContext, gss, gss_values, reach_times
 from tests.model import dribble_reference
 
 
@@ -147,8 +147,11 @@ def test_scorer_gives_the_reference_bits(ctx: ModelContext, seed: int) -> None:
         ctx = dataclasses.replace(ctx, mu_max_opp=1.1, sigma_theta_opp=0.4, tau=0.7,
                                   nu1=0.9, t_hold=1.5)
     got = gss(ctx, ball, own, opp)
-    for name, want in _reference_gss(ctx, ball, own, opp).items():
+    ref = _reference_gss(ctx, ball, own, opp)
+    for name, want in ref.items():
         np.testing.assert_array_equal(getattr(got, name), want, err_msg=name, strict=True)
+    # the decision's GSS-only path (gss_rows): the same bits, eq. 4's ±1 too
+    np.testing.assert_array_equal(gss_values(ctx, ball, own, opp), ref["gss"], strict=True)
 
 
 def test_no_positions_give_empty_terms(ctx: ModelContext) -> None:
@@ -156,6 +159,7 @@ def test_no_positions_give_empty_terms(ctx: ModelContext) -> None:
     got = gss(ctx, np.empty((0, 2)), own, opp)
     for name, want in _reference_gss(ctx, np.empty((0, 2)), own, opp).items():
         np.testing.assert_array_equal(getattr(got, name), want, err_msg=name, strict=True)
+    assert gss_values(ctx, np.empty((0, 2)), own, opp).shape == (0,)
     t, heading = reach_times(ctx, np.empty((0, 2)), own)
     assert t.shape == heading.shape == (1, 0)
 

@@ -69,6 +69,7 @@ EXPORTS = {
     # res and catcher contiguous (``::1``): the terms' loop stores to them on vectors
     "score_rows": ("void(f8[:], f8[:], f8[:, :], f8[:, :], f8[:], f8[:, :, ::1], i8[:, ::1], "
                    "i1[:])"),
+    "gss_rows": "void(f8[:], f8[:], f8[:, :], f8[:, :], f8[:], f8[:, :, ::1])",
     "reach_rows": "void(f8[:], f8[:], f8[:, :], f8, f8, f8[:, :], f8[:, :])",
     # contiguous arrays (``::1``): a loop over any-layout ones is not vectorised
     "own_atan2_rows": "void(f8[::1], f8[::1], f8[::1])",
@@ -327,27 +328,18 @@ def _store(lo: int, cnt: int, n: int, blk: FloatArray, sel: FloatArray, res: Flo
     for r in range(res.shape[0]):
         for col in range(2):
             at = (2 * r + col) * _BLOCK
-            res[r, col, lo:lo + cnt] = blk[at:at + cnt]
+            dst = res[r, col, lo:lo + cnt]
+            for k in range(cnt):
+                dst[k] = blk[at + k]
     for k in range(cnt):
         catcher[0, lo + k] = int(sel[2 * _BLOCK + k])
         catcher[1, lo + k] = int(sel[5 * _BLOCK + k]) - n
 
 
-def score_rows(bx: FloatArray, by: FloatArray, own: FloatArray, opp: FloatArray, c: FloatArray,
-               res: FloatArray, catcher: np.ndarray, in_goal: np.ndarray) -> None:
-    """Eqs. 3–16 for N ball positions into ``res`` (ROWS, 2, N), ``catcher``, ``in_goal``.
-
-    ``own`` (n, 3) and ``opp`` (m, 3) are poses, n, m ≥ 1; ``c`` the constants
-    (``C_*``). Column 0 of each row is the own team's term, column 1 the opponents'.
-    Eq. 4: a ball beyond a goal line between the posts (``in_goal`` +1 in the attacked
-    goal, −1 in the own one, else 0) decides the segment: P(own) = 1 and P(opp) = 0 or
-    the reverse, GSS ±1, the terms of eqs. 7–16 NaN (the catchers, the opponents'
-    P(catch) and GSS row as computed).
-
-    Per block of positions: the angles (:func:`_angle_pass`), each team's catcher
-    (:func:`_catchers`) and the terms (:func:`_terms`), each a loop over the positions
-    on vectors; then eq. 4 where a ball is in a goal.
-    """
+@_jit
+def _rows(bx: FloatArray, by: FloatArray, own: FloatArray, opp: FloatArray, c: FloatArray,
+          res: FloatArray, catcher: np.ndarray, in_goal: np.ndarray, full: bool) -> None:
+    """:func:`score_rows` (``full``), or :func:`gss_rows` (the GSS row alone, into res[0, 0])."""
     n, m = own.shape[0], opp.shape[0]
     rob = np.empty((n + m, 3))
     rob[:n] = own
@@ -367,20 +359,58 @@ def score_rows(bx: FloatArray, by: FloatArray, own: FloatArray, opp: FloatArray,
         _catchers(t, h, 0, n, cnt, sel, 0)  # eq. 8
         _catchers(t, h, n, n + m, cnt, sel, 1)
         _terms(cnt, n, px, py, ang, sel, c, tau_ok, blk)
-        _store(lo, cnt, n, blk, sel, res, catcher)
+        if full:
+            _store(lo, cnt, n, blk, sel, res, catcher)
+        else:
+            dst = res[0, 0, lo:lo + cnt]
+            for k in range(cnt):
+                dst[k] = blk[2 * GSS * _BLOCK + k]
         for k in range(cnt):
             i = lo + k
             x, y = px[k], py[k]
             goal = 1 if (x > hl and abs(y) < hg) else (-1 if (x < -hl and abs(y) < hg) else 0)
-            in_goal[i] = goal
+            if full:
+                in_goal[i] = goal
             if goal != 0:  # eq. 4
-                for row in range(P_TEAM):
-                    res[row, 0, i] = np.nan
-                    res[row, 1, i] = np.nan
-                res[P_CATCH, 0, i] = np.nan
                 q0, q1 = (1.0, 0.0) if goal == 1 else (0.0, 1.0)
-                res[P_TEAM, 0, i], res[P_TEAM, 1, i] = q0, q1
-                res[GSS, 0, i] = q0 - q1
+                if full:
+                    for row in range(P_TEAM):
+                        res[row, 0, i] = np.nan
+                        res[row, 1, i] = np.nan
+                    res[P_CATCH, 0, i] = np.nan
+                    res[P_TEAM, 0, i], res[P_TEAM, 1, i] = q0, q1
+                    res[GSS, 0, i] = q0 - q1
+                else:
+                    res[0, 0, i] = q0 - q1
+
+
+def score_rows(bx: FloatArray, by: FloatArray, own: FloatArray, opp: FloatArray, c: FloatArray,
+               res: FloatArray, catcher: np.ndarray, in_goal: np.ndarray) -> None:
+    """Eqs. 3–16 for N ball positions into ``res`` (ROWS, 2, N), ``catcher``, ``in_goal``.
+
+    ``own`` (n, 3) and ``opp`` (m, 3) are poses, n, m ≥ 1; ``c`` the constants
+    (``C_*``). Column 0 of each row is the own team's term, column 1 the opponents'.
+    Eq. 4: a ball beyond a goal line between the posts (``in_goal`` +1 in the attacked
+    goal, −1 in the own one, else 0) decides the segment: P(own) = 1 and P(opp) = 0 or
+    the reverse, GSS ±1, the terms of eqs. 7–16 NaN (the catchers, the opponents'
+    P(catch) and GSS row as computed).
+
+    Per block of positions: the angles (:func:`_angle_pass`), each team's catcher
+    (:func:`_catchers`) and the terms (:func:`_terms`), each a loop over the positions
+    on vectors; then eq. 4 where a ball is in a goal.
+    """
+    _rows(bx, by, own, opp, c, res, catcher, in_goal, True)
+
+
+def gss_rows(bx: FloatArray, by: FloatArray, own: FloatArray, opp: FloatArray, c: FloatArray,
+             out: FloatArray) -> None:
+    """Write the GSS alone (eqs. 3–16, eq. 4) for N ball positions into ``out`` (1, 1, N).
+
+    :func:`score_rows`'s GSS row, the same bits, without storing the other terms (a
+    decision needs only the GSS of its points).
+    """
+    _rows(bx, by, own, opp, c, out, np.empty((2, 0), dtype=np.int64), np.empty(0, dtype=np.int8),
+          False)
 
 
 def reach_rows(bx: FloatArray, by: FloatArray, robots: FloatArray, v: float, omega: float,
