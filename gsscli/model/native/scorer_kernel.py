@@ -231,9 +231,10 @@ def _angle_pass(bx: FloatArray, by: FloatArray, lo: int, cnt: int, rob: FloatArr
     # Copies into contiguous buffers first: the exported bx, by are any-layout arrays
     # (strided views of the (N, 2) positions), and LLVM does not vectorise loads of an
     # unknown stride (the scorer ran at 3.8 M/s instead of 6.4 M/s on x86-64-v2).
+    xs, ys = bx[lo:lo + cnt], by[lo:lo + cnt]  # views: no negative-index checks in the loop
     for k in range(cnt):
-        px[k] = bx[lo + k]
-        py[k] = by[lo + k]
+        px[k] = xs[k]
+        py[k] = ys[k]
     for j in range(rob.shape[0]):
         x, y, th = rob[j, 0], rob[j, 1], rob[j, 2]
         for k in range(cnt):
