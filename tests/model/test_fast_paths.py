@@ -8,7 +8,7 @@ ball, balls in a goal or on a goal centre, teams of different sizes and many
 positions. The vectorised offset walk of the numpy kick choice (now the oracle of the
 compiled one, tests/model/dribble_reference.py) is checked against the plain walk.
 
-The arc tangent of eqs. 8, 11 and 12 is the kernels' own (``scorer_kernel._atan2``,
+The arc tangent of eqs. 8, 11 and 12 is the kernels' own (``scalar._atan2``,
 since the seventh round of issue 12), not the C library's: :func:`own_atan2` writes the
 same operations in numpy, so that the bits can still be compared; that the arc tangent
 itself is within 3 ulp of the C library's is tested in tests/model/test_native.py.
@@ -22,13 +22,13 @@ import numpy as np
 import pytest
 
 from gsscli.model.geometry import FloatArray, norm2, wrap
-from gsscli.model.native import scorer_kernel as sk
+from gsscli.model.native import scalar as sk
 from gsscli.model.scoring import ModelContext, gss, gss_values, reach_times
 from tests.model import dribble_reference
 
 
 def own_atan2(y: FloatArray, x: FloatArray) -> FloatArray:
-    """The kernels' arc tangent (:func:`gsscli.model.native.scorer_kernel._atan2`) in numpy.
+    """The kernels' arc tangent (:func:`gsscli.model.native.scalar._atan2`) in numpy.
 
     Each operation is an IEEE one (or a select), so numpy gives the kernel's bits.
     """

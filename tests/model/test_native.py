@@ -367,7 +367,7 @@ def test_both_builds_accept_read_only_inputs() -> None:
 def _atan2_loop() -> Any:
     import numba
 
-    from gsscli.model.native.scorer_kernel import _atan2
+    from gsscli.model.native.scalar import _atan2
 
     @numba.njit(error_model="numpy")  # as the kernels are compiled: 0 / 0 is NaN
     def apply(y: np.ndarray, x: np.ndarray, out: np.ndarray) -> None:

@@ -15,7 +15,7 @@ import numba
 import numpy as np
 
 from gsscli.model.native.dribble_cones import INF
-from gsscli.model.native.scorer_kernel import _max_v, _min_v, _wrap
+from gsscli.model.native.scalar import _max_v, _min_v, _wrap
 
 __all__ = ["BASE", "BEST", "BLOCK", "CB", "DIST", "FIRST", "N_ROWS", "PX", "PY", "ROT_BEST", "SB",
            "T_BEST", "_any_blocked", "_first_contacts", "_straight_best"]

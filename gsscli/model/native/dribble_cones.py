@@ -14,7 +14,7 @@ import math
 import numba
 import numpy as np
 
-from gsscli.model.native.scorer_kernel import _max, _min, _wrap
+from gsscli.model.native.scalar import _max, _min, _wrap
 
 __all__ = ["_block_cosine", "_centre", "_cone", "_cone_cosine", "_div", "_first_free_offset",
            "_prepare_cones", "_runs", "_walk"]

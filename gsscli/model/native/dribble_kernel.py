@@ -84,7 +84,7 @@ from gsscli.model.native.dribble_cones import (
     _first_free_offset,
     _prepare_cones,
 )
-from gsscli.model.native.scorer_kernel import _max, _min, _wrap
+from gsscli.model.native.scalar import _max, _min, _wrap
 
 EXPORTS: dict[str, str] = {
     # points, b0, theta0, opp, mu_r, mu_theta, consts,

@@ -66,7 +66,7 @@ from gsscli.model.native.layout import (
 )
 from gsscli.model.native.pairwise import _pairwise
 from gsscli.model.native.rules_kernel import GOAL_AGAINST, GOAL_FOR, IN_PLAY, _clip01, _path
-from gsscli.model.native.scorer_kernel import _max, _min, _wrap
+from gsscli.model.native.scalar import _max, _min, _wrap
 from gsscli.model.native.scorer_kernel import reach_called as _reach
 
 _jit = numba.njit(cache=False, error_model="numpy")
