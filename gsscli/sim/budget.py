@@ -47,9 +47,10 @@ MB = 1024 * 1024
 STEPS_PER_SECOND = 10_000
 #: One GSS decision (tracemalloc peaks, tests/tournament/test_budget.py; re-measured
 #: when the decision core became compiled kernels, issue 12): ~190 B a grid point (the
-#: scorer's rows and the map's arrays), the angular filter kernels (n_θ² floats a kick
-#: of the table), the radial ones (n_r² floats a kick, kept per grid radius since issue
-#: 12's eighth round) and ~273 B a Monte Carlo filter sample.
+#: map's arrays and the scorer's; 188 B on a 100 × 200 grid in the ninth round, where a
+#: decision keeps only the scorer's GSS row), the angular filter kernels (n_θ² floats a
+#: kick of the table), the radial ones (n_r² floats a kick, kept per grid radius since
+#: issue 12's eighth round) and ~273 B a Monte Carlo filter sample.
 GSS_BYTES_PER_POINT = 200
 GSS_BYTES_PER_KICK_HEADING2 = 8
 GSS_BYTES_PER_KICK_RADIUS2 = 8

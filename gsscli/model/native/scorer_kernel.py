@@ -206,8 +206,8 @@ def _catchers(t: FloatArray, h: FloatArray, lo: int, hi: int, cnt: int, sel: Flo
 
 
 @_jit
-def _terms(cnt: int, n: int, px: FloatArray, py: FloatArray, ang: FloatArray,
-           sel: FloatArray, c: FloatArray, tau_ok: bool, blk: FloatArray) -> None:
+def _terms(cnt: int, px: FloatArray, py: FloatArray, ang: FloatArray, sel: FloatArray,
+           c: FloatArray, tau_ok: bool, blk: FloatArray) -> None:
     """Eqs. 3, 6, 7, 9–16 for the block's positions, both teams, into ``blk``.
 
     ``blk`` holds row r, column col of ``res`` at [(2r + col)·B + k], B = :data:`_BLOCK`.
@@ -250,15 +250,24 @@ def _terms(cnt: int, n: int, px: FloatArray, py: FloatArray, ang: FloatArray,
 
 
 @_jit
+def _copy_row(blk: FloatArray, row: int, dst: FloatArray) -> None:
+    """Copy row ``row`` of the block buffer (:func:`_terms`) into ``dst`` (a view, len ≤ B).
+
+    Indexed from 0 through the view: an index ``lo + k`` would get a negative-index
+    check on every access (Numba cannot know lo ≥ 0), and the loop would not vectorise.
+    """
+    at = row * _BLOCK
+    for k in range(dst.shape[0]):
+        dst[k] = blk[at + k]
+
+
+@_jit
 def _store(lo: int, cnt: int, n: int, blk: FloatArray, sel: FloatArray, res: FloatArray,
            catcher: np.ndarray) -> None:
     """Copy the block's terms (:func:`_terms`) and catchers into ``res`` and ``catcher``."""
     for r in range(res.shape[0]):
         for col in range(2):
-            at = (2 * r + col) * _BLOCK
-            dst = res[r, col, lo:lo + cnt]
-            for k in range(cnt):
-                dst[k] = blk[at + k]
+            _copy_row(blk, 2 * r + col, res[r, col, lo:lo + cnt])
     for k in range(cnt):
         catcher[0, lo + k] = int(sel[2 * _BLOCK + k])
         catcher[1, lo + k] = int(sel[5 * _BLOCK + k]) - n
@@ -269,6 +278,7 @@ def _rows(bx: FloatArray, by: FloatArray, own: FloatArray, opp: FloatArray, c: F
           res: FloatArray, catcher: np.ndarray, in_goal: np.ndarray, full: bool) -> None:
     """:func:`score_rows` (``full``), or :func:`gss_rows` (the GSS row alone, into res[0, 0])."""
     n, m = own.shape[0], opp.shape[0]
+    gss_at = GSS if full else 0  # the GSS row of ``res``
     rob = np.empty((n + m, 3))
     rob[:n] = own
     rob[n:] = opp
@@ -286,13 +296,11 @@ def _rows(bx: FloatArray, by: FloatArray, own: FloatArray, opp: FloatArray, c: F
         _angle_pass(bx, by, lo, cnt, rob, c, px, py, t, h, ang)  # eqs. 8, 11, 12
         _catchers(t, h, 0, n, cnt, sel, 0)  # eq. 8
         _catchers(t, h, n, n + m, cnt, sel, 1)
-        _terms(cnt, n, px, py, ang, sel, c, tau_ok, blk)
+        _terms(cnt, px, py, ang, sel, c, tau_ok, blk)
         if full:
             _store(lo, cnt, n, blk, sel, res, catcher)
         else:
-            dst = res[0, 0, lo:lo + cnt]
-            for k in range(cnt):
-                dst[k] = blk[2 * GSS * _BLOCK + k]
+            _copy_row(blk, 2 * GSS, res[0, 0, lo:lo + cnt])
         for k in range(cnt):
             i = lo + k
             x, y = px[k], py[k]
@@ -307,9 +315,7 @@ def _rows(bx: FloatArray, by: FloatArray, own: FloatArray, opp: FloatArray, c: F
                         res[row, 1, i] = np.nan
                     res[P_CATCH, 0, i] = np.nan
                     res[P_TEAM, 0, i], res[P_TEAM, 1, i] = q0, q1
-                    res[GSS, 0, i] = q0 - q1
-                else:
-                    res[0, 0, i] = q0 - q1
+                res[gss_at, 0, i] = q0 - q1
 
 
 def score_rows(bx: FloatArray, by: FloatArray, own: FloatArray, opp: FloatArray, c: FloatArray,
