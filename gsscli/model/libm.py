@@ -20,8 +20,10 @@ __all__ = ["arcsin", "arctan2", "cos", "sin"]
 
 def _apply(name: str, args: tuple[ArrayLike, ...], out: FloatArray | None) -> FloatArray:
     """Run kernel ``name`` over ``args`` broadcast together, into ``out`` or a new array."""
-    arrays = [np.ascontiguousarray(a) for a in
-              np.broadcast_arrays(*(np.asarray(a, dtype=np.float64) for a in args))]
+    arrays = [np.asarray(a, dtype=np.float64) for a in args]
+    shape = arrays[0].shape
+    if not all(a.shape == shape and a.flags.c_contiguous for a in arrays):
+        arrays = [np.ascontiguousarray(a) for a in np.broadcast_arrays(*arrays)]
     res = np.empty(arrays[0].shape) if out is None or not out.flags.c_contiguous else out
     getattr(kernels(), name)(*(a.reshape(-1) for a in arrays), res.reshape(-1))
     if out is not None and res is not out:

@@ -67,8 +67,8 @@ import numpy as np
 from numpy.typing import NDArray
 from pydantic import Field
 
-from gsscli.model import libm
-from gsscli.model.geometry import FloatArray, wrap
+from gsscli.model.draws import standard_normal
+from gsscli.model.geometry import FloatArray
 from gsscli.model.native import kernels
 from gsscli.model.native.layout import (
     K_MU_R,
@@ -196,9 +196,9 @@ class MCPriorityStrategy(Strategy):
 
     def receivers(self, view: WorldView) -> FloatArray:
         """Poses (n, 3) of the teammates that may receive a pass."""
-        drop = {view.holder} | ({0} if self.p.receivers == "field" else set())
-        keep = [i for i in range(len(view.own)) if i not in drop]
-        return np.asarray(view.own, dtype=np.float64)[keep].reshape(-1, 3)
+        own = np.asarray(view.own, dtype=np.float64).reshape(-1, 3)
+        first, h = (1 if self.p.receivers == "field" else 0), view.holder
+        return own[first:] if h < first else np.concatenate((own[first:h], own[h + 1:]))
 
     def aim_points(self, view: WorldView) -> FloatArray:
         """Points (T, 2) the aimed headings send a kick's mean direction at.
@@ -207,9 +207,14 @@ class MCPriorityStrategy(Strategy):
         """
         gx, quarter = self.team.model.geo.half_length, self.team.field.goal_width_m / 4.0
         own = np.asarray(view.own, dtype=np.float64).reshape(-1, 3)
-        mates = own[[i for i in range(1, len(own)) if i != view.holder], :2]
-        lead = mates + np.array([self.p.lead_m, 0.0])
-        return np.concatenate([[[gx, 0.0], [gx, quarter], [gx, -quarter]], mates, lead])
+        h = view.holder  # field teammates: not the goalkeeper (0), not the kicker
+        mates = own[1:, :2] if h == 0 else np.concatenate((own[1:h, :2], own[h + 1:, :2]))
+        pts = np.empty((3 + 2 * len(mates), 2))
+        pts[:3, 0] = gx
+        pts[:3, 1] = (0.0, quarter, -quarter)
+        pts[3:3 + len(mates)] = mates
+        np.add(mates, (self.p.lead_m, 0.0), out=pts[3 + len(mates):])
+        return pts
 
     def candidates(self, view: WorldView) -> tuple[NDArray[np.intp], FloatArray, FloatArray]:
         """Feasible (kick, heading) pairs: kick (C,), heading (C,), rotation (C,) (step 1).
@@ -218,23 +223,18 @@ class MCPriorityStrategy(Strategy):
         can be reached in the remaining holding time, the nearest ones are kept (a
         late kick beats a holding call).
         """
-        n_dir, mu_theta = self.p.n_dir, self.team.kick_arrays.mu_theta
-        fixed = 2.0 * np.pi * np.arange(n_dir) / n_dir
-        if self.p.aimed:
-            pts = self.aim_points(view)
-            headings = np.empty((len(mu_theta), n_dir + len(pts)))
-            headings[:, :n_dir] = fixed
-            bx, by = float(view.ball[0]), float(view.ball[1])
-            toward = libm.arctan2(pts[:, 1] - by, pts[:, 0] - bx)
-            np.subtract(toward[None, :], mu_theta[:, None], out=headings[:, n_dir:])
-        else:
-            headings = np.tile(fixed, (len(mu_theta), 1))  # an array of its own
-        rot = wrap(headings - float(view.own[view.holder, 2]))
-        turn_t = np.abs(rot) / self.team.model.omega
+        mu_theta = self.team.kick_arrays.mu_theta
+        fixed = self._inputs()[3]
+        pts = self.aim_points(view) if self.p.aimed else np.empty((0, 2))
+        shape = (len(mu_theta), len(fixed) + len(pts))
+        headings, rot, turn_t = np.empty(shape), np.empty(shape), np.empty(shape)
+        kernels().mc_headings(fixed, mu_theta, pts, np.asarray(view.ball, dtype=np.float64),
+                              float(view.own[view.holder, 2]), self.team.model.omega,
+                              headings, rot, turn_t)
         ok = turn_t <= self.team.model.t_hold - view.held_s
         if ok.all():  # the usual case: every candidate, in the same (row-major) order
-            k_idx = np.repeat(np.arange(len(mu_theta)), headings.shape[1])
-            return k_idx, headings.ravel(), rot.ravel()
+            k_idx = np.repeat(np.arange(shape[0]), shape[1])
+            return k_idx, headings.reshape(-1), rot.reshape(-1)
         if not np.any(ok):
             ok = turn_t == turn_t.min()
         k_idx, h_idx = np.nonzero(ok)
@@ -250,14 +250,34 @@ class MCPriorityStrategy(Strategy):
         self-pass.
         """
         view = view.active_only()  # sent-off robots neither pass nor intercept
-        ctx, p = self.team.model, self.p
+        p = self.p
         b0 = np.array(view.ball, dtype=np.float64).reshape(2)  # float64, C-ordered
         kick, heading, rotation = self.candidates(view)  # step 1
         c, n = len(kick), p.n_samples
         # Step 2: r ~ N(mu_r, sigma_r^2) clipped at 0, theta ~ N(mu_theta, sigma_theta^2)
         # relative to the heading; all C x N (r, theta) pairs from one generator call.
-        z = rng.standard_normal((c, n, 2))
+        z = standard_normal(rng, (c, n, 2))  # numpy's draws, compiled (model.draws)
         opp = np.array(view.opponents, dtype=np.float64).reshape(-1, 3)
+        consts, kick_rows, g, _ = self._inputs()
+        prob, finals, value = np.empty((c, 4)), np.empty((c, n, 2)), np.empty(c)
+        kernels().mc_priority_rows(
+            z, kick.astype(np.int64, copy=False), heading, kick_rows, b0, opp,
+            self.receivers(view), g, consts, np.empty((len(opp), N_OPP_COLS)),
+            np.empty((N_WORK, n)), prob, finals, value)
+        return Evaluation(kick=kick, heading=heading, rotation=rotation, prob=prob,
+                          finals=finals, value=value)
+
+    def _inputs(self) -> tuple[FloatArray, FloatArray, FloatArray, FloatArray]:
+        """Return the kernel's inputs that only the team and the parameters set, built once.
+
+        The constants ``M_*``, the kick table as rows ``K_*`` and the field vector
+        ``G_*`` (read, never written, by the kernel), and the fixed headings
+        2πk / n_dir; rebuilt if ``team`` or ``params`` is replaced.
+        """
+        cached = self.__dict__.get("_inputs_cache")
+        if cached is not None and cached[0] is self.team and cached[1] is self.params:
+            return cached[2]
+        ctx, p = self.team.model, self.p
         consts = np.empty(N_MC)
         consts[[M_V, M_OMEGA, M_RADIUS, M_MARGIN, M_REACH, M_CLEAR_X]] = (
             ctx.v, ctx.omega, p.intercept_radius_m, p.pass_margin_s,
@@ -266,13 +286,10 @@ class MCPriorityStrategy(Strategy):
         consts[M_MIN_GAIN] = 0.0 if p.min_gain_m is None else p.min_gain_m
         consts[M_HAS_GAIN] = p.min_gain_m is not None
         consts[M_PASS_AHEAD] = p.pass_ahead
-        prob, finals, value = np.empty((c, 4)), np.empty((c, n, 2)), np.empty(c)
-        kernels().mc_priority_rows(
-            z, kick.astype(np.int64, copy=False), heading, self._kick_rows(), b0, opp,
-            self.receivers(view), field_vector(ctx.geo), consts, np.empty((len(opp), N_OPP_COLS)),
-            np.empty((N_WORK, n)), prob, finals, value)
-        return Evaluation(kick=kick, heading=heading, rotation=rotation, prob=prob,
-                          finals=finals, value=value)
+        fixed = 2.0 * np.pi * np.arange(p.n_dir) / p.n_dir
+        arrays = (consts, self._kick_rows(), field_vector(ctx.geo), fixed)
+        self.__dict__["_inputs_cache"] = (self.team, self.params, arrays)
+        return arrays
 
     def _kick_rows(self) -> FloatArray:
         """Return the kick table as the kernel's (4, K) rows ``K_*``."""
@@ -286,7 +303,7 @@ class MCPriorityStrategy(Strategy):
         """Apply the priority rule with the thresholds (step 4)."""
         p = self.p
         thresholds = (p.shoot_threshold, p.pass_threshold, p.self_pass_threshold)
-        best = ev.prob.max(axis=0)
+        best = ev.prob.max(axis=0).tolist()
         j = next((j for j, th in enumerate(thresholds) if best[j] >= th), 3)
         by_value = (p.rank_by == "value") if j in (1, 2) else (j == 3 and p.clear_by == "value")
         key = ev.value if by_value else ev.prob[:, j]
@@ -294,8 +311,8 @@ class MCPriorityStrategy(Strategy):
             key = np.where(ev.prob[:, j] >= thresholds[j], key, -np.inf)
         # Highest key first, then the shorter turn, then candidate (table) order.
         tied = np.flatnonzero(key == key.max())
-        return Choice(index=int(tied[np.argmin(np.abs(ev.rotation[tied]))]),
-                      objective=OBJECTIVES[j])
+        first = int(tied[0]) if len(tied) == 1 else int(tied[np.argmin(np.abs(ev.rotation[tied]))])
+        return Choice(index=first, objective=OBJECTIVES[j])
 
     def decide(
         self, view: WorldView, rng: np.random.Generator, *, record: bool = False

@@ -5,7 +5,9 @@
 ``gsscli/strategies/mc_priority_samples.py`` (:func:`_clear_of`, :func:`_near_rolls`,
 :func:`_pose_times`, :func:`_columns`) and :func:`_fastest`, kept in the tests only: the
 kernel (:mod:`gsscli.model.native.mc_priority_kernel`) must give its very bits
-(tests/strategies/test_mc_priority_kernel.py).
+(tests/strategies/test_mc_priority_kernel.py). :func:`candidates` is step 1 as numpy
+code, as it stood before its own kernel (:mod:`gsscli.model.native.mc_candidates_kernel`,
+revision 04e9caa), and :func:`evaluate` calls it, so step 1 is compared too.
 """
 
 from __future__ import annotations
@@ -20,6 +22,36 @@ from gsscli.model.scoring import ModelContext, reach_times
 from gsscli.strategies.base import WorldView
 from gsscli.strategies.mc_priority import MCPriorityStrategy
 from gsscli.strategies.mc_priority_record import Evaluation
+
+
+def candidates(self: MCPriorityStrategy,
+               view: WorldView) -> tuple[NDArray[np.intp], FloatArray, FloatArray]:
+    """Feasible (kick, heading) pairs: kick (C,), heading (C,), rotation (C,) (step 1)."""
+    n_dir, mu_theta = self.p.n_dir, self.team.kick_arrays.mu_theta
+    fixed = 2.0 * np.pi * np.arange(n_dir) / n_dir
+    if self.p.aimed:
+        gx, quarter = self.team.model.geo.half_length, self.team.field.goal_width_m / 4.0
+        own = np.asarray(view.own, dtype=np.float64).reshape(-1, 3)
+        mates = own[[i for i in range(1, len(own)) if i != view.holder], :2]
+        lead = mates + np.array([self.p.lead_m, 0.0])
+        pts = np.concatenate([[[gx, 0.0], [gx, quarter], [gx, -quarter]], mates, lead])
+        headings = np.empty((len(mu_theta), n_dir + len(pts)))
+        headings[:, :n_dir] = fixed
+        bx, by = float(view.ball[0]), float(view.ball[1])
+        toward = libm.arctan2(pts[:, 1] - by, pts[:, 0] - bx)
+        np.subtract(toward[None, :], mu_theta[:, None], out=headings[:, n_dir:])
+    else:
+        headings = np.tile(fixed, (len(mu_theta), 1))
+    rot = wrap(headings - float(view.own[view.holder, 2]))
+    turn_t = np.abs(rot) / self.team.model.omega
+    ok = turn_t <= self.team.model.t_hold - view.held_s
+    if ok.all():
+        k_idx = np.repeat(np.arange(len(mu_theta)), headings.shape[1])
+        return k_idx, headings.ravel(), rot.ravel()
+    if not np.any(ok):
+        ok = turn_t == turn_t.min()
+    k_idx, h_idx = np.nonzero(ok)
+    return k_idx.astype(np.intp), headings[k_idx, h_idx], rot[k_idx, h_idx]
 
 
 def evaluate(self: MCPriorityStrategy, view: WorldView, rng: np.random.Generator,
@@ -38,7 +70,7 @@ def evaluate(self: MCPriorityStrategy, view: WorldView, rng: np.random.Generator
     geo = ctx.geo
     b0 = np.asarray(view.ball, dtype=np.float64).reshape(2)
     bx, by = float(b0[0]), float(b0[1])
-    kick, heading, rotation = self.candidates(view)  # step 1
+    kick, heading, rotation = candidates(self, view)  # step 1
     c, n = len(kick), p.n_samples
 
     # Step 2: r ~ N(mu_r, sigma_r^2) clipped at 0, theta ~ N(mu_theta, sigma_theta^2)

@@ -21,7 +21,7 @@ import numpy as np
 import pytest
 
 from gsscli.configs.models import Kick, KickTable, default_kick_table
-from gsscli.model.native import mc_priority_kernel
+from gsscli.model.native import kernels, mc_candidates_kernel, mc_priority_kernel
 from gsscli.strategies import MCPriorityParams, MCPriorityStrategy, TeamContext, WorldView
 from gsscli.strategies import mc_priority as mcp
 from gsscli.strategies.mc_priority import FIRST_READING
@@ -53,7 +53,8 @@ def kernel_seam() -> Iterator[None]:
     mod = _load(UNDER_TEST)
     fn = numba.njit(mod.EXPORTS["mc_priority_rows"], error_model="numpy")(mod.mc_priority_rows)
     mp = pytest.MonkeyPatch()
-    mp.setattr(mcp, "kernels", lambda: SimpleNamespace(mc_priority_rows=fn))
+    mp.setattr(mcp, "kernels", lambda: SimpleNamespace(
+        mc_priority_rows=fn, mc_headings=kernels().mc_headings))
     yield
     mp.undo()
 
@@ -286,9 +287,12 @@ def test_just_in_time_gives_the_bits_of_the_ahead_of_time_build(
         monkeypatch: pytest.MonkeyPatch) -> None:
     jit = numba.njit(mc_priority_kernel.EXPORTS["mc_priority_rows"], error_model="numpy")(
         mc_priority_kernel.mc_priority_rows)
+    jit_headings = numba.njit(mc_candidates_kernel.EXPORTS["mc_headings"],
+                              error_model="numpy")(mc_candidates_kernel.mc_headings)
     for i, (s, view, _) in enumerate(_cases(77, 60)):
         with monkeypatch.context() as mp:
-            mp.setattr(mcp, "kernels", lambda: SimpleNamespace(mc_priority_rows=jit))
+            mp.setattr(mcp, "kernels", lambda: SimpleNamespace(mc_priority_rows=jit,
+                                                               mc_headings=jit_headings))
             got = s.evaluate(view, np.random.default_rng(i))
         _assert_identical(got, s.evaluate(view, np.random.default_rng(i)))
 

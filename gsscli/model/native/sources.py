@@ -10,4 +10,5 @@ __all__ = ["KERNEL_MODULES"]
 
 KERNEL_MODULES = (
     "scorer_kernel", "filter_kernel", "rules_kernel", "dribble_kernel", "libm_kernel",
-    "mc_priority_kernel", "decision_kernel")
+    "mc_priority_kernel", "mc_candidates_kernel", "decision_kernel",
+    "random_kernel")
