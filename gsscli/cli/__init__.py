@@ -11,14 +11,28 @@ Nothing is imported here: a plain ``gss decide FILE...`` runs without typer
 
 from __future__ import annotations
 
+import os
 import sys
 from typing import Any
 
 __all__ = ["app", "build_app", "main"]
 
 
+def single_threaded_blas() -> None:
+    """Ask numpy's OpenBLAS for one thread, unless the user chose a number.
+
+    Set before numpy is imported. On import, OpenBLAS starts a thread per further core
+    that spins for ~0.1 s (``perf``: ``blas_thread_server``) though no command of
+    ``gss`` calls a threaded BLAS routine; a tournament's parent and forkserver each
+    burnt that much of the other core, which its workers needed
+    (docs/performance.md, "Tenth round").
+    """
+    os.environ.setdefault("OPENBLAS_NUM_THREADS", "1")
+
+
 def main() -> None:
     """Console-script entry point (``gss``, ``python -m gsscli``)."""
+    single_threaded_blas()
     from gsscli.cli.fast import exit_now, run
 
     code = run(sys.argv[1:])

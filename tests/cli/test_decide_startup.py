@@ -284,3 +284,33 @@ def test_exit_now_keeps_what_an_exit_must_do(thread: bool) -> None:
         assert p.stdout == "buffered, thread done\natexit ran\n"
     else:
         assert p.stdout == "buffered, atexit ran\n"
+
+
+#: Counts this process's threads when it exits (after `gss` main's own exit handling).
+THREADS_AT_EXIT = """
+import atexit, os, sys
+atexit.register(lambda: print("threads", len(os.listdir("/proc/self/task")),
+                               os.environ.get("OPENBLAS_NUM_THREADS")))
+""" + HARNESS
+
+
+def _threads_at_exit(code: str, env: dict[str, str], *args: str) -> tuple[int, str]:
+    done = subprocess.run([sys.executable, "-c", code, *args], env=env, cwd=ROOT,
+                          capture_output=True, text=True, check=True)
+    _, count, value = done.stdout.strip().splitlines()[-1].split()
+    return int(count), value
+
+
+@pytest.mark.skipif(not Path("/proc/self/task").is_dir() or len(os.sched_getaffinity(0)) < 2,
+                    reason="counts threads in /proc, needs two CPUs or more")
+def test_gss_runs_numpys_blas_on_one_thread_unless_told_otherwise() -> None:
+    env = {k: v for k, v in os.environ.items() if k != "OPENBLAS_NUM_THREADS"}
+    plain = ["gsscli.cli:main", "decide", str(SHIPPED[0]), "--json"]
+    # gss itself: no BLAS thread (each would spin ~0.1 s on another core at start-up).
+    assert _threads_at_exit(THREADS_AT_EXIT, env, *plain) == (1, "1")
+    # A user's own setting is kept.
+    assert _threads_at_exit(THREADS_AT_EXIT, {**env, "OPENBLAS_NUM_THREADS": "2"},
+                            *plain) == (2, "2")
+    # Without it, numpy's OpenBLAS starts its threads: what the setting saves.
+    count, value = _threads_at_exit(THREADS_AT_EXIT.replace(HARNESS, "import numpy"), env)
+    assert count > 1 and value == "None"
