@@ -14,6 +14,7 @@ import numpy as np
 from numpy.typing import NDArray
 
 from gsscli.model import libm
+from gsscli.model.draws import standard_normal
 from gsscli.model.dribble import KickArrays, KickChoice
 from gsscli.model.geometry import FloatArray
 from gsscli.model.native import kernels
@@ -99,10 +100,9 @@ def montecarlo_filter(
     sp = choice.spot[ok]
     kick_heading = choice.axis[ok] - kicks.mu_theta[k]
     n = len(k)
-    r = kicks.mu_r[k][:, None] + kicks.sigma_r[k][:, None] * rng.standard_normal((n, n_samples))
-    th = kicks.mu_theta[k][:, None] + kicks.sigma_theta[k][:, None] * rng.standard_normal(
-        (n, n_samples)
-    )
+    r = kicks.mu_r[k][:, None] + kicks.sigma_r[k][:, None] * standard_normal(rng, (n, n_samples))
+    th = kicks.mu_theta[k][:, None] + kicks.sigma_theta[k][:, None] * standard_normal(
+        rng, (n, n_samples))
     ang = kick_heading[:, None] + th
     finals = np.stack([sp[:, 0:1] + r * libm.cos(ang), sp[:, 1:2] + r * libm.sin(ang)], axis=-1)
     starts = np.broadcast_to(sp[:, None, :], finals.shape).reshape(-1, 2)
