@@ -208,7 +208,7 @@ class MCPriorityStrategy(Strategy):
         gx, quarter = self.team.model.geo.half_length, self.team.field.goal_width_m / 4.0
         own = np.asarray(view.own, dtype=np.float64).reshape(-1, 3)
         h = view.holder  # field teammates: not the goalkeeper (0), not the kicker
-        mates = own[1:, :2] if h == 0 else np.concatenate((own[1:h, :2], own[h + 1:, :2]))
+        mates = own[1:, :2] if h < 1 else np.concatenate((own[1:h, :2], own[h + 1:, :2]))
         pts = np.empty((3 + 2 * len(mates), 2))
         pts[:3, 0] = gx
         pts[:3, 1] = (0.0, quarter, -quarter)
@@ -219,9 +219,11 @@ class MCPriorityStrategy(Strategy):
     def candidates(self, view: WorldView) -> tuple[NDArray[np.intp], FloatArray, FloatArray]:
         """Feasible (kick, heading) pairs: kick (C,), heading (C,), rotation (C,) (step 1).
 
-        Kick-major, each kick's fixed headings before its aimed ones. If no candidate
-        can be reached in the remaining holding time, the nearest ones are kept (a
-        late kick beats a holding call).
+        Kick-major, each kick's fixed headings before its aimed ones; headings,
+        rotations and turning times in one compiled call
+        (:mod:`gsscli.model.native.mc_candidates_kernel`). If no candidate can be
+        reached in the remaining holding time, the nearest ones are kept (a late kick
+        beats a holding call).
         """
         mu_theta = self.team.kick_arrays.mu_theta
         fixed = self._inputs()[3]
@@ -243,7 +245,8 @@ class MCPriorityStrategy(Strategy):
     def evaluate(self, view: WorldView, rng: np.random.Generator) -> Evaluation:
         """Sample every candidate ``n_samples`` times and score the objectives (steps 1-3).
 
-        Step 1 here; the C × N normal pairs of step 2 from one generator call; the rest
+        Step 1 here; the C × N normal pairs of step 2 as one ``rng.standard_normal``
+        call would draw them (:func:`gsscli.model.draws.standard_normal`); the rest
         of steps 2-3 in one compiled pass over candidates and samples
         (:mod:`gsscli.model.native.mc_priority_kernel`), which asks safety and who
         reaches the ball only of the samples that could still count as a pass or a

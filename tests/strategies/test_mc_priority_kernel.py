@@ -404,3 +404,17 @@ def test_rolls_of_length_zero_from_minus_zero_give_numpys_plus_zero_means() -> N
         _assert_identical(got, want)
         back = want.kick == 1
         assert np.signbit(want.finals[back, :, 0]).all() and not np.signbit(want.value[back]).any()
+
+
+def test_step_1_is_the_numpy_code_for_every_holder_the_goalkeeper_and_none() -> None:
+    # Holder −1 is what active_only() gives when the holder itself is sent off.
+    own = np.array([[-2.5, 0.0, 0.0], [0.0, 0.0, 0.3], [1.0, 0.5, PI], [0.3, -1.0, 1.0]])
+    for params in (MCPriorityParams(), MCPriorityParams(aimed=False, n_dir=5),
+                   MCPriorityParams(lead_m=1.5, receivers="all")):
+        s = MCPriorityStrategy(TeamContext(), params)
+        for holder in (-1, 0, 1, 3):
+            for held in (0.0, 2.9, 10.0):  # all in time, some, none
+                view = WorldView(ball=np.array([0.1, -0.2]), own=own, holder=holder,
+                                 opponents=np.array([[1.0, 1.0, 0.0]]), held_s=held)
+                for got, want in zip(s.candidates(view), ref.candidates(s, view), strict=True):
+                    assert got.dtype == want.dtype and got.tobytes() == want.tobytes()
