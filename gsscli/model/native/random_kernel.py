@@ -91,6 +91,49 @@ def _next(sh: np.uint64, sl: np.uint64, ih: np.uint64,
     return hi, lo, (v >> rot) | (v << ((_64 - rot) & _63))
 
 
+@_inline
+def _layer(r: np.uint64) -> tuple[np.uint64, np.uint64, float]:
+    """Split a 64-bit output: its layer i (low 8 bits), magnitude m (52 bits), x = ±m·WI[i].
+
+    The sign (the 9th bit) as a factor ±1.0, the same bits as negating: a branch on a
+    random bit would be mispredicted every other draw. m converted as a signed integer
+    (exact below 2**52; the unsigned conversion is slower).
+    """
+    idx = r & _LOW8
+    r = r >> _8
+    rabs = (r >> _1) & _LOW52
+    return idx, rabs, np.int64(rabs) * WI[idx] * (1.0 - 2.0 * np.int64(r & _1))
+
+
+@_jit
+def _refused(sh: np.uint64, sl: np.uint64, ih: np.uint64, il: np.uint64, idx: np.uint64,
+             rabs: np.uint64, x: float) -> tuple[np.uint64, np.uint64, float]:
+    """Finish a draw that layer ``idx``'s quick test refused (0.7 % of draws): the new state, x.
+
+    Layer 0 samples the tail beyond NOR_R; another layer accepts x if a uniform under
+    its edge lies below exp(−x²/2), else the draw starts again from a new output.
+    Out of line, so that the loop of quick acceptances stays short.
+    """
+    while True:
+        if idx == _0:  # the tail beyond NOR_R
+            while True:
+                sh, sl, u = _next(sh, sl, ih, il)
+                xx = -NOR_INV_R * math.log1p(-(np.int64(u >> _11) * _TWO_M53))
+                sh, sl, u = _next(sh, sl, ih, il)
+                yy = -math.log1p(-(np.int64(u >> _11) * _TWO_M53))
+                if yy + yy > xx * xx:
+                    break
+            return sh, sl, (-(NOR_R + xx) if (rabs >> _8) & _1 else NOR_R + xx)
+        sh, sl, u = _next(sh, sl, ih, il)  # under layer i's edge?
+        edge = (FI[idx - _1] - FI[idx]) * (np.int64(u >> _11) * _TWO_M53) + FI[idx]
+        if edge < math.exp(-0.5 * x * x):
+            return sh, sl, x
+        sh, sl, r = _next(sh, sl, ih, il)  # drawn again
+        idx, rabs, x = _layer(r)
+        if rabs < KI[idx]:
+            return sh, sl, x
+
+
 def standard_normal_pcg64(state: NDArray[np.uint64], out: FloatArray) -> None:
     """Fill ``out`` with standard normal draws, advancing the PCG64 ``state`` in place.
 
@@ -99,30 +142,9 @@ def standard_normal_pcg64(state: NDArray[np.uint64], out: FloatArray) -> None:
     """
     sh, sl, ih, il = state[0], state[1], state[2], state[3]
     for k in range(out.shape[0]):
-        while True:
-            sh, sl, r = _next(sh, sl, ih, il)
-            idx = r & _LOW8
-            r = r >> _8
-            rabs = (r >> _1) & _LOW52
-            # x = ±m·WI[i]; the sign as a factor ±1.0 (the same bits as negating; a
-            # branch on a random bit would be mispredicted every other draw), and m
-            # converted as a signed integer (exact below 2**52; the unsigned one is slower).
-            x = np.int64(rabs) * WI[idx] * (1.0 - 2.0 * np.int64(r & _1))
-            if rabs < KI[idx]:
-                break  # 99.3 % of draws
-            if idx == _0:  # the tail beyond NOR_R
-                while True:
-                    sh, sl, u = _next(sh, sl, ih, il)
-                    xx = -NOR_INV_R * math.log1p(-(np.int64(u >> _11) * _TWO_M53))
-                    sh, sl, u = _next(sh, sl, ih, il)
-                    yy = -math.log1p(-(np.int64(u >> _11) * _TWO_M53))
-                    if yy + yy > xx * xx:
-                        break
-                x = -(NOR_R + xx) if (rabs >> _8) & _1 else NOR_R + xx
-                break
-            sh, sl, u = _next(sh, sl, ih, il)  # under layer i's edge, or drawn again
-            edge = (FI[idx - _1] - FI[idx]) * (np.int64(u >> _11) * _TWO_M53) + FI[idx]
-            if edge < math.exp(-0.5 * x * x):
-                break
+        sh, sl, r = _next(sh, sl, ih, il)
+        idx, rabs, x = _layer(r)
+        if rabs >= KI[idx]:  # 0.7 % of draws
+            sh, sl, x = _refused(sh, sl, ih, il, idx, rabs, x)
         out[k] = x
     state[0], state[1] = sh, sl
