@@ -61,7 +61,7 @@ from __future__ import annotations
 
 import math
 from collections.abc import Mapping, Sequence
-from typing import Annotated, Any, Literal
+from typing import Annotated, Any, Literal, NamedTuple
 
 import numpy as np
 from numpy.typing import NDArray
@@ -180,6 +180,22 @@ def decision_bytes(params: MCPriorityParams, n_kicks: int) -> int:
     return headings * n_kicks * params.n_samples * BYTES_PER_SAMPLE
 
 
+def _teammates(view: WorldView, first: int) -> FloatArray:
+    """Poses (n, 3) of own robots ``first``, ``first + 1``, … other than the holder."""
+    own = np.asarray(view.own, dtype=np.float64).reshape(-1, 3)
+    h = view.holder  # −1 when the holder is off (WorldView.active_only)
+    return own[first:] if h < first else np.concatenate((own[first:h], own[h + 1:]))
+
+
+class _Inputs(NamedTuple):
+    """What the kernels take that only the team and the parameters set."""
+
+    consts: FloatArray  # the constants M_*
+    kick_rows: FloatArray  # the kick table as rows K_*
+    field: FloatArray  # the rules kernels' field vector G_*
+    fixed: FloatArray  # the fixed headings 2πk / n_dir
+
+
 class MCPriorityStrategy(Strategy):
     """Monte Carlo kick selection over prioritised objectives (reconstruction of [1])."""
 
@@ -196,9 +212,7 @@ class MCPriorityStrategy(Strategy):
 
     def receivers(self, view: WorldView) -> FloatArray:
         """Poses (n, 3) of the teammates that may receive a pass."""
-        own = np.asarray(view.own, dtype=np.float64).reshape(-1, 3)
-        first, h = (1 if self.p.receivers == "field" else 0), view.holder
-        return own[first:] if h < first else np.concatenate((own[first:h], own[h + 1:]))
+        return _teammates(view, 1 if self.p.receivers == "field" else 0)
 
     def aim_points(self, view: WorldView) -> FloatArray:
         """Points (T, 2) the aimed headings send a kick's mean direction at.
@@ -206,9 +220,7 @@ class MCPriorityStrategy(Strategy):
         The goal's centre and centre ± W/4, each field teammate, each one ``lead_m`` ahead.
         """
         gx, quarter = self.team.model.geo.half_length, self.team.field.goal_width_m / 4.0
-        own = np.asarray(view.own, dtype=np.float64).reshape(-1, 3)
-        h = view.holder  # field teammates: not the goalkeeper (0), not the kicker
-        mates = own[1:, :2] if h < 1 else np.concatenate((own[1:h, :2], own[h + 1:, :2]))
+        mates = _teammates(view, 1)[:, :2]  # field teammates: not the goalkeeper (0)
         pts = np.empty((3 + 2 * len(mates), 2))
         pts[:3, 0] = gx
         pts[:3, 1] = (0.0, quarter, -quarter)
@@ -226,7 +238,7 @@ class MCPriorityStrategy(Strategy):
         beats a holding call).
         """
         mu_theta = self.team.kick_arrays.mu_theta
-        fixed = self._inputs()[3]
+        fixed = self._inputs().fixed
         pts = self.aim_points(view) if self.p.aimed else np.empty((0, 2))
         shape = (len(mu_theta), len(fixed) + len(pts))
         headings, rot, turn_t = np.empty(shape), np.empty(shape), np.empty(shape)
@@ -261,21 +273,19 @@ class MCPriorityStrategy(Strategy):
         # relative to the heading; all C x N (r, theta) pairs from one generator call.
         z = standard_normal(rng, (c, n, 2))  # numpy's draws, compiled (model.draws)
         opp = np.array(view.opponents, dtype=np.float64).reshape(-1, 3)
-        consts, kick_rows, g, _ = self._inputs()
+        inputs = self._inputs()
         prob, finals, value = np.empty((c, 4)), np.empty((c, n, 2)), np.empty(c)
         kernels().mc_priority_rows(
-            z, kick.astype(np.int64, copy=False), heading, kick_rows, b0, opp,
-            self.receivers(view), g, consts, np.empty((len(opp), N_OPP_COLS)),
+            z, kick.astype(np.int64, copy=False), heading, inputs.kick_rows, b0, opp,
+            self.receivers(view), inputs.field, inputs.consts, np.empty((len(opp), N_OPP_COLS)),
             np.empty((N_WORK, n)), prob, finals, value)
         return Evaluation(kick=kick, heading=heading, rotation=rotation, prob=prob,
                           finals=finals, value=value)
 
-    def _inputs(self) -> tuple[FloatArray, FloatArray, FloatArray, FloatArray]:
-        """Return the kernel's inputs that only the team and the parameters set, built once.
+    def _inputs(self) -> _Inputs:
+        """Return the kernels' inputs that only the team and the parameters set, built once.
 
-        The constants ``M_*``, the kick table as rows ``K_*`` and the field vector
-        ``G_*`` (read, never written, by the kernel), and the fixed headings
-        2πk / n_dir; rebuilt if ``team`` or ``params`` is replaced.
+        Read, never written, by the kernels; rebuilt if ``team`` or ``params`` is replaced.
         """
         cached = self.__dict__.get("_inputs_cache")
         if cached is not None and cached[0] is self.team and cached[1] is self.params:
@@ -289,10 +299,10 @@ class MCPriorityStrategy(Strategy):
         consts[M_MIN_GAIN] = 0.0 if p.min_gain_m is None else p.min_gain_m
         consts[M_HAS_GAIN] = p.min_gain_m is not None
         consts[M_PASS_AHEAD] = p.pass_ahead
-        fixed = 2.0 * np.pi * np.arange(p.n_dir) / p.n_dir
-        arrays = (consts, self._kick_rows(), field_vector(ctx.geo), fixed)
-        self.__dict__["_inputs_cache"] = (self.team, self.params, arrays)
-        return arrays
+        inputs = _Inputs(consts=consts, kick_rows=self._kick_rows(), field=field_vector(ctx.geo),
+                         fixed=2.0 * np.pi * np.arange(p.n_dir) / p.n_dir)
+        self.__dict__["_inputs_cache"] = (self.team, self.params, inputs)
+        return inputs
 
     def _kick_rows(self) -> FloatArray:
         """Return the kick table as the kernel's (4, K) rows ``K_*``."""
@@ -314,8 +324,8 @@ class MCPriorityStrategy(Strategy):
             key = np.where(ev.prob[:, j] >= thresholds[j], key, -np.inf)
         # Highest key first, then the shorter turn, then candidate (table) order.
         tied = np.flatnonzero(key == key.max())
-        first = int(tied[0]) if len(tied) == 1 else int(tied[np.argmin(np.abs(ev.rotation[tied]))])
-        return Choice(index=first, objective=OBJECTIVES[j])
+        return Choice(index=int(tied[np.argmin(np.abs(ev.rotation[tied]))]),
+                      objective=OBJECTIVES[j])
 
     def decide(
         self, view: WorldView, rng: np.random.Generator, *, record: bool = False

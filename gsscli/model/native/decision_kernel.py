@@ -13,12 +13,9 @@ Compiled by :mod:`gsscli.model.native`; only that package imports this module.
 
 from __future__ import annotations
 
-import numba
 import numpy as np
 
 from gsscli.model.geometry import FloatArray
-
-_jit = numba.njit(cache=False, error_model="numpy")
 
 EXPORTS = {
     # b0, r_max, cos_h, sin_h, radii, points

@@ -14,12 +14,10 @@ from __future__ import annotations
 
 import math
 
-import numba
 import numpy as np
 
 from gsscli.model.geometry import FloatArray
-
-_jit = numba.njit(cache=False, error_model="numpy")
+from gsscli.model.native.scalar import _jit
 
 EXPORTS = {
     # π contiguous (``::1``): the rows of K_r·π are loaded on vectors only at a known stride
@@ -46,7 +44,7 @@ def _normalise_rows(k: FloatArray) -> None:
 
 @_jit
 def _radial_kernel(r_max: float, sigma: float, k: FloatArray) -> None:
-    """K_r (n_r, n_r): exp(−½((r_i − r_j)/σ_r)²) over the grid's radii r_i = r_max·i/n_r.
+    """K_r (n_r, n_r): exp(−½((r_i − r_j)/σ_r)²) over the grid's radii r_i = r_max·(i + 1)/n_r.
 
     Cut at the grid's ends and renormalised (each row sums to 1).
     """

@@ -13,11 +13,7 @@ from __future__ import annotations
 
 import math
 
-import numba
-
 from gsscli.model.geometry import FloatArray
-
-_jit = numba.njit(cache=False, error_model="numpy")
 
 EXPORTS = {
     "atan2_rows": "void(f8[:], f8[:], f8[:])",

@@ -16,12 +16,10 @@ from __future__ import annotations
 
 import math
 
-import numba
+import numpy as np
 
 from gsscli.model.geometry import FloatArray
 from gsscli.model.native.scalar import _wrap
-
-_jit = numba.njit(cache=False, error_model="numpy")
 
 EXPORTS = {
     # fixed, mu_theta, pts, b0, theta0, omega, headings, rot, turn
@@ -40,15 +38,13 @@ def mc_headings(fixed: FloatArray, mu_theta: FloatArray, pts: FloatArray, b0: Fl
     ``theta0`` the kicker's heading, ``omega`` its turning speed.
     """
     n_dir, n_kicks, n_pts = fixed.shape[0], mu_theta.shape[0], pts.shape[0]
-    for t in range(n_pts):  # the directions to the aim points, once; kept in row 0
-        headings[0, n_dir + t] = math.atan2(pts[t, 1] - b0[1], pts[t, 0] - b0[0])
-    for k in range(n_kicks - 1, -1, -1):  # row 0 last: it holds the directions
-        for t in range(n_pts):
-            headings[k, n_dir + t] = headings[0, n_dir + t] - mu_theta[k]
-        for d in range(n_dir):
-            headings[k, d] = fixed[d]
+    toward = np.empty(n_pts)  # the directions to the aim points, once
+    for t in range(n_pts):
+        toward[t] = math.atan2(pts[t, 1] - b0[1], pts[t, 0] - b0[0])
     for k in range(n_kicks):
         for j in range(n_dir + n_pts):
-            r = _wrap(headings[k, j] - theta0)
+            h = fixed[j] if j < n_dir else toward[j - n_dir] - mu_theta[k]
+            headings[k, j] = h
+            r = _wrap(h - theta0)
             rot[k, j] = r
             turn[k, j] = abs(r) / omega

@@ -31,7 +31,6 @@ from __future__ import annotations
 
 import math
 
-import numba
 import numpy as np
 
 from gsscli.model.geometry import FloatArray
@@ -66,11 +65,8 @@ from gsscli.model.native.layout import (
 )
 from gsscli.model.native.pairwise import _pairwise
 from gsscli.model.native.rules_kernel import GOAL_AGAINST, GOAL_FOR, IN_PLAY, _clip01, _path
-from gsscli.model.native.scalar import _max, _min, _wrap
+from gsscli.model.native.scalar import _inline, _max, _min, _wrap
 from gsscli.model.native.scorer_kernel import reach_called as _reach
-
-_jit = numba.njit(cache=False, error_model="numpy")
-_inline = numba.njit(cache=False, error_model="numpy", inline="always")
 
 EXPORTS = {
     # z, kick, heading, kicks, b0, opp, rec, g, consts, opp_work, work, prob, finals, value

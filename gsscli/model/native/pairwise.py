@@ -9,14 +9,13 @@ every length up to 600 (tests/strategies/test_mc_priority_kernel.py).
 
 from __future__ import annotations
 
-import numba
 import numpy as np
 
 from gsscli.model.geometry import FloatArray
+from gsscli.model.native.scalar import _jit
 
 __all__ = ["PW_BLOCKSIZE", "_block_sum", "_pairwise"]
 
-_jit = numba.njit(cache=False, error_model="numpy")
 
 PW_BLOCKSIZE = 128  # numpy's PW_BLOCKSIZE (numpy/_core/src/umath/loops_utils.h.src)
 

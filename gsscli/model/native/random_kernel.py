@@ -30,7 +30,6 @@ from __future__ import annotations
 import math
 from typing import Any
 
-import numba
 import numpy as np
 from llvmlite import ir
 from numba.core import types
@@ -38,10 +37,8 @@ from numba.extending import intrinsic
 from numpy.typing import NDArray
 
 from gsscli.model.geometry import FloatArray
+from gsscli.model.native.scalar import _inline, _jit
 from gsscli.model.native.ziggurat import FI, KI, NOR_INV_R, NOR_R, WI
-
-_jit = numba.njit(cache=False, error_model="numpy")
-_inline = numba.njit(cache=False, error_model="numpy", inline="always")
 
 EXPORTS = {
     # state (state_hi, state_lo, inc_hi, inc_lo), out
@@ -53,7 +50,6 @@ _MUL_HI = np.uint64(2549297995355413924)  # PCG's default 128-bit multiplier, hi
 _MUL_LO = np.uint64(4865540595714422341)  # and low word
 _LOW52 = np.uint64(0x000FFFFFFFFFFFFF)
 _LOW8 = np.uint64(0xFF)
-_ONE = np.uint64(1)
 _0 = np.uint64(0)
 _1 = np.uint64(1)
 _8 = np.uint64(8)
@@ -85,7 +81,7 @@ def _next(sh: np.uint64, sl: np.uint64, ih: np.uint64,
     """One PCG64 step from state (sh, sl) with increment (ih, il): the new state, its output."""
     hi = _mul_high(sl, _MUL_LO) + sh * _MUL_LO + sl * _MUL_HI
     lo = sl * _MUL_LO + il
-    hi = hi + ih + (_ONE if lo < il else _0)
+    hi = hi + ih + (_1 if lo < il else _0)
     v = hi ^ lo
     rot = hi >> _58  # the state's top 6 bits (state >> 122)
     return hi, lo, (v >> rot) | (v << ((_64 - rot) & _63))

@@ -12,7 +12,6 @@ from __future__ import annotations
 
 import math
 
-import numba
 import numpy as np
 
 from gsscli.model.geometry import FloatArray
@@ -24,8 +23,7 @@ from gsscli.model.native.layout import (
     G_THROW_IN_X,
     G_THROW_IN_Y,
 )
-
-_jit = numba.njit(cache=False, error_model="numpy")
+from gsscli.model.native.scalar import _jit
 
 # Outcome and line codes, as gsscli.model.rules.
 IN_PLAY, GOAL_FOR, GOAL_AGAINST, OUT = 0, 1, -1, 2

@@ -20,7 +20,8 @@ _PI = math.pi
 _TWO_PI = 2.0 * math.pi
 _INV_TWO_PI = 1.0 / _TWO_PI
 
-# numpy's error model: x / 0 is ±inf or NaN, as in the numpy code, not ZeroDivisionError.
+# The kernels' decorators (every kernel module takes them from here): numpy's error
+# model, x / 0 is ±inf or NaN, as in the numpy code, not ZeroDivisionError.
 _jit = numba.njit(cache=False, error_model="numpy")
 _inline = numba.njit(cache=False, error_model="numpy", inline="always")
 
