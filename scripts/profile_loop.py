@@ -47,9 +47,7 @@ def _stage(what: str, path: str) -> Callable[[], object]:
             raise SystemExit(f"{path}: no holder")
         b0 = np.asarray(sit.ball, dtype=float)
         theta0 = float(own[sit.holder, 2])
-        r_max = float(kicks.mu_r.max()) + ctx.v_dribble * ctx.t_hold
-        _, _, pts = polar_grid(b0, r_max, params.grid_radii, params.grid_headings)
-        flat = pts.reshape(-1, 2)
+        flat = api.decide(sit).points.reshape(-1, 2)  # the decision's own grid
         return lambda: kick_per_point(ctx, params, kicks, b0, theta0, flat, opp)
     from gsscli.strategies import MCPriorityParams, MCPriorityStrategy, WorldView
 
