@@ -324,6 +324,8 @@ class MCPriorityStrategy(Strategy):
             key = np.where(ev.prob[:, j] >= thresholds[j], key, -np.inf)
         # Highest key first, then the shorter turn, then candidate (table) order.
         tied = np.flatnonzero(key == key.max())
+        if len(tied) == 1:  # the usual case; the tie rule below costs ~4 µs
+            return Choice(index=int(tied[0]), objective=OBJECTIVES[j])
         return Choice(index=int(tied[np.argmin(np.abs(ev.rotation[tied]))]),
                       objective=OBJECTIVES[j])
 
