@@ -2,23 +2,24 @@
 
 Two caches, each written the first time it is needed after an install or an update:
 
-- **decision kernels** (:mod:`gsscli.model.native`): one extension module per version
-  of the kernel sources, Python and CPU level, ``gss_kernels_<hash>[_<level>].<abi>.so``
-  with its ``.lock``, in ``$GSSCLI_CACHE_DIR`` (default ``~/.cache/gsscli/native``);
-  about 0.8 MB each.
-- **simulator** (:mod:`gsscli.sim.jit`): Numba's cache, one folder per version of the
-  simulator's sources, in ``$NUMBA_CACHE_DIR`` (default ``~/.cache/gsscli/numba``);
-  3–10 MB each, more when many checkouts of one version share it (Numba keys its files
-  by the source file's path).
+- **compiled kernels**, ahead of time: one extension module per version of the sources,
+  Python and CPU level, with its ``.lock``, in ``$GSSCLI_CACHE_DIR`` (default
+  ``~/.cache/gsscli/native``): the decision kernels' (:mod:`gsscli.model.native`,
+  ``gss_kernels_<hash>[_<level>].<abi>.so``, about 0.8 MB) and the simulator's
+  (:mod:`gsscli.sim.jit`, ``gss_sim_<hash>[_<level>].<abi>.so``, about 0.5 MB).
+- **simulator**, just in time (``GSSCLI_NATIVE=jit``, or when the build above failed):
+  Numba's cache, one folder per version of the simulator's sources, in
+  ``$NUMBA_CACHE_DIR`` (default ``~/.cache/gsscli/numba``); 3–10 MB each, more when
+  many checkouts of one version share it (Numba keys its files by the source file's path).
 
 Neither is ever cleaned by gsscli on its own — a cache folder may be shared by other
 versions (an older checkout, ``gss bench --baseline-ref``) that would otherwise build
 again and again — so every update leaves the previous version's builds behind.
 :func:`clean` removes them: every entry that is not this install's (``current``), and
 with ``everything`` the current ones too (rebuilt on next use: the kernels in 10–40 s,
-the simulator in about 15 s on the 2-core test machine). Only names gsscli writes are
-touched: ``gss_kernels_*`` files and ``tmp*`` folders of interrupted builds in the
-kernels' folder, 16-hex-digit folders in the simulator's.
+the simulator in about 25 s on the 2-core test machine). Only names gsscli writes are
+touched: ``gss_kernels_*`` and ``gss_sim_*`` files and ``tmp*`` folders of interrupted
+builds in the kernels' folder, 16-hex-digit folders in the simulator's.
 """
 
 from __future__ import annotations
@@ -35,12 +36,13 @@ from gsscli.sim import jitcache
 
 __all__ = ["CacheEntry", "cache_roots", "clean", "entries"]
 
-KERNELS = "decision kernels"
+KERNELS = "compiled kernels"
 SIMULATOR = "simulator"
 #: An interrupted build's temporary folder is left alone for this long (a build takes < 1 min).
 BUILD_GRACE_S = 3600.0
 
-_KERNEL_FILE = re.compile(r"^(gss_kernels_[0-9a-f]{16}(?:_[a-z0-9_]+)?)(\..+)?\.(so|pyd|lock)$")
+_KERNEL_FILE = re.compile(
+    r"^((?:gss_kernels|gss_sim)_[0-9a-f]{16}(?:_[a-z0-9_]+)?)(\..+)?\.(so|pyd|lock)$")
 _SIM_FOLDER = re.compile(r"^[0-9a-f]{16}$")
 
 
@@ -84,6 +86,7 @@ def _kernel_entries(root: Path, now: float) -> list[CacheEntry]:
     level = native.cpu_level()
     abi = importlib.machinery.EXTENSION_SUFFIXES[0]
     mine = {native.module_name(cpu): cpu for cpu in native.BUILD_LEVELS}
+    mine.update({jitcache.extension_name(cpu): cpu for cpu in native.BUILD_LEVELS})
     groups: dict[str, list[Path]] = {}
     out = []
     for path in sorted(root.iterdir()) if root.is_dir() else []:
@@ -100,8 +103,9 @@ def _kernel_entries(root: Path, now: float) -> list[CacheEntry]:
         if name in mine and any(p.name == name + abi for p in built):
             cpu = mine[name]
             where = ", in use" if cpu == level else ""
+            what = "simulator, " if name.startswith(jitcache.EXTENSION_PREFIX) else ""
             out.append(CacheEntry(KERNELS, name, tuple(paths), size, True,
-                                  f"{cpu or 'generic'}{where}"))
+                                  f"{what}{cpu or 'generic'}{where}"))
         elif name in mine:
             out.append(CacheEntry(KERNELS, name, tuple(paths), size, True, "lock only"))
         else:

@@ -83,7 +83,7 @@ def _push_ball(rob: np.ndarray, act: np.ndarray, ball: np.ndarray, ints: np.ndar
         ints[LAST_TOUCH] = j
 
 
-@njit
+@njit(export="void(f8[:, ::1], b1[::1], f8[::1], i8[::1], f8[::1], f8[:, ::1], f8[:, ::1])")
 def _roll_ball(rob: np.ndarray, act: np.ndarray, ball: np.ndarray, ints: np.ndarray,
                k: np.ndarray, rr: np.ndarray, posts: np.ndarray) -> None:
     """Advance the free ball by one step (see :func:`roll_ball`)."""

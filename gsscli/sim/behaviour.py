@@ -82,7 +82,7 @@ def reach_time(world: World, consts: Consts, robot: int, px: float, py: float) -
     return float(_reach_time(world.rob, consts.rr, robot, px, py))
 
 
-@njit
+@njit(export="f8(f8[:, ::1], f8[:, ::1], i8, f8, f8)")
 def _reach_time(rob: np.ndarray, rr: np.ndarray, robot: int, px: float, py: float) -> float:
     """Eq. 8 (see :func:`reach_time`)."""
     dx, dy = px - rob[X, robot], py - rob[Y, robot]
@@ -289,7 +289,8 @@ def _behave(rob: np.ndarray, act: np.ndarray, ball: np.ndarray, ints: np.ndarray
         _chase(rob, k, rr, att, px, py)
 
 
-@njit
+@njit(export="i8(f8[:, ::1], b1[::1], f8[::1], i8[::1], f8[::1], f8[::1], f8[:, ::1], "
+             "f8[:, ::1], f8)")
 def _step_robots(rob: np.ndarray, act: np.ndarray, ball: np.ndarray, ints: np.ndarray,
                  sgn: np.ndarray, k: np.ndarray, rr: np.ndarray, posts: np.ndarray,
                  t: float) -> int:

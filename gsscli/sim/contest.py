@@ -59,7 +59,7 @@ def _touching(rob: np.ndarray, act: np.ndarray, ball: np.ndarray, k: np.ndarray,
     return (dx * math.cos(th) + dy * math.sin(th)) / d >= k[K_TAKE_COS]
 
 
-@njit
+@njit(export="i8(f8[:, ::1], b1[::1], f8[::1], i8[::1], f8[::1], f8[:, ::1], f8[::1], f8, f8)")
 def _contest(rob: np.ndarray, act: np.ndarray, ball: np.ndarray, ints: np.ndarray,
              k: np.ndarray, rr: np.ndarray, pl: np.ndarray, now: float,
              steal_time: float) -> int:

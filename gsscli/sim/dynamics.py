@@ -68,7 +68,7 @@ def _wrap(a: float) -> float:
     return (a + math.pi) % TAU - math.pi
 
 
-@njit
+@njit(export="void(f8[:, ::1], f8[::1], f8[:, ::1], i8, f8, f8, f8, f8)")
 def _drive(rob: np.ndarray, k: np.ndarray, rr: np.ndarray, robot: int, tx: float, ty: float,
            heading: float, budget: float) -> None:
     """Turn ``robot`` towards ``heading``, then walk towards (tx, ty) with the time left."""
@@ -111,7 +111,7 @@ def _attach_ball(rob: np.ndarray, ball: np.ndarray, ints: np.ndarray, k: np.ndar
     ball[BVY] = 0.0
 
 
-@njit
+@njit(export="b1(f8[:, ::1], b1[::1], f8[::1], i8[::1], f8[::1], f8[:, ::1])")
 def _separate(rob: np.ndarray, act: np.ndarray, ball: np.ndarray, ints: np.ndarray,
               k: np.ndarray, rr: np.ndarray) -> bool:
     """One pass of contact resolution (see :func:`separate`); True if anything moved."""
@@ -182,7 +182,7 @@ def separate(world: World, consts: Consts) -> bool:
     return bool(_separate(world.rob, world.act, world.ball, world.ints, consts.k, consts.rr))
 
 
-@njit
+@njit(export="b1(f8[:, ::1], b1[::1], f8[::1], i8[::1], f8[::1], f8[::1], f8[:, ::1], f8)")
 def _constrain(rob: np.ndarray, act: np.ndarray, ball: np.ndarray, ints: np.ndarray,
                sgn: np.ndarray, k: np.ndarray, rr: np.ndarray, margin: float) -> bool:
     """Put every robot back where it may stand (see :func:`constrain`)."""
@@ -228,7 +228,7 @@ def _ball_on_carpet(rob: np.ndarray, k: np.ndarray, rr: np.ndarray, robot: int) 
     rob[Y, robot] -= fy - min(max(fy, -ly), ly)
 
 
-@njit
+@njit(export="void(f8[:, ::1], f8[::1], f8[:, ::1], i8)")
 def _confine(rob: np.ndarray, k: np.ndarray, rr: np.ndarray, robot: int) -> None:
     """Keep ``robot`` on the carpet and out of the goals."""
     r = rr[RADIUS, robot]
@@ -254,7 +254,7 @@ def confine(world: World, consts: Consts, robot: int) -> None:
     _confine(world.rob, consts.k, consts.rr, robot)
 
 
-@njit
+@njit(export="b1(f8[:, ::1], f8[::1], f8[::1], i8)")
 def _in_own_area(rob: np.ndarray, sgn: np.ndarray, k: np.ndarray, robot: int) -> bool:
     """Whether the centre of ``robot`` is in its own team's penalty area."""
     xt = sgn[robot // 4] * rob[X, robot]
@@ -266,7 +266,7 @@ def in_own_area(world: World, consts: Consts, robot: int) -> bool:
     return bool(_in_own_area(world.rob, world.sgn, consts.k, robot))
 
 
-@njit
+@njit(export="void(f8[:, ::1], f8[::1], f8[::1], i8, f8)")
 def _keep_out_of_area(rob: np.ndarray, sgn: np.ndarray, k: np.ndarray, robot: int,
                       margin: float) -> None:
     """Move field player ``robot`` to the nearest point just outside its own penalty area."""
@@ -287,7 +287,7 @@ def keep_out_of_area(world: World, consts: Consts, robot: int, margin: float) ->
     _keep_out_of_area(world.rob, world.sgn, consts.k, robot, margin)
 
 
-@njit
+@njit(export="void(f8[:, ::1], b1[::1], f8[::1], i8[::1], f8[::1], f8[::1], f8[:, ::1], f8)")
 def _settle(rob: np.ndarray, act: np.ndarray, ball: np.ndarray, ints: np.ndarray,
             sgn: np.ndarray, k: np.ndarray, rr: np.ndarray, margin: float) -> None:
     """Resolve contacts and the field's limits, alternately until nothing moves (≤ 8 rounds).

@@ -1,56 +1,129 @@
-"""The simulator's compiler: Numba, with its on-disk cache, and a hypot that matches Python's.
+"""The simulator's compiler: Numba, ahead of time by default, and a hypot that matches Python's.
 
 Every per-step computation of the simulator (behaviour, contacts, the rolling ball)
 is written once, as a plain Python function over the world's small arrays
-(:mod:`gsscli.sim.state`), and compiled by :func:`njit` to machine code: the first
-use after an install compiles it (tens of seconds, once) and stores it in Numba's
-on-disk cache; later processes load it (a fraction of a second).
+(:mod:`gsscli.sim.state`), and decorated with :func:`njit`. Those that Python calls
+(the match loop, the referee, the tests) say so with their argument types,
+``@njit(export="i8(f8[:, ::1], …)")``; the others are only called by compiled code.
 
-The cache lives in ``$NUMBA_CACHE_DIR`` (default ``~/.cache/gsscli/numba``), in a
-folder named by a hash of the compiled modules' sources (:mod:`gsscli.sim.jitcache`).
-Numba itself checks only the time stamp of the file a cached function is defined in,
-not of the files of the functions it calls (``behaviour._step_robots`` calls
-``dynamics._drive``), so without the hash an edit to ``dynamics.py`` could leave a
-stale compiled behaviour in use; with it, any edit gives a fresh cache. Every module
-that defines a compiled function must be in ``jitcache.COMPILED_SOURCES`` (a test
-checks); ``gss cache clean`` removes the folders of other versions.
-``NUMBA_DISABLE_JIT=1`` runs the same functions as plain Python (slow; for
-debugging). Only the simulator imports this module: ``gss decide`` and the scorer
-never load Numba.
+**Ahead of time** (``GSSCLI_NATIVE`` ``auto``, the default, or ``aot``): the first
+import after an install compiles them with ``numba.pycc`` into one ordinary extension
+module (:func:`gsscli.sim.jitcache.extension_name`, beside the decision kernels'
+in :func:`gsscli.model.native.cache_dir`; in a child process, under a lock, once), and
+every later process loads that file in milliseconds: an exported function is then the
+extension's, an internal one stays the plain Python function (compiled into its
+callers in the extension, never run here), and **Numba is not imported**. That saves
+each process that plays matches (a tournament's forkserver, ``gss match``) importing
+Numba and loading its cache: about 0.6 s of CPU ("Eleventh round" in
+``docs/performance.md``). In ``auto`` mode a failed build (no C compiler) falls back
+to the just-in-time compiler with one warning; ``aot`` makes it an error.
 
-Bit for bit the same as Python: the compiled code uses the same C library for
-``atan2``, ``sin``, ``cos``, ``sqrt`` and the same floor-modulo; only ``math.hypot``
-differs (CPython computes it its own, correctly rounded way, glibc's ``hypot`` is
-within an ulp), so the compiled code calls :func:`hypot`, a transcription of
-CPython's algorithm (``Modules/mathmodule.c``, ``vector_norm``, 3.11) — tested
-equal to ``math.hypot`` on millions of values (tests/sim/test_sim_jit.py).
+**Just in time** (``GSSCLI_NATIVE=jit``, and in the build's child process):
+:func:`njit` is Numba's, with its on-disk cache in ``$NUMBA_CACHE_DIR`` (default
+``~/.cache/gsscli/numba``), in a folder named by a hash of the compiled modules'
+sources (:mod:`gsscli.sim.jitcache`). Numba itself checks only the time stamp of the
+file a cached function is defined in, not of the files of the functions it calls
+(``behaviour._step_robots`` calls ``dynamics._drive``), so without the hash an edit to
+``dynamics.py`` could leave a stale compiled behaviour in use; with it, any edit gives
+a fresh cache (and a fresh extension). Every module that defines a compiled function
+must be in ``jitcache.COMPILED_SOURCES`` (a test checks); ``gss cache clean`` removes
+the builds of other versions. ``NUMBA_DISABLE_JIT=1`` (with ``GSSCLI_NATIVE=jit``)
+runs the same functions as plain Python (slow; for debugging). The mode is chosen once,
+when this module is first imported. Only the simulator imports it: ``gss decide`` and
+the scorer never load it.
+
+Both builds give the same bits (tests/sim/test_sim_aot.py): the same functions, types
+and IEEE arithmetic, no fast-math. And the same as Python: the compiled code uses the
+same C library for ``atan2``, ``sin``, ``cos``, ``sqrt`` and the same floor-modulo;
+only ``math.hypot`` differs (CPython computes it its own, correctly rounded way,
+glibc's ``hypot`` is within an ulp), so the compiled code calls :func:`hypot`, a
+transcription of CPython's algorithm (``Modules/mathmodule.c``, ``vector_norm``, 3.11)
+— tested equal to ``math.hypot`` on millions of values (tests/sim/test_sim_jit.py).
 """
 
 from __future__ import annotations
 
 import math
 import os
+import warnings
 from collections.abc import Callable
-from typing import Any, TypeVar
+from types import ModuleType
+from typing import Any, TypeVar, overload
 
-# The C library's functions, never Intel's SVML (other bits): before Numba is imported.
-os.environ.setdefault("NUMBA_DISABLE_INTEL_SVML", "1")
-
-import numba
-
-from gsscli.sim.jitcache import cache_dir
-
-numba.config.CACHE_DIR = str(cache_dir())  # type: ignore[attr-defined]
+from gsscli.model import native
+from gsscli.sim import jitcache
 
 F = TypeVar("F", bound=Callable[..., Any])
 
+#: Set in the build's child process: compile with Numba (the builder reads :data:`EXPORTED`).
+BUILDING = "GSSCLI_SIM_BUILDING"
+
+#: In the just-in-time mode, every exported function: its export name → (dispatcher, signature).
+EXPORTED: dict[str, tuple[Any, str]] = {}
+
+
+def _load() -> ModuleType | None:
+    """Return the ahead-of-time extension (built first if missing), or None: compile with Numba."""
+    if os.environ.get(BUILDING) == "1" or os.environ.get("NUMBA_DISABLE_JIT", "0") not in ("", "0"):
+        return None
+    mode = native.native_mode()
+    if mode == "jit":
+        return None
+    cpu = native.cpu_level()
+    try:
+        return native.load_or_build(jitcache.extension_name(cpu), cpu, "gsscli.sim.build",
+                                    "the simulator", env={BUILDING: "1"})
+    except (OSError, ImportError, RuntimeError) as exc:
+        if mode == "aot":
+            raise
+        warnings.warn(f"gsscli: the compiled simulator is unavailable ahead of time ({exc}); "
+                      "compiling it just in time instead", RuntimeWarning, stacklevel=2)
+        return None
+
+
+#: The extension module, or None when Numba compiles (just in time, or building).
+EXTENSION = _load()
+
+if EXTENSION is None:
+    # The C library's functions, never Intel's SVML (other bits): before Numba is imported.
+    os.environ.setdefault("NUMBA_DISABLE_INTEL_SVML", "1")
+    import numba
+
+    numba.config.CACHE_DIR = str(jitcache.cache_dir())  # type: ignore[attr-defined]
+
+
+def export_name(fn: Callable[..., Any]) -> str:
+    """Return ``fn``'s name in the extension (``stepper_quiet_steps`` for ``_quiet_steps``)."""
+    return f"{fn.__module__.rpartition('.')[2]}_{fn.__name__.lstrip('_')}"
+
+
+@overload
+def njit(fn: F, *, export: str | None = None) -> F: ...
+
+
+@overload
+def njit(fn: None = None, *, export: str | None = None) -> Callable[[F], F]: ...
+
+
+def njit(fn: F | None = None, *, export: str | None = None) -> F | Callable[[F], F]:
+    """Compile ``fn`` (no Python objects); ``export``: its Numba signature, if Python calls it.
+
+    Ahead of time, an exported function is the extension's and any other stays ``fn``
+    (compiled into its callers only); just in time, Numba's dispatcher (cached on disk).
+    """
+    def decorate(f: F) -> F:
+        if EXTENSION is not None:
+            out: F = getattr(EXTENSION, export_name(f)) if export else f
+            return out
+        compiled: F = numba.njit(cache=True, nogil=True)(f)  # type: ignore[assignment]
+        if export:
+            EXPORTED[export_name(f)] = (compiled, export)
+        return compiled
+
+    return decorate if fn is None else decorate(fn)
+
+
 _T27 = 134217729.0  # 2**27 + 1: Veltkamp's splitting constant
-
-
-def njit(fn: F) -> F:
-    """Compile ``fn`` with Numba (no Python objects, cached on disk)."""
-    out: F = numba.njit(cache=True, nogil=True)(fn)  # type: ignore[assignment]
-    return out
 
 
 @njit
@@ -72,7 +145,7 @@ def _split_square(x: float, csum: float, frac1: float, frac2: float,
     return csum, frac1, frac2, frac3
 
 
-@njit
+@njit(export="f8(f8, f8)")
 def hypot(a: float, b: float) -> float:
     """√(a² + b²), bit-identical to CPython 3.11's ``math.hypot(a, b)``."""
     a, b = abs(a), abs(b)

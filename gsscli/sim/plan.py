@@ -74,7 +74,7 @@ def plan_update(p: Plan, pl: np.ndarray) -> None:
     p.touch = {j: since for j, since in enumerate(touch) if since == since}  # not NaN
 
 
-@njit
+@njit(export="b1(f8[:, ::1], f8[::1], f8[::1], f8[:, ::1], f8[::1], i8, f8, f8)")
 def _execute_plan(rob: np.ndarray, ball: np.ndarray, k: np.ndarray, rr: np.ndarray,
                   pl: np.ndarray, i: int, t: float, budget: float) -> bool:
     """Advance robot ``i``'s plan ``pl`` by ``budget`` seconds at time ``t``; True: kick now."""

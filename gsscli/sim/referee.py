@@ -106,7 +106,7 @@ def kickoff(world: World, consts: Consts, kicking_team: int) -> None:
     world.attacker = [-1, -1]
 
 
-@njit
+@njit(export="b1(f8[::1], f8[::1])")
 def _ball_outside(ball: np.ndarray, k: np.ndarray) -> bool:
     """Whether the ball's centre is past a side or an end line (a goal or out to check)."""
     return not (abs(ball[BX]) <= k[K_HL] and abs(ball[BY]) <= k[K_HW])
@@ -163,7 +163,7 @@ def place_ball(world: World, consts: Consts, referee: RefereeConfig, x: float, y
         world.x[i], world.y[i] = x + dx / d * d_min, y + dy / d * d_min
 
 
-@njit
+@njit(export="b1(i8[::1], f8, f8, b1, f8)")
 def _holding_due(ints: np.ndarray, t: float, hold_start: float, on: bool,
                  limit: float) -> bool:
     """Whether the holding rule (``on``) takes the ball: held longer than ``limit`` s."""
@@ -183,7 +183,7 @@ def check_holding(world: World, referee: RefereeConfig,
     return Call("hold", team_of(i), i, {"held_s": held})
 
 
-@njit
+@njit(export="i8(f8[:, ::1], b1[::1], f8[::1], f8[::1])")
 def _illegal_defenders(rob: np.ndarray, act: np.ndarray, sgn: np.ndarray,
                        k: np.ndarray) -> int:
     """Return the active field players with their centre in their own penalty area (bits 1 << i)."""
@@ -225,7 +225,7 @@ def remove(world: World, consts: Consts, robot: int, until: float) -> None:
         world.attacker[team_of(robot)] = -1
 
 
-@njit
+@njit(export="i8(b1[::1], f8[::1], f8)")
 def _returning(act: np.ndarray, pen: np.ndarray, t: float) -> int:
     """Return the removed robots whose penalty is over at time ``t`` (bits 1 << i)."""
     due = 0

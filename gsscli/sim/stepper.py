@@ -52,7 +52,8 @@ DUE_ILLEGAL = 8  # a field player stands in its own penalty area
 TAKE = 16  # step(): TAKE + robot when ``robot`` takes the ball
 
 
-@njit
+@njit(export="i8(f8[:, ::1], b1[::1], f8[::1], i8[::1], f8[::1], f8[::1], f8[::1], f8[::1], "
+             "f8, f8)")
 def _referee_due(rob: np.ndarray, act: np.ndarray, ball: np.ndarray, ints: np.ndarray,
                  sgn: np.ndarray, k: np.ndarray, ref: np.ndarray, pen: np.ndarray, t: float,
                  hold_start: float) -> int:
@@ -69,7 +70,8 @@ def _referee_due(rob: np.ndarray, act: np.ndarray, ball: np.ndarray, ints: np.nd
     return due
 
 
-@njit
+@njit(export="i8(f8[:, ::1], b1[::1], f8[::1], i8[::1], f8[::1], f8[::1], f8[:, ::1], "
+             "f8[::1], f8[::1], f8, f8)")
 def _settle_due(rob: np.ndarray, act: np.ndarray, ball: np.ndarray, ints: np.ndarray,
                 sgn: np.ndarray, k: np.ndarray, rr: np.ndarray, ref: np.ndarray,
                 pen: np.ndarray, t: float, hold_start: float) -> int:
@@ -78,7 +80,8 @@ def _settle_due(rob: np.ndarray, act: np.ndarray, ball: np.ndarray, ints: np.nda
     return _referee_due(rob, act, ball, ints, sgn, k, ref, pen, t, hold_start)
 
 
-@njit
+@njit(export="i8(f8[:, ::1], b1[::1], f8[::1], i8[::1], f8[::1], f8[::1], f8[:, ::1], "
+             "f8[:, ::1], f8[::1], f8[::1], f8, f8)")
 def _step(rob: np.ndarray, act: np.ndarray, ball: np.ndarray, ints: np.ndarray,
           sgn: np.ndarray, k: np.ndarray, rr: np.ndarray, posts: np.ndarray, ref: np.ndarray,
           pen: np.ndarray, t: float, hold_start: float) -> int:
@@ -93,7 +96,8 @@ def _step(rob: np.ndarray, act: np.ndarray, ball: np.ndarray, ints: np.ndarray,
     return _settle_due(rob, act, ball, ints, sgn, k, rr, ref, pen, t, hold_start)
 
 
-@njit
+@njit(export="UniTuple(i8, 2)(f8[:, ::1], b1[::1], f8[::1], i8[::1], f8[::1], f8[::1], "
+             "f8[:, ::1], f8[:, ::1], f8[::1], f8[::1], i8, i8, f8, i8, f8[::1])")
 def _quiet_steps(rob: np.ndarray, act: np.ndarray, ball: np.ndarray, ints: np.ndarray,
                  sgn: np.ndarray, k: np.ndarray, rr: np.ndarray, posts: np.ndarray,
                  ref: np.ndarray, pen: np.ndarray, k0: int, n_max: int, hold_start: float,
@@ -131,7 +135,9 @@ def quiet_steps(world: World, consts: Consts, k0: int, n_max: int, watch: int,
     return int(n), int(due)
 
 
-@njit
+@njit(export="Tuple((i8, i8, b1))(f8[:, ::1], b1[::1], f8[::1], i8[::1], f8[::1], f8[::1], "
+             "f8[:, ::1], f8[:, ::1], f8[::1], f8[::1], f8[::1], f8, i8, i8, f8, f8, "
+             "f8[::1])")
 def _held_steps(rob: np.ndarray, act: np.ndarray, ball: np.ndarray, ints: np.ndarray,
                 sgn: np.ndarray, k: np.ndarray, rr: np.ndarray, posts: np.ndarray,
                 ref: np.ndarray, pen: np.ndarray, pl: np.ndarray, t0: float, k0: int,

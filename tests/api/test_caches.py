@@ -53,6 +53,8 @@ def fake(tmp_path: Path, monkeypatch: pytest.MonkeyPatch) -> dict[str, Path]:
         "stale_tmp": _write(kdir / "tmpabc" / "gss_kernels_x.so", 50),
         "young_tmp": _write(kdir / "tmpxyz" / "gss_kernels_y.so", 40),
         "not_ours": _write(kdir / "notes.txt", 10),
+        "sim_ext": _write(kdir / (jitcache.extension_name(native.X86_64_V3) + ABI), 500),
+        "sim_ext_old": _write(kdir / ("gss_sim_00112233445566bb_x86_64_v3" + ABI), 400),
         "sim_now": _write(sdir / jitcache.source_hash() / "f.nbc", 300),
         "sim_old": _write(sdir / "00112233445566aa" / "g.nbc", 200),
         "sim_not_ours": _write(sdir / "some_project" / "h.nbc", 20),
@@ -71,9 +73,13 @@ def test_this_installs_builds_are_current_and_the_rest_are_not(fake: dict[str, P
     v2, generic = native.module_name(native.X86_64_V2), native.module_name("")
     v3 = native.module_name(native.X86_64_V3)
     current = {n for n, e in got.items() if e.current}
-    assert current == {v3, v2, generic, "tmpxyz", jitcache.source_hash()}
+    sim_v3 = jitcache.extension_name(native.X86_64_V3)
+    assert current == {v3, v2, generic, "tmpxyz", jitcache.source_hash(), sim_v3}
     assert set(got) == current | {OLD, OLD + "_x86_64_v2", "gss_kernels_fedcba9876543210",
-                                  "gss_kernels_00000000000000ff", "tmpabc", "00112233445566aa"}
+                                  "gss_kernels_00000000000000ff", "tmpabc", "00112233445566aa",
+                                  "gss_sim_00112233445566bb_x86_64_v3"}
+    assert got[sim_v3].note.startswith("simulator, x86-64-v3") and got[sim_v3].size == 500
+    assert got["gss_sim_00112233445566bb_x86_64_v3"].note == "other version"
     assert set(got[v2].paths) == {fake["v2"], fake["v2_lock"]} and got[v2].size == 1000
     assert set(got[OLD].paths) == {fake["old"], fake["old_lock"]} and got[OLD].size == 800
     assert got["gss_kernels_fedcba9876543210"].note == "other Python"
@@ -87,11 +93,11 @@ def test_this_installs_builds_are_current_and_the_rest_are_not(fake: dict[str, P
 def test_clean_removes_only_other_versions_builds(fake: dict[str, Path]) -> None:
     gone = caches.clean(dry_run=True)
     assert all(p.exists() for p in fake.values())  # a dry run touches nothing
-    removable = 800 + 700 + 600 + 50 + 200
+    removable = 800 + 700 + 600 + 50 + 200 + 400
     assert sum(e.size for e in caches.clean()) == sum(e.size for e in gone) == removable
     survivors = {k for k, p in fake.items() if p.exists()}
     assert survivors == {"v3", "v2", "v2_lock", "generic", "young_tmp", "not_ours", "sim_now",
-                         "sim_not_ours"}
+                         "sim_not_ours", "sim_ext"}
     assert caches.clean() == []
 
 
@@ -111,15 +117,15 @@ def test_missing_cache_folders_are_empty_not_errors(tmp_path: Path,
 
 def test_cli_show_and_clean(fake: dict[str, Path]) -> None:
     shown = json.loads(runner.invoke(app, ["cache", "show", "--json"]).stdout)
-    assert shown["removable_bytes"] == 800 + 700 + 600 + 50 + 200
+    assert shown["removable_bytes"] == 800 + 700 + 600 + 50 + 200 + 400
     assert shown["bytes"] == sum(e["bytes"] for e in shown["entries"])
     assert shown["folders"]["simulator"] == str(fake["sim_now"].parent.parent)
     text = runner.invoke(app, ["cache", "show"])
-    assert text.exit_code == 0 and "would remove 6" in text.stdout
+    assert text.exit_code == 0 and "would remove 7" in text.stdout
     dry = runner.invoke(app, ["cache", "clean", "--dry-run"])
-    assert dry.exit_code == 0 and "would remove 6 builds" in dry.stdout and fake["old"].exists()
+    assert dry.exit_code == 0 and "would remove 7 builds" in dry.stdout and fake["old"].exists()
     done = json.loads(runner.invoke(app, ["cache", "clean", "--json"]).stdout)
-    assert done["dry_run"] is False and len(done["removed"]) == 6 and not fake["old"].exists()
+    assert done["dry_run"] is False and len(done["removed"]) == 7 and not fake["old"].exists()
     assert "nothing to remove" in runner.invoke(app, ["cache", "clean"]).stdout
 
 

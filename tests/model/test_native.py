@@ -164,7 +164,7 @@ def test_a_bad_mode_is_refused(monkeypatch: pytest.MonkeyPatch, fresh_loader: No
         native.kernels()
 
 
-def _failing_build(name: str, path: Path, cpu: str = "") -> None:
+def _failing_build(name: str, path: Path, *args: object, **kwargs: object) -> None:
     raise RuntimeError("no C compiler")
 
 

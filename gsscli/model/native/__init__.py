@@ -54,7 +54,8 @@ from typing import Any
 from gsscli.errors import ConfigError
 from gsscli.model.native.sources import KERNEL_MODULES
 
-__all__ = ["KERNEL_MODULES", "cache_dir", "cpu_level", "kernels", "level_of", "module_name"]
+__all__ = ["KERNEL_MODULES", "cache_dir", "cpu_level", "kernels", "level_of", "load_or_build",
+           "module_name", "native_mode"]
 
 _HERE = Path(__file__).parent
 
@@ -158,8 +159,13 @@ def _load_extension(name: str, path: Path) -> ModuleType:
     return module
 
 
-def _build(name: str, path: Path, cpu: str = "") -> None:
-    """Build the extension for ``cpu`` in a child process (which imports Numba), under a lock."""
+def _build(name: str, path: Path, cpu: str = "", builder: str = "gsscli.model.native.build",
+           what: str = "the decision kernels", env: dict[str, str] | None = None) -> None:
+    """Build an extension for ``cpu`` in a child process (which imports Numba), under a lock.
+
+    The child runs ``python -m BUILDER NAME PATH CPU`` (with ``env`` added to this
+    process's environment); ``what`` names the kernels in the message people see.
+    """
     path.parent.mkdir(parents=True, exist_ok=True)
     with open(path.with_suffix(".lock"), "w") as lock:
         try:
@@ -169,14 +175,36 @@ def _build(name: str, path: Path, cpu: str = "") -> None:
             pass
         if path.exists():  # another process built it while this one waited
             return
-        sys.stderr.write("gsscli: compiling the decision kernels (once after an install or "
+        sys.stderr.write(f"gsscli: compiling {what} (once after an install or "
                          "an update, about half a minute)...\n")
         sys.stderr.flush()
         done = subprocess.run(
-            [sys.executable, "-m", "gsscli.model.native.build", name, str(path), cpu],
-            stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True, check=False)
+            [sys.executable, "-m", builder, name, str(path), cpu],
+            stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True, check=False,
+            env=None if env is None else {**os.environ, **env})
         if done.returncode != 0 or not path.exists():
-            raise RuntimeError(f"building the compiled kernels failed:\n{done.stdout[-2000:]}")
+            raise RuntimeError(f"building {what} failed:\n{done.stdout[-2000:]}")
+
+
+def load_or_build(name: str, cpu: str, builder: str, what: str,
+                  env: dict[str, str] | None = None) -> ModuleType:
+    """Load the extension module ``name`` from :func:`cache_dir`, building it first if missing.
+
+    :func:`kernels` uses it for the decision kernels, :mod:`gsscli.sim.jit` for the
+    simulator's (``builder``: the module that builds it, see :func:`_build`).
+    """
+    path = _extension_path(name)
+    if not path.exists():
+        _build(name, path, cpu, builder, what, env)
+    return _load_extension(name, path)
+
+
+def native_mode() -> str:
+    """Return ``$GSSCLI_NATIVE`` (``auto``, ``aot`` or ``jit``; default ``auto``), checked."""
+    mode = os.environ.get("GSSCLI_NATIVE", "auto")
+    if mode not in ("auto", "aot", "jit"):
+        raise ConfigError(f"GSSCLI_NATIVE must be auto, aot or jit, not {mode!r}")
+    return mode
 
 
 @lru_cache(maxsize=1)
@@ -185,17 +213,12 @@ def kernels() -> Any:
 
     Their names are those of the kernel modules' ``EXPORTS``.
     """
-    mode = os.environ.get("GSSCLI_NATIVE", "auto")
-    if mode not in ("auto", "aot", "jit"):
-        raise ConfigError(f"GSSCLI_NATIVE must be auto, aot or jit, not {mode!r}")
+    mode = native_mode()
     if mode != "jit":
         cpu = cpu_level()
-        name = module_name(cpu)
-        path = _extension_path(name)
         try:
-            if not path.exists():
-                _build(name, path, cpu)
-            return _load_extension(name, path)
+            return load_or_build(module_name(cpu), cpu, "gsscli.model.native.build",
+                                 "the decision kernels")
         except (OSError, ImportError, RuntimeError) as exc:
             if mode == "aot":
                 raise

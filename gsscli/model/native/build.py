@@ -14,12 +14,14 @@ import os
 import shutil
 import sys
 import tempfile
+from collections.abc import Iterable
 from pathlib import Path
 from types import ModuleType, SimpleNamespace
+from typing import Any
 
 from gsscli.model.native.sources import KERNEL_MODULES
 
-__all__ = ["build_extension", "jit_kernels"]
+__all__ = ["build_extension", "compile_extension", "jit_kernels"]
 
 # Intel's SVML (when installed) would replace the C library's atan2, acos, … in the
 # loops LLVM vectorises, and with it the bits: off, before Numba is first imported.
@@ -33,23 +35,35 @@ def _kernel_modules() -> list[ModuleType]:
 def build_extension(name: str, path: Path, cpu: str = "") -> None:
     """Compile every kernel's ``EXPORTS`` into one extension module ``name`` at ``path``.
 
+    Code for ``cpu``, a named level whose features LLVM implies (``x86-64-v2``; never
+    ``host``, which would be the CPU *model* with every feature it implies, not those
+    the machine exposes), or the platform's generic baseline (``""``); no fast-math: the
+    same IEEE arithmetic as numpy, and numpy's error model.
+    """
+    exports = [(export, signature, getattr(module, export)) for module in _kernel_modules()
+               for export, signature in module.EXPORTS.items()]
+    compile_extension(name, path, cpu, exports, numpy_errors=True)
+
+
+def compile_extension(name: str, path: Path, cpu: str,
+                      exports: Iterable[tuple[str, str, Any]], numpy_errors: bool) -> None:
+    """Compile ``exports`` (name, Numba signature, function) with ``numba.pycc``.
+
     Built in a temporary folder and moved into place, so that a reader never sees a
-    half-written file. Code for ``cpu``, a named level whose features LLVM implies
-    (``x86-64-v2``; never ``host``, which would be the CPU *model* with every feature
-    it implies, not those the machine exposes), or the platform's generic baseline
-    (``""``); no fast-math: the same IEEE arithmetic as numpy.
+    half-written file. ``numpy_errors``: x / 0 is ±inf or NaN (the decision kernels);
+    otherwise Python's error model, ZeroDivisionError (the simulator, as its JIT build).
     """
     from numba.pycc import CC, compiler
 
-    _numpy_error_model(compiler)
+    if numpy_errors:
+        _numpy_error_model(compiler)
     with tempfile.TemporaryDirectory(dir=path.parent) as tmp:
         cc = CC(name)
         cc.output_dir = tmp
         cc.verbose = False
         cc.target_cpu = cpu
-        for module in _kernel_modules():
-            for export, signature in module.EXPORTS.items():
-                cc.export(export, signature)(getattr(module, export))
+        for export, signature, function in exports:
+            cc.export(export, signature)(function)
         cc.compile()
         built = next(Path(tmp).glob(f"{name}*"))
         shutil.move(str(built), str(path))
