@@ -154,14 +154,26 @@ def bench_gss(paths: list[Path], repeats: int = 200) -> dict[str, float]:
 
 
 def kernel_build() -> dict[str, str]:
-    """Which build of the compiled kernels this process runs (the figures depend on it).
+    """Which build of the compiled decision kernels this process runs (the figures depend on it).
 
     ``build`` is ``aot`` (the extension module, ``module`` its file name, ``cpu`` the
     level it was built for, read from its name) or ``jit`` (Numba's, for this CPU).
     """
-    from gsscli.model.native import kernels, level_of
+    from gsscli.model.native import kernels
 
-    path = getattr(kernels(), "__file__", None)
+    return _build_of(getattr(kernels(), "__file__", None))
+
+
+def simulator_build() -> dict[str, str]:
+    """Which build of the compiled simulator step this process runs, as :func:`kernel_build`."""
+    from gsscli.sim import jit
+
+    return _build_of(getattr(jit.EXTENSION, "__file__", None))
+
+
+def _build_of(path: str | None) -> dict[str, str]:
+    from gsscli.model.native import level_of
+
     if not path:
         return {"build": "jit", "cpu": "host", "module": ""}
     return {"build": "aot", "cpu": level_of(path) or "generic", "module": Path(path).name}

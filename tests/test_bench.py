@@ -81,6 +81,24 @@ def test_the_kernel_build_is_reported(monkeypatch) -> None:
     assert bench.kernel_build() == {"build": "jit", "cpu": "host", "module": ""}
 
 
+def test_the_simulator_build_is_reported(monkeypatch) -> None:
+    from gsscli import bench
+    from gsscli.sim import jit
+
+    if jit.EXTENSION is not None:
+        assert bench.simulator_build() == {
+            "build": "aot", "cpu": native_level(jit.EXTENSION.__file__),
+            "module": Path(jit.EXTENSION.__file__).name}
+    monkeypatch.setattr(jit, "EXTENSION", None)  # GSSCLI_NATIVE=jit, or a failed build
+    assert bench.simulator_build() == {"build": "jit", "cpu": "host", "module": ""}
+
+
+def native_level(path: str) -> str:
+    from gsscli.model.native import level_of
+
+    return level_of(path) or "generic"
+
+
 def test_the_floor_is_the_scorers_own_arc_tangent() -> None:
     from gsscli import bench
 

@@ -47,8 +47,8 @@ if TYPE_CHECKING:
     from gsscli.model.uncertainty import ExpectedDecision
     from gsscli.sim.logdata import ACTION_COLUMNS, MatchLog, load_log
 
-# Matches, tournaments and logs are imported on first use: the simulator (and Numba,
-# which it imports) costs ~0.3 s, and `gss score` / `gss decide` never need it.
+# Matches, tournaments and logs are imported on first use: the simulator costs ~0.1 s
+# (~0.3 s more with GSSCLI_NATIVE=jit: Numba), and `gss score` / `gss decide` never need it.
 _LAZY = {
     "load_results": "gsscli.api.play", "play_match": "gsscli.api.play",
     "replay_tournament_match": "gsscli.api.play", "run_tournament": "gsscli.api.play",

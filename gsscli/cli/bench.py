@@ -55,6 +55,7 @@ def bench(
     res["kernels"] = b.kernel_build()
     res["cli"] = b.bench_cli(paths[0], 3 if quick else 7)
     if not quick:
+        res["simulator"] = b.simulator_build()
         res["match"] = b.bench_match()
         res["table1"] = b.bench_tournament(tournament)
     if baseline_ref is not None:
@@ -106,11 +107,12 @@ def _render_notes(con: Any, res: dict[str, Any]) -> None:
                        f"position ({f['atan2_ns']:.2f} ns each, its own, vectorised; the C "
                        f"library's: {f['libm_atan2_ns']:.1f} ns) alone allow at most "
                        f"{f['max_evals_per_s'] / 1e6:.1f} M evaluations/s on this CPU"))
-    if "kernels" in res:
-        k = res["kernels"]
-        built = (f"ahead of time for {k['cpu']} ({k['module']})" if k["build"] == "aot"
-                 else "by Numba's just-in-time compiler, for this CPU")
-        con.print(Text(f"decision kernels: compiled {built}"))
+    for key, what in (("kernels", "decision kernels"), ("simulator", "simulator step")):
+        if key in res:
+            k = res[key]
+            built = (f"ahead of time for {k['cpu']} ({k['module']})" if k["build"] == "aot"
+                     else "by Numba's just-in-time compiler, for this CPU")
+            con.print(Text(f"{what}: compiled {built}"))
     c = res["cli"]
     numpy_s = f", `import numpy` {c['numpy_median_s']:.3f} s" if "numpy_median_s" in c else ""
     con.print(Text(f"`{c['command']}`: {c['median_s']:.3f} s median{numpy_s}"))

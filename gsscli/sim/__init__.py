@@ -37,8 +37,8 @@ __all__ = [
 
 
 def __getattr__(name: str) -> Any:
-    # The match loop (and Numba, which it imports: ~0.3 s) on first use: a
-    # tournament's parent reads match configs but never plays a match itself.
+    # The match loop (and the compiled step it loads, or with GSSCLI_NATIVE=jit Numba:
+    # ~0.3 s) on first use: a tournament's parent reads match configs but never plays.
     if name != "play_match":
         raise AttributeError(f"module {__name__!r} has no attribute {name!r}")
     value = importlib.import_module("gsscli.sim.match").play_match

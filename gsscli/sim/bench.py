@@ -27,7 +27,7 @@ def default_config() -> MatchConfig:
 
 
 def warm_up() -> float:
-    """Play 2 × 1 s of the shipped match: loads (or compiles) the compiled step; wall s."""
+    """Play 2 × 1 s of the shipped match: loads what a match needs first; wall s."""
     t0 = time.perf_counter()
     cfg = default_config().model_copy(update={"half_length_s": 1.0})
     _Match(cfg, np.random.default_rng(0), None, False, False, False).run(0)
@@ -38,9 +38,9 @@ def bench_match(config: MatchConfig | str | Path | None = None, seed: int | None
                 *, profile: bool = False, top: int = 12) -> dict[str, Any]:
     """Play one match in this process and time it.
 
-    The first call in a process also loads the compiled simulator from Numba's
-    cache (or compiles it, once per install); :func:`warm_up` does that first so
-    that the figure is the steady speed.
+    The first call in a process also loads what a match needs first (the strategies,
+    the decision kernels; with ``GSSCLI_NATIVE=jit`` the simulator from Numba's cache);
+    :func:`warm_up` does that first so that the figure is the steady speed.
 
     Returns
     -------

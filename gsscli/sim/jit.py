@@ -11,10 +11,10 @@ import after an install compiles them with ``numba.pycc`` into one ordinary exte
 module (:func:`gsscli.sim.jitcache.extension_name`, beside the decision kernels'
 in :func:`gsscli.model.native.cache_dir`; in a child process, under a lock, once), and
 every later process loads that file in milliseconds: an exported function is then the
-extension's, an internal one stays the plain Python function (compiled into its
-callers in the extension, never run here), and **Numba is not imported**. That saves
-each process that plays matches (a tournament's forkserver, ``gss match``) importing
-Numba and loading its cache: about 0.6 s of CPU ("Eleventh round" in
+extension's, an internal one exists only compiled into its callers (called from
+Python, its stand-in raises), and **Numba is not imported**. That saves each process
+that plays matches (a tournament's forkserver, ``gss match``) importing Numba and
+loading its cache: about 0.6 s of CPU ("Eleventh round" in
 ``docs/performance.md``). In ``auto`` mode a failed build (no C compiler) falls back
 to the just-in-time compiler with one warning; ``aot`` makes it an error.
 
@@ -43,6 +43,7 @@ transcription of CPython's algorithm (``Modules/mathmodule.c``, ``vector_norm``,
 
 from __future__ import annotations
 
+import functools
 import math
 import os
 import warnings
@@ -92,6 +93,18 @@ if EXTENSION is None:
     numba.config.CACHE_DIR = str(jitcache.cache_dir())  # type: ignore[attr-defined]
 
 
+def _compiled_only(f: F) -> F:
+    """Return a stand-in for ``f`` that refuses to run it as Python (``py_func``: ``f``)."""
+    @functools.wraps(f)
+    def refuse(*args: Any, **kwargs: Any) -> Any:
+        raise RuntimeError(
+            f"{f.__module__}.{f.__qualname__} is compiled into the simulator's exported "
+            "functions only, and Python called it: give it @njit(export=SIGNATURE)")
+
+    refuse.py_func = f  # type: ignore[attr-defined]
+    return refuse  # type: ignore[return-value]
+
+
 def export_name(fn: Callable[..., Any]) -> str:
     """Return ``fn``'s name in the extension (``stepper_quiet_steps`` for ``_quiet_steps``)."""
     return f"{fn.__module__.rpartition('.')[2]}_{fn.__name__.lstrip('_')}"
@@ -108,12 +121,13 @@ def njit(fn: None = None, *, export: str | None = None) -> Callable[[F], F]: ...
 def njit(fn: F | None = None, *, export: str | None = None) -> F | Callable[[F], F]:
     """Compile ``fn`` (no Python objects); ``export``: its Numba signature, if Python calls it.
 
-    Ahead of time, an exported function is the extension's and any other stays ``fn``
-    (compiled into its callers only); just in time, Numba's dispatcher (cached on disk).
+    Ahead of time, an exported function is the extension's, and any other is compiled
+    into its callers only: calling it from Python raises RuntimeError (its Python is
+    ``.py_func``, as a dispatcher's); just in time, Numba's dispatcher (cached on disk).
     """
     def decorate(f: F) -> F:
         if EXTENSION is not None:
-            out: F = getattr(EXTENSION, export_name(f)) if export else f
+            out: F = getattr(EXTENSION, export_name(f)) if export else _compiled_only(f)
             return out
         compiled: F = numba.njit(cache=True, nogil=True)(f)  # type: ignore[assignment]
         if export:

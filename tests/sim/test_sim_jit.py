@@ -9,16 +9,13 @@ import numpy as np
 import pytest
 
 from gsscli.sim import behaviour as bh
-from gsscli.sim.jit import hypot, njit
+from gsscli.sim.jit import hypot
 from tests.sim.sim_helpers import parked_world
 
 
-@njit
 def _hypots(a: np.ndarray, b: np.ndarray) -> np.ndarray:
-    out = np.empty(len(a))
-    for i in range(len(a)):
-        out[i] = hypot(a[i], b[i])
-    return out
+    """The compiled hypot (the extension's, or Numba's with GSSCLI_NATIVE=jit) over pairs."""
+    return np.array([hypot(x, y) for x, y in zip(a.tolist(), b.tolist(), strict=True)])
 
 
 @pytest.mark.parametrize("scale", [1e-7, 1e-3, 1.0, 9.0, 1e5])
