@@ -29,11 +29,15 @@ def test_play_match_is_still_importable_from_the_package() -> None:
 
 
 def test_the_preload_has_the_compiled_step_loaded_and_no_statistics() -> None:
-    # Workers forked from the server inherit this: the step loaded, scipy.stats not.
+    # Workers forked from the server inherit this: the simulator's and the decision
+    # kernels' extensions loaded (the match loop played), Numba and scipy.stats not.
     got = _run("import sys, gsscli.tournament.preload\n"
-               "from gsscli.sim import stepper\n"
-               "print(len(stepper._step.signatures) > 0, 'scipy.stats' in sys.modules)")
-    assert got == "True False"
+               "from gsscli.model import native\n"
+               "from gsscli.sim import jit\n"
+               "print('gsscli.sim.match' in sys.modules, jit.EXTENSION is not None,\n"
+               "      native.kernels.cache_info().currsize, 'numba' in sys.modules,\n"
+               "      'scipy.stats' in sys.modules)")
+    assert got == "True True 1 False False"
 
 
 @pytest.mark.skipif(not forkserver.available(), reason="no forkserver on this platform")
