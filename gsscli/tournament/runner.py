@@ -25,12 +25,12 @@ from __future__ import annotations
 import json
 import time
 import traceback
-from collections.abc import Iterable, Mapping
+from collections.abc import Iterable, Iterator, Mapping
 from concurrent.futures import FIRST_COMPLETED, Future, wait
 from concurrent.futures.process import BrokenProcessPool
 from dataclasses import dataclass, field
 from pathlib import Path
-from typing import Any, Protocol
+from typing import TYPE_CHECKING, Any, Protocol
 
 from gsscli.errors import ConfigError, StrategyCrash, UserInterrupt
 from gsscli.sim.config import MatchConfig
@@ -50,9 +50,10 @@ from gsscli.tournament.engines import (
 from gsscli.tournament.folder import Folder
 from gsscli.tournament.plan import MatchSpec, TournamentPlan, make_plan
 from gsscli.tournament.results import Loaded, ResultsWriter, read_results, rewrite_results
-from gsscli.tournament.sequential import SprtGate
 from gsscli.tournament.stops import MatchTimeout, match_timeout, user_signals
-from gsscli.tournament.summary import summarize
+
+if TYPE_CHECKING:
+    from gsscli.tournament.sequential import SprtGate
 
 __all__ = ["Engine", "MatchTask", "MatchTimeout", "Observer", "ProcessEngine", "RunOutcome",
            "SerialEngine", "TaskFn", "default_workers", "match_timeout", "play_task",
@@ -129,10 +130,10 @@ def _play(todo: Iterable[MatchSpec], configs: Mapping[int, MatchConfig], engine:
     pending: dict[Future[Record], MatchSpec] = {}
     queue = iter(todo)
     broken = False
+    _fill(pending, queue, engine, configs, task_fn, logs, log_dir)
+    _import_statistics()  # while the first matches play, not before they start
     while True:
-        while len(pending) < engine.slots and (spec := next(queue, None)) is not None:
-            task = _task(spec, configs[spec.pairing], logs, log_dir)
-            pending[engine.submit(task_fn, task)] = spec
+        _fill(pending, queue, engine, configs, task_fn, logs, log_dir)
         if not pending:
             break
         done, _ = wait(pending, return_when=FIRST_COMPLETED)
@@ -159,6 +160,34 @@ def _play(todo: Iterable[MatchSpec], configs: Mapping[int, MatchConfig], engine:
             engine.abort()
             return "broken"
     return "errors" if errors else "complete"
+
+
+def _fill(pending: dict[Future[Record], MatchSpec], queue: Iterator[MatchSpec], engine: Engine,
+          configs: Mapping[int, MatchConfig], task_fn: TaskFn, logs: TournamentLog | None,
+          log_dir: Path | None) -> None:
+    """Hand the engine matches from ``queue`` until its slots are full or none is left."""
+    while len(pending) < engine.slots and (spec := next(queue, None)) is not None:
+        task = _task(spec, configs[spec.pairing], logs, log_dir)
+        pending[engine.submit(task_fn, task)] = spec
+
+
+def _sprt_gate(plan: TournamentPlan, records: Mapping[Any, Record]) -> SprtGate | None:
+    """Return the SPRT gate of a plan with an ``sprt:`` pairing, else None (nothing to stop)."""
+    if all(p.sprt is None for p in plan.pairings):
+        return None
+    from gsscli.tournament.sequential import SprtGate
+
+    return SprtGate(plan, records)
+
+
+def _import_statistics() -> None:
+    """Import the summary's statistics (scipy.stats: ~0.5 s of CPU).
+
+    Not before the first matches are handed to the workers, which would wait for it
+    (the parent's imports are the tournament's start-up since the workers' forkserver
+    loads in less: docs/performance.md, "Eleventh round"), but beside them, once.
+    """
+    import gsscli.tournament.summary  # noqa: F401
 
 
 def _task(spec: MatchSpec, config: MatchConfig, logs: TournamentLog | None,
@@ -275,10 +304,10 @@ def run_tournament(cfg: TournamentConfig, out: str | Path, *, workers: int | Non
         loaded = read_results(folder.results_path, plan)
         # Pairings with an `sprt:` stop being scheduled once their test stops, decided
         # in seed order (gsscli.tournament.sequential): asked as each spec is drawn.
-        gate = SprtGate(plan, loaded.records)
+        gate = _sprt_gate(plan, loaded.records)
         # Lazily: a plan of millions of matches is never held as a list.
         todo = (s for s in plan.specs() if (s.pairing, s.match) not in loaded.records
-                and not gate.stopped(s.pairing))
+                and (gate is None or not gate.stopped(s.pairing)))
         n_todo = plan.total - len(loaded.records)  # read_results keeps only planned matches
         if cfg.executor.address is None:
             n_workers = _workers(workers, cfg, n_todo, oversubscribe, notes)
@@ -349,6 +378,8 @@ def _run(plan: TournamentPlan, folder: Folder, manifest: dict[str, Any], loaded:
                         engine.abort()
     finally:
         observer.stop()
+    from gsscli.tournament.summary import summarize
+
     final = read_results(folder.results_path, plan)
     summary = summarize(plan, final.records)
     played = len(final.records) - len(loaded.records)

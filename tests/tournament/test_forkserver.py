@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import subprocess
 import sys
+from pathlib import Path
 
 import pytest
 
@@ -21,6 +22,35 @@ def test_the_parent_imports_neither_numba_nor_the_match_loop() -> None:
     got = _run("import sys, gsscli.tournament.runner, gsscli.sim\n"
                "print(sorted(m for m in ('numba', 'gsscli.sim.match') if m in sys.modules))")
     assert got == "[]"
+
+
+def test_the_parent_hands_out_the_first_matches_before_it_imports_the_statistics(
+        tmp_path: Path) -> None:
+    # The summary's scipy.stats (~0.5 s) is imported beside the first matches, not before
+    # them: the workers' forkserver is ready sooner than that since the simulator is
+    # compiled ahead of time. An engine that plays each task as it is handed over notes
+    # whether scipy.stats was there at each hand-over.
+    cfg = tmp_path / "t.yaml"
+    cfg.write_text("name: tiny\nteams:\n  - {name: A, strategy: greedy}\n"
+                   "  - {name: B, strategy: greedy}\npairings:\n  - teams: [A, B]\n"
+                   "matches: 4\nseed: 1\nmatch: {half_length_s: 2, halves: 2}\n",
+                   encoding="utf-8")
+    got = _run(
+        "import sys\n"
+        "from concurrent.futures import Future\n"
+        "from gsscli.tournament import load_tournament_config, run_tournament\n"
+        "seen = []\n"
+        "class Engine:\n"
+        "    slots = 1\n"
+        "    def submit(self, fn, task):\n"
+        "        seen.append('scipy.stats' in sys.modules)\n"
+        "        fut = Future(); fut.set_result(fn(task)); return fut\n"
+        "    def close(self): pass\n"
+        "    def abort(self): pass\n"
+        f"out = run_tournament(load_tournament_config({str(cfg)!r}), {str(tmp_path / 'o')!r},\n"
+        "                     engine=Engine())\n"
+        "print(out.status, seen)")
+    assert got == "complete [False, True, True, True]"
 
 
 def test_play_match_is_still_importable_from_the_package() -> None:
