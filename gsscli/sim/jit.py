@@ -46,10 +46,11 @@ from __future__ import annotations
 import functools
 import math
 import os
+import struct
 import warnings
 from collections.abc import Callable
 from types import ModuleType
-from typing import Any, TypeVar, overload
+from typing import Any, TypeVar, cast, overload
 
 from gsscli.model import native
 from gsscli.sim import jitcache
@@ -91,6 +92,45 @@ if EXTENSION is None:
     import numba
 
     numba.config.CACHE_DIR = str(jitcache.cache_dir())  # type: ignore[attr-defined]
+
+if EXTENSION is None and not numba.config.DISABLE_JIT:  # type: ignore[attr-defined]
+    from llvmlite import ir
+    from numba.core import types
+    from numba.extending import intrinsic
+
+    from gsscli.model.native.borrow import borrowed
+
+    @intrinsic
+    def _bits_of(typingctx: Any, x: Any) -> Any:
+        """Return the IEEE 754 bits of the float64 ``x`` as an int64 (one register move)."""
+        def codegen(context: Any, builder: Any, signature: Any, args: Any) -> Any:
+            return builder.bitcast(args[0], ir.IntType(64))
+
+        return types.int64(types.float64), codegen
+
+    @intrinsic
+    def _float_of(typingctx: Any, i: Any) -> Any:
+        """Return the float64 whose IEEE 754 bits are the int64 ``i``."""
+        def codegen(context: Any, builder: Any, signature: Any, args: Any) -> Any:
+            return builder.bitcast(args[0], ir.DoubleType())
+
+        return types.float64(types.int64), codegen
+
+    # Typed as what they do in compiled code (an intrinsic takes the typing context first).
+    _bits = cast("Callable[[float], int]", _bits_of)
+    _from_bits = cast("Callable[[int], float]", _float_of)
+else:
+    def borrowed(arr: Any) -> Any:
+        """Return ``arr``: as Python (ahead of time never run), nothing is counted."""
+        return arr
+
+    def _bits(x: float) -> int:
+        """Return the IEEE 754 bits of ``x`` as an int (Python: NUMBA_DISABLE_JIT)."""
+        return int(struct.unpack("<q", struct.pack("<d", x))[0])
+
+    def _from_bits(i: int) -> float:
+        """Return the float whose IEEE 754 bits are ``i``."""
+        return float(struct.unpack("<d", struct.pack("<q", i))[0])
 
 
 def _compiled_only(f: F) -> F:
@@ -174,10 +214,20 @@ def hypot(a: float, b: float) -> float:
         return math.nan
     if mx == 0.0:
         return mx
-    max_e = math.frexp(mx)[1]
-    if max_e < -1023:  # subnormal: CPython rescales; never reached for field sizes
-        return math.sqrt(a * a + b * b)
-    scale = math.ldexp(1.0, -max_e)  # lossless scaling into [0.5, 1)
+    # max_e = frexp(mx)[1] and scale = ldexp(1.0, -max_e), lossless scaling into [0.5, 1):
+    # from mx's exponent field E (mx = 1.f · 2^(E − 1023), so max_e = E − 1022) for every
+    # E whose scale and 1/scale are normal floats, built from their bits — the same values
+    # as the C library's frexp and ldexp, without calling them (a third of this function).
+    e = (_bits(mx) >> 52) & 0x7FF
+    if 1 <= e <= 2044:
+        scale = _from_bits((2045 - e) << 52)  # 2^(1022 − E) = 2^(−max_e)
+        unscale = _from_bits((e + 1) << 52)  # 2^(E − 1022) = 1/scale, exactly
+    else:  # subnormal, or above 2^1022: never for field sizes
+        max_e = math.frexp(mx)[1]
+        if max_e < -1023:  # CPython rescales here; this transcription does not
+            return math.sqrt(a * a + b * b)
+        scale = math.ldexp(1.0, -max_e)
+        unscale = 0.0  # divide by scale below
     csum, frac1, frac2, frac3 = _split_square(a * scale, 1.0, 0.0, 0.0, 0.0)
     csum, frac1, frac2, frac3 = _split_square(b * scale, csum, frac1, frac2, frac3)
     h = math.sqrt(csum - 1.0 + (frac1 + frac2 + frac3))
@@ -198,4 +248,7 @@ def hypot(a: float, b: float) -> float:
     csum += x
     frac3 += (old - csum) + x
     x = csum - 1.0 + (frac1 + frac2 + frac3)
-    return (h + x / (2.0 * h)) / scale
+    h = h + x / (2.0 * h)
+    # h · 2^max_e and h / 2^(−max_e) are the same exact scaling: a multiplication is
+    # ~10 cycles shorter than a division.
+    return h * unscale if unscale != 0.0 else h / scale

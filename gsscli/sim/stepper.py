@@ -24,7 +24,7 @@ import numpy as np
 from gsscli.sim.behaviour import _step_robots
 from gsscli.sim.contest import _contest
 from gsscli.sim.dynamics import _settle
-from gsscli.sim.jit import njit
+from gsscli.sim.jit import borrowed, njit
 from gsscli.sim.plan import GRAB, P_PHASE, P_UNTIL, _execute_plan
 from gsscli.sim.referee import _ball_outside, _holding_due, _illegal_defenders, _returning
 from gsscli.sim.state import (
@@ -76,6 +76,9 @@ def _settle_due(rob: np.ndarray, act: np.ndarray, ball: np.ndarray, ints: np.nda
                 sgn: np.ndarray, k: np.ndarray, rr: np.ndarray, ref: np.ndarray,
                 pen: np.ndarray, t: float, hold_start: float) -> int:
     """Resolve contacts and the field's limits (``dynamics._settle``), then :func:`_referee_due`."""
+    rob, act, ball, ints, sgn, k = (borrowed(rob), borrowed(act), borrowed(ball), borrowed(ints),
+                                    borrowed(sgn), borrowed(k))
+    rr, ref, pen = borrowed(rr), borrowed(ref), borrowed(pen)
     _settle(rob, act, ball, ints, sgn, k, rr, k[K_AREA_MARGIN])
     return _referee_due(rob, act, ball, ints, sgn, k, ref, pen, t, hold_start)
 
@@ -88,8 +91,12 @@ def _step(rob: np.ndarray, act: np.ndarray, ball: np.ndarray, ints: np.ndarray,
     """Run both teams' behaviour and the free ball, then contacts and the referee's look.
 
     Returns ``TAKE + robot`` before the contacts when a robot takes the ball (see
-    :func:`step`).
+    :func:`step`). Its arrays, and those of the other exported steps, are borrowed
+    views (``jit.borrowed``): the helpers they call count no references to them.
     """
+    rob, act, ball, ints, sgn, k = (borrowed(rob), borrowed(act), borrowed(ball), borrowed(ints),
+                                    borrowed(sgn), borrowed(k))
+    rr, posts, ref, pen = borrowed(rr), borrowed(posts), borrowed(ref), borrowed(pen)
     taker = _step_robots(rob, act, ball, ints, sgn, k, rr, posts, t)
     if taker >= 0:
         return TAKE + taker
@@ -109,6 +116,10 @@ def _quiet_steps(rob: np.ndarray, act: np.ndarray, ball: np.ndarray, ints: np.nd
     of team ``watch``. Returns (steps played, the last ``due``); ``before`` is written:
     the ball before the last step.
     """
+    rob, act, ball, ints, sgn, k = (borrowed(rob), borrowed(act), borrowed(ball), borrowed(ints),
+                                    borrowed(sgn), borrowed(k))
+    rr, posts, ref, pen = borrowed(rr), borrowed(posts), borrowed(ref), borrowed(pen)
+    before = borrowed(before)
     for s in range(n_max):
         before[0] = ball[BX]
         before[1] = ball[BY]
@@ -155,6 +166,10 @@ def _held_steps(rob: np.ndarray, act: np.ndarray, ball: np.ndarray, ints: np.nda
     finds the same thief), or after ``n_max`` steps. Returns (steps played, the last
     ``due``, kick now); ``before`` is written: the ball before the last step.
     """
+    rob, act, ball, ints, sgn, k = (borrowed(rob), borrowed(act), borrowed(ball), borrowed(ints),
+                                    borrowed(sgn), borrowed(k))
+    rr, posts, ref, pen = borrowed(rr), borrowed(posts), borrowed(ref), borrowed(pen)
+    pl, before = borrowed(pl), borrowed(before)
     i, dt = ints[HOLDER], k[K_DT]
     for s in range(n_max):
         t = t0 if s == 0 else (k0 + s) * dt
