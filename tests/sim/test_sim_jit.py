@@ -18,7 +18,7 @@ def _hypots(a: np.ndarray, b: np.ndarray) -> np.ndarray:
     return np.array([hypot(x, y) for x, y in zip(a.tolist(), b.tolist(), strict=True)])
 
 
-@pytest.mark.parametrize("scale", [1e-7, 1e-3, 1.0, 9.0, 1e5])
+@pytest.mark.parametrize("scale", [1e-300, 1e-7, 1e-3, 1.0, 9.0, 1e5, 1e307])
 def test_compiled_hypot_equals_python_math_hypot_bit_for_bit(scale):
     rng = np.random.default_rng(7)
     a, b = rng.normal(0, scale, 100_000), rng.normal(0, scale, 100_000)
@@ -32,6 +32,11 @@ def test_compiled_hypot_special_values():
     assert hypot(-3.0, 4.0) == 5.0
     assert hypot(math.inf, math.nan) == math.inf
     assert math.isnan(hypot(math.nan, 1.0))
+    # the largest exponents take the C library's frexp/ldexp path, as before (their
+    # scale 2^-1023 or 2^-1024 is subnormal)
+    for a, b in ((1e308, 1e308), (1.7e308, 1.0), (4.5e307, -3e307), (2.0 ** 1022, 2.0 ** 1021),
+                 (2.2250738585072014e-308, 1e-310)):
+        assert hypot(a, b) == math.hypot(a, b)
 
 
 def test_compiled_reach_time_is_eq8_exactly():
