@@ -18,7 +18,9 @@ workers, parallel tests) wait on a lock for one build.
 of time, and Numba's just-in-time compiler with its on-disk cache if that build
 fails, e.g. without a C compiler — with one warning), ``aot`` (ahead of time or an
 error) or ``jit`` (always just in time; imports Numba in the process). The same
-functions, compiled either way, give the same bits (tests/model/test_native.py).
+functions, compiled either way, give the same bits (tests/model/test_native.py). The
+simulator's step is built the same way, by the same loader (:func:`load_or_build`),
+into an extension of its own (:mod:`gsscli.sim.jit`), and follows the same setting.
 
 **Which CPU the ahead-of-time build is for** (:func:`cpu_level`): the highest of the
 x86-64 levels this machine says it has — read from ``/proc/cpuinfo``'s flags, on Linux
