@@ -27,9 +27,9 @@ file a cached function is defined in, not of the files of the functions it calls
 ``dynamics.py`` could leave a stale compiled behaviour in use; with it, any edit gives
 a fresh cache (and a fresh extension). Every module that defines a compiled function
 must be in ``jitcache.COMPILED_SOURCES`` (a test checks); ``gss cache clean`` removes
-the builds of other versions. ``NUMBA_DISABLE_JIT=1`` (with ``GSSCLI_NATIVE=jit``)
-runs the same functions as plain Python (slow; for debugging). The mode is chosen once,
-when this module is first imported. Only the simulator imports it: ``gss decide`` and
+the builds of other versions. ``NUMBA_DISABLE_JIT=1`` runs the same functions as
+plain Python (slow; for debugging; it implies the just-in-time mode here). The mode is
+chosen once, when this module is first imported. Only the simulator imports it: ``gss decide`` and
 the scorer never load it.
 
 Both builds give the same bits (tests/sim/test_sim_aot.py): the same functions, types
