@@ -122,8 +122,10 @@ def _simulator_entries(root: Path) -> list[CacheEntry]:
     for path in sorted(root.iterdir()) if root.is_dir() else []:
         if path.is_dir() and _SIM_FOLDER.match(path.name):
             current = path.name == mine
+            # Used by GSSCLI_NATIVE=jit (or a failed ahead-of-time build) only.
             out.append(CacheEntry(SIMULATOR, path.name, (path,), _size(path), current,
-                                  "in use" if current else "other version"))
+                                  "this version's, just in time" if current
+                                  else "other version"))
     return out
 
 

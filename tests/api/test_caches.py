@@ -88,6 +88,7 @@ def test_this_installs_builds_are_current_and_the_rest_are_not(fake: dict[str, P
     in_use = native.module_name(native.cpu_level())
     assert got[in_use].note.endswith(", in use")
     assert got[jitcache.source_hash()].cache == caches.SIMULATOR
+    assert got[jitcache.source_hash()].note == "this version's, just in time"
 
 
 def test_clean_removes_only_other_versions_builds(fake: dict[str, Path]) -> None:
