@@ -47,7 +47,6 @@ import functools
 import math
 import os
 import struct
-import warnings
 from collections.abc import Callable
 from types import ModuleType
 from typing import Any, TypeVar, cast, overload
@@ -68,19 +67,8 @@ def _load() -> ModuleType | None:
     """Return the ahead-of-time extension (built first if missing), or None: compile with Numba."""
     if os.environ.get(BUILDING) == "1" or os.environ.get("NUMBA_DISABLE_JIT", "0") not in ("", "0"):
         return None
-    mode = native.native_mode()
-    if mode == "jit":
-        return None
-    cpu = native.cpu_level()
-    try:
-        return native.load_or_build(jitcache.extension_name(cpu), cpu, "gsscli.sim.build",
-                                    "the simulator", env={BUILDING: "1"})
-    except (OSError, ImportError, RuntimeError) as exc:
-        if mode == "aot":
-            raise
-        warnings.warn(f"gsscli: the compiled simulator is unavailable ahead of time ({exc}); "
-                      "compiling it just in time instead", RuntimeWarning, stacklevel=2)
-        return None
+    return native.ahead_of_time(jitcache.extension_name, "gsscli.sim.build", "the simulator",
+                                env={BUILDING: "1"})
 
 
 #: The extension module, or None when Numba compiles (just in time, or building).

@@ -22,6 +22,8 @@ import os
 import sys
 from pathlib import Path
 
+from gsscli.model import native
+
 __all__ = ["COMPILED_SOURCES", "cache_base", "cache_dir", "extension_name"]
 
 #: Every module of :mod:`gsscli.sim` that defines a compiled function (a test checks).
@@ -62,5 +64,4 @@ def extension_name(cpu: str = "") -> str:
     digest = hashlib.sha256(sys.version.encode())
     digest.update(source_hash().encode())
     digest.update((Path(__file__).parent / "build.py").read_bytes())
-    suffix = "_" + cpu.replace("-", "_") if cpu else ""
-    return f"{EXTENSION_PREFIX}{digest.hexdigest()[:16]}{suffix}"
+    return f"{EXTENSION_PREFIX}{digest.hexdigest()[:16]}{native.level_suffix(cpu)}"

@@ -100,7 +100,8 @@ def test_a_failed_build_falls_back_to_the_jit_with_a_warning_or_fails_in_aot_mod
     monkeypatch.delenv(jit.BUILDING, raising=False)
     monkeypatch.delenv("NUMBA_DISABLE_JIT", raising=False)
     monkeypatch.setenv("GSSCLI_NATIVE", "auto")
-    with pytest.warns(RuntimeWarning, match="compiled simulator is unavailable.*no C compiler"):
+    with pytest.warns(RuntimeWarning,
+                      match="the simulator could not be built ahead of time.*no C compiler"):
         assert jit._load() is None
     monkeypatch.setenv("GSSCLI_NATIVE", "aot")
     with warnings.catch_warnings():
@@ -120,6 +121,6 @@ def test_a_failed_build_in_a_fresh_process_still_plays_the_match(tmp_path: Path)
     done = _run(["-c", code], GSSCLI_NATIVE="auto", GSSCLI_CACHE_DIR=str(blocked / "native"))
     assert done.returncode == 0, done.stderr
     assert done.stdout.split() == ["True", "True"]
-    assert "compiled simulator is unavailable ahead of time" in done.stderr
+    assert "the simulator could not be built ahead of time" in done.stderr
     refused = _run(["-c", code], GSSCLI_NATIVE="aot", GSSCLI_CACHE_DIR=str(blocked / "native"))
     assert refused.returncode != 0 and "Error" in refused.stderr

@@ -48,6 +48,7 @@ import os
 import subprocess
 import sys
 import warnings
+from collections.abc import Callable
 from functools import lru_cache
 from pathlib import Path
 from types import ModuleType
@@ -56,8 +57,8 @@ from typing import Any
 from gsscli.errors import ConfigError
 from gsscli.model.native.sources import KERNEL_MODULES
 
-__all__ = ["KERNEL_MODULES", "cache_dir", "cpu_level", "kernels", "level_of", "load_or_build",
-           "module_name", "native_mode"]
+__all__ = ["KERNEL_MODULES", "ahead_of_time", "cache_dir", "cpu_level", "kernels", "level_of",
+           "level_suffix", "load_or_build", "module_name", "native_mode"]
 
 _HERE = Path(__file__).parent
 
@@ -134,10 +135,10 @@ def module_name(cpu: str = "") -> str:
     for path in sorted(_HERE.glob("*.py")):
         digest.update(path.name.encode())
         digest.update(path.read_bytes())
-    return f"gss_kernels_{digest.hexdigest()[:16]}{_suffix(cpu)}"
+    return f"gss_kernels_{digest.hexdigest()[:16]}{level_suffix(cpu)}"
 
 
-def _suffix(cpu: str) -> str:
+def level_suffix(cpu: str) -> str:
     """Return the module name's ending for a CPU level (``""`` for the generic build)."""
     return "_" + cpu.replace("-", "_") if cpu else ""
 
@@ -145,7 +146,7 @@ def _suffix(cpu: str) -> str:
 def level_of(path: str | Path) -> str:
     """Return the level an extension module was built for, from its file name (``""``: generic)."""
     stem = Path(path).name.split(".")[0]
-    return next((level for level, _ in _NAMED if stem.endswith(_suffix(level))), "")
+    return next((level for level, _ in _NAMED if stem.endswith(level_suffix(level))), "")
 
 
 def _extension_path(name: str) -> Path:
@@ -215,17 +216,32 @@ def kernels() -> Any:
 
     Their names are those of the kernel modules' ``EXPORTS``.
     """
-    mode = native_mode()
-    if mode != "jit":
-        cpu = cpu_level()
-        try:
-            return load_or_build(module_name(cpu), cpu, "gsscli.model.native.build",
-                                 "the decision kernels")
-        except (OSError, ImportError, RuntimeError) as exc:
-            if mode == "aot":
-                raise
-            warnings.warn(f"gsscli: compiled kernels unavailable ahead of time ({exc}); "
-                          "compiling them just in time instead", RuntimeWarning, stacklevel=2)
+    built = ahead_of_time(module_name, "gsscli.model.native.build", "the decision kernels")
+    if built is not None:
+        return built
     from gsscli.model.native.build import jit_kernels
 
     return jit_kernels()
+
+
+def ahead_of_time(name: Callable[[str], str], builder: str, what: str,
+                  env: dict[str, str] | None = None) -> ModuleType | None:
+    """Return the extension ``name(cpu_level())`` as ``$GSSCLI_NATIVE`` asks, else None.
+
+    None means: compile just in time — asked for (``jit``), or the build failed in
+    ``auto`` mode (one warning; ``aot`` raises instead). :func:`kernels` and the
+    simulator (:mod:`gsscli.sim.jit`) both choose this way; ``builder``, ``what`` and
+    ``env`` are :func:`load_or_build`'s.
+    """
+    mode = native_mode()
+    if mode == "jit":
+        return None
+    cpu = cpu_level()
+    try:
+        return load_or_build(name(cpu), cpu, builder, what, env=env)
+    except (OSError, ImportError, RuntimeError) as exc:
+        if mode == "aot":
+            raise
+        warnings.warn(f"gsscli: {what} could not be built ahead of time ({exc}); compiling "
+                      "just in time instead", RuntimeWarning, stacklevel=3)
+        return None
