@@ -30,7 +30,7 @@ CONFIG = """\
 name: tiny
 teams:
   - {{name: GSS, strategy: gss}}
-  - {{name: Greedy, strategy: greedy}}
+  - {{name: Greedy, strategy: "{other}"}}
 pairings:
   - teams: [GSS, Greedy]
 {expect}matches: {matches}
@@ -41,10 +41,25 @@ match: {{half_length_s: {half}, halves: 2}}
 runner = CliRunner()
 
 
+# Greedy, with each match taking at least 0.15 s of wall time and the same results: on
+# this code a 2 × 60 s match alone is ~40 ms, and 16 of them could all be over before a
+# signal sent after the second result lands.
+SLOW = '''
+import time
+from gsscli.strategies.greedy import GreedyStrategy
+
+class Slow(GreedyStrategy):
+    def __init__(self, *args, **kw):
+        super().__init__(*args, **kw)
+        time.sleep(0.15)
+'''
+
+
 def config(tmp: Path, matches: int = 6, half: int = 30, expect: str = "",
-           name: str = "t.yaml") -> Path:
+           name: str = "t.yaml", other: str = "greedy") -> Path:
     path = tmp / name
-    path.write_text(CONFIG.format(matches=matches, half=half, expect=expect), encoding="utf-8")
+    path.write_text(CONFIG.format(matches=matches, half=half, expect=expect, other=other),
+                    encoding="utf-8")
     return path
 
 
@@ -207,7 +222,8 @@ def test_killed_worker_keeps_finished_matches_and_resume_completes(
 @pytest.mark.parametrize("sig", [signal.SIGKILL, signal.SIGINT], ids=["kill", "ctrl-c"])
 def test_stopped_run_keeps_results_and_resume_matches_uninterrupted(
         tmp_path: Path, sig: signal.Signals) -> None:
-    cfg_path = config(tmp_path, matches=16, half=60)
+    (tmp_path / "slow.py").write_text(SLOW, encoding="utf-8")
+    cfg_path = config(tmp_path, matches=16, half=60, other="slow.py:Slow")
     out = tmp_path / "out"
     proc = subprocess.Popen(
         [sys.executable, "-m", "gsscli", "tournament", str(cfg_path), "--out", str(out),
@@ -303,7 +319,7 @@ def test_bad_input_exits_2_without_traceback(tmp_path: Path) -> None:
     missing = runner.invoke(app, ["tournament", str(tmp_path / "nope.yaml")])
     assert missing.exit_code == 2 and "no such file" in missing.stderr
     bad = tmp_path / "bad.yaml"
-    bad.write_text(CONFIG.format(matches=0, half=30, expect=""), encoding="utf-8")
+    bad.write_text(CONFIG.format(matches=0, half=30, expect="", other="greedy"), encoding="utf-8")
     result = runner.invoke(app, ["tournament", str(bad)])
     assert result.exit_code == 2 and ":7:" in result.stderr and "matches" in result.stderr
     assert result.exception is None or isinstance(result.exception, SystemExit)
