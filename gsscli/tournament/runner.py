@@ -25,7 +25,7 @@ from __future__ import annotations
 import json
 import time
 import traceback
-from collections.abc import Iterable, Iterator, Mapping
+from collections.abc import Iterable, Mapping
 from concurrent.futures import FIRST_COMPLETED, Future, wait
 from concurrent.futures.process import BrokenProcessPool
 from dataclasses import dataclass, field
@@ -130,10 +130,11 @@ def _play(todo: Iterable[MatchSpec], configs: Mapping[int, MatchConfig], engine:
     pending: dict[Future[Record], MatchSpec] = {}
     queue = iter(todo)
     broken = False
-    _fill(pending, queue, engine, configs, task_fn, logs, log_dir)
-    _import_statistics()  # while the first matches play, not before they start
     while True:
-        _fill(pending, queue, engine, configs, task_fn, logs, log_dir)
+        while len(pending) < engine.slots and (spec := next(queue, None)) is not None:
+            task = _task(spec, configs[spec.pairing], logs, log_dir)
+            pending[engine.submit(task_fn, task)] = spec
+        _import_statistics()  # the first time: while the first matches play, not before
         if not pending:
             break
         done, _ = wait(pending, return_when=FIRST_COMPLETED)
@@ -162,15 +163,6 @@ def _play(todo: Iterable[MatchSpec], configs: Mapping[int, MatchConfig], engine:
     return "errors" if errors else "complete"
 
 
-def _fill(pending: dict[Future[Record], MatchSpec], queue: Iterator[MatchSpec], engine: Engine,
-          configs: Mapping[int, MatchConfig], task_fn: TaskFn, logs: TournamentLog | None,
-          log_dir: Path | None) -> None:
-    """Hand the engine matches from ``queue`` until its slots are full or none is left."""
-    while len(pending) < engine.slots and (spec := next(queue, None)) is not None:
-        task = _task(spec, configs[spec.pairing], logs, log_dir)
-        pending[engine.submit(task_fn, task)] = spec
-
-
 def _sprt_gate(plan: TournamentPlan, records: Mapping[Any, Record]) -> SprtGate | None:
     """Return the SPRT gate of a plan with an ``sprt:`` pairing, else None (nothing to stop)."""
     if all(p.sprt is None for p in plan.pairings):
@@ -185,7 +177,8 @@ def _import_statistics() -> None:
 
     Not before the first matches are handed to the workers, which would wait for it
     (the parent's imports are the tournament's start-up since the workers' forkserver
-    loads in less: docs/performance.md, "Eleventh round"), but beside them, once.
+    loads in less: docs/performance.md, "Eleventh round"), but beside them. Called
+    after every hand-over; once imported, an import is a dictionary lookup.
     """
     import gsscli.tournament.summary  # noqa: F401
 

@@ -33,6 +33,7 @@ from gsscli.tournament import (
 )
 from gsscli.tournament.config import Executor, config_hash
 from gsscli.tournament.dask_engine import DaskEngine
+from tests.tournament.slow_plugin import SLOW
 
 CONFIG = """\
 name: tiny
@@ -52,13 +53,6 @@ from gsscli.strategies.greedy import GreedyStrategy
 
 class Plug(GreedyStrategy):
     """Greedy, loaded from this file."""
-
-class Slow(GreedyStrategy):
-    """Greedy, with each match taking at least 0.15 s of wall time (same results)."""
-
-    def __init__(self, *args, **kw):
-        super().__init__(*args, **kw)
-        time.sleep(0.15)
 
 class Hang(GreedyStrategy):
     def decide(self, view, rng, *, record=False):
@@ -110,11 +104,11 @@ def reference(tmp_path_factory: pytest.TempPathFactory) -> tuple[Path, Path]:
 
 @pytest.fixture(scope="module")
 def slow_reference(tmp_path_factory: pytest.TempPathFactory) -> tuple[Path, Path]:
-    """The same against `plugin.py:Slow`, whose matches last long enough on any host for
+    """The same against `slow.py:Slow`, whose matches last long enough on any host for
     a worker to be busy when the first result is in (a 40 s match alone is ~15 ms)."""
     tmp = tmp_path_factory.mktemp("slowref")
-    (tmp / "plugin.py").write_text(PLUGIN, encoding="utf-8")
-    cfg_path = config(tmp, matches=8, other="plugin.py:Slow")
+    (tmp / "slow.py").write_text(SLOW, encoding="utf-8")
+    cfg_path = config(tmp, matches=8, other="slow.py:Slow")
     outcome = run_tournament(load_tournament_config(cfg_path), tmp / "out", workers=1)
     assert outcome.status == "complete" and outcome.played == 8
     return cfg_path, tmp / "out"
@@ -273,10 +267,10 @@ def test_executor_block_is_validated_and_not_part_of_the_config_hash(tmp_path: P
 @pytest.mark.slow
 def test_cli_dask_ctrl_c_exits_130_and_resume_completes(tmp_path: Path) -> None:
     """A LocalCluster started and closed by the command; Ctrl-C to the whole group.
-    Against `plugin.py:Slow` (≥ 0.15 s a match), so that 16 matches cannot all be over
+    Against `slow.py:Slow` (≥ 0.15 s a match), so that 16 matches cannot all be over
     before the interrupt lands."""
-    (tmp_path / "plugin.py").write_text(PLUGIN, encoding="utf-8")
-    cfg_path = config(tmp_path, matches=16, half=30, other="plugin.py:Slow")
+    (tmp_path / "slow.py").write_text(SLOW, encoding="utf-8")
+    cfg_path = config(tmp_path, matches=16, half=30, other="slow.py:Slow")
     out = tmp_path / "out"
     proc = subprocess.Popen(
         [sys.executable, "-m", "gsscli", "tournament", str(cfg_path), "--out", str(out),

@@ -23,6 +23,7 @@ from typer.testing import CliRunner
 from gsscli.cli import app
 from gsscli.tournament import load_tournament_config, run_tournament
 from gsscli.tournament.runner import MatchTask, TaskFn, play_task
+from tests.tournament.slow_plugin import SLOW
 
 ROOT = Path(__file__).resolve().parents[2]
 
@@ -39,20 +40,6 @@ match: {{half_length_s: {half}, halves: 2}}
 """
 
 runner = CliRunner()
-
-
-# Greedy, with each match taking at least 0.15 s of wall time and the same results: on
-# this code a 2 × 60 s match alone is ~40 ms, and 16 of them could all be over before a
-# signal sent after the second result lands.
-SLOW = '''
-import time
-from gsscli.strategies.greedy import GreedyStrategy
-
-class Slow(GreedyStrategy):
-    def __init__(self, *args, **kw):
-        super().__init__(*args, **kw)
-        time.sleep(0.15)
-'''
 
 
 def config(tmp: Path, matches: int = 6, half: int = 30, expect: str = "",
