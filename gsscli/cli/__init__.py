@@ -6,7 +6,10 @@ function and renders the result. User errors (:class:`gsscli.errors.GssError`)
 become one or two lines on stderr and the exit code :mod:`gsscli.errors` gives them.
 
 Nothing is imported here: a plain ``gss decide FILE...`` runs without typer
-(:mod:`gsscli.cli.fast`), every other command line builds the typer app.
+(:mod:`gsscli.cli.fast`), every other command line builds the typer app. A
+``gss tournament`` that will play on local workers starts their forkserver first,
+before typer is imported; every command ends without the interpreter's teardown
+(:func:`gsscli.cli.fast.exit_now`).
 """
 
 from __future__ import annotations
@@ -33,14 +36,20 @@ def single_threaded_blas() -> None:
 def main() -> None:
     """Console-script entry point (``gss``, ``python -m gsscli``)."""
     single_threaded_blas()
-    from gsscli.cli.fast import exit_now, run
+    from gsscli.cli.fast import exit_now, forkserver_first, run
 
+    forkserver_first(sys.argv[1:])
     code = run(sys.argv[1:])
     if code is not None:
         exit_now(code)
     from gsscli.cli.commands import main as typer_main
 
-    typer_main()
+    try:
+        typer_main()
+    except SystemExit as done:  # typer's standalone mode ends every command so
+        if done.code is None or type(done.code) is int:
+            exit_now(done.code or 0)
+        raise
 
 
 def __getattr__(name: str) -> Any:

@@ -11,6 +11,11 @@ so that help, usage errors and their exit codes are typer's own. An exception of
 command goes through the same :func:`gsscli.cli.edge.last_resort` and typer's exit
 handling as under typer (:func:`_exit`), so the messages and exit codes of errors are
 the same too (tests/cli/test_decide_startup.py compares the two).
+
+Two more things of the command line's start and end live here, for the same reason
+(the time between a process's start and exit): :func:`forkserver_first` starts a local
+``gss tournament``'s forkserver before typer is imported, and :func:`exit_now` ends
+every command without the interpreter's teardown.
 """
 
 from __future__ import annotations
@@ -58,6 +63,37 @@ def _import_quietly() -> None:
     finally:
         gc.freeze()
         gc.enable()
+
+
+def forkserver_first(argv: list[str]) -> None:
+    """Start the tournament workers' forkserver now if ``argv`` is a local ``gss tournament``.
+
+    The forkserver's preload (the simulator, the strategies, the configs' models: ~0.4 s)
+    is what a tournament's first match waits for, since the parent's own imports and
+    planning take less. Started here, before typer is imported and the command line
+    parsed, it begins ~0.15 s earlier (docs/performance.md, "Thirteenth session"). Not
+    for a command line that will not play on local worker processes: ``--workers 1``,
+    ``--plan``, ``--executor dask`` or ``--scheduler``, ``--help``, shell completion, a
+    single core. A config that asks for one worker or for Dask starts it for nothing
+    (its preload runs beside the command and it exits with it). The command itself
+    starts the server as before where this did not (a second start is free).
+    """
+    if argv[:1] != ["tournament"] or _completing() or (os.cpu_count() or 1) < 2:
+        return
+    tokens = iter(argv[1:])
+    for tok in tokens:
+        if tok == "--":
+            break
+        name, eq, value = tok.partition("=")
+        if name in ("--help", "--plan", "--scheduler"):
+            return
+        if name in ("--workers", "--executor"):
+            value = value if eq else next(tokens, "")
+            if (name, value.strip()) in (("--workers", "1"), ("--executor", "dask")):
+                return
+    from gsscli.tournament import forkserver
+
+    forkserver.start()
 
 
 def exit_now(code: int) -> None:
