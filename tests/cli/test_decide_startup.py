@@ -304,7 +304,10 @@ def _threads_at_exit(code: str, env: dict[str, str], *args: str) -> tuple[int, s
 @pytest.mark.skipif(not Path("/proc/self/task").is_dir() or len(os.sched_getaffinity(0)) < 2,
                     reason="counts threads in /proc, needs two CPUs or more")
 def test_gss_runs_numpys_blas_on_one_thread_unless_told_otherwise() -> None:
-    env = {k: v for k, v in os.environ.items() if k != "OPENBLAS_NUM_THREADS"}
+    # Without the variables OpenBLAS reads for its thread count (a Dask test earlier in
+    # the same pytest process leaves OMP_NUM_THREADS=1 in os.environ: Dask's nanny sets it).
+    env = {k: v for k, v in os.environ.items()
+           if k not in ("OPENBLAS_NUM_THREADS", "GOTO_NUM_THREADS", "OMP_NUM_THREADS")}
     plain = ["gsscli.cli:main", "decide", str(SHIPPED[0]), "--json"]
     # gss itself: no BLAS thread (each would spin ~0.1 s on another core at start-up).
     assert _threads_at_exit(THREADS_AT_EXIT, env, *plain) == (1, "1")
