@@ -253,8 +253,9 @@ def tournament(
             and (os.cpu_count() or 1) > 1:
         from gsscli.tournament import forkserver
 
-        # First, before the runner's imports (scipy.stats, ~1.4 s): the workers' own
-        # imports and warm-up then run beside them (tournament/forkserver.py).
+        # First, before the runner's imports: the workers' own imports and warm-up then
+        # run beside them (tournament/forkserver.py). Usually started already, before
+        # typer (cli/fast.py, forkserver_first); then this is free.
         forkserver.start()
     from rich.console import Console
 

@@ -5,8 +5,10 @@ multiprocessing's forkserver, which first imports :mod:`gsscli.tournament.preloa
 (the engine's worker loop, the simulator with its compiled step, the strategies).
 That takes about half a second (a second while the simulator needed Numba).
 :func:`start` starts the server — and so its imports — at once, and returns without
-waiting: the CLI calls it before it imports and plans the tournament itself, so the
-two overlap on two cores. Calling it again (the engine does) is free.
+waiting: ``gss`` calls it first thing for a tournament on local workers, before typer
+is imported (:func:`gsscli.cli.fast.forkserver_first`), and the command again before
+it imports and plans the tournament itself, so that the two overlap on two cores.
+Calling it again (the engine does) is free.
 
 Only the standard library is imported here, so that calling :func:`start` early
 costs nothing.
