@@ -75,10 +75,16 @@ def reference(tmp_path_factory: pytest.TempPathFactory) -> tuple[Path, Path]:
 
 
 class ReverseEngine:
-    """Takes every task, then completes them last-first on one thread."""
+    """Takes every task, then completes them last-first on one thread.
 
-    def __init__(self, n: int) -> None:
+    Each completion waits until the one before it is written (``written``, released by
+    :class:`Order`): two futures done by the time the runner looks come to it as one
+    set, in no set order, so the finishing order would not be the one written.
+    """
+
+    def __init__(self, n: int, written: threading.Semaphore) -> None:
         self.slots = n
+        self.written = written
         self.jobs: list[tuple[TaskFn, MatchTask, Future[dict[str, object]]]] = []
 
     def submit(self, fn: TaskFn, task: MatchTask, /) -> Future[dict[str, object]]:
@@ -91,6 +97,8 @@ class ReverseEngine:
     def _run(self) -> None:
         for fn, task, fut in reversed(self.jobs):
             fut.set_result(fn(task))
+            if not self.written.acquire(timeout=120):  # pragma: no cover - a hang
+                return
 
     def close(self) -> None:
         pass
@@ -100,16 +108,18 @@ class ReverseEngine:
 
 
 class Order:
-    """An observer noting the order matches were written in."""
+    """An observer noting the order matches were written in (and releasing ``written``)."""
 
     def __init__(self) -> None:
         self.seen: list[int] = []
+        self.written = threading.Semaphore(0)
 
     def start(self, *args: object) -> None:
         pass
 
     def match_done(self, record: dict[str, object]) -> None:
         self.seen.append(int(record["match"]))  # type: ignore[call-overload]
+        self.written.release()
 
     def stop(self) -> None:
         pass
@@ -122,7 +132,8 @@ def test_results_identical_across_workers_and_finishing_order(
     two = run_tournament(cfg, tmp_path / "two", workers=2)
     assert two.status == "complete" and two.workers == 2
     order = Order()
-    rev = run_tournament(cfg, tmp_path / "rev", engine=ReverseEngine(6), observer=order)
+    rev = run_tournament(cfg, tmp_path / "rev", engine=ReverseEngine(6, order.written),
+                         observer=order)
     assert rev.status == "complete" and rev.played == 6
     assert order.seen == [5, 4, 3, 2, 1, 0]
     expected = lines(ref)
