@@ -72,28 +72,43 @@ def forkserver_first(argv: list[str]) -> None:
     is what a tournament's first match waits for, since the parent's own imports and
     planning take less. Started here, before typer is imported and the command line
     parsed, it begins ~0.15 s earlier (docs/performance.md, "Thirteenth session"). Not
-    for a command line that will not play on local worker processes: ``--workers 1``,
-    ``--plan``, ``--executor dask`` or ``--scheduler``, ``--help``, shell completion, a
-    single core. A config that asks for one worker or for Dask starts it for nothing
+    where :func:`plays_on_local_workers` says no, nor for ``--help`` or shell
+    completion. A config that asks for one worker or for Dask starts it for nothing
     (its preload runs beside the command and it exits with it). The command itself
     starts the server as before where this did not (a second start is free).
     """
-    if argv[:1] != ["tournament"] or _completing() or (os.cpu_count() or 1) < 2:
+    if argv[:1] != ["tournament"] or _completing():
         return
+    found: dict[str, str | None] = {"--workers": None, "--executor": None, "--scheduler": None}
+    plan = False
     tokens = iter(argv[1:])
     for tok in tokens:
         if tok == "--":
             break
         name, eq, value = tok.partition("=")
-        if name in ("--help", "--plan", "--scheduler"):
+        if name == "--help":
             return
-        if name in ("--workers", "--executor"):
-            value = value if eq else next(tokens, "")
-            if (name, value.strip()) in (("--workers", "1"), ("--executor", "dask")):
-                return
-    from gsscli.tournament import forkserver
+        plan = plan or name == "--plan"
+        if name in found:
+            found[name] = (value if eq else next(tokens, "")).strip()
+    workers = found["--workers"]
+    if plays_on_local_workers(int(workers) if workers and workers.isdigit() else None,
+                              found["--executor"], found["--scheduler"], plan):
+        from gsscli.tournament import forkserver
 
-    forkserver.start()
+        forkserver.start()
+
+
+def plays_on_local_workers(workers: int | None, executor: str | None,
+                           scheduler: str | None, plan: bool) -> bool:
+    """Whether ``gss tournament`` with these options may play on local worker processes.
+
+    No for ``--plan``, ``--workers 1`` (it plays in its own process), Dask (``--executor
+    dask``, or a ``--scheduler``), or a machine with one core. Its forkserver is started
+    where this says yes: first by :func:`forkserver_first`, again by the command.
+    """
+    return not (plan or workers == 1 or executor == "dask" or scheduler is not None
+                or (os.cpu_count() or 1) < 2)
 
 
 def exit_now(code: int) -> None:

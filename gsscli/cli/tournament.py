@@ -10,7 +10,6 @@ interrupted (Ctrl-C, SIGTERM or SIGHUP; likewise kept).
 from __future__ import annotations
 
 import json
-import os
 from collections.abc import Mapping
 from enum import StrEnum
 from pathlib import Path
@@ -19,6 +18,7 @@ from typing import TYPE_CHECKING, Annotated, Any
 import typer
 
 from gsscli.cli.edge import command, fail, guarded
+from gsscli.cli.fast import plays_on_local_workers
 from gsscli.cli.match import BudgetMemoryOpt, BudgetStepsOpt
 
 if TYPE_CHECKING:
@@ -249,8 +249,8 @@ def tournament(
     check_flags(force, resume, plan_only, out)
     if scheduler is not None and executor is ExecutorKind.local:
         raise fail("--scheduler is a Dask scheduler's address; it needs --executor dask")
-    if not plan_only and executor is not ExecutorKind.dask and workers != 1 \
-            and (os.cpu_count() or 1) > 1:
+    if plays_on_local_workers(workers, None if executor is None else executor.value,
+                              scheduler, plan_only):
         from gsscli.tournament import forkserver
 
         # First, before the runner's imports: the workers' own imports and warm-up then

@@ -22,6 +22,7 @@ from tests.cli.test_decide_startup import ENTRY, SHIPPED, TYPER, gss, outcome
     (["tournament", "t.yaml", "--executor", "local"], True),
     (["tournament", "t.yaml", "--workers", "1"], False),
     (["tournament", "t.yaml", "--workers=1"], False),
+    (["tournament", "t.yaml", "--workers", "01"], False),
     (["tournament", "t.yaml", "--plan"], False),
     (["tournament", "t.yaml", "--executor", "dask"], False),
     (["tournament", "t.yaml", "--executor=dask"], False),
@@ -41,6 +42,24 @@ def test_the_forkserver_is_started_first_only_for_local_workers(
     monkeypatch.setattr(fast.os, "cpu_count", lambda: 2)
     fast.forkserver_first(argv)
     assert calls == [True] * started
+
+
+@pytest.mark.parametrize(("workers", "executor", "scheduler", "plan", "local"), [
+    (None, None, None, False, True),
+    (2, "local", None, False, True),
+    (1, None, None, False, False),
+    (None, "dask", None, False, False),
+    (None, None, "tcp://h:8786", False, False),  # a scheduler means Dask
+    (None, None, None, True, False),
+])
+def test_what_plays_on_local_workers(monkeypatch: pytest.MonkeyPatch, workers: int | None,
+                                     executor: str | None, scheduler: str | None,
+                                     plan: bool, local: bool) -> None:
+    # One rule for both starts (the early one from argv, the command's from its options).
+    monkeypatch.setattr(fast.os, "cpu_count", lambda: 2)
+    assert fast.plays_on_local_workers(workers, executor, scheduler, plan) is local
+    monkeypatch.setattr(fast.os, "cpu_count", lambda: 1)
+    assert fast.plays_on_local_workers(workers, executor, scheduler, plan) is False
 
 
 def test_one_core_or_shell_completion_starts_no_forkserver(
