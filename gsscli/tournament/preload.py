@@ -3,7 +3,7 @@
 :data:`gsscli.tournament.forkserver.PRELOAD` names this module as the
 forkserver's preload. Importing it imports what a worker runs (the engine's worker
 loop, the match task, and with them the simulator and its compiled step — not the
-runner, whose statistics import scipy.stats, ~0.6 s the workers never need) and plays
+runner, whose statistics import scipy.special, ~0.2 s the workers never need) and plays
 two seconds of the shipped match (importing its strategies and loading the decision
 kernels; with ``GSSCLI_NATIVE=jit``, loading every compiled function of the simulator
 step from Numba's on-disk cache, or compiling them once per install). Each worker is

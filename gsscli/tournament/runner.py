@@ -173,7 +173,7 @@ def _sprt_gate(plan: TournamentPlan, records: Mapping[Any, Record]) -> SprtGate 
 
 
 def _import_statistics() -> None:
-    """Import the summary's statistics (scipy.stats: ~0.5 s of CPU).
+    """Import the summary's statistics (with scipy.special: ~0.2 s of CPU).
 
     Not before the first matches are handed to the workers, which would wait for it
     (the parent's imports are the tournament's start-up since the workers' forkserver

@@ -26,10 +26,10 @@ def test_the_parent_imports_neither_numba_nor_the_match_loop() -> None:
 
 def test_the_parent_hands_out_the_first_matches_before_it_imports_the_statistics(
         tmp_path: Path) -> None:
-    # The summary's scipy.stats (~0.5 s) is imported beside the first matches, not before
-    # them: the workers' forkserver is ready sooner than that since the simulator is
-    # compiled ahead of time. An engine that plays each task as it is handed over notes
-    # whether scipy.stats was there at each hand-over.
+    # The summary's statistics (with scipy.special, ~0.2 s) are imported beside the first
+    # matches, not before them: the workers' forkserver is ready sooner than that since
+    # the simulator is compiled ahead of time. An engine that plays each task as it is
+    # handed over notes whether the summary's module was there at each hand-over.
     cfg = tmp_path / "t.yaml"
     cfg.write_text("name: tiny\nteams:\n  - {name: A, strategy: greedy}\n"
                    "  - {name: B, strategy: greedy}\npairings:\n  - teams: [A, B]\n"
@@ -43,7 +43,7 @@ def test_the_parent_hands_out_the_first_matches_before_it_imports_the_statistics
         "class Engine:\n"
         "    slots = 1\n"
         "    def submit(self, fn, task):\n"
-        "        seen.append('scipy.stats' in sys.modules)\n"
+        "        seen.append('gsscli.tournament.summary' in sys.modules)\n"
         "        fut = Future(); fut.set_result(fn(task)); return fut\n"
         "    def close(self): pass\n"
         "    def abort(self): pass\n"
@@ -60,13 +60,13 @@ def test_play_match_is_still_importable_from_the_package() -> None:
 
 def test_the_preload_has_the_compiled_step_loaded_and_no_statistics() -> None:
     # Workers forked from the server inherit this: the simulator's and the decision
-    # kernels' extensions loaded (the match loop played), Numba and scipy.stats not.
+    # kernels' extensions loaded (the match loop played), Numba and scipy not.
     got = _run("import sys, gsscli.tournament.preload\n"
                "from gsscli.model import native\n"
                "from gsscli.sim import jit\n"
                "print('gsscli.sim.match' in sys.modules, jit.EXTENSION is not None,\n"
                "      native.kernels.cache_info().currsize, 'numba' in sys.modules,\n"
-               "      'scipy.stats' in sys.modules)")
+               "      'scipy.special' in sys.modules)")
     assert got == "True True 1 False False"
 
 

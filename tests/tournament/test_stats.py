@@ -179,18 +179,114 @@ def test_wilcoxon_with_ties_is_scipys_p_value_exactly() -> None:
         assert wilcoxon_test(d) == _scipy_wilcoxon(d), d
 
 
-def test_wilcoxon_with_ties_does_not_take_scipys_slow_path(monkeypatch: pytest.MonkeyPatch
-                                                           ) -> None:
-    from gsscli.tournament.analysis import stats as mod
+def test_the_summary_imports_no_scipy_stats() -> None:
+    # scipy.stats costs ~0.7 s of CPU to import, which a tournament's parent took from its
+    # workers (docs/performance.md, "Thirteenth session"); scipy.special is enough.
+    import subprocess
+    import sys
 
-    def refuse(*args: object, **kwargs: object) -> None:
-        raise AssertionError("scipy.stats.wilcoxon called for a tied sample of 13")
+    out = subprocess.run([sys.executable, "-c", "import sys, gsscli.tournament.summary\n"
+                          "print(sorted(m for m in ('scipy.stats', 'scipy.sparse', "
+                          "'scipy.optimize', 'scipy.special') if m in sys.modules))"],
+                         capture_output=True, text=True, check=True, timeout=120)
+    assert out.stdout.strip() == "['scipy.special']"
 
-    expected = _scipy_wilcoxon(np.array([2, 2, 1, 3, -1, 4, 2, 5, 1, 3, 2, 6, 7.0]))
-    monkeypatch.setattr(mod.stats, "wilcoxon", refuse)
-    assert wilcoxon_test([2, 2, 1, 3, -1, 4, 2, 5, 1, 3, 2, 6, 7]) == expected
-    with pytest.raises(AssertionError, match="tied sample"):
-        wilcoxon_test([1, 2, 3, 4, 5])  # no ties: scipy's exact distribution, as before
+
+# --- the same bits as scipy.stats ---------------------------------------------------
+# The statistics are computed on scipy.special in scipy 1.17's own steps; these compare
+# them with scipy.stats bit for bit (==, not approx) on many samples. An older scipy
+# computed some of them in other steps (its bootstrap took np.percentile's quantiles).
+
+SCIPY_1_17 = pytest.mark.skipif(
+    tuple(int(v) for v in __import__("scipy").__version__.split(".")[:2]) < (1, 17),
+    reason="the statistics follow scipy 1.17's steps; an older scipy.stats differs in bits")
+
+
+def _samples(seed: int, count: int) -> list[np.ndarray]:
+    rng = np.random.default_rng(seed)
+    out = []
+    for _ in range(count):
+        n = int(rng.integers(1, 61))
+        kind = rng.integers(3)
+        if kind == 0:  # goal differences: many ties
+            x = rng.integers(-6, 9, n).astype(float)
+        elif kind == 1:  # pair means: halves
+            x = rng.integers(-12, 17, n) / 2.0
+        else:  # no ties
+            x = rng.normal(1.0, 2.0, n)
+        out.append(x)
+    return out
+
+
+@SCIPY_1_17
+def test_t_interval_is_scipys_bit_for_bit() -> None:
+    for x in _samples(1, 300):
+        if x.size < 2 or np.std(x) == 0:
+            continue
+        for conf in (0.95, 0.9, 0.99, 0.5):
+            lo, hi = sps.t.interval(conf, x.size - 1, loc=float(x.mean()), scale=sps.sem(x))
+            assert mean_ci_t(x, conf) == (float(lo), float(hi))
+
+
+@SCIPY_1_17
+@pytest.mark.parametrize("seed", range(3))
+def test_bca_bootstrap_is_scipys_bit_for_bit(seed: int) -> None:
+    for i, x in enumerate(_samples(10 + seed, 40)):
+        if np.all(x == x[0]):
+            continue
+        res = sps.bootstrap((x,), np.mean, n_resamples=2000, confidence_level=0.95,
+                            method="BCa", vectorized=True, rng=np.random.default_rng(i))
+        got = mean_ci_bootstrap(x, np.random.default_rng(i), n_resamples=2000)
+        assert got == tuple(float(v) for v in res.confidence_interval), x
+
+
+@SCIPY_1_17
+def test_sign_test_is_binomtest_bit_for_bit() -> None:
+    for m in range(1, 81):
+        for k in range(m + 1):
+            d = np.r_[np.ones(k), -np.ones(m - k)]
+            assert sign_test(d) == sps.binomtest(k, m, 0.5).pvalue, (k, m)
+
+
+@SCIPY_1_17
+def test_wilcoxon_is_scipys_bit_for_bit() -> None:
+    slow = 0  # scipy's permutation test (ties, at most 13) is a Python loop: a few suffice
+    paths = set()
+    for x in _samples(2, 400):
+        d = x[x != 0]
+        tied = np.unique(np.abs(d)).size < d.size
+        if d.size == 0 or (tied and d.size <= 13 and (slow := slow + 1) > 12):
+            continue
+        paths.add("permutation" if tied and d.size <= 13 else "normal" if tied or d.size > 50
+                  else "exact")
+        assert wilcoxon_test(x) == _scipy_wilcoxon(d), d
+    assert paths == {"permutation", "normal", "exact"}
+
+
+def test_the_normal_quantile_is_scipys() -> None:
+    from gsscli.tournament.analysis.common import _z
+
+    for conf in (0.5, 0.8, 0.9, 0.95, 0.975, 0.99, 0.999, 1e-9, 1 - 1e-9):
+        assert _z(conf) == float(sps.norm.ppf(0.5 + conf / 2.0))
+
+
+def test_strong_connectivity_is_scipys() -> None:
+    from scipy import sparse
+    from scipy.sparse.csgraph import connected_components
+
+    from gsscli.tournament.analysis.ratings import _strongly_connected
+
+    rng = np.random.default_rng(5)
+    seen = set()
+    for _ in range(500):
+        k = int(rng.integers(1, 7))
+        w = rng.integers(0, 3, (k, k)) * (rng.random((k, k)) < 0.4)
+        np.fill_diagonal(w, 0)
+        n_comp, _ = connected_components(sparse.csr_array(w > 0), directed=True,
+                                         connection="strong")
+        assert _strongly_connected(w.astype(float)) is (int(n_comp) == 1), w
+        seen.add(int(n_comp) == 1)
+    assert seen == {True, False}
 
 
 def test_wilcoxon_no_nonzero_is_one() -> None:

@@ -18,8 +18,6 @@ from typing import Any
 
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
-from scipy import sparse
-from scipy.sparse.csgraph import connected_components
 
 from gsscli.tournament.analysis.common import ELO_PER_NAT, FloatArray, _ToDict, _z
 
@@ -55,8 +53,22 @@ class BTResult(_ToDict):
 
 
 def _strongly_connected(w: FloatArray) -> bool:
-    n_comp, _ = connected_components(sparse.csr_array(w > 0), directed=True, connection="strong")
-    return int(n_comp) == 1
+    """Whether every team reaches every other along "has won against" edges (``w > 0``).
+
+    So it is iff every team is reached from team 0 both along the edges and against
+    them (a handful of teams: a breadth-first search each way).
+    """
+    edges = np.asarray(w) > 0
+    for graph in (edges, edges.T):
+        seen = np.zeros(edges.shape[0], dtype=bool)
+        seen[0] = True
+        frontier = seen.copy()
+        while frontier.any():
+            frontier = graph[frontier].any(axis=0) & ~seen
+            seen |= frontier
+        if not seen.all():
+            return False
+    return True
 
 
 def bradley_terry(

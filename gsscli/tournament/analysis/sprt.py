@@ -41,7 +41,6 @@ from dataclasses import dataclass
 
 import numpy as np
 from numpy.typing import ArrayLike
-from scipy import optimize
 
 from gsscli.tournament.analysis.common import _ToDict
 from gsscli.tournament.analysis.pentanomial import score_of_elo
@@ -77,6 +76,8 @@ def mle_with_mean(values: ArrayLike, probs: ArrayLike, s: float) -> np.ndarray:
         return float((p * a / (1.0 + x * a)).sum())
 
     # 1 + x a_i > 0 for all i: x in (-1/max a, -1/min a); secular is decreasing there.
+    from scipy import optimize  # here: a summary without an SPRT does not need it
+
     lo, hi = -1.0 / a.max(), -1.0 / a.min()
     width = hi - lo
     x = optimize.brentq(secular, lo + 1e-12 * width, hi - 1e-12 * width, xtol=1e-15,
