@@ -27,6 +27,7 @@ from typing import Any
 import numpy as np
 
 from gsscli import api
+from gsscli.errors import ConfigError
 from gsscli.model.decision import polar_grid
 from gsscli.model.scoring import gss
 
@@ -200,9 +201,25 @@ def bench_floor(paths: list[Path]) -> dict[str, float]:
             "max_evals_per_s": 1e9 / (own * per_position)}
 
 
-def _wall(cmd: list[str], **kw: Any) -> float:
+def _run(cmd: list[str], what: str, **kw: Any) -> str:
+    """Run a child process of the bench and return its stdout.
+
+    A failure is a :class:`~gsscli.errors.ConfigError` naming ``what`` with the last
+    lines the child wrote on stderr (an error in ``--tournament``'s file, an old
+    revision that cannot run here), not an internal error.
+    """
+    proc = subprocess.run(cmd, stdout=kw.pop("stdout", subprocess.PIPE), stderr=subprocess.PIPE,
+                          text=True, **kw)
+    if proc.returncode != 0:
+        tail = proc.stderr.strip().splitlines()[-6:]
+        raise ConfigError([f"{what} failed (exit code {proc.returncode})",
+                           *(f"  {line}" for line in tail)])
+    return proc.stdout or ""
+
+
+def _wall(cmd: list[str], what: str, **kw: Any) -> float:
     t0 = time.perf_counter()
-    subprocess.run(cmd, check=True, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL, **kw)
+    _run(cmd, what, stdout=subprocess.DEVNULL, **kw)
     return time.perf_counter() - t0
 
 
@@ -216,12 +233,13 @@ def bench_cli(path: Path, repeats: int = 7) -> dict[str, Any]:
     cmd = [exe, "decide", str(path)] if exe else [sys.executable, "-m", "gsscli", "decide",
                                                    str(path)]
     ref = [sys.executable, "-c", "import numpy"]
-    _wall(cmd)
-    _wall(ref)
+    what = f"`gss decide {path}`"
+    _wall(cmd, what)
+    _wall(ref, "`import numpy`")
     times, base = [], []
     for _ in range(repeats):
-        times.append(_wall(cmd))
-        base.append(_wall(ref))
+        times.append(_wall(cmd, what))
+        base.append(_wall(ref, "`import numpy`"))
     return {"command": " ".join(["gss", "decide", str(path)]),
             "median_s": statistics.median(times), "min_s": min(times),
             "numpy_median_s": statistics.median(base),
@@ -250,11 +268,10 @@ _MATCH_SNIPPET = (
 )
 
 
-def _match_wall(root: Path) -> float:
+def _match_wall(root: Path, what: str = "the full match") -> float:
     env = {**os.environ, "PYTHONPATH": str(root)}
-    out = subprocess.run([sys.executable, "-c", _MATCH_SNIPPET], check=True, env=env,
-                         capture_output=True, text=True, cwd=root)
-    return float(json.loads(out.stdout.strip().splitlines()[-1]))
+    out = _run([sys.executable, "-c", _MATCH_SNIPPET], what, env=env, cwd=root)
+    return float(json.loads(out.strip().splitlines()[-1]))
 
 
 _DECISION_SNIPPET = (
@@ -267,16 +284,56 @@ _DECISION_SNIPPET = (
 )
 
 
-def _decision_figures(root: Path) -> list[float]:
+def _decision_figures(root: Path, what: str = "the decision figures") -> list[float]:
     env = {**os.environ, "PYTHONPATH": str(root)}
-    out = subprocess.run([sys.executable, "-c", _DECISION_SNIPPET], check=True, env=env,
-                         capture_output=True, text=True, cwd=root)
-    figures: list[float] = json.loads(out.stdout.strip().splitlines()[-1])
+    out = _run([sys.executable, "-c", _DECISION_SNIPPET], what, env=env, cwd=root)
+    figures: list[float] = json.loads(out.strip().splitlines()[-1])
     return figures
 
 
 def _ratio(old: list[float], new: list[float]) -> float:
     return statistics.median(a / b for a, b in zip(old, new, strict=True))
+
+
+def _checkout() -> Path:
+    """Return the folder holding this gsscli package (a git checkout's root, run from one)."""
+    return Path(__file__).resolve().parent.parent
+
+
+#: What the old side of :func:`bench_baseline` runs (``_MATCH_SNIPPET``, ``_DECISION_SNIPPET``).
+_BASELINE_NEEDS = ("gsscli/sim/bench.py", "gsscli/bench.py", "configs/situations")
+
+
+def baseline_commit(ref: str) -> str:
+    """Return the commit ``ref`` names in this code's git checkout (ConfigError if none).
+
+    Checked before anything is timed, so that a mistyped ``--baseline-ref`` fails at
+    once rather than after the other figures.
+    """
+    here = _checkout()
+    try:
+        found = subprocess.run(["git", "-C", str(here), "rev-parse", "--verify", "--quiet",
+                                f"{ref}^{{commit}}"], capture_output=True, text=True)
+        inside = found.returncode == 0 or subprocess.run(
+            ["git", "-C", str(here), "rev-parse", "--is-inside-work-tree"],
+            capture_output=True, text=True).returncode == 0
+    except OSError as exc:
+        raise ConfigError(f"--baseline-ref {ref}: git cannot be run here ({exc})") from None
+    if not inside:
+        raise ConfigError(f"--baseline-ref {ref}: {here} is not a git checkout; time an old "
+                          "revision from a clone of gsscli")
+    if found.returncode != 0:
+        raise ConfigError(f"--baseline-ref {ref}: no such revision in {here} (a commit, "
+                          "branch or tag; `git log --oneline` lists them)")
+    commit = found.stdout.strip()
+    # The old side imports these from its own tree; one it lacked would be this code's
+    # (the editable install finds what the tree on PYTHONPATH does not have).
+    for needed in _BASELINE_NEEDS:
+        if subprocess.run(["git", "-C", str(here), "cat-file", "-e", f"{commit}:{needed}"],
+                          capture_output=True).returncode != 0:
+            raise ConfigError(f"--baseline-ref {ref}: that revision has no {needed}, which "
+                              "the comparison runs; choose a later one")
+    return commit
 
 
 def bench_baseline(ref: str, repeats: int = 3) -> dict[str, Any]:
@@ -287,21 +344,23 @@ def bench_baseline(ref: str, repeats: int = 3) -> dict[str, Any]:
     GSS decision (median over the shipped situations) and its evaluations/s, also in
     fresh processes in turn; each ratio is the median of the pairwise ratios old/new.
     """
-    here = Path(__file__).resolve().parent.parent
+    here = _checkout()
+    commit = baseline_commit(ref)
     with tempfile.TemporaryDirectory(prefix="gss-bench-") as tmp:
-        archive = subprocess.run(["git", "-C", str(here), "archive", ref], check=True,
+        archive = subprocess.run(["git", "-C", str(here), "archive", commit], check=True,
                                  capture_output=True).stdout
         subprocess.run(["tar", "-x", "-C", tmp], input=archive, check=True)
         old, new = [], []
         old_d: list[list[float]] = []
         new_d: list[list[float]] = []
         for _ in range(repeats):
-            old.append(_match_wall(Path(tmp)))
+            old.append(_match_wall(Path(tmp), f"the full match with {ref}'s code"))
             new.append(_match_wall(here))
-            old_d.append(_decision_figures(Path(tmp)))
+            old_d.append(_decision_figures(Path(tmp), f"the decision figures of {ref}'s code"))
             new_d.append(_decision_figures(here))
     col = [[r[i] for r in rows] for rows in (old_d, new_d) for i in range(3)]
-    return {"ref": ref, "old_wall_s": old, "new_wall_s": new, "speedup": _ratio(old, new),
+    return {"ref": ref, "commit": commit, "old_wall_s": old, "new_wall_s": new,
+            "speedup": _ratio(old, new),
             "old_decision_ms": col[0], "new_decision_ms": col[3],
             "decision_speedup": _ratio(col[0], col[3]),
             "evals_grid_speedup": _ratio(col[4], col[1]),
@@ -324,8 +383,9 @@ def bench_tournament(path: Path, workers: tuple[int, ...] = (2, 1)) -> dict[str,
     for n in workers:
         with tempfile.TemporaryDirectory(prefix="gss-bench-") as tmp:
             out[f"workers_{n}_s"] = _wall([*base, "tournament", str(path), "--out",
-                                           str(Path(tmp) / "out"),
-                                           "--workers", str(n)], preexec_fn=unpin)
+                                           str(Path(tmp) / "out"), "--workers", str(n)],
+                                          f"`gss tournament {path} --workers {n}`",
+                                          preexec_fn=unpin)
     if "workers_1_s" in out and "workers_2_s" in out:
         out["speedup"] = out["workers_1_s"] / out["workers_2_s"]
     return out

@@ -46,11 +46,11 @@ def test_the_baseline_comparison_pairs_old_and_new_runs(monkeypatch) -> None:
     here = Path(bench.__file__).resolve().parent.parent
     calls: list[str] = []
 
-    def wall(root: Path) -> float:
+    def wall(root: Path, what: str = "") -> float:
         calls.append("new" if root == here else "old")
         return 4.0 if root != here else 1.0
 
-    def figures(root: Path) -> list[float]:
+    def figures(root: Path, what: str = "") -> list[float]:
         return [2.0, 1e6, 2e6] if root != here else [0.5, 3e6, 8e6]
 
     monkeypatch.setattr(bench, "_match_wall", wall)

@@ -2,13 +2,16 @@
 
 from __future__ import annotations
 
+import sys
+import time
+from collections.abc import Callable
 from pathlib import Path
 from typing import Annotated, Any
 
 import typer
 
 from gsscli.cli import jsonout
-from gsscli.cli.edge import command, guarded
+from gsscli.cli.edge import command, echo, guarded
 
 DEFAULT_SITUATIONS = Path("configs/situations")
 DEFAULT_TOURNAMENT = Path("tournaments/paper-table1.yaml")
@@ -37,7 +40,7 @@ def bench(
 
     Every figure is printed beside its target (issue 12) with PASS or FAIL. The full
     match runs on one core (the process pins itself; --no-pin does not); the
-    tournament on all cores.
+    tournament on all cores. On a terminal, each stage is named on stderr as it starts.
     """
     from gsscli import bench as b
     from gsscli.errors import ConfigError, ExpectationFailed
@@ -45,21 +48,41 @@ def bench(
     paths = sorted(situations.glob("*.yaml")) if situations.is_dir() else [situations]
     if not paths:
         raise ConfigError(f"{situations}: no situation files (*.yaml) found")
+    if not quick:
+        _check_tournament(tournament)
+    if baseline_ref is not None:
+        b.baseline_commit(baseline_ref)  # a mistyped revision fails now, not at the end
     cpu = b.pin_one_core() if pin else None
     reps = 40 if quick else 300
-    res: dict[str, Any] = {"pinned_cpu": cpu}
-    res["decisions"] = b.bench_decisions(paths, reps)
-    res["mc_priority"] = b.bench_mc_priority(paths, reps)
-    res["gss"] = b.bench_gss(paths, reps)
-    res["floor"] = b.bench_floor(paths)
-    res["kernels"] = b.kernel_build()
-    res["cli"] = b.bench_cli(paths[0], 3 if quick else 7)
+    rounds = 3 if quick else 7
+    stages: list[tuple[str, str, Callable[[], Any]]] = [
+        ("decisions", f"GSS decisions: {len(paths)} situation(s) × {reps}",
+         lambda: b.bench_decisions(paths, reps)),
+        ("mc_priority", f"mc-priority decisions: {len(paths)} situation(s) × {reps}",
+         lambda: b.bench_mc_priority(paths, reps)),
+        ("gss", "GSS evaluations/s: a decision grid and 100k points",
+         lambda: b.bench_gss(paths, reps)),
+        ("floor", "the arc tangent's floor", lambda: b.bench_floor(paths)),
+        ("kernels", "", b.kernel_build),
+        ("cli", f"`gss decide` start-up beside `import numpy`: {rounds} rounds",
+         lambda: b.bench_cli(paths[0], rounds)),
+    ]
     if not quick:
-        res["simulator"] = b.simulator_build()
-        res["match"] = b.bench_match()
-        res["table1"] = b.bench_tournament(tournament)
+        stages += [("simulator", "", b.simulator_build),
+                   ("match", "one full match (2 × 600 s) on one core", b.bench_match),
+                   ("table1", f"{tournament} on 2 workers, then on 1",
+                    lambda: b.bench_tournament(tournament))]
     if baseline_ref is not None:
-        res["baseline"] = b.bench_baseline(baseline_ref, 1 if quick else 3)
+        pairs = 1 if quick else 3
+        stages.append(("baseline", f"this code against {baseline_ref}'s: {pairs} "
+                       "interleaved pair(s) of matches and decisions",
+                       lambda: b.bench_baseline(baseline_ref, pairs)))
+    res: dict[str, Any] = {"pinned_cpu": cpu}
+    say = _progress(sum(1 for _, label, _ in stages if label))
+    for key, label, measure in stages:
+        if label:
+            say(label)
+        res[key] = measure()
     res["verdicts"] = b.verdicts(res)
     if as_json:
         typer.echo(jsonout.dumps(res))
@@ -68,6 +91,39 @@ def bench(
     failed = [v["figure"] for v in res["verdicts"] if not v["pass"]]
     if check and failed:
         raise ExpectationFailed(f"speed targets missed: {', '.join(failed)}")
+
+
+def _progress(total: int) -> Callable[[str], None]:
+    """Return a function naming each of ``total`` stages on stderr — on a terminal only.
+
+    Plain lines, no live display: a refreshing spinner would run a thread beside the
+    code being timed.
+    """
+    start = time.perf_counter()
+    done = [0]
+
+    def say(label: str) -> None:
+        done[0] += 1
+        if _on_terminal():
+            echo(f"gss bench [{done[0]}/{total}, {time.perf_counter() - start:.0f} s]: {label}",
+                 err=True)
+
+    return say
+
+
+def _on_terminal() -> bool:
+    return sys.stderr.isatty()
+
+
+def _check_tournament(path: Path) -> None:
+    """Fail at once on a ``--tournament`` file that `gss tournament` would refuse."""
+    from gsscli.errors import ConfigError
+    from gsscli.tournament.config import load_tournament_config
+
+    if not path.is_file():
+        raise ConfigError(f"{path}: no such tournament file (--tournament; the default is "
+                          f"{DEFAULT_TOURNAMENT}, relative to the folder gss runs in)")
+    load_tournament_config(path)
 
 
 def _render(res: dict[str, Any]) -> None:

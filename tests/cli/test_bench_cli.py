@@ -1,0 +1,132 @@
+"""`gss bench` as a user meets it: bad options fail at once with one clear line (exit 2),
+before anything is timed; a failing child command is a user error naming it; on a
+terminal every stage is named on stderr as it starts.
+
+The measurements themselves are stubbed here (no timed assertion; tests/test_bench.py
+checks the verdicts)."""
+
+from __future__ import annotations
+
+import json
+import subprocess
+import sys
+from pathlib import Path
+from typing import Any
+
+import pytest
+from typer.testing import CliRunner
+
+from gsscli import bench
+from gsscli.cli import app
+from gsscli.cli import bench as cli_bench
+from gsscli.errors import ConfigError
+
+ROOT = Path(__file__).resolve().parents[2]
+SITUATION = ROOT / "configs" / "situations" / "open_goal.yaml"
+runner = CliRunner()
+
+FAKES: dict[str, Any] = {
+    "bench_decisions": [{"situation": "s", "grid": [2, 3], "decision_ms": 0.3}],
+    "bench_mc_priority": [{"situation": "s", "candidates": 5, "decision_ms": 0.5}],
+    "bench_gss": {"grid_points": 6.0, "evals_per_s_grid": 2e7, "evals_per_s_100k": 2e7},
+    "bench_floor": {"atan2_ns": 3.0, "libm_atan2_ns": 24.0, "atan2_per_position": 14.0,
+                    "max_evals_per_s": 2.4e7},
+    "kernel_build": {"build": "jit", "cpu": "host", "module": ""},
+    "bench_cli": {"command": "gss decide s", "median_s": 0.2, "min_s": 0.2,
+                  "numpy_median_s": 0.1, "ratio": 2.0},
+}
+
+
+@pytest.fixture
+def timed(monkeypatch: pytest.MonkeyPatch) -> list[str]:
+    """Stub every measurement of a `--quick` bench; return the names of those run."""
+    ran: list[str] = []
+    for name, value in FAKES.items():
+        def fake(*args: Any, _name: str = name, _value: Any = value, **kw: Any) -> Any:
+            ran.append(_name)
+            return _value
+        monkeypatch.setattr(bench, name, fake)
+    return ran
+
+
+def _bench(*args: str) -> Any:
+    # --no-pin: the bench would otherwise pin the test process to one core.
+    return runner.invoke(app, ["bench", "--no-pin", "--situations", str(SITUATION), *args])
+
+
+def test_a_mistyped_baseline_ref_fails_before_anything_is_timed(timed: list[str]) -> None:
+    res = _bench("--quick", "--baseline-ref", "no-such-revision-xyz")
+    assert res.exit_code == 2, res.output
+    assert res.stderr.strip().splitlines() == [
+        f"error: --baseline-ref no-such-revision-xyz: no such revision in {ROOT} (a commit, "
+        "branch or tag; `git log --oneline` lists them)"]
+    assert timed == []
+
+
+def test_a_missing_tournament_file_fails_before_anything_is_timed(
+        timed: list[str], tmp_path: Path) -> None:
+    res = _bench("--tournament", str(tmp_path / "nope.yaml"))
+    assert res.exit_code == 2, res.output
+    assert "nope.yaml: no such tournament file (--tournament" in res.stderr
+    assert "Traceback" not in res.output and timed == []
+
+
+def test_an_invalid_tournament_file_fails_with_its_line_before_anything_is_timed(
+        timed: list[str], tmp_path: Path) -> None:
+    bad = tmp_path / "bad.yaml"
+    bad.write_text("name: x\nteams: 3\n")
+    res = _bench("--tournament", str(bad))
+    assert res.exit_code == 2, res.output
+    assert f"error: {bad}:2:8: teams:" in res.stderr and timed == []
+
+
+def _root_commit() -> str:
+    git = ["git", "-C", str(ROOT)]
+    if subprocess.run([*git, "rev-parse", "--is-shallow-repository"], capture_output=True,
+                      text=True).stdout.strip() != "false":
+        pytest.skip("needs the whole history (a shallow clone's first commit is a late one)")
+    return subprocess.run([*git, "rev-list", "--max-parents=0", "HEAD"], capture_output=True,
+                          text=True, check=True).stdout.split()[-1]
+
+
+def test_a_revision_without_the_bench_is_refused_before_anything_is_timed(
+        timed: list[str]) -> None:
+    first = _root_commit()  # the project's skeleton: no simulator, no bench
+    res = _bench("--quick", "--baseline-ref", first)
+    assert res.exit_code == 2, res.output
+    assert "that revision has no gsscli/sim/bench.py" in res.stderr and timed == []
+    assert bench.baseline_commit("HEAD") == subprocess.run(
+        ["git", "-C", str(ROOT), "rev-parse", "HEAD"], capture_output=True, text=True,
+        check=True).stdout.strip()
+
+
+def test_a_failing_child_command_is_a_user_error_with_its_last_lines() -> None:
+    code = "import sys; print('first'); sys.stderr.write('a\\nb\\nerror: the reason\\n'); " \
+           "sys.exit(2)"
+    with pytest.raises(ConfigError) as err:
+        bench._wall([sys.executable, "-c", code], "`gss tournament t.yaml --workers 2`")
+    assert err.value.lines == ["`gss tournament t.yaml --workers 2` failed (exit code 2)",
+                               "  a", "  b", "  error: the reason"]
+    assert bench._run([sys.executable, "-c", "print('out')"], "x") == "out\n"
+
+
+def test_on_a_terminal_each_stage_is_named_on_stderr(
+        timed: list[str], monkeypatch: pytest.MonkeyPatch) -> None:
+    monkeypatch.setattr(cli_bench, "_on_terminal", lambda: True)
+    res = _bench("--quick", "--json")
+    assert res.exit_code == 0, res.output
+    lines = res.stderr.strip().splitlines()
+    assert [line.split("]: ")[1] for line in lines] == [
+        "GSS decisions: 1 situation(s) × 40", "mc-priority decisions: 1 situation(s) × 40",
+        "GSS evaluations/s: a decision grid and 100k points", "the arc tangent's floor",
+        "`gss decide` start-up beside `import numpy`: 3 rounds"]
+    assert [line.split(",")[0] for line in lines] == [f"gss bench [{i}/5" for i in range(1, 6)]
+    assert timed == list(FAKES)  # each stage ran, in order, once
+    out = json.loads(res.stdout)  # stdout is the JSON alone
+    assert out["cli"]["ratio"] == 2.0 and out["kernels"]["build"] == "jit"
+
+
+def test_off_a_terminal_nothing_but_the_result_is_printed(timed: list[str]) -> None:
+    res = _bench("--quick", "--json")
+    assert res.exit_code == 0, res.output
+    assert res.stderr == "" and json.loads(res.stdout)["decisions"][0]["decision_ms"] == 0.3
