@@ -246,17 +246,21 @@ def bench_cli(path: Path, repeats: int = 7) -> dict[str, Any]:
             "ratio": statistics.median(a / b for a, b in zip(times, base, strict=True))}
 
 
-def bench_match() -> dict[str, Any]:
-    """Measure wall time and real-time factor of one full-length GSS-vs-greedy match.
+def bench_match(rounds: int = 3) -> dict[str, Any]:
+    """Measure wall time and real-time factor of the full-length GSS-vs-greedy match.
 
     The match is the shipped ``configs/match.yaml``, played by :mod:`gsscli.sim.bench`
-    after a warm-up (loading the compiled step; its time is reported as ``warm_up_s``).
+    after a warm-up (loading the compiled step; its time is reported as ``warm_up_s``),
+    ``rounds`` times: the figures are those of the run of median wall time, and
+    ``wall_runs_s`` lists every run's (a busy host slows single runs unevenly).
     """
     from gsscli.sim.bench import bench_match as run
     from gsscli.sim.bench import warm_up
 
     warm = warm_up()
-    out = run()
+    runs = [run() for _ in range(max(1, rounds))]
+    out = sorted(runs, key=lambda r: float(r["wall_s"]))[(len(runs) - 1) // 2]
+    out["wall_runs_s"] = [float(r["wall_s"]) for r in runs]
     out["warm_up_s"] = warm
     return out
 
@@ -367,25 +371,34 @@ def bench_baseline(ref: str, repeats: int = 3) -> dict[str, Any]:
             "evals_100k_speedup": _ratio(col[5], col[2])}
 
 
-def bench_tournament(path: Path, workers: tuple[int, ...] = (2, 1)) -> dict[str, Any]:
+def bench_tournament(path: Path, workers: tuple[int, ...] = (2, 1),
+                     rounds: int = 3) -> dict[str, Any]:
     """Wall time of ``gss tournament PATH`` (start to exit) on 2 and on 1 worker(s).
 
-    Run on all CPUs even when this process is pinned to one.
+    ``rounds`` rounds, the worker counts in turn within each (2, 1, 2, 1, …), so that
+    a busy spell slows both alike; ``workers_N_s`` is the median of ``workers_N_runs_s``
+    and ``speedup`` the median of the rounds' ratios. Run on all CPUs even when this
+    process is pinned to one.
     """
     exe = shutil.which("gss")
     base = [exe] if exe else [sys.executable, "-m", "gsscli"]
-    out: dict[str, Any] = {"tournament": str(path)}
+    out: dict[str, Any] = {"tournament": str(path), "rounds": max(1, rounds)}
 
     def unpin() -> None:  # pragma: no cover - runs in the child
         if _ALL_CPUS is not None:
             os.sched_setaffinity(0, _ALL_CPUS)
 
-    for n in workers:
-        with tempfile.TemporaryDirectory(prefix="gss-bench-") as tmp:
-            out[f"workers_{n}_s"] = _wall([*base, "tournament", str(path), "--out",
-                                           str(Path(tmp) / "out"), "--workers", str(n)],
-                                          f"`gss tournament {path} --workers {n}`",
-                                          preexec_fn=unpin)
-    if "workers_1_s" in out and "workers_2_s" in out:
-        out["speedup"] = out["workers_1_s"] / out["workers_2_s"]
+    runs: dict[int, list[float]] = {n: [] for n in workers}
+    for _ in range(max(1, rounds)):
+        for n in workers:
+            with tempfile.TemporaryDirectory(prefix="gss-bench-") as tmp:
+                runs[n].append(_wall([*base, "tournament", str(path), "--out",
+                                      str(Path(tmp) / "out"), "--workers", str(n)],
+                                     f"`gss tournament {path} --workers {n}`",
+                                     preexec_fn=unpin))
+    for n, times in runs.items():
+        out[f"workers_{n}_s"] = statistics.median(times)
+        out[f"workers_{n}_runs_s"] = times
+    if 1 in runs and 2 in runs:
+        out["speedup"] = _ratio(runs[1], runs[2])
     return out

@@ -107,3 +107,38 @@ def test_the_floor_is_the_scorers_own_arc_tangent() -> None:
     assert f["atan2_per_position"] == 14.0  # 4 + 4 robots (eq. 8), 2 bearings, 4 posts
     assert 0.0 < f["atan2_ns"] and 0.0 < f["libm_atan2_ns"]
     assert f["max_evals_per_s"] == 1e9 / (f["atan2_ns"] * 14.0)
+
+
+def test_the_tournament_is_timed_in_turn_and_its_figures_are_medians(monkeypatch) -> None:
+    # Rounds of (2 workers, 1 worker); each figure the median of its runs, the speed-up
+    # the median of the rounds' ratios (not the ratio of the medians). No match is played.
+    from gsscli import bench
+
+    times = iter([3.0, 6.0, 2.0, 5.0, 4.0, 9.0])  # rounds: (3, 6), (2, 5), (4, 9)
+    calls: list[str] = []
+
+    def wall(cmd: list[str], what: str, **kw: object) -> float:
+        calls.append(cmd[cmd.index("--workers") + 1])
+        return next(times)
+
+    monkeypatch.setattr(bench, "_wall", wall)
+    out = bench.bench_tournament(Path("t.yaml"), rounds=3)
+    assert calls == ["2", "1", "2", "1", "2", "1"]
+    assert out["workers_2_runs_s"] == [3.0, 2.0, 4.0] and out["workers_2_s"] == 3.0
+    assert out["workers_1_runs_s"] == [6.0, 5.0, 9.0] and out["workers_1_s"] == 6.0
+    assert out["speedup"] == 2.25  # median of 2.0, 2.5, 2.25; 6 / 3 would be 2.0
+    assert verdicts({"table1": out})[0]["figure"] == "table1_s"
+
+
+def test_the_match_figures_are_those_of_the_median_run(monkeypatch) -> None:
+    from gsscli import bench
+    from gsscli.sim import bench as sim_bench
+
+    walls = iter([0.6, 0.2, 0.3, 0.4, 0.5])  # the median neither first, middle nor last
+    monkeypatch.setattr(sim_bench, "warm_up", lambda: 0.01)
+    monkeypatch.setattr(sim_bench, "bench_match", lambda: {
+        "wall_s": (w := next(walls)), "realtime_factor": 1200.0 / w})
+    out = bench.bench_match(rounds=5)
+    assert out["wall_runs_s"] == [0.6, 0.2, 0.3, 0.4, 0.5]
+    assert out["wall_s"] == 0.4 and out["realtime_factor"] == 3000.0
+    assert out["warm_up_s"] == 0.01

@@ -35,6 +35,9 @@ def bench(
         help="Tournament timed on 2 and 1 workers (Table 1).")] = DEFAULT_TOURNAMENT,
     check: Annotated[bool, typer.Option(
         help="Exit with code 1 when a measured figure misses its target.")] = False,
+    rounds: Annotated[int, typer.Option(
+        min=1, max=50, help="Runs of the full match and of the tournament on each worker "
+                            "count; their medians are the figures.")] = 3,
 ) -> None:
     """Measure decision time, GSS evaluations/s, `gss decide` start-up, match and tournament speed.
 
@@ -54,7 +57,7 @@ def bench(
         b.baseline_commit(baseline_ref)  # a mistyped revision fails now, not at the end
     cpu = b.pin_one_core() if pin else None
     reps = 40 if quick else 300
-    rounds = 3 if quick else 7
+    pairs_cli = 3 if quick else 7
     stages: list[tuple[str, str, Callable[[], Any]]] = [
         ("decisions", f"GSS decisions: {len(paths)} situation(s) × {reps}",
          lambda: b.bench_decisions(paths, reps)),
@@ -64,14 +67,16 @@ def bench(
          lambda: b.bench_gss(paths, reps)),
         ("floor", "the arc tangent's floor", lambda: b.bench_floor(paths)),
         ("kernels", "", b.kernel_build),
-        ("cli", f"`gss decide` start-up beside `import numpy`: {rounds} rounds",
-         lambda: b.bench_cli(paths[0], rounds)),
+        ("cli", f"`gss decide` start-up beside `import numpy`: {pairs_cli} rounds",
+         lambda: b.bench_cli(paths[0], pairs_cli)),
     ]
     if not quick:
         stages += [("simulator", "", b.simulator_build),
-                   ("match", "one full match (2 × 600 s) on one core", b.bench_match),
-                   ("table1", f"{tournament} on 2 workers, then on 1",
-                    lambda: b.bench_tournament(tournament))]
+                   ("match", f"the full match (2 × 600 s) on one core, {rounds} time(s)",
+                    lambda: b.bench_match(rounds)),
+                   ("table1", f"{tournament} on 2 workers and on 1, in turn, {rounds} "
+                              "time(s) each", lambda: b.bench_tournament(tournament,
+                                                                         rounds=rounds))]
     if baseline_ref is not None:
         pairs = 1 if quick else 3
         stages.append(("baseline", f"this code against {baseline_ref}'s: {pairs} "
@@ -109,6 +114,13 @@ def _progress(total: int) -> Callable[[str], None]:
                  err=True)
 
     return say
+
+
+def _runs(times: list[float] | None) -> str:
+    """`` (median of 2.90, 3.40, 2.97 s)`` for several runs, nothing for one."""
+    if not times or len(times) < 2:
+        return ""
+    return " (median of " + ", ".join(f"{t:.2f}" for t in times) + " s)"
 
 
 def _on_terminal() -> bool:
@@ -174,7 +186,8 @@ def _render_notes(con: Any, res: dict[str, Any]) -> None:
     con.print(Text(f"`{c['command']}`: {c['median_s']:.3f} s median{numpy_s}"))
     if "match" in res:
         m = res["match"]
-        con.print(f"full match: {m['wall_s']:.2f} s for {m['duration_s']:.0f} simulated s "
+        con.print(f"full match: {m['wall_s']:.2f} s{_runs(m.get('wall_runs_s'))} for "
+                  f"{m['duration_s']:.0f} simulated s "
                   f"({m['decisions']} decisions took {m['decision_s']:.2f} s; "
                   f"{m['step_us']:.1f} µs per step besides; loading the compiled step "
                   f"{m['warm_up_s']:.2f} s once per process)")
@@ -192,7 +205,9 @@ def _render_notes(con: Any, res: dict[str, Any]) -> None:
                            f"{bl['evals_100k_speedup']:.2f}× on 100k points"))
     if "table1" in res:
         tb = res["table1"]
-        con.print(Text(f"{tb['tournament']}: {tb['workers_2_s']:.1f} s on 2 workers, "
-                       f"{tb.get('workers_1_s', float('nan')):.1f} s on 1"))
+        con.print(Text(f"{tb['tournament']}: {tb['workers_2_s']:.2f} s on 2 workers"
+                       f"{_runs(tb.get('workers_2_runs_s'))}, "
+                       f"{tb.get('workers_1_s', float('nan')):.2f} s on 1"
+                       f"{_runs(tb.get('workers_1_runs_s'))}"))
     if res.get("pinned_cpu") is not None:
         con.print(f"[dim]pinned to CPU {res['pinned_cpu']}[/dim]")

@@ -49,6 +49,15 @@ def timed(monkeypatch: pytest.MonkeyPatch) -> list[str]:
     return ran
 
 
+FULL = {"simulator_build": {"build": "jit", "cpu": "host", "module": ""},
+        "bench_match": {"wall_s": 0.3, "wall_runs_s": [0.3, 0.3], "duration_s": 1200.0,
+                        "realtime_factor": 4000.0, "decisions": 5, "decision_s": 0.1,
+                        "step_us": 6.0, "warm_up_s": 0.0},
+        "bench_tournament": {"tournament": "t", "workers_2_s": 2.5, "workers_1_s": 4.8,
+                             "workers_2_runs_s": [2.5, 2.5], "workers_1_runs_s": [4.8, 4.8],
+                             "speedup": 1.92}}
+
+
 def _bench(*args: str) -> Any:
     # --no-pin: the bench would otherwise pin the test process to one core.
     return runner.invoke(app, ["bench", "--no-pin", "--situations", str(SITUATION), *args])
@@ -130,3 +139,24 @@ def test_off_a_terminal_nothing_but_the_result_is_printed(timed: list[str]) -> N
     res = _bench("--quick", "--json")
     assert res.exit_code == 0, res.output
     assert res.stderr == "" and json.loads(res.stdout)["decisions"][0]["decision_ms"] == 0.3
+
+
+def test_a_full_bench_runs_the_match_and_the_tournament_the_rounds_asked_for(
+        timed: list[str], monkeypatch: pytest.MonkeyPatch) -> None:
+    got: dict[str, Any] = {}
+    for name, value in FULL.items():
+        def fake(*args: Any, _name: str = name, _value: Any = value, **kw: Any) -> Any:
+            got[_name] = (args, kw)
+            return _value
+        monkeypatch.setattr(bench, name, fake)
+    monkeypatch.setattr(cli_bench, "_on_terminal", lambda: True)
+    res = _bench("--rounds", "2", "--tournament", str(ROOT / "tournaments/paper-table1.yaml"))
+    assert res.exit_code == 0, res.output
+    assert got["bench_match"] == ((2,), {}) and got["bench_tournament"][1] == {"rounds": 2}
+    labels = [line.split("]: ")[1] for line in res.stderr.strip().splitlines()]
+    assert labels[4:] == ["`gss decide` start-up beside `import numpy`: 7 rounds",
+                          "the full match (2 × 600 s) on one core, 2 time(s)",
+                          f"{ROOT / 'tournaments/paper-table1.yaml'} on 2 workers and on 1, "
+                          "in turn, 2 time(s) each"]
+    assert "2.50 s on 2 workers (median of 2.50, 2.50 s)" in res.stdout
+    assert "Table 1 speed-up" in res.stdout and "PASS" in res.stdout
