@@ -157,7 +157,8 @@ def _render(res: dict[str, Any]) -> None:
         v.add_column(col, justify="right" if col != "figure" else "left")
     for row in res.get("verdicts", []):
         big = abs(row["value"]) >= 1e5
-        val = f"{row['value'] / 1e6:.2f} M" if big else f"{row['value']:.3g}"
+        val = (f"{row['value'] / 1e6:.2f} M" if big else f"{row['value']:.0f}"
+               if abs(row["value"]) >= 1e3 else f"{row['value']:.3g}")  # 3270, not 3.27e+03
         tgt = f"{row['target'] / 1e6:.0f} M" if big else f"{row['target']:g}"
         v.add_row(Text(row["what"]), f"{val} {row['unit']}", f"{row['op']} {tgt} {row['unit']}",
                   Text("PASS", "green") if row["pass"] else Text("FAIL", "bold red"))

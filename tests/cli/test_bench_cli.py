@@ -160,3 +160,13 @@ def test_a_full_bench_runs_the_match_and_the_tournament_the_rounds_asked_for(
                           "in turn, 2 time(s) each"]
     assert "2.50 s on 2 workers (median of 2.50, 2.50 s)" in res.stdout
     assert "Table 1 speed-up" in res.stdout and "PASS" in res.stdout
+
+
+def test_a_real_time_factor_is_printed_as_a_plain_number(
+        timed: list[str], monkeypatch: pytest.MonkeyPatch) -> None:
+    for name, value in FULL.items():
+        monkeypatch.setattr(bench, name, lambda *a, _v=value, **k: _v)
+    res = _bench("--rounds", "2", "--tournament", str(ROOT / "tournaments/paper-table1.yaml"))
+    assert res.exit_code == 0, res.output
+    assert "4000 × real time" in res.stdout and "e+03" not in res.stdout
+    assert "20.00 M /s" in res.stdout and "0.3 ms" in res.stdout
