@@ -46,11 +46,9 @@ def bench(
     tournament on all cores. On a terminal, each stage is named on stderr as it starts.
     """
     from gsscli import bench as b
-    from gsscli.errors import ConfigError, ExpectationFailed
+    from gsscli.errors import ExpectationFailed
 
-    paths = sorted(situations.glob("*.yaml")) if situations.is_dir() else [situations]
-    if not paths:
-        raise ConfigError(f"{situations}: no situation files (*.yaml) found")
+    paths = _situation_files(situations)
     if not quick:
         _check_tournament(tournament)
     if baseline_ref is not None:
@@ -125,6 +123,20 @@ def _runs(times: list[float] | None) -> str:
 
 def _on_terminal() -> bool:
     return sys.stderr.isatty()
+
+
+def _situation_files(situations: Path) -> list[Path]:
+    """Return the situation files ``--situations`` names (a folder's ``*.yaml``, or one)."""
+    from gsscli.errors import ConfigError
+
+    if not situations.exists():
+        raise ConfigError(f"{situations}: no such folder or file (--situations; the default "
+                          f"is {DEFAULT_SITUATIONS}, relative to the folder gss runs in: run "
+                          "gss bench in a gsscli checkout, or name the situations)")
+    paths = sorted(situations.glob("*.yaml")) if situations.is_dir() else [situations]
+    if not paths:
+        raise ConfigError(f"{situations}: no situation files (*.yaml) found")
+    return paths
 
 
 def _check_tournament(path: Path) -> None:

@@ -170,3 +170,13 @@ def test_a_real_time_factor_is_printed_as_a_plain_number(
     assert res.exit_code == 0, res.output
     assert "4000 × real time" in res.stdout and "e+03" not in res.stdout
     assert "20.00 M /s" in res.stdout and "0.3 ms" in res.stdout
+
+
+def test_run_outside_a_checkout_it_says_where_the_situations_were_looked_for(
+        timed: list[str], tmp_path: Path, monkeypatch: pytest.MonkeyPatch) -> None:
+    monkeypatch.chdir(tmp_path)
+    res = runner.invoke(app, ["bench", "--no-pin", "--quick"])
+    assert res.exit_code == 2, res.output
+    assert res.stderr.startswith("error: configs/situations: no such folder or file "
+                                 "(--situations; the default is configs/situations")
+    assert timed == []
