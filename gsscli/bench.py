@@ -32,6 +32,7 @@ from gsscli.model.decision import polar_grid
 from gsscli.model.scoring import gss
 
 _ALL_CPUS = os.sched_getaffinity(0) if hasattr(os, "sched_getaffinity") else None
+_CHECKOUT = Path(__file__).resolve().parent.parent  # a git checkout's root, run from one
 
 # figure: (comparison, target, unit, what)
 TARGETS: dict[str, tuple[str, float, str, str]] = {
@@ -299,11 +300,6 @@ def _ratio(old: list[float], new: list[float]) -> float:
     return statistics.median(a / b for a, b in zip(old, new, strict=True))
 
 
-def _checkout() -> Path:
-    """Return the folder holding this gsscli package (a git checkout's root, run from one)."""
-    return Path(__file__).resolve().parent.parent
-
-
 #: What the old side of :func:`bench_baseline` runs (``_MATCH_SNIPPET``, ``_DECISION_SNIPPET``).
 _BASELINE_NEEDS = ("gsscli/sim/bench.py", "gsscli/bench.py", "configs/situations")
 
@@ -314,7 +310,7 @@ def baseline_commit(ref: str) -> str:
     Checked before anything is timed, so that a mistyped ``--baseline-ref`` fails at
     once rather than after the other figures.
     """
-    here = _checkout()
+    here = _CHECKOUT
     try:
         found = subprocess.run(["git", "-C", str(here), "rev-parse", "--verify", "--quiet",
                                 f"{ref}^{{commit}}"], capture_output=True, text=True)
@@ -348,7 +344,7 @@ def bench_baseline(ref: str, repeats: int = 3) -> dict[str, Any]:
     GSS decision (median over the shipped situations) and its evaluations/s, also in
     fresh processes in turn; each ratio is the median of the pairwise ratios old/new.
     """
-    here = _checkout()
+    here = _CHECKOUT
     commit = baseline_commit(ref)
     with tempfile.TemporaryDirectory(prefix="gss-bench-") as tmp:
         archive = subprocess.run(["git", "-C", str(here), "archive", commit], check=True,
