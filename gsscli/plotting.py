@@ -160,7 +160,7 @@ def heatmap_figure(sit: Any, resolution_m: float = 0.04) -> Figure:
     A value surface like the expected-threat maps of soccer analytics: where would
     we like the ball to be, given where everybody stands?
     """
-    from gsscli.model.scoring import gss
+    from gsscli.model.scoring import gss_values
 
     plt = _plt()
     fld = sit.team.field
@@ -169,8 +169,8 @@ def heatmap_figure(sit: Any, resolution_m: float = 0.04) -> Figure:
     xs = np.arange(-hl, hl + 1e-9, resolution_m)
     ys = np.arange(-hw, hw + 1e-9, resolution_m)
     gx, gy = np.meshgrid(xs, ys)
-    vals = gss(sit.team.model, np.stack([gx.ravel(), gy.ravel()], axis=1), sit.own,
-               sit.opponents).gss.reshape(gx.shape)
+    vals = gss_values(sit.team.model, np.stack([gx.ravel(), gy.ravel()], axis=1), sit.own,
+                      sit.opponents).reshape(gx.shape)
     fig, ax = plt.subplots(figsize=(10, 7), dpi=120)
     draw_field(ax, fld)
     im = ax.imshow(vals, origin="lower", extent=(xs[0], xs[-1], ys[0], ys[-1]), cmap="RdBu_r",

@@ -196,12 +196,11 @@ class Strategy(ABC):
 
         ``points`` is one (x, y) or an (N, 2) array; returns an (N,) array.
         """
-        from gsscli.model.scoring import gss as _gss
+        from gsscli.model.scoring import gss_values  # the GSS alone: gss()'s bits, no terms
 
         v = self._view_or_current(view).active_only()
         pts = np.asarray(points, dtype=np.float64).reshape(-1, 2)
-        out: NDArray[np.float64] = _gss(self.team.model, pts, v.own, v.opponents).gss
-        return out
+        return gss_values(self.team.model, pts, v.own, v.opponents)
 
     def decision_map(self, view: WorldView, rng: np.random.Generator | None = None) -> Any:
         """Build the paper's decision map for ``view``'s holder.

@@ -159,6 +159,8 @@ def test_gss_helper_is_the_models_gss_without_the_sent_off_robots():
     on = VIEW.active_only()
     want = gss(TEAM.model, pts, on.own, on.opponents).gss
     assert s.gss(pts, VIEW) == pytest.approx(want)
+    # the same bits as the model's scorer (the helper computes the GSS alone)
+    np.testing.assert_array_equal(s.gss(pts, VIEW), want, strict=True)
     # inside decide(), the current view is used
     s.decide(VIEW, np.random.default_rng(0))
     assert s.gss(pts) == pytest.approx(want)
