@@ -193,17 +193,25 @@ def test_aot_mode_fails_loudly_when_the_build_fails(
 
 @pytest.mark.slow
 def test_concurrent_first_uses_build_once_and_both_load(tmp_path: Path) -> None:
-    code = ("from gsscli.model.native import kernels, cache_dir; import sys; k = kernels(); "
-            "print(k.__file__); print('numba' in sys.modules)")
-    env = {**__import__("os").environ, "GSSCLI_CACHE_DIR": str(tmp_path)}
+    # Two processes need a module not built yet: one builds it under the lock, the
+    # other waits and loads the same file. A one-function module (tests/model/
+    # tiny_builder.py) built by the kernels' own pycc path, in seconds; the kernels'
+    # full build in a fresh cache is test_every_cpu_level_gives_the_same_bits's.
+    code = ("from gsscli.model.native import cpu_level, load_or_build; import sys; "
+            "m = load_or_build('gss_lock_test', cpu_level(), 'tests.model.tiny_builder', "
+            "'the test module'); print(m.__file__); print('numba' in sys.modules); "
+            "print(m.twice(1.25))")
+    root = Path(__file__).resolve().parents[2]
+    env = {**os.environ, "GSSCLI_CACHE_DIR": str(tmp_path)}
     procs = [subprocess.Popen([sys.executable, "-c", code], stdout=subprocess.PIPE,
-                              stderr=subprocess.PIPE, text=True, env=env) for _ in range(2)]
+                              stderr=subprocess.PIPE, text=True, env=env, cwd=root)
+             for _ in range(2)]
     done = [p.communicate(timeout=600) for p in procs]
     outs = [out.split() for out, _ in done]
-    assert all(p.returncode == 0 for p in procs)
-    assert outs[0] == outs[1] and outs[0][1] == "False"
+    assert all(p.returncode == 0 for p in procs), done
+    assert outs[0] == outs[1] and outs[0][1:] == ["False", "2.5"]
     # One of them built (and said so on stderr); the other waited for it.
-    assert sum("compiling the decision kernels" in err for _, err in done) == 1
+    assert sum("compiling the test module" in err for _, err in done) == 1
     built = [p for p in tmp_path.iterdir() if p.suffix != ".lock"]
     assert len(built) == 1 and str(built[0]) == outs[0][0]
 
