@@ -310,42 +310,42 @@ def baseline_commit(ref: str) -> str:
     Checked before anything is timed, so that a mistyped ``--baseline-ref`` fails at
     once rather than after the other figures.
     """
-    here = _CHECKOUT
     try:
-        found = subprocess.run(["git", "-C", str(here), "rev-parse", "--verify", "--quiet",
+        found = subprocess.run(["git", "-C", str(_CHECKOUT), "rev-parse", "--verify", "--quiet",
                                 f"{ref}^{{commit}}"], capture_output=True, text=True)
         inside = found.returncode == 0 or subprocess.run(
-            ["git", "-C", str(here), "rev-parse", "--is-inside-work-tree"],
+            ["git", "-C", str(_CHECKOUT), "rev-parse", "--is-inside-work-tree"],
             capture_output=True, text=True).returncode == 0
     except OSError as exc:
         raise ConfigError(f"--baseline-ref {ref}: git cannot be run here ({exc})") from None
     if not inside:
-        raise ConfigError(f"--baseline-ref {ref}: {here} is not a git checkout; time an old "
+        raise ConfigError(f"--baseline-ref {ref}: {_CHECKOUT} is not a git checkout; time an old "
                           "revision from a clone of gsscli")
     if found.returncode != 0:
-        raise ConfigError(f"--baseline-ref {ref}: no such revision in {here} (a commit, "
+        raise ConfigError(f"--baseline-ref {ref}: no such revision in {_CHECKOUT} (a commit, "
                           "branch or tag; `git log --oneline` lists them)")
     commit = found.stdout.strip()
     # The old side imports these from its own tree; one it lacked would be this code's
     # (the editable install finds what the tree on PYTHONPATH does not have).
     for needed in _BASELINE_NEEDS:
-        if subprocess.run(["git", "-C", str(here), "cat-file", "-e", f"{commit}:{needed}"],
+        if subprocess.run(["git", "-C", str(_CHECKOUT), "cat-file", "-e", f"{commit}:{needed}"],
                           capture_output=True).returncode != 0:
             raise ConfigError(f"--baseline-ref {ref}: that revision has no {needed}, which "
                               "the comparison runs; choose a later one")
     return commit
 
 
-def bench_baseline(ref: str, repeats: int = 3) -> dict[str, Any]:
+def bench_baseline(ref: str, repeats: int = 3, commit: str | None = None) -> dict[str, Any]:
     """Time this code against git revision ``ref``, interleaved in one run.
 
     ``ref`` is exported with ``git archive`` into a temporary folder. Each side plays
     the full shipped match in a fresh process (old, new, old, new …), and times the
     GSS decision (median over the shipped situations) and its evaluations/s, also in
     fresh processes in turn; each ratio is the median of the pairwise ratios old/new.
+    ``commit``: :func:`baseline_commit`'s answer for ``ref`` when already asked.
     """
     here = _CHECKOUT
-    commit = baseline_commit(ref)
+    commit = commit or baseline_commit(ref)
     with tempfile.TemporaryDirectory(prefix="gss-bench-") as tmp:
         archive = subprocess.run(["git", "-C", str(here), "archive", commit], check=True,
                                  capture_output=True).stdout

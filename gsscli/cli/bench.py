@@ -51,8 +51,8 @@ def bench(
     paths = _situation_files(situations)
     if not quick:
         _check_tournament(tournament)
-    if baseline_ref is not None:
-        b.baseline_commit(baseline_ref)  # a mistyped revision fails now, not at the end
+    # a mistyped revision fails now, not after the other figures
+    commit = None if baseline_ref is None else b.baseline_commit(baseline_ref)
     cpu = b.pin_one_core() if pin else None
     reps = 40 if quick else 300
     pairs_cli = 3 if quick else 7
@@ -79,12 +79,13 @@ def bench(
         pairs = 1 if quick else 3
         stages.append(("baseline", f"this code against {baseline_ref}'s: {pairs} "
                        "interleaved pair(s) of matches and decisions",
-                       lambda: b.bench_baseline(baseline_ref, pairs)))
+                       lambda: b.bench_baseline(baseline_ref, pairs, commit)))
     res: dict[str, Any] = {"pinned_cpu": cpu}
-    say = _progress(sum(1 for _, label, _ in stages if label))
+    total, named, start = sum(1 for _, label, _ in stages if label), 0, time.perf_counter()
     for key, label, measure in stages:
         if label:
-            say(label)
+            named += 1
+            _say(f"gss bench [{named}/{total}, {time.perf_counter() - start:.0f} s]: {label}")
         res[key] = measure()
     res["verdicts"] = b.verdicts(res)
     if as_json:
@@ -96,22 +97,21 @@ def bench(
         raise ExpectationFailed(f"speed targets missed: {', '.join(failed)}")
 
 
-def _progress(total: int) -> Callable[[str], None]:
-    """Return a function naming each of ``total`` stages on stderr — on a terminal only.
+def _say(line: str) -> None:
+    """Name a stage on stderr, on a terminal only.
 
     Plain lines, no live display: a refreshing spinner would run a thread beside the
     code being timed.
     """
-    start = time.perf_counter()
-    done = [0]
+    if _on_terminal():
+        echo(line, err=True)
 
-    def say(label: str) -> None:
-        done[0] += 1
-        if _on_terminal():
-            echo(f"gss bench [{done[0]}/{total}, {time.perf_counter() - start:.0f} s]: {label}",
-                 err=True)
 
-    return say
+def _figure(value: float) -> str:
+    """Format a measured figure as printed: 9.61 M, 3270 (not 3.27e+03), 0.346."""
+    if abs(value) >= 1e5:
+        return f"{value / 1e6:.2f} M"
+    return f"{value:.0f}" if abs(value) >= 1e3 else f"{value:.3g}"
 
 
 def _runs(times: list[float] | None) -> str:
@@ -169,10 +169,9 @@ def _render(res: dict[str, Any]) -> None:
         v.add_column(col, justify="right" if col != "figure" else "left")
     for row in res.get("verdicts", []):
         big = abs(row["value"]) >= 1e5
-        val = (f"{row['value'] / 1e6:.2f} M" if big else f"{row['value']:.0f}"
-               if abs(row["value"]) >= 1e3 else f"{row['value']:.3g}")  # 3270, not 3.27e+03
         tgt = f"{row['target'] / 1e6:.0f} M" if big else f"{row['target']:g}"
-        v.add_row(Text(row["what"]), f"{val} {row['unit']}", f"{row['op']} {tgt} {row['unit']}",
+        v.add_row(Text(row["what"]), f"{_figure(row['value'])} {row['unit']}",
+                  f"{row['op']} {tgt} {row['unit']}",
                   Text("PASS", "green") if row["pass"] else Text("FAIL", "bold red"))
     con.print(v)
     _render_notes(con, res)

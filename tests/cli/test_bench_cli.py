@@ -24,6 +24,7 @@ from gsscli.errors import ConfigError
 ROOT = Path(__file__).resolve().parents[2]
 SITUATION = ROOT / "configs" / "situations" / "open_goal.yaml"
 runner = CliRunner()
+Calls = list[tuple[str, Any, Any]]  # the stubbed measurements called: name, args, kwargs
 
 FAKES: dict[str, Any] = {
     "bench_decisions": [{"situation": "s", "grid": [2, 3], "decision_ms": 0.3}],
@@ -37,16 +38,24 @@ FAKES: dict[str, Any] = {
 }
 
 
-@pytest.fixture
-def timed(monkeypatch: pytest.MonkeyPatch) -> list[str]:
-    """Stub every measurement of a `--quick` bench; return the names of those run."""
-    ran: list[str] = []
-    for name, value in FAKES.items():
+def _stub(monkeypatch: pytest.MonkeyPatch, fakes: dict[str, Any]) -> Calls:
+    """Replace the measurements named in ``fakes`` by their values.
+
+    Returns the calls, in order: (name, args, keyword args).
+    """
+    calls: Calls = []
+    for name, value in fakes.items():
         def fake(*args: Any, _name: str = name, _value: Any = value, **kw: Any) -> Any:
-            ran.append(_name)
+            calls.append((_name, args, kw))
             return _value
         monkeypatch.setattr(bench, name, fake)
-    return ran
+    return calls
+
+
+@pytest.fixture
+def timed(monkeypatch: pytest.MonkeyPatch) -> Calls:
+    """Stub every measurement of a `--quick` bench; the calls made, in order."""
+    return _stub(monkeypatch, FAKES)
 
 
 FULL = {"simulator_build": {"build": "jit", "cpu": "host", "module": ""},
@@ -63,30 +72,30 @@ def _bench(*args: str) -> Any:
     return runner.invoke(app, ["bench", "--no-pin", "--situations", str(SITUATION), *args])
 
 
-def test_a_mistyped_baseline_ref_fails_before_anything_is_timed(timed: list[str]) -> None:
+def test_a_mistyped_baseline_ref_fails_before_anything_is_timed(timed: Calls) -> None:
     res = _bench("--quick", "--baseline-ref", "no-such-revision-xyz")
     assert res.exit_code == 2, res.output
     assert res.stderr.strip().splitlines() == [
         f"error: --baseline-ref no-such-revision-xyz: no such revision in {ROOT} (a commit, "
         "branch or tag; `git log --oneline` lists them)"]
-    assert timed == []
+    assert not timed
 
 
 def test_a_missing_tournament_file_fails_before_anything_is_timed(
-        timed: list[str], tmp_path: Path) -> None:
+        timed: Calls, tmp_path: Path) -> None:
     res = _bench("--tournament", str(tmp_path / "nope.yaml"))
     assert res.exit_code == 2, res.output
     assert "nope.yaml: no such tournament file (--tournament" in res.stderr
-    assert "Traceback" not in res.output and timed == []
+    assert "Traceback" not in res.output and not timed
 
 
 def test_an_invalid_tournament_file_fails_with_its_line_before_anything_is_timed(
-        timed: list[str], tmp_path: Path) -> None:
+        timed: Calls, tmp_path: Path) -> None:
     bad = tmp_path / "bad.yaml"
     bad.write_text("name: x\nteams: 3\n")
     res = _bench("--tournament", str(bad))
     assert res.exit_code == 2, res.output
-    assert f"error: {bad}:2:8: teams:" in res.stderr and timed == []
+    assert f"error: {bad}:2:8: teams:" in res.stderr and not timed
 
 
 def _root_commit() -> str:
@@ -99,11 +108,11 @@ def _root_commit() -> str:
 
 
 def test_a_revision_without_the_bench_is_refused_before_anything_is_timed(
-        timed: list[str]) -> None:
+        timed: Calls) -> None:
     first = _root_commit()  # the project's skeleton: no simulator, no bench
     res = _bench("--quick", "--baseline-ref", first)
     assert res.exit_code == 2, res.output
-    assert "that revision has no gsscli/sim/bench.py" in res.stderr and timed == []
+    assert "that revision has no gsscli/sim/bench.py" in res.stderr and not timed
     assert bench.baseline_commit("HEAD") == subprocess.run(
         ["git", "-C", str(ROOT), "rev-parse", "HEAD"], capture_output=True, text=True,
         check=True).stdout.strip()
@@ -120,7 +129,7 @@ def test_a_failing_child_command_is_a_user_error_with_its_last_lines() -> None:
 
 
 def test_on_a_terminal_each_stage_is_named_on_stderr(
-        timed: list[str], monkeypatch: pytest.MonkeyPatch) -> None:
+        timed: Calls, monkeypatch: pytest.MonkeyPatch) -> None:
     monkeypatch.setattr(cli_bench, "_on_terminal", lambda: True)
     res = _bench("--quick", "--json")
     assert res.exit_code == 0, res.output
@@ -130,28 +139,24 @@ def test_on_a_terminal_each_stage_is_named_on_stderr(
         "GSS evaluations/s: a decision grid and 100k points", "the arc tangent's floor",
         "`gss decide` start-up beside `import numpy`: 3 rounds"]
     assert [line.split(",")[0] for line in lines] == [f"gss bench [{i}/5" for i in range(1, 6)]
-    assert timed == list(FAKES)  # each stage ran, in order, once
+    assert [name for name, _, _ in timed] == list(FAKES)  # each stage ran, in order, once
     out = json.loads(res.stdout)  # stdout is the JSON alone
     assert out["cli"]["ratio"] == 2.0 and out["kernels"]["build"] == "jit"
 
 
-def test_off_a_terminal_nothing_but_the_result_is_printed(timed: list[str]) -> None:
+def test_off_a_terminal_nothing_but_the_result_is_printed(timed: Calls) -> None:
     res = _bench("--quick", "--json")
     assert res.exit_code == 0, res.output
     assert res.stderr == "" and json.loads(res.stdout)["decisions"][0]["decision_ms"] == 0.3
 
 
 def test_a_full_bench_runs_the_match_and_the_tournament_the_rounds_asked_for(
-        timed: list[str], monkeypatch: pytest.MonkeyPatch) -> None:
-    got: dict[str, Any] = {}
-    for name, value in FULL.items():
-        def fake(*args: Any, _name: str = name, _value: Any = value, **kw: Any) -> Any:
-            got[_name] = (args, kw)
-            return _value
-        monkeypatch.setattr(bench, name, fake)
+        timed: Calls, monkeypatch: pytest.MonkeyPatch) -> None:
+    calls = _stub(monkeypatch, FULL)
     monkeypatch.setattr(cli_bench, "_on_terminal", lambda: True)
     res = _bench("--rounds", "2", "--tournament", str(ROOT / "tournaments/paper-table1.yaml"))
     assert res.exit_code == 0, res.output
+    got = {name: (args, kw) for name, args, kw in calls}
     assert got["bench_match"] == ((2,), {}) and got["bench_tournament"][1] == {"rounds": 2}
     labels = [line.split("]: ")[1] for line in res.stderr.strip().splitlines()]
     assert labels[4:] == ["`gss decide` start-up beside `import numpy`: 7 rounds",
@@ -163,9 +168,8 @@ def test_a_full_bench_runs_the_match_and_the_tournament_the_rounds_asked_for(
 
 
 def test_a_real_time_factor_is_printed_as_a_plain_number(
-        timed: list[str], monkeypatch: pytest.MonkeyPatch) -> None:
-    for name, value in FULL.items():
-        monkeypatch.setattr(bench, name, lambda *a, _v=value, **k: _v)
+        timed: Calls, monkeypatch: pytest.MonkeyPatch) -> None:
+    _stub(monkeypatch, FULL)
     res = _bench("--rounds", "2", "--tournament", str(ROOT / "tournaments/paper-table1.yaml"))
     assert res.exit_code == 0, res.output
     assert "4000 × real time" in res.stdout and "e+03" not in res.stdout
@@ -173,10 +177,10 @@ def test_a_real_time_factor_is_printed_as_a_plain_number(
 
 
 def test_run_outside_a_checkout_it_says_where_the_situations_were_looked_for(
-        timed: list[str], tmp_path: Path, monkeypatch: pytest.MonkeyPatch) -> None:
+        timed: Calls, tmp_path: Path, monkeypatch: pytest.MonkeyPatch) -> None:
     monkeypatch.chdir(tmp_path)
     res = runner.invoke(app, ["bench", "--no-pin", "--quick"])
     assert res.exit_code == 2, res.output
     assert res.stderr.startswith("error: configs/situations: no such folder or file "
                                  "(--situations; the default is configs/situations")
-    assert timed == []
+    assert not timed
