@@ -46,6 +46,8 @@ def crash(cfg: MatchConfig, team: int, when: str, exc: BaseException | str) -> S
 
 def _real(v: Any) -> bool:
     """Tell whether ``v`` is a finite real number (bool is not one)."""
+    if type(v) is float:  # the common case, without the ABC check below
+        return math.isfinite(v)
     return isinstance(v, numbers.Real) and not isinstance(v, bool) and math.isfinite(float(v))
 
 

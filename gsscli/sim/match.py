@@ -163,10 +163,13 @@ class _Match(MatchLogging, Stretches):
         extra: dict[str, Any] = {}
         if self.record and plan.action.info is not None:
             extra["decision"] = plan.action.info
-        self.event("kick", team, robot=i, kick=k.name,
-                   target=None if tgt is None else [_r(s * tgt[0]), _r(s * tgt[1])],
-                   r=_r(r), angle=_r(ang), end=[_r(ex), _r(ey)], on_target=on_target,
-                   **extra)
+        if self.sink is None:  # no log: the event is counted, its numbers need no rounding
+            self.events += 1
+        else:
+            self.event("kick", team, robot=i, kick=k.name,
+                       target=None if tgt is None else [_r(s * tgt[0]), _r(s * tgt[1])],
+                       r=_r(r), angle=_r(ang), end=[_r(ex), _r(ey)], on_target=on_target,
+                       **extra)
         launch(w, c, i, r, ang)
         self.last_kick, self.kick_touched = i, False
 

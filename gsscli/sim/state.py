@@ -297,23 +297,27 @@ def view_for(world: World, team: int) -> tuple[WorldView, list[int]]:
     ``own_active`` / ``opponents_active``.
     """
     s = world.sign[team]
-    flip = math.pi if s < 0 else 0.0
-    own_idx = list(team_robots(team))
-    opp_idx = list(team_robots(1 - team))
-
-    def rows(idx: list[int]) -> np.ndarray:
-        return np.array([[s * world.x[i], s * world.y[i], wrap(world.th[i] + flip)] for i in idx],
-                        dtype=np.float64).reshape(-1, 3)
-
-    holder = own_idx.index(world.holder) if world.holder in own_idx else -1
+    lo, hi = team * N_TEAM, (team + 1) * N_TEAM
+    # Every robot's pose in the team's frame: (x, y)·s and θ + π when it attacks −x,
+    # wrapped: all eight at once, the same bits as robot by robot (elementwise IEEE ops).
+    poses = np.empty((N_ROBOTS, 3))
+    np.multiply(world.x, s, out=poses[:, 0])
+    np.multiply(world.y, s, out=poses[:, 1])
+    th = world.th + (math.pi if s < 0 else 0.0)
+    th += math.pi
+    np.mod(th, TAU, out=th)
+    np.subtract(th, math.pi, out=poses[:, 2])  # wrap(): numpy floats and remainder, as there
+    own, opp = (poses[lo:hi], poses[N_ROBOTS - hi:N_ROBOTS - lo])  # two teams: disjoint rows
+    h = world.holder
+    holder = h - lo if lo <= h < hi else -1
     view = WorldView(
         ball=np.array([s * world.bx, s * world.by]),
-        own=rows(own_idx),
-        opponents=rows(opp_idx),
+        own=own,
+        opponents=opp,
         holder=holder,
         held_s=max(0.0, world.t - world.hold_start) if holder >= 0 else 0.0,
         time_s=world.t,
-        own_active=np.array([world.active[i] for i in own_idx], dtype=bool),
-        opponents_active=np.array([world.active[i] for i in opp_idx], dtype=bool),
+        own_active=world.active[lo:hi].copy(),
+        opponents_active=world.active[N_ROBOTS - hi:N_ROBOTS - lo].copy(),
     )
-    return view, own_idx
+    return view, list(range(lo, hi))

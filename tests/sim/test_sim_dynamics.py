@@ -4,6 +4,7 @@ kick outcomes drawn from the kick's Gaussians."""
 
 from __future__ import annotations
 
+import itertools
 import math
 
 import numpy as np
@@ -13,7 +14,7 @@ from gsscli.sim import behaviour as bh
 from gsscli.sim.dynamics import constrain, drive, launch, roll_ball, separate
 from gsscli.sim.log import MemoryLog
 from gsscli.sim.match import _Match
-from gsscli.sim.state import N_ROBOTS, Phase, Plan, view_for
+from gsscli.sim.state import N_ROBOTS, Phase, Plan, view_for, wrap
 from gsscli.strategies.base import Action
 from tests.sim.sim_helpers import config, execute_plan, parked_world
 
@@ -209,6 +210,26 @@ def test_views_are_in_each_teams_own_frame():
     assert view_a.opponents_active is not None and view_b.holder == 1
     on = view_b.active_only()
     assert len(on.own) == 3 and on.own[2] == pytest.approx(view_b.own[3]) and on.holder == 1
+
+
+def test_views_give_robot_by_robot_the_bits_of_the_scalar_formulas():
+    """The view's poses, computed for all robots at once, are bit for bit s·x, s·y and
+    state.wrap(θ + flip) robot by robot: a match's decisions read these bits."""
+    rng = np.random.default_rng(5)
+    w, _c, _ = parked_world()
+    edges = [math.pi, -math.pi, 0.0, -0.0, 3 * math.pi, -2.5 * math.pi, 1e-17, math.tau]
+    for trial in range(200):
+        w.x[:] = rng.uniform(-3.5, 3.5, N_ROBOTS)
+        w.y[:] = rng.uniform(-2.5, 2.5, N_ROBOTS)
+        w.th[:] = rng.uniform(-7.0, 7.0, N_ROBOTS) if trial else edges
+        for signs, team in itertools.product(([1.0, -1.0], [-1.0, 1.0]), (0, 1)):
+            w.sign, s = signs, signs[team]
+            view, idx = view_for(w, team)
+            flip = math.pi if s < 0 else 0.0
+            for rows, robots in ((view.own, idx), (view.opponents, [j for j in range(N_ROBOTS)
+                                                                     if j not in idx])):
+                want = [[s * w.x[j], s * w.y[j], wrap(w.th[j] + flip)] for j in robots]
+                assert rows.tolist() == np.array(want).tolist()
 
 
 def test_kick_outcomes_follow_the_kick_gaussians():
