@@ -125,19 +125,18 @@ def _roll(rob: np.ndarray, act: np.ndarray, ball: np.ndarray, ints: np.ndarray, 
     disc, then the posts; ``_first_hit`` finds the first one met.
     """
     a, tau = k[K_DECEL], k[K_DT]
-    obs = _obstacles(rob, act, ints, k, rr, posts)
     for _ in range(4):  # at most a few bounces in one step
         ux, uy = ball[BVX] / s, ball[BVY] / s
         s_end = s - a * tau
         dist = (s + s_end) * 0.5 * tau if s_end > 0.0 else s * s / (2.0 * a)
-        hit_f, hit = _first_hit(ball[BX], ball[BY], ux, uy, dist, obs)
+        hit_f, hit = _first_hit(ball[BX], ball[BY], ux, uy, dist, rob, act, ints, k, rr, posts)
         if hit < 0 or hit_f > 1.0:
             ball[BX] += ux * dist
             ball[BY] += uy * dist
             s = max(s_end, 0.0)
             ball[BVX], ball[BVY] = ux * s, uy * s
             break
-        ox, oy, rho, j = obs[hit, 0], obs[hit, 1], obs[hit, 2], int(obs[hit, 3])
+        ox, oy, rho = _obstacle(rob, k, rr, posts, hit)
         travel = hit_f * dist
         ball[BX] += ux * travel
         ball[BY] += uy * travel
@@ -145,9 +144,9 @@ def _roll(rob: np.ndarray, act: np.ndarray, ball: np.ndarray, ints: np.ndarray, 
         tau -= (s - s_c) / a
         ball[BVX], ball[BVY] = ux * s_c, uy * s_c
         nx, ny = (ball[BX] - ox) / rho, (ball[BY] - oy) / rho
-        if j >= 0:
-            _bounce(ball, nx, ny, rob[VX, j], rob[VY, j], k[K_E_ROBOT])
-            ints[LAST_TOUCH] = j
+        if hit < N_ROBOTS:
+            _bounce(ball, nx, ny, rob[VX, hit], rob[VY, hit], k[K_E_ROBOT])
+            ints[LAST_TOUCH] = hit
         else:
             _bounce(ball, nx, ny, 0.0, 0.0, k[K_E_POST])
         s = hypot(ball[BVX], ball[BVY])
@@ -156,33 +155,34 @@ def _roll(rob: np.ndarray, act: np.ndarray, ball: np.ndarray, ints: np.ndarray, 
 
 
 @njit
-def _obstacles(rob: np.ndarray, act: np.ndarray, ints: np.ndarray, k: np.ndarray,
-               rr: np.ndarray, posts: np.ndarray) -> np.ndarray:
-    """Discs the ball can hit, (n, 4): x, y, contact radius, robot index or −1 for a post."""
-    obs = np.empty((N_ROBOTS + len(posts), 4))
-    n = 0
-    for j in range(N_ROBOTS):
-        if act[j] and j != ints[IMMUNE]:
-            obs[n, 0], obs[n, 1] = rob[X, j], rob[Y, j]
-            obs[n, 2], obs[n, 3] = rr[RADIUS, j] + k[K_BALL_R], j
-            n += 1
-    for p in range(len(posts)):
-        obs[n, 0], obs[n, 1], obs[n, 2], obs[n, 3] = posts[p, 0], posts[p, 1], posts[p, 2], -1.0
-        n += 1
-    return obs[:n]
+def _obstacle(rob: np.ndarray, k: np.ndarray, rr: np.ndarray, posts: np.ndarray,
+              o: int) -> tuple[float, float, float]:
+    """Return disc ``o`` the ball can hit: x, y, contact radius; robots 0 … 7, then posts.
+
+    Read afresh at each bounce: nothing a bounce changes moves a disc (no allocation
+    in a step).
+    """
+    if o < N_ROBOTS:
+        return rob[X, o], rob[Y, o], rr[RADIUS, o] + k[K_BALL_R]
+    p = o - N_ROBOTS
+    return posts[p, 0], posts[p, 1], posts[p, 2]
 
 
 @njit
-def _first_hit(bx: float, by: float, ux: float, uy: float, dist: float,
-               obs: np.ndarray) -> tuple[float, int]:
+def _first_hit(bx: float, by: float, ux: float, uy: float, dist: float, rob: np.ndarray,
+               act: np.ndarray, ints: np.ndarray, k: np.ndarray, rr: np.ndarray,
+               posts: np.ndarray) -> tuple[float, int]:
     """Find the first obstacle the ball at (bx, by) meets rolling ``dist`` m along (ux, uy).
 
-    Returns the fraction of ``dist`` travelled before the contact (2.0 and −1 when
-    none is in reach) and the row of ``obs`` hit (a swept-circle test).
+    The obstacles (:func:`_obstacle`) are the active robots but the immune kicker, then
+    the posts, in that order. Returns the fraction of ``dist`` travelled before the
+    contact (2.0 and −1 when none is in reach) and the obstacle hit (a swept-circle test).
     """
     hit_f, hit = 2.0, -1
-    for o in range(len(obs)):
-        ox, oy, rho = obs[o, 0], obs[o, 1], obs[o, 2]
+    for o in range(N_ROBOTS + len(posts)):
+        if o < N_ROBOTS and (not act[o] or o == ints[IMMUNE]):
+            continue
+        ox, oy, rho = _obstacle(rob, k, rr, posts, o)
         mx, my = bx - ox, by - oy
         reach = dist + rho
         mm = mx * mx + my * my

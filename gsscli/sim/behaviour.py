@@ -244,6 +244,24 @@ def _keeper(rob: np.ndarray, ball: np.ndarray, ints: np.ndarray, sgn: np.ndarray
 
 
 @njit
+def _others(act: np.ndarray, goalkeeper: int, att: int, holder: int) -> tuple[int, int, int]:
+    """Find the team's active field players but the attacker and the holder, in index order.
+
+    Returns the first two (−1 where there are fewer; at most two are placed) and how
+    many: scalars, not an array, so that a step allocates nothing.
+    """
+    o0, o1, n = -1, -1, 0
+    for i in range(goalkeeper + 1, goalkeeper + N_TEAM):
+        if act[i] and i != att and i != holder:
+            if n == 0:
+                o0 = i
+            elif n == 1:
+                o1 = i
+            n += 1
+    return o0, o1, n
+
+
+@njit
 def _behave(rob: np.ndarray, act: np.ndarray, ball: np.ndarray, ints: np.ndarray,
             sgn: np.ndarray, k: np.ndarray, rr: np.ndarray, team: int) -> None:
     """Run one step of the base behaviour for every active robot of ``team`` but the holder.
@@ -257,22 +275,16 @@ def _behave(rob: np.ndarray, act: np.ndarray, ball: np.ndarray, ints: np.ndarray
     s = sgn[team]
     goalkeeper = team * N_TEAM
     holder = ints[HOLDER]
-    others = np.empty(N_TEAM - 1, dtype=np.int64)
-    n = 0
-    for i in range(goalkeeper + 1, goalkeeper + N_TEAM):
-        if act[i] and i != att and i != holder:
-            others[n] = i
-            n += 1
+    o0, o1, n = _others(act, goalkeeper, att, holder)
     if n:
         sx, sy, dx, dy = _support_spots(k, s * ball[BX], s * ball[BY])
         if n == 1:
             # One player left: defend when the ball is in the own half, else support.
             if s * ball[BX] < 0:
-                _go_to(rob, ball, k, rr, others[0], s * dx, s * dy)
+                _go_to(rob, ball, k, rr, o0, s * dx, s * dy)
             else:
-                _go_to(rob, ball, k, rr, others[0], s * sx, s * sy)
+                _go_to(rob, ball, k, rr, o0, s * sx, s * sy)
         else:
-            o0, o1 = others[0], others[1]
             p0x, p0y = s * rob[X, o0], s * rob[Y, o0]
             p1x, p1y = s * rob[X, o1], s * rob[Y, o1]
             d_keep = hypot(p0x - sx, p0y - sy) + hypot(p1x - dx, p1y - dy)
