@@ -94,19 +94,27 @@ def _reach_time(rob: np.ndarray, rr: np.ndarray, robot: int, px: float, py: floa
 
 
 @njit
-def _intercept(rob: np.ndarray, ball: np.ndarray, ints: np.ndarray, k: np.ndarray,
-               rr: np.ndarray, robot: int) -> tuple[float, float, float]:
+def _ball_speed(ball: np.ndarray, ints: np.ndarray) -> float:
+    """Return the free ball's speed (m/s): 0.0 when it is held or at rest."""
+    bvx, bvy = ball[BVX], ball[BVY]
+    return hypot(bvx, bvy) if ints[HOLDER] < 0 and (bvx != 0.0 or bvy != 0.0) else 0.0
+
+
+@njit
+def _intercept(rob: np.ndarray, ball: np.ndarray, k: np.ndarray, rr: np.ndarray, robot: int,
+               speed: float) -> tuple[float, float, float]:
     """Where ``robot`` can meet the ball and how long it takes (eq. 8 time).
 
-    For a rolling ball two fixed-point rounds of "where will the ball be when I get
-    there" — enough for a decelerating ball, and it makes the robot that a pass is
-    meant for the one that goes for it.
+    ``speed``: :func:`_ball_speed` (once a step: the behaviour moves no ball). For a
+    rolling ball two fixed-point rounds of "where will the ball be when I get there"
+    — enough for a decelerating ball, and it makes the robot that a pass is meant for
+    the one that goes for it.
     """
     x, y, th = rob[X, robot], rob[Y, robot], rob[TH, robot]
     v, om = rr[SPEED, robot], rr[OMEGA, robot]
     bx, by, bvx, bvy = ball[BX], ball[BY], ball[BVX], ball[BVY]
-    moving = ints[HOLDER] < 0 and (bvx != 0.0 or bvy != 0.0)
-    s = hypot(bvx, bvy) if moving else 0.0
+    s = speed
+    moving = s > 0.0
     decel = k[K_DECEL]
     px, py, t = bx, by, 0.0
     for r in range(3 if moving else 1):
@@ -126,7 +134,8 @@ def _intercept(rob: np.ndarray, ball: np.ndarray, ints: np.ndarray, k: np.ndarra
 
 @njit
 def _choose_attacker(rob: np.ndarray, act: np.ndarray, ball: np.ndarray, ints: np.ndarray,
-                     k: np.ndarray, rr: np.ndarray, team: int) -> tuple[int, float, float]:
+                     k: np.ndarray, rr: np.ndarray, team: int, speed: float
+                     ) -> tuple[int, float, float]:
     """Return the team's attacker and where it will meet the ball.
 
     The attacker is the field player with the smallest eq. 8 time to the ball, unless
@@ -142,7 +151,7 @@ def _choose_attacker(rob: np.ndarray, act: np.ndarray, ball: np.ndarray, ints: n
     for i in range(team * N_TEAM + 1, (team + 1) * N_TEAM):  # the field players
         if not act[i]:
             continue
-        px, py, t = _intercept(rob, ball, ints, k, rr, i)
+        px, py, t = _intercept(rob, ball, k, rr, i, speed)
         if t < best_t:
             best, best_t, best_px, best_py = i, t, px, py
         if i == cur:
@@ -223,10 +232,13 @@ def _keeper_wants_ball(ball: np.ndarray, ints: np.ndarray, sgn: np.ndarray, k: n
 
 @njit
 def _keeper(rob: np.ndarray, ball: np.ndarray, ints: np.ndarray, sgn: np.ndarray,
-            k: np.ndarray, rr: np.ndarray, robot: int) -> None:
-    """Guard the line from the own goal's centre to the ball; clear balls in the area."""
+            k: np.ndarray, rr: np.ndarray, robot: int, speed: float) -> None:
+    """Guard the line from the own goal's centre to the ball; clear balls in the area.
+
+    ``speed``: the ball's speed (:func:`_ball_speed`).
+    """
     if _keeper_wants_ball(ball, ints, sgn, k, robot):
-        px, py, _ = _intercept(rob, ball, ints, k, rr, robot)
+        px, py, _ = _intercept(rob, ball, k, rr, robot, speed)
         _chase(rob, k, rr, robot, px, py)
         return
     s = sgn[robot // N_TEAM]
@@ -263,14 +275,15 @@ def _others(act: np.ndarray, goalkeeper: int, att: int, holder: int) -> tuple[in
 
 @njit
 def _behave(rob: np.ndarray, act: np.ndarray, ball: np.ndarray, ints: np.ndarray,
-            sgn: np.ndarray, k: np.ndarray, rr: np.ndarray, team: int) -> None:
+            sgn: np.ndarray, k: np.ndarray, rr: np.ndarray, team: int, speed: float) -> None:
     """Run one step of the base behaviour for every active robot of ``team`` but the holder.
 
     The attacker chases; of the others (at most two are placed) the pair of support
     and defence spots with the shorter total walk is taken, a lone one defends when
-    the ball is in the own half; the keeper keeps its line.
+    the ball is in the own half; the keeper keeps its line. ``speed``: the ball's speed
+    (:func:`_ball_speed`).
     """
-    att, px, py = _choose_attacker(rob, act, ball, ints, k, rr, team)
+    att, px, py = _choose_attacker(rob, act, ball, ints, k, rr, team, speed)
     ints[ATT0 + team] = att
     s = sgn[team]
     goalkeeper = team * N_TEAM
@@ -296,7 +309,7 @@ def _behave(rob: np.ndarray, act: np.ndarray, ball: np.ndarray, ints: np.ndarray
                 _go_to(rob, ball, k, rr, o0, s * dx, s * dy)
                 _go_to(rob, ball, k, rr, o1, s * sx, s * sy)
     if act[goalkeeper] and goalkeeper != holder:
-        _keeper(rob, ball, ints, sgn, k, rr, goalkeeper)
+        _keeper(rob, ball, ints, sgn, k, rr, goalkeeper, speed)
     if att >= 0 and att != holder:
         _chase(rob, k, rr, att, px, py)
 
@@ -311,8 +324,9 @@ def _step_robots(rob: np.ndarray, act: np.ndarray, ball: np.ndarray, ints: np.nd
     Returns the robot that takes the ball now (−1: none), which the match loop then
     gives to its team's strategy.
     """
-    _behave(rob, act, ball, ints, sgn, k, rr, 0)
-    _behave(rob, act, ball, ints, sgn, k, rr, 1)
+    speed = _ball_speed(ball, ints)
+    _behave(rob, act, ball, ints, sgn, k, rr, 0, speed)
+    _behave(rob, act, ball, ints, sgn, k, rr, 1, speed)
     if ints[HOLDER] >= 0:
         return -1
     _roll_ball(rob, act, ball, ints, k, rr, posts)
