@@ -16,7 +16,8 @@ Soccer. RoboCup 2007: Robot Soccer World Cup XI, LNAI 5001, Springer, 2008.
 
 from __future__ import annotations
 
-from dataclasses import asdict, dataclass
+from dataclasses import asdict
+from typing import overload
 
 import numpy as np
 from numpy.typing import NDArray
@@ -96,32 +97,87 @@ def swapped(ctx: ModelContext) -> ModelContext:
     )
 
 
-@dataclass(frozen=True)
+class _Row:
+    """A field of :class:`GSSBreakdown`: row ``row`` of team ``team`` of the kernel's rows."""
+
+    __slots__ = ("key",)
+
+    def __init__(self, row: int, team: int) -> None:
+        self.key = (row, team)
+
+    @overload
+    def __get__(self, obj: None, owner: type | None = None) -> _Row: ...
+
+    @overload
+    def __get__(self, obj: GSSBreakdown, owner: type | None = None) -> FloatArray: ...
+
+    def __get__(self, obj: GSSBreakdown | None, owner: type | None = None) -> FloatArray | _Row:
+        if obj is None:
+            return self
+        out: FloatArray = obj.rows[self.key]  # a view, made when read
+        return out
+
+
 class GSSBreakdown:
     """GSS and its terms for N ball positions; every field is an (N,) array.
 
-    The terms are NaN where the ball is in a goal (eq. 4 decides those alone).
+    The terms are NaN where the ball is in a goal (eq. 4 decides those alone). The
+    fields are views of the scorer kernel's output (as before), made when read: making
+    all nineteen up front (and a frozen dataclass's nineteen ``__setattr__``) took 58 %
+    of a one-point :func:`gss` (docs/performance.md, "Fifteenth session").
+    ``catcher``, ``catcher_opp``: indices into the own robots and the opponents;
+    ``in_goal``: +1 ball in the attacked goal, −1 in the own goal, 0 in play.
     """
 
-    gss: FloatArray
-    p_own: FloatArray
-    p_opp: FloatArray
-    p_catch: FloatArray
-    t_catch: FloatArray
-    t_catch_opp: FloatArray
-    catcher: np.ndarray  # index into own robots
-    catcher_opp: np.ndarray  # index into opponents
-    t_free: FloatArray
-    t_free_opp: FloatArray
-    t_align: FloatArray
-    t_align_opp: FloatArray
-    opening: FloatArray
-    opening_opp: FloatArray
-    own_after_own: FloatArray
-    own_after_opp: FloatArray
-    opp_after_opp: FloatArray
-    opp_after_own: FloatArray
-    in_goal: np.ndarray  # +1 ball in the attacked goal, −1 in the own goal, 0 in play
+    __slots__ = ("catchers", "in_goal", "rows")
+
+    FIELDS = ("gss", "p_own", "p_opp", "p_catch", "t_catch", "t_catch_opp", "catcher",
+              "catcher_opp", "t_free", "t_free_opp", "t_align", "t_align_opp", "opening",
+              "opening_opp", "own_after_own", "own_after_opp", "opp_after_opp",
+              "opp_after_own", "in_goal")
+
+    gss = _Row(GSS, 0)  # eq. 3
+    p_own = _Row(P_TEAM, 0)
+    p_opp = _Row(P_TEAM, 1)
+    p_catch = _Row(P_CATCH, 0)
+    t_catch = _Row(CATCH, 0)
+    t_catch_opp = _Row(CATCH, 1)
+    t_free = _Row(FREE, 0)
+    t_free_opp = _Row(FREE, 1)
+    t_align = _Row(ALIGN, 0)
+    t_align_opp = _Row(ALIGN, 1)
+    opening = _Row(OPENING, 0)
+    opening_opp = _Row(OPENING, 1)
+    own_after_own = _Row(GIVEN_CATCH, 0)
+    own_after_opp = _Row(AFTER_RIVAL, 0)
+    opp_after_opp = _Row(GIVEN_CATCH, 1)
+    opp_after_own = _Row(AFTER_RIVAL, 1)
+
+    rows: FloatArray  # (ROWS, 2, N): the kernel's rows (``layout``), both teams
+    catchers: NDArray[np.int64]  # (2, N)
+    in_goal: NDArray[np.int8]
+
+    def __init__(self, rows: FloatArray, catchers: NDArray[np.int64],
+                 in_goal: NDArray[np.int8]) -> None:
+        object.__setattr__(self, "rows", rows)
+        object.__setattr__(self, "catchers", catchers)
+        object.__setattr__(self, "in_goal", in_goal)
+
+    def __setattr__(self, name: str, value: object) -> None:
+        raise AttributeError(f"GSSBreakdown is read-only (cannot set {name!r})")
+
+    @property
+    def catcher(self) -> NDArray[np.int64]:
+        """Index into the own robots of the catcher at each position."""
+        return self.catchers[0]
+
+    @property
+    def catcher_opp(self) -> NDArray[np.int64]:
+        """Index into the opponents of their catcher at each position."""
+        return self.catchers[1]
+
+    def __repr__(self) -> str:
+        return "GSSBreakdown(" + ", ".join(f"{f}={getattr(self, f)!r}" for f in self.FIELDS) + ")"
 
 
 def reach_times(
@@ -220,25 +276,4 @@ def gss(
     (:func:`gsscli.model.native.scorer_kernel.score_rows`), eq. 4 (a ball in a goal)
     included.
     """
-    res, catcher, in_goal = _score(ctx, ball, own, opp)
-    return GSSBreakdown(
-        gss=res[GSS, 0],  # eq. 3
-        p_own=res[P_TEAM, 0],
-        p_opp=res[P_TEAM, 1],
-        p_catch=res[P_CATCH, 0],
-        t_catch=res[CATCH, 0],
-        t_catch_opp=res[CATCH, 1],
-        catcher=catcher[0],
-        catcher_opp=catcher[1],
-        t_free=res[FREE, 0],
-        t_free_opp=res[FREE, 1],
-        t_align=res[ALIGN, 0],
-        t_align_opp=res[ALIGN, 1],
-        opening=res[OPENING, 0],
-        opening_opp=res[OPENING, 1],
-        own_after_own=res[GIVEN_CATCH, 0],
-        own_after_opp=res[AFTER_RIVAL, 0],
-        opp_after_opp=res[GIVEN_CATCH, 1],
-        opp_after_own=res[AFTER_RIVAL, 1],
-        in_goal=in_goal,
-    )
+    return GSSBreakdown(*_score(ctx, ball, own, opp))

@@ -270,3 +270,24 @@ def test_eq12_factors_clip_at_one_and_the_opening_off_the_axis(ctx: ModelContext
     c = make_context(FieldConfig(), RobotConfig(), ModelParams(), default_kick_table(),
                      referee=RefereeConfig(out_shift_m=0.5))
     assert c.geo.out_shift == 0.5
+
+
+def test_the_breakdown_is_read_only_and_each_field_is_its_positions_term(ctx: ModelContext
+                                                                         ) -> None:
+    # its fields are views made when read: each must be the same term, position by
+    # position, as scoring the positions one at a time, and none can be rebound
+    rng = np.random.default_rng(4)
+    balls = rng.uniform([-2.5, -1.7], [2.5, 1.7], (7, 2))
+    balls[0] = (2.8, 0.1)  # in the attacked goal: eq. 4, terms NaN
+    own = np.array([[-2.5, 0.0, 0.0], [0.3, 0.4, 1.0]])
+    opp = np.array([[2.5, 0.0, math.pi], [-0.2, -0.5, 2.0], [1.0, 1.0, -1.0]])
+    b = gss(ctx, balls, own, opp)
+    assert b.in_goal.tolist() == [1, 0, 0, 0, 0, 0, 0]
+    for i in range(len(balls)):
+        one = gss(ctx, balls[i], own, opp)
+        for name in type(b).FIELDS:
+            np.testing.assert_array_equal(getattr(b, name)[i:i + 1], getattr(one, name))
+    assert b.catcher.dtype == np.int64 and b.catcher_opp.max() < len(opp)
+    with pytest.raises(AttributeError, match="read-only"):
+        b.gss = np.zeros(7)  # type: ignore[misc]
+    assert repr(b).startswith("GSSBreakdown(gss=array(") and "in_goal=" in repr(b)
