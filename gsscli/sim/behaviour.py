@@ -113,14 +113,12 @@ def _intercept(rob: np.ndarray, ball: np.ndarray, k: np.ndarray, rr: np.ndarray,
     x, y, th = rob[X, robot], rob[Y, robot], rob[TH, robot]
     v, om = rr[SPEED, robot], rr[OMEGA, robot]
     bx, by, bvx, bvy = ball[BX], ball[BY], ball[BVX], ball[BVY]
-    s = speed
-    moving = s > 0.0
     decel = k[K_DECEL]
     px, py, t = bx, by, 0.0
-    for r in range(3 if moving else 1):
+    for r in range(3 if speed > 0.0 else 1):
         if r:
-            tt = min(t, s / decel)
-            dd = (s * tt - 0.5 * decel * tt * tt) / s
+            tt = min(t, speed / decel)
+            dd = (speed * tt - 0.5 * decel * tt * tt) / speed
             px, py = bx + bvx * dd, by + bvy * dd
         dx, dy = px - x, py - y
         d = hypot(dx, dy)

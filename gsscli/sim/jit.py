@@ -248,9 +248,9 @@ def _rounded_norm(x: float, y: float) -> float:
 def hypot(a: float, b: float) -> float:
     """√(a² + b²), bit-identical to CPython 3.11's ``math.hypot(a, b)``.
 
-    The correctly rounded root where it is not within 2^-20 ulp of a rounding
-    midpoint (:func:`_rounded_norm`, 40 % faster: no splitting, no division), which is
-    CPython's result there; else CPython's algorithm, transcribed below.
+    The correctly rounded root where it is not within 2^-20 ulp of a rounding midpoint
+    (:func:`_rounded_norm`: no splitting, no division, about half the latency), which
+    is CPython's result there; else CPython's algorithm, transcribed below.
     """
     a, b = abs(a), abs(b)
     mx = 0.0  # as CPython: NaN never becomes the maximum, so hypot(inf, nan) is inf

@@ -24,6 +24,7 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass, field
 from enum import Enum
+from typing import TypeVar
 
 import numpy as np
 
@@ -52,8 +53,11 @@ N_K = 26
 R_HOLDING, R_HOLD_LIMIT, R_ILLEGAL = range(3)
 
 
-def wrap(a: float) -> float:
-    """Angle into [−π, π) (scalar, fast)."""
+_Angle = TypeVar("_Angle", float, np.ndarray)
+
+
+def wrap(a: _Angle) -> _Angle:
+    """Angle into [−π, π) (a float, or an array element by element: numpy's remainder)."""
     return (a + math.pi) % TAU - math.pi
 
 
@@ -297,27 +301,23 @@ def view_for(world: World, team: int) -> tuple[WorldView, list[int]]:
     ``own_active`` / ``opponents_active``.
     """
     s = world.sign[team]
-    lo, hi = team * N_TEAM, (team + 1) * N_TEAM
-    # Every robot's pose in the team's frame: (x, y)·s and θ + π when it attacks −x,
-    # wrapped: all eight at once, the same bits as robot by robot (elementwise IEEE ops).
+    own_idx, opp_idx = team_robots(team), team_robots(1 - team)
+    # Every robot's pose in the team's frame, all eight at once: the same elementwise
+    # IEEE operations, so the same bits, as robot by robot.
     poses = np.empty((N_ROBOTS, 3))
     np.multiply(world.x, s, out=poses[:, 0])
     np.multiply(world.y, s, out=poses[:, 1])
-    th = world.th + (math.pi if s < 0 else 0.0)
-    th += math.pi
-    np.mod(th, TAU, out=th)
-    np.subtract(th, math.pi, out=poses[:, 2])  # wrap(): numpy floats and remainder, as there
-    own, opp = (poses[lo:hi], poses[N_ROBOTS - hi:N_ROBOTS - lo])  # two teams: disjoint rows
+    poses[:, 2] = wrap(world.th + (math.pi if s < 0 else 0.0))
     h = world.holder
-    holder = h - lo if lo <= h < hi else -1
+    holder = h - own_idx.start if h in own_idx else -1
     view = WorldView(
         ball=np.array([s * world.bx, s * world.by]),
-        own=own,
-        opponents=opp,
+        own=poses[own_idx.start:own_idx.stop],
+        opponents=poses[opp_idx.start:opp_idx.stop],
         holder=holder,
         held_s=max(0.0, world.t - world.hold_start) if holder >= 0 else 0.0,
         time_s=world.t,
-        own_active=world.active[lo:hi].copy(),
-        opponents_active=world.active[N_ROBOTS - hi:N_ROBOTS - lo].copy(),
+        own_active=world.active[own_idx.start:own_idx.stop].copy(),
+        opponents_active=world.active[opp_idx.start:opp_idx.stop].copy(),
     )
-    return view, list(range(lo, hi))
+    return view, list(own_idx)
