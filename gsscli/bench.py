@@ -375,6 +375,12 @@ def bench_tournament(path: Path, workers: tuple[int, ...] = (2, 1),
     a busy spell slows both alike; ``workers_N_s`` is the median of ``workers_N_runs_s``
     and ``speedup`` the median of the rounds' ratios. Run on all CPUs even when this
     process is pinned to one.
+
+    Each run is also split in two from its ``results.jsonl``
+    (:func:`busiest_worker_s`): ``workers_N_matches_s``, the busiest worker's matches,
+    and ``workers_N_fixed_s``, the rest of the wall time (medians); ``matches_speedup``
+    is the median ratio of the rounds' matches alone, the speed-up a tournament with
+    no start-up or end would reach on this host.
     """
     exe = shutil.which("gss")
     base = [exe] if exe else [sys.executable, "-m", "gsscli"]
@@ -385,6 +391,7 @@ def bench_tournament(path: Path, workers: tuple[int, ...] = (2, 1),
             os.sched_setaffinity(0, _ALL_CPUS)
 
     runs: dict[int, list[float]] = {n: [] for n in workers}
+    played: dict[int, list[float]] = {n: [] for n in workers}
     for _ in range(max(1, rounds)):
         for n in workers:
             with tempfile.TemporaryDirectory(prefix="gss-bench-") as tmp:
@@ -392,9 +399,41 @@ def bench_tournament(path: Path, workers: tuple[int, ...] = (2, 1),
                                       str(Path(tmp) / "out"), "--workers", str(n)],
                                      f"`gss tournament {path} --workers {n}`",
                                      preexec_fn=unpin))
+                busiest = busiest_worker_s(Path(tmp) / "out" / "results.jsonl")
+                if busiest is not None:
+                    played[n].append(busiest)
     for n, times in runs.items():
         out[f"workers_{n}_s"] = statistics.median(times)
         out[f"workers_{n}_runs_s"] = times
+        if len(played[n]) == len(times):
+            out[f"workers_{n}_matches_s"] = statistics.median(played[n])
+            out[f"workers_{n}_fixed_s"] = statistics.median(
+                t - m for t, m in zip(times, played[n], strict=True))
     if 1 in runs and 2 in runs:
         out["speedup"] = _ratio(runs[1], runs[2])
+        if "workers_1_matches_s" in out and "workers_2_matches_s" in out:
+            out["matches_speedup"] = _ratio(played[1], played[2])
     return out
+
+
+def busiest_worker_s(results: Path) -> float | None:
+    """Return the matches' own time of the busiest worker of a tournament run, in s.
+
+    Each ``results.jsonl`` record's ``timing`` holds its match's ``wall_s`` and the
+    ``worker`` (process id) that played it; the sum of the worker with the most is
+    how long the matches kept the run going. The run's wall time less it is the part
+    no worker count shortens (start-up, hand-overs, the summary, exit), and the ratio
+    of two runs' sums is the speed-up the matches alone would give, their slow-down
+    side by side on this host included. None if the file is missing or has no timing.
+    """
+    try:
+        lines = results.read_text(encoding="utf-8").splitlines()
+    except OSError:
+        return None
+    per_worker: dict[Any, float] = {}
+    for line in lines:
+        timing = json.loads(line).get("timing") or {}
+        if "wall_s" in timing:
+            who = timing.get("worker")
+            per_worker[who] = per_worker.get(who, 0.0) + float(timing["wall_s"])
+    return max(per_worker.values()) if per_worker else None

@@ -130,6 +130,46 @@ def test_the_tournament_is_timed_in_turn_and_its_figures_are_medians(monkeypatch
     assert verdicts({"table1": out})[0]["figure"] == "table1_s"
 
 
+def test_each_tournament_run_is_split_into_its_busiest_workers_matches_and_the_rest(
+        monkeypatch) -> None:
+    # The fake run writes the results.jsonl a real one would: per match its wall_s and
+    # the worker's pid. The busiest worker's sum is the matches' part of the run; a
+    # record without timing (none here is without) would not count. No match is played.
+    import json
+
+    from gsscli import bench
+
+    rounds = iter([  # (wall, [(worker, wall_s), ...]) of (2 workers, 1 worker) × 2 rounds
+        (3.0, [(11, 1.0), (12, 1.5), (11, 1.25)]), (5.0, [(7, 1.0), (7, 1.5), (7, 1.5)]),
+        (2.0, [(21, 0.5), (22, 0.75), (22, 0.75)]), (4.0, [(8, 1.0), (8, 1.0), (8, 1.0)])])
+
+    def wall(cmd: list[str], what: str, **kw: object) -> float:
+        t, matches = next(rounds)
+        out = Path(cmd[cmd.index("--out") + 1])
+        out.mkdir(parents=True)
+        (out / "results.jsonl").write_text("".join(
+            json.dumps({"match": i, "timing": {"wall_s": w, "worker": pid}}) + "\n"
+            for i, (pid, w) in enumerate(matches)))
+        return t
+
+    monkeypatch.setattr(bench, "_wall", wall)
+    out = bench.bench_tournament(Path("t.yaml"), rounds=2)
+    assert out["workers_2_matches_s"] == 1.875  # median of 2.25 (11: 1.0 + 1.25) and 1.5 (22)
+    assert out["workers_1_matches_s"] == 3.5  # median of 4.0 and 3.0
+    assert out["workers_2_fixed_s"] == 0.625  # median of 3.0 − 2.25 and 2.0 − 1.5
+    assert out["workers_1_fixed_s"] == 1.0  # median of 5.0 − 4.0 and 4.0 − 3.0
+    assert out["matches_speedup"] == (4 / 2.25 + 3 / 1.5) / 2  # the median of the two rounds'
+    assert out["speedup"] == (5 / 3 + 4 / 2) / 2
+
+
+def test_a_run_without_results_is_not_split(tmp_path: Path) -> None:
+    from gsscli import bench
+
+    assert bench.busiest_worker_s(tmp_path / "results.jsonl") is None
+    (tmp_path / "results.jsonl").write_text('{"match": 0}\n')
+    assert bench.busiest_worker_s(tmp_path / "results.jsonl") is None
+
+
 def test_the_match_figures_are_those_of_the_median_run(monkeypatch) -> None:
     from gsscli import bench
     from gsscli.sim import bench as sim_bench

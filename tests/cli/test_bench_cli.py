@@ -64,7 +64,9 @@ FULL = {"simulator_build": {"build": "jit", "cpu": "host", "module": ""},
                         "step_us": 6.0, "warm_up_s": 0.0},
         "bench_tournament": {"tournament": "t", "workers_2_s": 2.5, "workers_1_s": 4.8,
                              "workers_2_runs_s": [2.5, 2.5], "workers_1_runs_s": [4.8, 4.8],
-                             "speedup": 1.92}}
+                             "speedup": 1.92, "workers_2_matches_s": 2.2,
+                             "workers_1_matches_s": 4.1, "workers_2_fixed_s": 0.3,
+                             "workers_1_fixed_s": 0.7, "matches_speedup": 1.86}}
 
 
 def _bench(*args: str) -> Any:
@@ -164,6 +166,9 @@ def test_a_full_bench_runs_the_match_and_the_tournament_the_rounds_asked_for(
                           f"{ROOT / 'tournaments/paper-table1.yaml'} on 2 workers and on 1, "
                           "in turn, 2 time(s) each"]
     assert "2.50 s on 2 workers (median of 2.50, 2.50 s)" in res.stdout
+    assert ("of which matches 2.20 s (the busiest worker) and 4.10 s, the rest (start-up, "
+            "hand-overs, summary, exit) 0.30 and 0.70 s: the matches alone would give a "
+            "1.86× speed-up on this host") in " ".join(res.stdout.split())
     assert "Table 1 speed-up" in res.stdout and "PASS" in res.stdout
 
 
