@@ -225,7 +225,7 @@ def _render_notes(con: Any, res: dict[str, Any]) -> None:
             con.print(Text(f"  of which matches {tb['workers_2_matches_s']:.2f} s (the busiest "
                            f"worker) and {tb['workers_1_matches_s']:.2f} s, the rest (start-up, "
                            f"hand-overs, summary, exit) {tb['workers_2_fixed_s']:.2f} and "
-                           f"{tb['workers_1_fixed_s']:.2f} s: the matches alone would give a "
-                           f"{tb['matches_speedup']:.2f}× speed-up on this host"))
+                           f"{tb['workers_1_fixed_s']:.2f} s; without the rest the speed-up "
+                           f"would be {tb['matches_speedup']:.2f}× on this host"))
     if res.get("pinned_cpu") is not None:
         con.print(f"[dim]pinned to CPU {res['pinned_cpu']}[/dim]")

@@ -167,8 +167,8 @@ def test_a_full_bench_runs_the_match_and_the_tournament_the_rounds_asked_for(
                           "in turn, 2 time(s) each"]
     assert "2.50 s on 2 workers (median of 2.50, 2.50 s)" in res.stdout
     assert ("of which matches 2.20 s (the busiest worker) and 4.10 s, the rest (start-up, "
-            "hand-overs, summary, exit) 0.30 and 0.70 s: the matches alone would give a "
-            "1.86× speed-up on this host") in " ".join(res.stdout.split())
+            "hand-overs, summary, exit) 0.30 and 0.70 s; without the rest the speed-up would "
+            "be 1.86× on this host") in " ".join(res.stdout.split())
     assert "Table 1 speed-up" in res.stdout and "PASS" in res.stdout
 
 
