@@ -64,8 +64,7 @@ def test_cycle_finder_finds_a_planted_circle() -> None:
 
 def test_package_root_holds_a_few_modules() -> None:
     root = sorted(p.name for p in PACKAGE.glob("*.py"))
-    assert root == ["__init__.py", "__main__.py", "bench.py", "errors.py",
-                    "plotting.py"]
+    assert root == ["__init__.py", "__main__.py", "errors.py", "plotting.py"]
 
 
 @pytest.mark.parametrize("path", sorted(PACKAGE.rglob("*.py")),

@@ -39,11 +39,11 @@ def test_a_figure_not_measured_gets_no_verdict():
 def test_the_baseline_comparison_pairs_old_and_new_runs(monkeypatch) -> None:
     # Old and new alternate; each ratio is the median of the pairwise old/new (times)
     # or new/old (rates) ratios. The timing functions are stubbed: no match is played.
-    from pathlib import Path
 
     from gsscli import bench
+    from gsscli.bench import processes
 
-    here = Path(bench.__file__).resolve().parent.parent
+    here = processes._CHECKOUT
     calls: list[str] = []
 
     def wall(root: Path, what: str = "") -> float:
@@ -53,8 +53,8 @@ def test_the_baseline_comparison_pairs_old_and_new_runs(monkeypatch) -> None:
     def figures(root: Path, what: str = "") -> list[float]:
         return [2.0, 1e6, 2e6] if root != here else [0.5, 3e6, 8e6]
 
-    monkeypatch.setattr(bench, "_match_wall", wall)
-    monkeypatch.setattr(bench, "_decision_figures", figures)
+    monkeypatch.setattr(processes, "_match_wall", wall)
+    monkeypatch.setattr(processes, "_decision_figures", figures)
     out = bench.bench_baseline("HEAD", repeats=2)
     assert calls == ["old", "new", "old", "new"]
     assert out["speedup"] == 4.0 and out["decision_speedup"] == 4.0
@@ -111,8 +111,10 @@ def test_the_floor_is_the_scorers_own_arc_tangent() -> None:
 
 def test_the_tournament_is_timed_in_turn_and_its_figures_are_medians(monkeypatch) -> None:
     # Rounds of (2 workers, 1 worker); each figure the median of its runs, the speed-up
-    # the median of the rounds' ratios (not the ratio of the medians). No match is played.
+    # the median of the rounds' ratios (not the ratio of the medians). No match is played
+    # (and, with no results.jsonl written, no run is split into matches and the rest).
     from gsscli import bench
+    from gsscli.bench import processes
 
     times = iter([3.0, 6.0, 2.0, 5.0, 4.0, 9.0])  # rounds: (3, 6), (2, 5), (4, 9)
     calls: list[str] = []
@@ -121,23 +123,31 @@ def test_the_tournament_is_timed_in_turn_and_its_figures_are_medians(monkeypatch
         calls.append(cmd[cmd.index("--workers") + 1])
         return next(times)
 
-    monkeypatch.setattr(bench, "_wall", wall)
+    monkeypatch.setattr(processes, "_wall", wall)
     out = bench.bench_tournament(Path("t.yaml"), rounds=3)
     assert calls == ["2", "1", "2", "1", "2", "1"]
     assert out["workers_2_runs_s"] == [3.0, 2.0, 4.0] and out["workers_2_s"] == 3.0
     assert out["workers_1_runs_s"] == [6.0, 5.0, 9.0] and out["workers_1_s"] == 6.0
     assert out["speedup"] == 2.25  # median of 2.0, 2.5, 2.25; 6 / 3 would be 2.0
+    assert "matches_speedup" not in out and "workers_2_matches_s" not in out
     assert verdicts({"table1": out})[0]["figure"] == "table1_s"
+
+
+def _record(match: int, worker: int, wall_s: float) -> dict:
+    """A results.jsonl line as a tournament writes it (what read_results accepts)."""
+    return {"pairing": 0, "match": match, "unit": match, "seed": 7 + match,
+            "swap_ends": False, "teams": ["a", "b"], "score": [1, 0], "stats": {},
+            "timing": {"wall_s": wall_s, "worker": worker, "finished": "2026-12-24T00:00:00"}}
 
 
 def test_each_tournament_run_is_split_into_its_busiest_workers_matches_and_the_rest(
         monkeypatch) -> None:
     # The fake run writes the results.jsonl a real one would: per match its wall_s and
-    # the worker's pid. The busiest worker's sum is the matches' part of the run; a
-    # record without timing (none here is without) would not count. No match is played.
+    # the worker's pid. The busiest worker's sum is the matches' part of the run.
     import json
 
     from gsscli import bench
+    from gsscli.bench import processes
 
     rounds = iter([  # (wall, [(worker, wall_s), ...]) of (2 workers, 1 worker) × 2 rounds
         (3.0, [(11, 1.0), (12, 1.5), (11, 1.25)]), (5.0, [(7, 1.0), (7, 1.5), (7, 1.5)]),
@@ -148,11 +158,10 @@ def test_each_tournament_run_is_split_into_its_busiest_workers_matches_and_the_r
         out = Path(cmd[cmd.index("--out") + 1])
         out.mkdir(parents=True)
         (out / "results.jsonl").write_text("".join(
-            json.dumps({"match": i, "timing": {"wall_s": w, "worker": pid}}) + "\n"
-            for i, (pid, w) in enumerate(matches)))
+            json.dumps(_record(i, pid, w)) + "\n" for i, (pid, w) in enumerate(matches)))
         return t
 
-    monkeypatch.setattr(bench, "_wall", wall)
+    monkeypatch.setattr(processes, "_wall", wall)
     out = bench.bench_tournament(Path("t.yaml"), rounds=2)
     assert out["workers_2_matches_s"] == 1.875  # median of 2.25 (11: 1.0 + 1.25) and 1.5 (22)
     assert out["workers_1_matches_s"] == 3.5  # median of 4.0 and 3.0
@@ -162,12 +171,13 @@ def test_each_tournament_run_is_split_into_its_busiest_workers_matches_and_the_r
     assert out["speedup"] == (5 / 3 + 4 / 2) / 2
 
 
-def test_a_run_without_results_is_not_split(tmp_path: Path) -> None:
-    from gsscli import bench
+def test_the_busiest_worker_counts_only_records_with_a_wall_time() -> None:
+    from gsscli.tournament.results import busiest_worker_s
 
-    assert bench.busiest_worker_s(tmp_path / "results.jsonl") is None
-    (tmp_path / "results.jsonl").write_text('{"match": 0}\n')
-    assert bench.busiest_worker_s(tmp_path / "results.jsonl") is None
+    assert busiest_worker_s([]) is None
+    assert busiest_worker_s([{"match": 0}, {"match": 1, "timing": {"worker": 3}}]) is None
+    assert busiest_worker_s([_record(0, 3, 0.5), {"match": 1, "timing": None},
+                             _record(1, 4, 0.75), _record(2, 3, 0.5)]) == 1.0
 
 
 def test_the_match_figures_are_those_of_the_median_run(monkeypatch) -> None:

@@ -33,8 +33,8 @@ from gsscli.configs.reader import shown
 from gsscli.errors import LogFormatError
 from gsscli.tournament.plan import MatchSpec, TournamentPlan
 
-__all__ = ["MAX_SKIPPED", "Loaded", "ResultsWriter", "make_record", "read_results",
-           "rewrite_results", "without_timing"]
+__all__ = ["MAX_SKIPPED", "Loaded", "ResultsWriter", "busiest_worker_s", "make_record",
+           "read_results", "rewrite_results", "without_timing"]
 
 Key = tuple[int, int]
 
@@ -52,6 +52,23 @@ def make_record(spec: MatchSpec, result: dict[str, Any], timing: dict[str, Any])
 def without_timing(record: dict[str, Any]) -> dict[str, Any]:
     """``record`` without its clock-dependent part."""
     return {k: v for k, v in record.items() if k != "timing"}
+
+
+def busiest_worker_s(records: Iterable[dict[str, Any]]) -> float | None:
+    """Return the busiest worker's matches: the largest sum of ``wall_s`` by ``worker``, s.
+
+    Both are in each record's ``timing``; the sum is how long the matches kept a run
+    going, and the run's wall time less it the part that no worker count shortens
+    (start-up, hand-overs, the summary, exit: ``gss bench``). None if no record has a
+    ``wall_s``.
+    """
+    per_worker: dict[Any, float] = {}
+    for rec in records:
+        timing = rec.get("timing")
+        if isinstance(timing, dict) and isinstance(timing.get("wall_s"), int | float):
+            who = timing.get("worker")
+            per_worker[who] = per_worker.get(who, 0.0) + float(timing["wall_s"])
+    return max(per_worker.values(), default=None)
 
 
 def _is_int(v: Any) -> bool:

@@ -17,6 +17,7 @@ import pytest
 from typer.testing import CliRunner
 
 from gsscli import bench
+from gsscli.bench import processes
 from gsscli.cli import app
 from gsscli.cli import bench as cli_bench
 from gsscli.errors import ConfigError
@@ -124,10 +125,10 @@ def test_a_failing_child_command_is_a_user_error_with_its_last_lines() -> None:
     code = "import sys; print('first'); sys.stderr.write('a\\nb\\nerror: the reason\\n'); " \
            "sys.exit(2)"
     with pytest.raises(ConfigError) as err:
-        bench._wall([sys.executable, "-c", code], "`gss tournament t.yaml --workers 2`")
+        processes._wall([sys.executable, "-c", code], "`gss tournament t.yaml --workers 2`")
     assert err.value.lines == ["`gss tournament t.yaml --workers 2` failed (exit code 2)",
                                "  a", "  b", "  error: the reason"]
-    assert bench._run([sys.executable, "-c", "print('out')"], "x") == "out\n"
+    assert processes._run([sys.executable, "-c", "print('out')"], "x") == "out\n"
 
 
 def test_on_a_terminal_each_stage_is_named_on_stderr(
