@@ -8,21 +8,23 @@ Usage (docs/performance.md, "Sixteenth session")::
 
 Prints, per run, when the output folder appeared, when each result line arrived and
 when the process exited (seconds from its start), then each match's own ``wall_s``
-and, per worker, their sum: the busiest worker's sum against the run's wall time is
-the split ``gss bench`` prints for Table 1. The polling (every 3 ms) takes a little
-CPU from the run it watches.
+and the busiest worker's sum (:func:`gsscli.tournament.results.busiest_worker_s`):
+against the run's wall time, the split ``gss bench`` prints for Table 1. The polling
+(every 3 ms) takes a little CPU from the run it watches.
 """
 
 from __future__ import annotations
 
 import argparse
-import json
 import shutil
 import subprocess
 import sys
 import tempfile
 import time
 from pathlib import Path
+
+from gsscli.tournament.folder import RESULTS
+from gsscli.tournament.results import busiest_worker_s, read_results
 
 
 def one_run(config: str, workers: int) -> None:
@@ -31,42 +33,35 @@ def one_run(config: str, workers: int) -> None:
     base = [exe] if exe else [sys.executable, "-m", "gsscli"]
     with tempfile.TemporaryDirectory(prefix="gss-timeline-") as tmp:
         out = Path(tmp) / "out"
-        results = out / "results.jsonl"
+        results = out / RESULTS
         t0 = time.perf_counter()
-        errors = (Path(tmp) / "stderr").open("w+b")  # a file: a full pipe would stall the run
-        proc = subprocess.Popen([*base, "tournament", config, "--out", str(out),
-                                 "--workers", str(workers)],
-                                stdout=subprocess.DEVNULL, stderr=errors)
-        folder, seen, marks = None, 0, []
-        while proc.poll() is None:
-            now = time.perf_counter() - t0
-            if folder is None and out.exists():
-                folder = now
-            if results.exists():
-                lines = results.read_bytes().count(b"\n")
-                if lines > seen:
-                    marks.append(f"{now:.3f}" + (f"×{lines - seen}" if lines - seen > 1 else ""))
-                    seen = lines
-            time.sleep(0.003)
-        end = time.perf_counter() - t0
-        if proc.returncode != 0:
-            errors.seek(0)
-            sys.exit(f"gss tournament failed ({proc.returncode}):\n{errors.read().decode()}")
-        errors.close()
-        walls: list[float] = []
-        per_worker: dict[object, float] = {}
-        for line in results.read_text(encoding="utf-8").splitlines():
-            timing = json.loads(line).get("timing") or {}
-            if "wall_s" in timing:
-                walls.append(timing["wall_s"])
-                who = timing.get("worker")
-                per_worker[who] = per_worker.get(who, 0.0) + timing["wall_s"]
+        with (Path(tmp) / "stderr").open("w+b") as errors:  # a file: a full pipe would stall
+            proc = subprocess.Popen([*base, "tournament", config, "--out", str(out),
+                                     "--workers", str(workers)],
+                                    stdout=subprocess.DEVNULL, stderr=errors)
+            folder, seen, marks = None, 0, []
+            while proc.poll() is None:
+                now = time.perf_counter() - t0
+                if folder is None and out.exists():
+                    folder = now
+                if results.exists():
+                    lines = results.read_bytes().count(b"\n")
+                    if lines > seen:
+                        marks.append(f"{now:.3f}" + (f"×{lines - seen}" if lines - seen > 1
+                                                     else ""))
+                        seen = lines
+                time.sleep(0.003)
+            end = time.perf_counter() - t0
+            if proc.returncode != 0:
+                errors.seek(0)
+                sys.exit(f"gss tournament failed ({proc.returncode}):\n{errors.read().decode()}")
+        records = list(read_results(results).records.values())
+    busiest = busiest_worker_s(records) or 0.0
     print(f"{workers} worker(s): folder at {folder if folder is None else round(folder, 3)} s, "
           f"results at " + ", ".join(marks) + f" s, exit at {end:.3f} s")
-    print("  matches' wall_s: " + ", ".join(f"{w:.3f}" for w in walls)
-          + "; per worker: " + ", ".join(f"{s:.3f}" for s in per_worker.values())
-          + f" s; the rest of the run: {end - max(per_worker.values(), default=0.0):.3f} s")
-
+    print("  matches' wall_s: " + ", ".join(f"{r['timing']['wall_s']:.3f}" for r in records)
+          + f"; the busiest worker's sum {busiest:.3f} s; the rest of the run: "
+          f"{end - busiest:.3f} s")
 
 def main() -> None:
     """Parse the command line; time the runs."""

@@ -183,11 +183,10 @@ def bench_tournament(path: Path, workers: tuple[int, ...] = (2, 1),
     process is pinned to one.
 
     Each run is also split in two from its ``results.jsonl``
-    (:func:`~gsscli.tournament.results.busiest_worker_s`): ``workers_N_matches_s``,
-    the busiest worker's matches,
-    and ``workers_N_fixed_s``, the rest of the wall time (medians); ``matches_speedup``
-    is the median ratio of the rounds' matches alone, the speed-up a tournament with
-    no start-up or end would reach on this host.
+    (:func:`~gsscli.tournament.results.busiest_worker_s`): ``workers_N_matches_s``, the
+    busiest worker's matches, and ``workers_N_fixed_s``, the rest of the wall time
+    (medians); ``matches_speedup`` is the median ratio of the rounds' matches alone,
+    the speed-up a tournament with no start-up or end would reach on this host.
     """
     exe = shutil.which("gss")
     base = [exe] if exe else [sys.executable, "-m", "gsscli"]
