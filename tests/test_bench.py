@@ -169,6 +169,42 @@ def test_each_tournament_run_is_split_into_its_busiest_workers_matches_and_the_r
     assert out["workers_1_fixed_s"] == 1.0  # median of 5.0 − 4.0 and 4.0 − 3.0
     assert out["matches_speedup"] == (4 / 2.25 + 3 / 1.5) / 2  # the median of the two rounds'
     assert out["speedup"] == (5 / 3 + 4 / 2) / 2
+    # Amdahl per round: T1 / (T2 − M2 + M1 / 2) = 5 / (0.75 + 2) and 4 / (0.5 + 1.5)
+    assert out["speedup_bound"] == (5 / 2.75 + 4 / 2.0) / 2
+
+
+def test_gss_decide_is_timed_in_turn_with_numpy_and_the_stack_it_cannot_do_without(
+        monkeypatch) -> None:
+    # decide, numpy, the stack (numpy, yaml, pydantic, one model; no gsscli) in turn
+    # after one warm-up each; the ratios are medians of the rounds' ratios. The stack
+    # snippet itself runs here once: it must be a program that works.
+    import subprocess
+    import sys
+
+    from gsscli import bench
+    from gsscli.bench import processes
+
+    times = {"decide": iter([9.0, 0.30, 0.33, 0.36]), "numpy": iter([9.0, 0.10, 0.11, 0.09]),
+             "stack": iter([9.0, 0.20, 0.25, 0.27])}
+    order: list[str] = []
+
+    def wall(cmd: list[str], what: str, **kw: object) -> float:
+        kind = ("decide" if "decide" in cmd else "numpy" if cmd[-1] == "import numpy"
+                else "stack")
+        order.append(kind)
+        return next(times[kind])
+
+    monkeypatch.setattr(processes, "_wall", wall)
+    out = bench.bench_cli(Path("s.yaml"), repeats=3)
+    assert order == ["decide", "numpy", "stack"] * 4
+    assert out["median_s"] == 0.33 and out["numpy_median_s"] == 0.10
+    assert out["ratio"] == 3.0  # median of 3.0, 3.0, 4.0
+    # the median of 2.0, 2.27 and 3.0 (the ratio of the medians would be 2.5)
+    assert out["stack_median_s"] == 0.25 and out["stack_ratio"] == 0.25 / 0.11
+    assert "gsscli" not in processes._STACK_SNIPPET
+    done = subprocess.run([sys.executable, "-c", processes._STACK_SNIPPET + "print('ok')"],
+                          capture_output=True, text=True)
+    assert done.stdout == "ok\n", done.stderr
 
 
 def test_the_busiest_worker_counts_only_records_with_a_wall_time() -> None:

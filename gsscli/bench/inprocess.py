@@ -130,7 +130,8 @@ def bench_match(rounds: int = 3) -> dict[str, Any]:
     """Measure wall time and real-time factor of the full-length GSS-vs-greedy match.
 
     The match is the shipped ``configs/match.yaml``, played by :mod:`gsscli.sim.bench`
-    after a warm-up (loading the compiled step; its time is reported as ``warm_up_s``),
+    after a warm-up (2 × 1 s of the match: what a match loads on its first steps, little
+    where the decision figures before it loaded the kernels; its time is ``warm_up_s``),
     ``rounds`` times: the figures are those of the run of median wall time, and
     ``wall_runs_s`` lists every run's (a busy host slows single runs unevenly).
     """

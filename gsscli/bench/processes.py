@@ -46,27 +46,48 @@ def _wall(cmd: list[str], what: str, **kw: Any) -> float:
     return time.perf_counter() - t0
 
 
+#: The least a command that reads a YAML config and validates it with pydantic (as every
+#: ``gss`` command does, spec: "pydantic validates them") imports and does: numpy for the
+#: model, yaml, pydantic, one small model built and one document validated. Nothing of
+#: gsscli's: its time beside ``import numpy`` is the floor under ``gss decide``'s ratio.
+_STACK_SNIPPET = (
+    "import numpy, pydantic, yaml\n"
+    "class Ball(pydantic.BaseModel):\n"
+    "    x: float\n"
+    "    y: float\n"
+    "Ball.model_validate(yaml.safe_load('{x: 1.1, y: -0.4}'))\n"
+)
+
+
 def bench_cli(path: Path, repeats: int = 7) -> dict[str, Any]:
     """Wall time of `gss decide PATH` from process start to exit, beside `import numpy`.
 
-    The two are run in turn (decide, numpy, decide, …) after one warm-up of each;
-    ``ratio`` is the median of the pairwise ratios.
+    Three commands run in turn (decide, numpy, the stack, decide, …) after one warm-up
+    of each; ``ratio`` is the median of the rounds' decide / numpy ratios. The stack
+    (:data:`_STACK_SNIPPET`: numpy, yaml, pydantic and one validated model, no gsscli)
+    gives ``stack_median_s`` and ``stack_ratio`` (its median ratio to numpy), the
+    least any command that validates a YAML config with pydantic takes here.
     """
     exe = shutil.which("gss")
     cmd = [exe, "decide", str(path)] if exe else [sys.executable, "-m", "gsscli", "decide",
                                                    str(path)]
     ref = [sys.executable, "-c", "import numpy"]
-    what = f"`gss decide {path}`"
+    stack = [sys.executable, "-c", _STACK_SNIPPET]
+    what, what_stack = f"`gss decide {path}`", "`import numpy, yaml, pydantic` and one model"
     _wall(cmd, what)
     _wall(ref, "`import numpy`")
-    times, base = [], []
+    _wall(stack, what_stack)
+    times, base, least = [], [], []
     for _ in range(repeats):
         times.append(_wall(cmd, what))
         base.append(_wall(ref, "`import numpy`"))
+        least.append(_wall(stack, what_stack))
     return {"command": " ".join(["gss", "decide", str(path)]),
             "median_s": statistics.median(times), "min_s": min(times),
             "numpy_median_s": statistics.median(base),
-            "ratio": statistics.median(a / b for a, b in zip(times, base, strict=True))}
+            "ratio": _ratio(times, base),
+            "stack_median_s": statistics.median(least),
+            "stack_ratio": _ratio(least, base)}
 
 
 _MATCH_SNIPPET = (
@@ -186,7 +207,10 @@ def bench_tournament(path: Path, workers: tuple[int, ...] = (2, 1),
     (:func:`~gsscli.tournament.results.busiest_worker_s`): ``workers_N_matches_s``, the
     busiest worker's matches, and ``workers_N_fixed_s``, the rest of the wall time
     (medians); ``matches_speedup`` is the median ratio of the rounds' matches alone,
-    the speed-up a tournament with no start-up or end would reach on this host.
+    the speed-up a tournament with no start-up or end would reach on this host;
+    ``speedup_bound`` the median over the rounds of T₁ / (R₂ + M₁ / 2) (T₁ the 1-worker
+    run, M₁ its matches, R₂ the 2-worker run's rest): the speed-up if two workers
+    played exactly half each of what one plays, their start-up and end as measured.
     """
     exe = shutil.which("gss")
     base = [exe] if exe else [sys.executable, "-m", "gsscli"]
@@ -220,4 +244,9 @@ def bench_tournament(path: Path, workers: tuple[int, ...] = (2, 1),
         out["speedup"] = _ratio(runs[1], runs[2])
         if "workers_1_matches_s" in out and "workers_2_matches_s" in out:
             out["matches_speedup"] = _ratio(played[1], played[2])
+            # Amdahl: 1 worker's run over 2 workers' rest plus exactly half 1 worker's
+            # matches, per round: the most two workers could give with that rest.
+            out["speedup_bound"] = statistics.median(
+                t1 / (t2 - m2 + m1 / 2)
+                for t1, t2, m1, m2 in zip(runs[1], runs[2], played[1], played[2], strict=True))
     return out

@@ -196,13 +196,18 @@ def _render_notes(con: Any, res: dict[str, Any]) -> None:
     c = res["cli"]
     numpy_s = f", `import numpy` {c['numpy_median_s']:.3f} s" if "numpy_median_s" in c else ""
     con.print(Text(f"`{c['command']}`: {c['median_s']:.3f} s median{numpy_s}"))
+    if "stack_ratio" in c:
+        con.print(Text(f"  the least a command that reads YAML and validates it with pydantic "
+                       f"takes here (import numpy, yaml, pydantic; one model, one document; "
+                       f"no gsscli): {c['stack_median_s']:.3f} s, {c['stack_ratio']:.2f}× "
+                       "`import numpy`"))
     if "match" in res:
         m = res["match"]
         con.print(f"full match: {m['wall_s']:.2f} s{_runs(m.get('wall_runs_s'))} for "
                   f"{m['duration_s']:.0f} simulated s "
                   f"({m['decisions']} decisions took {m['decision_s']:.2f} s; "
-                  f"{m['step_us']:.1f} µs per step besides; loading the compiled step "
-                  f"{m['warm_up_s']:.2f} s once per process)")
+                  f"{m['step_us']:.1f} µs per step besides; before the runs, a warm-up "
+                  f"of 2 × 1 s of the match, {m['warm_up_s']:.2f} s)")
     if "baseline" in res:
         bl = res["baseline"]
         con.print(Text(f"baseline {bl['ref']}: full match old " +
@@ -216,16 +221,25 @@ def _render_notes(con: Any, res: dict[str, Any]) -> None:
                            f" ms), evaluations/s {bl['evals_grid_speedup']:.2f}× on a grid, "
                            f"{bl['evals_100k_speedup']:.2f}× on 100k points"))
     if "table1" in res:
-        tb = res["table1"]
-        con.print(Text(f"{tb['tournament']}: {tb['workers_2_s']:.2f} s on 2 workers"
-                       f"{_runs(tb.get('workers_2_runs_s'))}, "
-                       f"{tb.get('workers_1_s', float('nan')):.2f} s on 1"
-                       f"{_runs(tb.get('workers_1_runs_s'))}"))
-        if "matches_speedup" in tb:
-            con.print(Text(f"  of which matches {tb['workers_2_matches_s']:.2f} s (the busiest "
-                           f"worker) and {tb['workers_1_matches_s']:.2f} s, the rest (start-up, "
-                           f"hand-overs, summary, exit) {tb['workers_2_fixed_s']:.2f} and "
-                           f"{tb['workers_1_fixed_s']:.2f} s; without the rest the speed-up "
-                           f"would be {tb['matches_speedup']:.2f}× on this host"))
+        _render_tournament(con, res["table1"])
     if res.get("pinned_cpu") is not None:
         con.print(f"[dim]pinned to CPU {res['pinned_cpu']}[/dim]")
+
+
+def _render_tournament(con: Any, tb: dict[str, Any]) -> None:
+    """Print the tournament's lines: its runs, their split, the speed-up's bound."""
+    from rich.text import Text
+
+    con.print(Text(f"{tb['tournament']}: {tb['workers_2_s']:.2f} s on 2 workers"
+                   f"{_runs(tb.get('workers_2_runs_s'))}, "
+                   f"{tb.get('workers_1_s', float('nan')):.2f} s on 1"
+                   f"{_runs(tb.get('workers_1_runs_s'))}"))
+    if "matches_speedup" in tb:
+        con.print(Text(f"  of which matches {tb['workers_2_matches_s']:.2f} s (the busiest "
+                       f"worker) and {tb['workers_1_matches_s']:.2f} s, the rest (start-up, "
+                       f"hand-overs, summary, exit) {tb['workers_2_fixed_s']:.2f} and "
+                       f"{tb['workers_1_fixed_s']:.2f} s; without the rest the speed-up "
+                       f"would be {tb['matches_speedup']:.2f}× on this host"))
+    if "speedup_bound" in tb:
+        con.print(Text(f"  with the rest as measured, two workers playing exactly half "
+                       f"each of one worker's matches would give {tb['speedup_bound']:.2f}×"))

@@ -35,7 +35,8 @@ FAKES: dict[str, Any] = {
                     "max_evals_per_s": 2.4e7},
     "kernel_build": {"build": "jit", "cpu": "host", "module": ""},
     "bench_cli": {"command": "gss decide s", "median_s": 0.2, "min_s": 0.2,
-                  "numpy_median_s": 0.1, "ratio": 2.0},
+                  "numpy_median_s": 0.1, "ratio": 2.0, "stack_median_s": 0.23,
+                  "stack_ratio": 2.25},
 }
 
 
@@ -67,7 +68,8 @@ FULL = {"simulator_build": {"build": "jit", "cpu": "host", "module": ""},
                              "workers_2_runs_s": [2.5, 2.5], "workers_1_runs_s": [4.8, 4.8],
                              "speedup": 1.92, "workers_2_matches_s": 2.2,
                              "workers_1_matches_s": 4.1, "workers_2_fixed_s": 0.3,
-                             "workers_1_fixed_s": 0.7, "matches_speedup": 1.86}}
+                             "workers_1_fixed_s": 0.7, "matches_speedup": 1.86,
+                             "speedup_bound": 2.04}}
 
 
 def _bench(*args: str) -> Any:
@@ -170,6 +172,12 @@ def test_a_full_bench_runs_the_match_and_the_tournament_the_rounds_asked_for(
     assert ("of which matches 2.20 s (the busiest worker) and 4.10 s, the rest (start-up, "
             "hand-overs, summary, exit) 0.30 and 0.70 s; without the rest the speed-up would "
             "be 1.86× on this host") in " ".join(res.stdout.split())
+    assert ("with the rest as measured, two workers playing exactly half each of one "
+            "worker's matches would give 2.04×") in " ".join(res.stdout.split())
+    assert ("the least a command that reads YAML and validates it with pydantic takes here "
+            "(import numpy, yaml, pydantic; one model, one document; no gsscli): 0.230 s, "
+            "2.25× `import numpy`") in " ".join(res.stdout.split())
+    assert "a warm-up of 2 × 1 s of the match, 0.00 s" in " ".join(res.stdout.split())
     assert "Table 1 speed-up" in res.stdout and "PASS" in res.stdout
 
 
