@@ -47,9 +47,10 @@ def _wall(cmd: list[str], what: str, **kw: Any) -> float:
 
 
 #: The least a command that reads a YAML config and validates it with pydantic (as every
-#: ``gss`` command does, spec: "pydantic validates them") imports and does: numpy for the
-#: model, yaml, pydantic, one small model built and one document validated. Nothing of
-#: gsscli's: its time beside ``import numpy`` is the floor under ``gss decide``'s ratio.
+#: ``gss`` command does: the project's configs are pydantic models, ``configs/``) imports
+#: and does: numpy for the model, yaml, pydantic, one small model built and one document
+#: validated. Nothing of gsscli's: its time beside ``import numpy`` is a floor under
+#: ``gss decide``'s ratio.
 _STACK_SNIPPET = (
     "import numpy, pydantic, yaml\n"
     "class Ball(pydantic.BaseModel):\n"
