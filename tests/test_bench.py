@@ -28,6 +28,26 @@ def test_each_figure_is_judged_against_its_target_in_the_right_direction():
         assert (r["op"], r["target"]) == TARGETS[r["figure"]][:2]
 
 
+def test_a_bound_measured_in_the_run_says_whether_the_target_is_within_reach():
+    # The bounds are on the target's side: an upper one for a figure judged >=, a lower
+    # one for a figure judged <=; `reachable` is False where the target lies beyond.
+    res = _res(0.3, 5000.0, 2.5)
+    res["floor"] = {"max_evals_per_s": 20e6}  # ≥ 10 M is within reach
+    res["cli"]["stack_ratio"] = 2.25  # ≤ 2.0 is not: the floor is above it
+    res["table1"]["speedup_bound"] = 1.75  # ≥ 1.9 is not: the bound is below it
+    rows = {r["figure"]: r for r in verdicts(res)}
+    assert (rows["evals_grid"]["bound"], rows["evals_grid"]["reachable"]) == (20e6, True)
+    assert (rows["evals_100k"]["bound"], rows["evals_100k"]["reachable"]) == (20e6, True)
+    assert (rows["decide_vs_numpy"]["bound"], rows["decide_vs_numpy"]["reachable"]) == (2.25,
+                                                                                       False)
+    assert (rows["workers_speedup"]["bound"], rows["workers_speedup"]["reachable"]) == (1.75,
+                                                                                       False)
+    assert "bound" not in rows["decision_ms"] and "bound" not in rows["table1_s"]
+    res["cli"]["stack_ratio"], res["table1"]["speedup_bound"] = 1.5, 2.1
+    rows = {r["figure"]: r for r in verdicts(res)}
+    assert rows["decide_vs_numpy"]["reachable"] and rows["workers_speedup"]["reachable"]
+
+
 def test_a_figure_not_measured_gets_no_verdict():
     res = _res(0.5, 100.0, 1.0)
     del res["match"], res["table1"]

@@ -32,7 +32,7 @@ from gsscli.bench.processes import baseline_commit, bench_baseline, bench_cli, b
 
 __all__ = ["TARGETS", "baseline_commit", "bench_baseline", "bench_cli", "bench_decisions",
            "bench_floor", "bench_gss", "bench_match", "bench_mc_priority", "bench_tournament",
-           "figures", "kernel_build", "pin_one_core", "simulator_build", "verdicts"]
+           "bounds", "figures", "kernel_build", "pin_one_core", "simulator_build", "verdicts"]
 
 # figure: (comparison, target, unit, what)
 TARGETS: dict[str, tuple[str, float, str, str]] = {
@@ -72,14 +72,44 @@ def figures(res: dict[str, Any]) -> dict[str, float]:
     return out
 
 
+def bounds(res: dict[str, Any]) -> dict[str, float]:
+    """Return what this run measured as the most each figure could reach here, where it can.
+
+    On the side its target is: a figure judged ``>=`` cannot exceed its bound, one judged
+    ``<=`` cannot go below it. The evaluations/s: the scorer's arc tangents alone
+    (``floor.max_evals_per_s``); ``gss decide``: numpy, yaml and pydantic with one
+    validated model, nothing of gsscli's (``cli.stack_ratio``); the speed-up: two
+    workers each playing exactly half of one worker's matches, with the tournament's
+    start-up and end as measured (``table1.speedup_bound``).
+    """
+    out: dict[str, float] = {}
+    if "floor" in res:
+        out["evals_grid"] = out["evals_100k"] = res["floor"]["max_evals_per_s"]
+    if "stack_ratio" in res.get("cli", {}):
+        out["decide_vs_numpy"] = res["cli"]["stack_ratio"]
+    if "speedup_bound" in res.get("table1", {}):
+        out["workers_speedup"] = res["table1"]["speedup_bound"]
+    return out
+
+
 def verdicts(res: dict[str, Any]) -> list[dict[str, Any]]:
-    """Every measured figure beside its target, with ``pass`` True or False."""
+    """Every measured figure beside its target, with ``pass`` True or False.
+
+    Where the run measured a bound (:func:`bounds`), the row has it as ``bound``, and
+    ``reachable`` says whether the target lies on the bound's reachable side.
+    """
     rows = []
+    limits = bounds(res)
     for name, value in figures(res).items():
         op, target, unit, what = TARGETS[name]
         ok = value >= target if op == ">=" else value <= target
-        rows.append({"figure": name, "what": what, "value": value, "op": op,
-                     "target": target, "unit": unit, "pass": bool(ok)})
+        row = {"figure": name, "what": what, "value": value, "op": op, "target": target,
+               "unit": unit, "pass": bool(ok)}
+        if name in limits:
+            bound = limits[name]
+            row["bound"] = bound
+            row["reachable"] = bool(target <= bound if op == ">=" else target >= bound)
+        rows.append(row)
     return rows
 
 

@@ -121,6 +121,13 @@ def _runs(times: list[float] | None) -> str:
     return " (median of " + ", ".join(f"{t:.2f}" for t in times) + " s)"
 
 
+def _target(row: dict[str, Any]) -> str:
+    """Format a verdict row's target: ``<= 0.4 ms``, ``>= 10 M /s``."""
+    big = abs(row["target"]) >= 1e5
+    tgt = f"{row['target'] / 1e6:.0f} M" if big else f"{row['target']:g}"
+    return f"{row['op']} {tgt} {row['unit']}"
+
+
 def _on_terminal() -> bool:
     return sys.stderr.isatty()
 
@@ -168,12 +175,20 @@ def _render(res: dict[str, Any]) -> None:
     for col in ("figure", "measured", "target", "verdict"):
         v.add_column(col, justify="right" if col != "figure" else "left")
     for row in res.get("verdicts", []):
-        big = abs(row["value"]) >= 1e5
-        tgt = f"{row['target'] / 1e6:.0f} M" if big else f"{row['target']:g}"
-        v.add_row(Text(row["what"]), f"{_figure(row['value'])} {row['unit']}",
-                  f"{row['op']} {tgt} {row['unit']}",
+        v.add_row(Text(row["what"]), f"{_figure(row['value'])} {row['unit']}", _target(row),
                   Text("PASS", "green") if row["pass"] else Text("FAIL", "bold red"))
     con.print(v)
+    bounded = [row for row in res.get("verdicts", []) if "bound" in row]
+    if bounded:
+        b = Table(title="Bounds measured in this run (how: the lines below)")
+        for col in ("figure", "target", "bound here", "target within reach"):
+            b.add_column(col, justify="right" if col != "figure" else "left")
+        for row in bounded:
+            side = "≤" if row["op"] == ">=" else "≥"
+            b.add_row(Text(row["what"]), _target(row),
+                      f"{side} {_figure(row['bound'])} {row['unit']}",
+                      Text("yes") if row["reachable"] else Text("no", "bold red"))
+        con.print(b)
     _render_notes(con, res)
 
 

@@ -34,8 +34,8 @@ FAKES: dict[str, Any] = {
     "bench_floor": {"atan2_ns": 3.0, "libm_atan2_ns": 24.0, "atan2_per_position": 14.0,
                     "max_evals_per_s": 2.4e7},
     "kernel_build": {"build": "jit", "cpu": "host", "module": ""},
-    "bench_cli": {"command": "gss decide s", "median_s": 0.2, "min_s": 0.2,
-                  "numpy_median_s": 0.1, "ratio": 2.0, "stack_median_s": 0.23,
+    "bench_cli": {"command": "gss decide s", "median_s": 0.29, "min_s": 0.28,
+                  "numpy_median_s": 0.1, "ratio": 2.9, "stack_median_s": 0.23,
                   "stack_ratio": 2.25},
 }
 
@@ -146,7 +146,7 @@ def test_on_a_terminal_each_stage_is_named_on_stderr(
     assert [line.split(",")[0] for line in lines] == [f"gss bench [{i}/5" for i in range(1, 6)]
     assert [name for name, _, _ in timed] == list(FAKES)  # each stage ran, in order, once
     out = json.loads(res.stdout)  # stdout is the JSON alone
-    assert out["cli"]["ratio"] == 2.0 and out["kernels"]["build"] == "jit"
+    assert out["cli"]["ratio"] == 2.9 and out["kernels"]["build"] == "jit"
 
 
 def test_off_a_terminal_nothing_but_the_result_is_printed(timed: Calls) -> None:
@@ -178,6 +178,13 @@ def test_a_full_bench_runs_the_match_and_the_tournament_the_rounds_asked_for(
             "(import numpy, yaml, pydantic; one model, one document; no gsscli): 0.230 s, "
             "2.25× `import numpy`") in " ".join(res.stdout.split())
     assert "a warm-up of 2 × 1 s of the match, 0.00 s" in " ".join(res.stdout.split())
+    bounds = res.stdout[res.stdout.index("Bounds measured in this run"):]
+    rows = [[c.strip() for c in line.split("│")[2:5]]  # each row's first line
+            for line in bounds.splitlines() if line.startswith("│") and line.split("│")[3].strip()]
+    assert rows == [[">= 10 M /s", "≤ 24.00 M /s", "yes"],  # evaluations: the arc tangents
+                    [">= 10 M /s", "≤ 24.00 M /s", "yes"],
+                    ["<= 2 ×", "≥ 2.25 ×", "no"],  # gss decide: the stack
+                    [">= 1.9 ×", "≤ 2.04 ×", "yes"]]  # the speed-up: its bound
     assert "Table 1 speed-up" in res.stdout and "PASS" in res.stdout
 
 
