@@ -102,15 +102,18 @@ def verdicts(res: dict[str, Any]) -> list[dict[str, Any]]:
     limits = bounds(res)
     for name, value in figures(res).items():
         op, target, unit, what = TARGETS[name]
-        ok = value >= target if op == ">=" else value <= target
         row = {"figure": name, "what": what, "value": value, "op": op, "target": target,
-               "unit": unit, "pass": bool(ok)}
-        if name in limits:
-            bound = limits[name]
-            row["bound"] = bound
-            row["reachable"] = bool(target <= bound if op == ">=" else target >= bound)
+               "unit": unit, "pass": _meets(value, op, target)}
+        if name in limits:  # a figure at its bound would just meet the target
+            row["bound"] = limits[name]
+            row["reachable"] = _meets(limits[name], op, target)
         rows.append(row)
     return rows
+
+
+def _meets(value: float, op: str, target: float) -> bool:
+    """Tell whether ``value`` meets ``target`` in the direction ``op`` (``>=`` or ``<=``)."""
+    return bool(value >= target if op == ">=" else value <= target)
 
 
 def pin_one_core() -> int | None:

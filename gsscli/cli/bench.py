@@ -178,18 +178,25 @@ def _render(res: dict[str, Any]) -> None:
         v.add_row(Text(row["what"]), f"{_figure(row['value'])} {row['unit']}", _target(row),
                   Text("PASS", "green") if row["pass"] else Text("FAIL", "bold red"))
     con.print(v)
-    bounded = [row for row in res.get("verdicts", []) if "bound" in row]
-    if bounded:
-        b = Table(title="Bounds measured in this run (how: the lines below)")
-        for col in ("figure", "target", "bound here", "target within reach"):
-            b.add_column(col, justify="right" if col != "figure" else "left")
-        for row in bounded:
-            side = "≤" if row["op"] == ">=" else "≥"
-            b.add_row(Text(row["what"]), _target(row),
-                      f"{side} {_figure(row['bound'])} {row['unit']}",
-                      Text("yes") if row["reachable"] else Text("no", "bold red"))
-        con.print(b)
+    _render_bounds(con, [row for row in res.get("verdicts", []) if "bound" in row])
     _render_notes(con, res)
+
+
+def _render_bounds(con: Any, bounded: list[dict[str, Any]]) -> None:
+    """Print the verdicts that carry a bound: target, bound, whether it is within reach."""
+    from rich.table import Table
+    from rich.text import Text
+
+    if not bounded:
+        return
+    b = Table(title="Bounds measured in this run (how: the lines below)")
+    for col in ("figure", "target", "bound here", "target within reach"):
+        b.add_column(col, justify="right" if col != "figure" else "left")
+    for row in bounded:
+        side = "≤" if row["op"] == ">=" else "≥"  # the bound is on the target's side
+        b.add_row(Text(row["what"]), _target(row), f"{side} {_figure(row['bound'])} {row['unit']}",
+                  Text("yes") if row["reachable"] else Text("no", "bold red"))
+    con.print(b)
 
 
 def _render_notes(con: Any, res: dict[str, Any]) -> None:
