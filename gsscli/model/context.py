@@ -9,8 +9,11 @@ both read the one definition.
 from __future__ import annotations
 
 from dataclasses import dataclass
+from functools import cached_property
 
-from gsscli.model.geometry import Geometry
+import numpy as np
+
+from gsscli.model.geometry import FloatArray, Geometry
 
 __all__ = ["ModelContext"]
 
@@ -34,3 +37,15 @@ class ModelContext:
     mu_max_opp: float
     sigma_theta_opp: float
     v_dribble: float  # the holder's speed with the ball, m/s (eq. 20; = v_R in the paper)
+
+    @cached_property
+    def kernel_constants(self) -> FloatArray:
+        """The scorer kernel's constants vector (``native.layout.C_*``): built once, read-only.
+
+        :func:`gsscli.model.scoring.gss` and ``gss_values`` pass it on every call.
+        """
+        c = np.array([self.v, self.omega, self.nu1, self.t_hold, self.geo.half_length,
+                      self.geo.half_goal, self.mu_max, self.mu_max_opp, self.sigma_theta,
+                      self.sigma_theta_opp, self.tau * self.mu_max, self.tau * self.mu_max_opp])
+        c.setflags(write=False)
+        return c

@@ -222,8 +222,7 @@ def _ideal_and_now(
     balls[n] = b0
     g = gss_values(ctx, balls, own, opp)
     val = g[:n]
-    val[path.code == GOAL_FOR] = 1.0
-    val[path.code == GOAL_AGAINST] = -1.0
+    kernels().goal_rows(path.code, val)  # eq. 17: GOAL_FOR 1, GOAL_AGAINST −1
     return val, path.code, path.final, float(g[n])
 
 
@@ -247,7 +246,7 @@ def decide(
     opp = np.asarray(view.opponents, dtype=np.float64).reshape(-1, 3)
     theta0 = float(own[holder, 2])
     remaining = ctx.t_hold - view.held_s
-    r_max = float(kicks.mu_r.max()) + ctx.v_dribble * max(remaining, 0.0)
+    r_max = kicks.longest + ctx.v_dribble * max(remaining, 0.0)
     n_r, n_t = params.grid_radii, params.grid_headings
     radii, headings, pts = polar_grid(b0, r_max, n_r, n_t)
     flat = pts.reshape(-1, 2)

@@ -19,6 +19,7 @@ compiled loop over the points (:mod:`gsscli.model.native.dribble_kernel`).
 from __future__ import annotations
 
 from dataclasses import dataclass
+from functools import cached_property
 
 import numpy as np
 from numpy.typing import NDArray
@@ -38,6 +39,18 @@ class KickArrays:
     mu_theta: FloatArray
     sigma_r: FloatArray
     sigma_theta: FloatArray
+
+    # Figures of the table a decision needs each time, built once (the arrays are the
+    # table's and are not changed in place).
+    @cached_property
+    def longest(self) -> float:
+        """The longest mean kick, max μ_r (m): the grid reaches v_D·(T_hold − t_held) beyond it."""
+        return float(self.mu_r.max())
+
+    @cached_property
+    def sigma_keys(self) -> tuple[tuple[float, ...], tuple[float, ...]]:
+        """σ_r and σ_θ as tuples: the keys of the Gaussian filter's kernel caches."""
+        return tuple(self.sigma_r.tolist()), tuple(self.sigma_theta.tolist())
 
     @classmethod
     def from_table(cls, table: KickTable) -> KickArrays:

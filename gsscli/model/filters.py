@@ -46,8 +46,9 @@ def gaussian_filter(
     n_r, n_t = ideal.shape
     src = np.ascontiguousarray(ideal, dtype=np.float64)
     out = src.copy()  # π where no kick applies
-    kr = _radial_kernels(n_r, float(r_max), tuple(kicks.sigma_r.tolist()))
-    kt = _angular_kernels(n_t, tuple(kicks.sigma_theta.tolist()))
+    sigma_r, sigma_theta = kicks.sigma_keys
+    kr = _radial_kernels(n_r, float(r_max), sigma_r)
+    kt = _angular_kernels(n_t, sigma_theta)
     kernels().gaussian_rows(src, np.ascontiguousarray(kick, dtype=np.int64), kr, kt, out)
     return out
 

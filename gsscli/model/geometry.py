@@ -7,6 +7,7 @@ Frames: origin at the centre spot, +x towards the goal the viewing team attacks,
 from __future__ import annotations
 
 from dataclasses import dataclass
+from functools import cached_property
 
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
@@ -93,6 +94,18 @@ class Geometry:
     border_side: float
     border_end: float
     goal_depth: float
+
+    @cached_property
+    def kernel_vector(self) -> FloatArray:
+        """The rules kernels' field vector (``native.layout.G_*``): built once, read-only.
+
+        :func:`gsscli.model.rules.field_vector` returns it; a decision needs it for
+        every call of a rules kernel, and building it took longer than the lookup.
+        """
+        g = np.array([self.half_length, self.half_width, self.half_goal, self.throw_in_x,
+                      self.throw_in_y, self.out_shift])  # G_HALF_LENGTH … G_OUT_SHIFT
+        g.setflags(write=False)
+        return g
 
     def in_field(self, xy: FloatArray) -> NDArray[np.bool_]:
         """Inside the lines (inclusive)."""

@@ -15,7 +15,6 @@ from numpy.typing import NDArray
 
 from gsscli.model.geometry import FloatArray, Geometry
 from gsscli.model.native import kernels
-from gsscli.model.native.layout import N_FIELD
 
 # Outcome codes of a ball path.
 IN_PLAY = 0
@@ -49,11 +48,8 @@ class PathOutcome:
 
 
 def field_vector(geo: Geometry) -> FloatArray:
-    """Return the rules kernels' field vector (``layout.G_*``) of ``geo``."""
-    g = np.empty(N_FIELD)
-    g[:] = (geo.half_length, geo.half_width, geo.half_goal, geo.throw_in_x, geo.throw_in_y,
-            geo.out_shift)
-    return g
+    """Return the rules kernels' field vector (``layout.G_*``) of ``geo`` (read-only)."""
+    return geo.kernel_vector
 
 
 def _starts(b0: FloatArray) -> FloatArray:

@@ -33,7 +33,6 @@ from gsscli.model.native.layout import (
     FREE,
     GIVEN_CATCH,
     GSS,
-    N_CONSTS,
     OPENING,
     P_CATCH,
     P_TEAM,
@@ -208,12 +207,8 @@ def reach_times(
 
 
 def _constants(ctx: ModelContext) -> FloatArray:
-    """Return the scorer kernel's constants vector (``layout.C_*``) of ``ctx``."""
-    c = np.empty(N_CONSTS)
-    c[:] = (ctx.v, ctx.omega, ctx.nu1, ctx.t_hold, ctx.geo.half_length, ctx.geo.half_goal,
-            ctx.mu_max, ctx.mu_max_opp, ctx.sigma_theta, ctx.sigma_theta_opp,
-            ctx.tau * ctx.mu_max, ctx.tau * ctx.mu_max_opp)
-    return c
+    """Return the scorer kernel's constants vector (``layout.C_*``) of ``ctx`` (read-only)."""
+    return ctx.kernel_constants
 
 
 def _inputs(ball: FloatArray, own: FloatArray, opp: FloatArray

@@ -113,3 +113,22 @@ def test_a_nan_dribble_time_among_the_tied_is_chosen_first_and_a_nan_score_gives
     t_d = np.array([0.5, np.nan, 0.3, np.nan])
     assert _numpy_choice(np.zeros(4), t_d, 0.1, 0.0)[2] == 1
     assert _run(kernels, np.zeros(4), t_d, 0.1, 0.0)[2] == 1
+
+
+@pytest.mark.parametrize("k", [kernels, jit_kernels], ids=["aot", "jit"])
+def test_goal_crossings_are_worth_plus_and_minus_one_and_nothing_else_changes(k: object
+                                                                              ) -> None:
+    # eq. 17: the codes of gsscli.model.rules, GOAL_FOR 1 and GOAL_AGAINST −1
+    from gsscli.model.rules import GOAL_AGAINST, GOAL_FOR, IN_PLAY, OUT
+
+    code = np.array([IN_PLAY, GOAL_FOR, GOAL_AGAINST, OUT, GOAL_FOR], dtype=np.int8)
+    values = np.array([0.25, 0.5, -0.125, np.nan, -0.75])
+    k().goal_rows(code, values)  # type: ignore[operator]
+    np.testing.assert_array_equal(values, [0.25, 1.0, -1.0, np.nan, 1.0])
+    rng = np.random.default_rng(5)
+    code = rng.choice(np.array([IN_PLAY, GOAL_FOR, GOAL_AGAINST, OUT], dtype=np.int8), 500)
+    values = rng.uniform(-1, 1, 500)
+    want = values.copy()
+    want[code == GOAL_FOR], want[code == GOAL_AGAINST] = 1.0, -1.0  # what the numpy code did
+    k().goal_rows(code, values)  # type: ignore[operator]
+    np.testing.assert_array_equal(values, want, strict=True)

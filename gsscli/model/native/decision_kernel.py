@@ -1,7 +1,8 @@
 """The decision map's grid (sec. 3.4) and eq. 21 with the choice, as compiled loops.
 
 What :func:`gsscli.model.decision.decide` did with a dozen numpy calls on arrays of
-n_r × n_θ points — the polar grid's points, π̂ and the best point — in two loops, with
+n_r × n_θ points — the polar grid's points, eq. 17's goal crossings, π̂ and the best
+point — in loops, with
 the same operations in the same order (so the same bits): radius i is
 r_max·(i + 1)/n_r and a point b0 + r·(cos h, sin h) (the cosines and sines given, the
 C library's); π̂ = π̃ − ν₂·t_d where t_d < T_hold − t_held, else −1; the choice is the
@@ -16,12 +17,15 @@ from __future__ import annotations
 import numpy as np
 
 from gsscli.model.geometry import FloatArray
+from gsscli.model.native.rules_kernel import GOAL_AGAINST, GOAL_FOR
 
 EXPORTS = {
     # b0, r_max, cos_h, sin_h, radii, points
     "grid_rows": "void(f8[:], f8, f8[:], f8[:], f8[:], f8[:, :, :])",
     # filtered, t_d, remaining, nu2, score, feasible -> best
     "choice_rows": "i8(f8[:], f8[:], f8, f8, f8[:], b1[:])",
+    # code, values
+    "goal_rows": "void(i1[:], f8[:])",
 }
 
 
@@ -35,6 +39,20 @@ def grid_rows(b0: FloatArray, r_max: float, cos_h: FloatArray, sin_h: FloatArray
         for t in range(cos_h.shape[0]):
             points[i, t, 0] = b0[0] + r * cos_h[t]
             points[i, t, 1] = b0[1] + r * sin_h[t]
+
+
+def goal_rows(code: np.ndarray, values: FloatArray) -> None:
+    """Eq. 17's goal crossings: ``values`` 1 where ``code`` is GOAL_FOR, −1 where GOAL_AGAINST.
+
+    What ``values[code == GOAL_FOR] = 1.0`` and ``values[code == GOAL_AGAINST] = −1.0``
+    did, in one loop (the two masks took longer than the rules kernel's loop itself).
+    """
+    for i in range(code.shape[0]):
+        c = code[i]
+        if c == GOAL_FOR:
+            values[i] = 1.0
+        elif c == GOAL_AGAINST:
+            values[i] = -1.0
 
 
 def choice_rows(filtered: FloatArray, t_d: FloatArray, remaining: float, nu2: float,
