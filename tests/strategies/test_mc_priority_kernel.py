@@ -51,7 +51,9 @@ def kernel_seam() -> Iterator[None]:
         yield
         return
     mod = _load(UNDER_TEST)
-    fn = numba.njit(mod.EXPORTS["mc_priority_rows"], error_model="numpy")(mod.mc_priority_rows)
+    # compiled for the first call's types, as gsscli.model.native.build.jit_kernels does (an
+    # EXPORTS signature would refuse the read-only inputs, the field vector among them)
+    fn = numba.njit(error_model="numpy")(mod.mc_priority_rows)
     mp = pytest.MonkeyPatch()
     mp.setattr(mcp, "kernels", lambda: SimpleNamespace(
         mc_priority_rows=fn, mc_headings=kernels().mc_headings))
@@ -285,8 +287,9 @@ def _near_and_clear(k: ModuleType) -> Callable[..., None]:
 
 def test_just_in_time_gives_the_bits_of_the_ahead_of_time_build(
         monkeypatch: pytest.MonkeyPatch) -> None:
-    jit = numba.njit(mc_priority_kernel.EXPORTS["mc_priority_rows"], error_model="numpy")(
-        mc_priority_kernel.mc_priority_rows)
+    # compiled for the first call's types, as jit_kernels does (the inputs include read-only
+    # arrays, which an EXPORTS signature would refuse; the ahead-of-time module takes them)
+    jit = numba.njit(error_model="numpy")(mc_priority_kernel.mc_priority_rows)
     jit_headings = numba.njit(mc_candidates_kernel.EXPORTS["mc_headings"],
                               error_model="numpy")(mc_candidates_kernel.mc_headings)
     for i, (s, view, _) in enumerate(_cases(77, 60)):
