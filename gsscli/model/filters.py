@@ -47,25 +47,33 @@ def gaussian_filter(
     src = np.ascontiguousarray(ideal, dtype=np.float64)
     out = src.copy()  # π where no kick applies
     sigma_r, sigma_theta = kicks.sigma_keys
-    kr = _radial_kernels(n_r, float(r_max), sigma_r)
+    radial, kr = _radial_kernels(n_r, float(r_max), sigma_r)
     kt = _angular_kernels(n_t, sigma_theta)
-    kernels().gaussian_rows(src, np.ascontiguousarray(kick, dtype=np.int64), kr, kt, out)
+    kernels().gaussian_rows(src, np.ascontiguousarray(kick, dtype=np.int64), radial, kr, kt,
+                            out)
     return out
 
 
-@lru_cache(maxsize=16)  # ≤ 16 × K × n_r² × 8 B (0.5 MB for 7 kicks and 24 radii)
-def _radial_kernels(n_r: int, r_max: float, sigmas: tuple[float, ...]) -> FloatArray:
-    """Return the K_r of each σ_r in ``sigmas`` for outer radius ``r_max``, stacked.
+@lru_cache(maxsize=16)  # ≤ 16 × G × n_r² × 8 B (14 KB for 3 distinct σ_r and 24 radii)
+def _radial_kernels(n_r: int, r_max: float, sigmas: tuple[float, ...]
+                    ) -> tuple[NDArray[np.int64], FloatArray]:
+    """Return each kick's radial kernel (K,) and the distinct K_r for outer radius ``r_max``.
 
-    Read-only, and kept: the grid's outer radius is max μ_r + v_D·(T_hold − t_held), the
-    same float for every decision taken as the ball is reached (every decision of the
-    shipped match, 397 of 397; docs/performance.md, "Eighth round").
+    One K_r per distinct σ_r in ``sigmas`` (first appearance first), stacked (G, n_r,
+    n_r), and for each kick the index of its own: kicks of equal σ_r have the same
+    kernel, so the filter computes their rows of K_r·π once. Read-only, and kept: the
+    grid's outer radius is max μ_r + v_D·(T_hold − t_held), the same float for every
+    decision taken as the ball is reached (every decision of the shipped match, 397 of
+    397; docs/performance.md, "Eighth round").
     """
-    kr = np.empty((len(sigmas), n_r, n_r))
-    for k, sigma in enumerate(sigmas):
-        kernels().radial_rows(r_max, sigma, kr[k])
+    distinct = list(dict.fromkeys(sigmas))
+    radial = np.array([distinct.index(s) for s in sigmas], dtype=np.int64)
+    kr = np.empty((len(distinct), n_r, n_r))
+    for g, sigma in enumerate(distinct):
+        kernels().radial_rows(r_max, sigma, kr[g])
+    radial.setflags(write=False)
     kr.setflags(write=False)
-    return kr
+    return radial, kr
 
 
 @lru_cache(maxsize=32)  # ≤ 32 × K × n_θ² × 8 B (4 MB for 7 kicks and 48 headings)

@@ -302,7 +302,7 @@ def test_the_gaussian_filter_sums_in_one_documented_order() -> None:
     for k in range(3):
         native.kernels().radial_rows(2.0, sigma_r[k], kr[k])
     out = ideal.copy()
-    native.kernels().gaussian_rows(ideal, kick, kr, kt, out)
+    native.kernels().gaussian_rows(ideal, kick, np.arange(3), kr, kt, out)
     want = ideal.copy()
     for k in (0, 2):
         a = [[0.0] * n_t for _ in range(n_r)]
@@ -433,3 +433,24 @@ def test_the_built_arc_tangent_vectorised_gives_the_scalar_bits() -> None:
     want = _own_atan2_over(y, x)
     np.testing.assert_array_equal(out, want)
     np.testing.assert_array_equal(np.copysign(1.0, out), np.copysign(1.0, want))
+
+
+def test_kicks_of_equal_sigma_r_share_their_radial_rows_with_the_same_bits() -> None:
+    from gsscli.model.filters import _radial_kernels
+
+    radial, kr = _radial_kernels(6, 2.5, (0.3, 0.15, 0.3, 0.15, 0.7))
+    assert radial.tolist() == [0, 1, 0, 1, 2] and kr.shape == (3, 6, 6)
+    rng = np.random.default_rng(8)
+    n_r, n_t = 6, 11
+    kt = rng.uniform(0, 1, (5, n_t, n_t))
+    separate = np.empty((5, n_r, n_r))  # one K_r per kick, as before they were shared
+    for k, sigma in enumerate((0.3, 0.15, 0.3, 0.15, 0.7)):
+        native.kernels().radial_rows(2.5, sigma, separate[k])
+    for _ in range(20):
+        ideal = rng.uniform(-1, 1, (n_r, n_t))
+        kick = rng.integers(-1, 5, (n_r, n_t))
+        shared, alone = ideal.copy(), ideal.copy()
+        native.kernels().gaussian_rows(ideal, kick, radial, kr, kt, shared)
+        native.kernels().gaussian_rows(ideal, kick, np.arange(5), separate, kt, alone)
+        assert np.array_equal(shared.view(np.int64), alone.view(np.int64))
+        assert not np.array_equal(shared, ideal)  # the filter did filter

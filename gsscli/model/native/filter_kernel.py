@@ -21,7 +21,7 @@ from gsscli.model.native.scalar import _jit
 
 EXPORTS = {
     # π contiguous (``::1``): the rows of K_r·π are loaded on vectors only at a known stride
-    "gaussian_rows": "void(f8[:, ::1], i8[:, :], f8[:, :, :], f8[:, :, :], f8[:, :])",
+    "gaussian_rows": "void(f8[:, ::1], i8[:, :], i8[:], f8[:, :, :], f8[:, :, :], f8[:, :])",
     "angular_rows": "void(f8, f8[:, :])",
     "radial_rows": "void(f8, f8, f8[:, :])",
 }
@@ -143,31 +143,37 @@ def _taken(kick: np.ndarray, n_k: int) -> np.ndarray:
     return taken
 
 
-def gaussian_rows(ideal: FloatArray, kick: np.ndarray, kr: FloatArray, kt: FloatArray,
-                  out: FloatArray) -> None:
+def gaussian_rows(ideal: FloatArray, kick: np.ndarray, radial: np.ndarray, kr: FloatArray,
+                  kt: FloatArray, out: FloatArray) -> None:
     """Eq. 18 by the Gaussian filter into ``out`` (n_r, n_θ), which holds π on entry.
 
-    ``kick`` (n_r, n_θ) is each point's kick l(p_m) (−1: none, π kept); ``kr``
-    (K, n_r, n_r, from :func:`radial_rows`) and ``kt`` (K, n_θ, n_θ, from
-    :func:`angular_rows`) the radial kernel (for the grid's outer radius) and the
-    angular kernel of every kick of the table. Kicks that no point takes are skipped.
+    ``kick`` (n_r, n_θ) is each point's kick l(p_m) (−1: none, π kept); ``kt``
+    (K, n_θ, n_θ, from :func:`angular_rows`) the angular kernel of every kick of the
+    table; ``kr`` (G, n_r, n_r, from :func:`radial_rows`, for the grid's outer radius)
+    the distinct radial kernels and ``radial`` (K,) the one of each kick: kicks of
+    equal σ_r share a K_r, and a row i of K_r·π is computed once for all of them (the
+    same bits: the same kernel, the same sums). Kicks that no point takes are skipped.
     ``ideal`` (π) is C-contiguous, so that the rows of K_r·π run on vectors.
     """
     n_r, n_t = ideal.shape
-    n_k = kr.shape[0]
+    n_k = kt.shape[0]
     taken = _taken(kick, n_k)
     row = np.empty(n_t)  # row i of A = K_r·π
     at = np.empty(n_t, dtype=np.int64)  # the headings of row i whose point takes kick k
-    for k in range(n_k):
-        if not taken[k]:
-            continue
+    for g in range(kr.shape[0]):
         for i in range(n_r):
-            n = 0
-            for t in range(n_t):
-                if kick[i, t] == k:
-                    at[n] = t
-                    n += 1
-            if n == 0:
-                continue  # no point of this radius takes kick k: row i of K_r·π unused
-            _radial_row(kr[k, i], ideal, row)
-            _filtered_row(row, kt, k, at, n, out[i])
+            computed = False  # row i of this K_r·π, for the first kick that needs it
+            for k in range(n_k):
+                if radial[k] != g or not taken[k]:
+                    continue
+                n = 0
+                for t in range(n_t):
+                    if kick[i, t] == k:
+                        at[n] = t
+                        n += 1
+                if n == 0:
+                    continue  # no point of this radius takes kick k
+                if not computed:
+                    _radial_row(kr[g, i], ideal, row)
+                    computed = True
+                _filtered_row(row, kt, k, at, n, out[i])
