@@ -96,26 +96,31 @@ class DecisionMap:
     def action(self, flat_index: int | None = None) -> BallControlAction:
         """Return the ball control action for a grid point (default: the chosen one)."""
         i = self.best if flat_index is None else int(flat_index)
-        ir, it = np.unravel_index(i, self.score.shape)
-        k = int(self.kick[ir, it])
-        spot = self.spot[ir, it]
-        code = int(self.code[ir, it])
+        n_r, n_t = self.score.shape
+        if not 0 <= i < n_r * n_t:
+            raise ValueError(f"flat index {i} is outside the grid's {n_r * n_t} points")
+        ir, it = divmod(i, n_t)
+        # .item(): a Python float (or int) straight from the array, the same value as
+        # float() of the element, without the numpy scalar in between
+        k = self.kick.item(ir, it)
+        code = self.code.item(ir, it)
         return BallControlAction(
-            target=(float(self.points[ir, it, 0]), float(self.points[ir, it, 1])),
+            target=(self.points.item(ir, it, 0), self.points.item(ir, it, 1)),
             kick=self.kick_names[k] if k >= 0 else "",
             kick_index=k,
-            displacement=(float(spot[0] - self.ball[0]), float(spot[1] - self.ball[1])),
-            rotation=float(self.rotation[ir, it]),
-            dribble_time=float(self.dribble_time[ir, it]),
-            score=float(self.score[ir, it]),
-            filtered=float(self.filtered[ir, it]),
-            ideal=float(self.ideal[ir, it]),
+            displacement=(self.spot.item(ir, it, 0) - self.ball.item(0),
+                          self.spot.item(ir, it, 1) - self.ball.item(1)),
+            rotation=self.rotation.item(ir, it),
+            dribble_time=self.dribble_time.item(ir, it),
+            score=self.score.item(ir, it),
+            filtered=self.filtered.item(ir, it),
+            ideal=self.ideal.item(ir, it),
             goal=code == GOAL_FOR,
             own_goal=code == GOAL_AGAINST,
             out_of_field=code == OUT,
-            replaced=(float(self.replaced[ir, it, 0]), float(self.replaced[ir, it, 1])),
-            axis=float(self.axis[ir, it]),
-            feasible=bool(self.feasible[ir, it]),
+            replaced=(self.replaced.item(ir, it, 0), self.replaced.item(ir, it, 1)),
+            axis=self.axis.item(ir, it),
+            feasible=bool(self.feasible.item(ir, it)),
             flat_index=i,
         )
 

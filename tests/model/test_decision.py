@@ -360,3 +360,33 @@ def test_decision_map_grid_scores_and_every_action_field(ctx: ModelContext) -> N
     assert dm.action(picks[3]).out_of_field and not dm.action(picks[4]).feasible
     # The holder's kick table has its "forward" kick first (index 0) somewhere.
     assert 0 in set(dm.kick.ravel().tolist())
+
+
+def test_an_action_is_its_points_values_and_a_point_off_the_grid_is_refused() -> None:
+    from gsscli.model.decision import decide as decide_map
+    from gsscli.model.possession import Possession
+    from gsscli.model.team import TeamContext
+
+    team = TeamContext()
+    view = Possession(ball=np.array([0.5, 0.2]),
+                      own=np.array([[-2.5, 0.0, 0.0], [0.4, 0.2, 0.3], [1.0, -1.0, 0.0]]),
+                      opponents=np.array([[2.4, 0.0, np.pi], [1.2, 0.4, 2.0]]), holder=1,
+                      held_s=0.5)
+    dm = decide_map(team, view)
+    n_r, n_t = dm.score.shape
+    for i in (0, dm.best, n_t + 3, n_r * n_t - 1):
+        a = dm.action(i)
+        ir, it = divmod(i, n_t)
+        assert a.flat_index == i
+        assert a.target == (float(dm.points[ir, it, 0]), float(dm.points[ir, it, 1]))
+        assert a.displacement == (float(dm.spot[ir, it, 0] - dm.ball[0]),
+                                  float(dm.spot[ir, it, 1] - dm.ball[1]))
+        assert (a.score, a.filtered, a.ideal, a.rotation, a.axis) == (
+            float(dm.score[ir, it]), float(dm.filtered[ir, it]), float(dm.ideal[ir, it]),
+            float(dm.rotation[ir, it]), float(dm.axis[ir, it]))
+        assert a.kick_index == int(dm.kick[ir, it]) and a.feasible == bool(dm.feasible[ir, it])
+        assert type(a.score) is float and type(a.kick_index) is int
+    assert dm.action() == dm.action(dm.best)
+    for bad in (-1, n_r * n_t):
+        with pytest.raises(ValueError, match="outside the grid"):
+            dm.action(bad)
