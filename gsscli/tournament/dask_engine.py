@@ -158,7 +158,12 @@ class DaskEngine:
                         # Its HTTP server on any free port, no dashboard (a second
                         # run on the machine would warn about port 8787).
                         dashboard_address=":0", scheduler_kwargs={"dashboard": False},
-                        silence_logs=logging.ERROR)
+                        # Only CRITICAL: as the cluster closes, a worker's heartbeat can
+                        # meet the scheduler's closed stream and log the traceback at
+                        # ERROR (dask/distributed#7105, a race in Dask's shut-down; it
+                        # reached a Ctrl-C's stderr in one CI run). A match's failure
+                        # comes back through its future and is reported with its seed.
+                        silence_logs=logging.CRITICAL)
                 self.client: Any = Client(self._cluster, timeout=start_timeout_s)
             else:
                 try:

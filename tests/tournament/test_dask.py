@@ -300,3 +300,29 @@ def test_cli_dask_ctrl_c_exits_130_and_resume_completes(tmp_path: Path) -> None:
     full = run_tournament(load_tournament_config(cfg_path), tmp_path / "ref", workers=1)
     assert full.status == "complete"
     assert lines(out) == lines(tmp_path / "ref")
+
+
+def _log_on_worker(level: int) -> None:
+    import logging
+
+    logging.getLogger("distributed.worker").log(level, "gsscli-test: a worker's %s log",
+                                                logging.getLevelName(level))
+
+
+@pytest.mark.slow
+def test_a_local_clusters_worker_logs_below_critical_stay_off_the_terminal(
+        capfd: pytest.CaptureFixture[str]) -> None:
+    # Dask's shut-down race (a heartbeat meeting the closed scheduler, dask/distributed#7105)
+    # logs a traceback at ERROR in a worker; on Ctrl-C it reached stderr.
+    import logging
+
+    engine = DaskEngine(workers=1, match_timeout_s=60)
+    try:
+        engine.client.run(_log_on_worker, logging.ERROR)
+        engine.client.run(_log_on_worker, logging.CRITICAL)
+        time.sleep(0.5)  # the worker process writes its stderr on its own
+    finally:
+        engine.close()
+    err = capfd.readouterr().err
+    assert "a worker's ERROR log" not in err
+    assert "a worker's CRITICAL log" in err  # the worker's stderr does reach ours
