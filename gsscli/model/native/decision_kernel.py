@@ -2,12 +2,11 @@
 
 What :func:`gsscli.model.decision.decide` did with a dozen numpy calls on arrays of
 n_r × n_θ points — the polar grid's points, eq. 17's goal crossings, π̂ and the best
-point — in loops, with
-the same operations in the same order (so the same bits): radius i is
-r_max·(i + 1)/n_r and a point b0 + r·(cos h, sin h) (the cosines and sines given, the
-C library's); π̂ = π̃ − ν₂·t_d where t_d < T_hold − t_held, else −1; the choice is the
-first point of largest π̂, of least t_d among those (``np.argmin``'s first, a NaN
-first of all).
+point — in loops, with the same operations in the same order (so the same bits):
+radius i is r_max·(i + 1)/n_r and a point b0 + r·(cos h, sin h) (the cosines and sines
+given, the C library's); a roll into the attacked goal is worth 1, into the own −1;
+π̂ = π̃ − ν₂·t_d where t_d < T_hold − t_held, else −1; the choice is the first point of
+largest π̂, of least t_d among those (``np.argmin``'s first, a NaN first of all).
 
 Compiled by :mod:`gsscli.model.native`; only that package imports this module.
 """
@@ -44,7 +43,7 @@ def grid_rows(b0: FloatArray, r_max: float, cos_h: FloatArray, sin_h: FloatArray
 def goal_rows(code: np.ndarray, values: FloatArray) -> None:
     """Eq. 17's goal crossings: ``values`` 1 where ``code`` is GOAL_FOR, −1 where GOAL_AGAINST.
 
-    What ``values[code == GOAL_FOR] = 1.0`` and ``values[code == GOAL_AGAINST] = −1.0``
+    What ``values[code == GOAL_FOR] = 1.0`` and ``values[code == GOAL_AGAINST] = -1.0``
     did, in one loop (the two masks took longer than the rules kernel's loop itself).
     """
     for i in range(code.shape[0]):
