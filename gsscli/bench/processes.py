@@ -98,10 +98,15 @@ _MATCH_SNIPPET = (
 )
 
 
-def _match_wall(root: Path, what: str = "the full match") -> float:
+def _child_json(snippet: str, root: Path, what: str) -> Any:
+    """Run ``snippet`` in a fresh process on the tree ``root``; return its last line's JSON."""
     env = {**os.environ, "PYTHONPATH": str(root)}
-    out = _run([sys.executable, "-c", _MATCH_SNIPPET], what, env=env, cwd=root)
-    return float(json.loads(out.strip().splitlines()[-1]))
+    out = _run([sys.executable, "-c", snippet], what, env=env, cwd=root)
+    return json.loads(out.strip().splitlines()[-1])
+
+
+def _match_wall(root: Path, what: str = "the full match") -> float:
+    return float(_child_json(_MATCH_SNIPPET, root, what))
 
 
 _DECISION_SNIPPET = (
@@ -115,10 +120,7 @@ _DECISION_SNIPPET = (
 
 
 def _decision_figures(root: Path, what: str = "the decision figures") -> list[float]:
-    env = {**os.environ, "PYTHONPATH": str(root)}
-    out = _run([sys.executable, "-c", _DECISION_SNIPPET], what, env=env, cwd=root)
-    figures: list[float] = json.loads(out.strip().splitlines()[-1])
-    return figures
+    return [float(v) for v in _child_json(_DECISION_SNIPPET, root, what)]
 
 
 def _ratio(old: list[float], new: list[float]) -> float:

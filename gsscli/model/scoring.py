@@ -206,11 +206,6 @@ def reach_times(
     return t, heading
 
 
-def _constants(ctx: ModelContext) -> FloatArray:
-    """Return the scorer kernel's constants vector (``layout.C_*``) of ``ctx`` (read-only)."""
-    return ctx.kernel_constants
-
-
 def _inputs(ball: FloatArray, own: FloatArray, opp: FloatArray
             ) -> tuple[FloatArray, FloatArray, FloatArray]:
     """Return the scorer's inputs as float arrays (N, 2), (n, 3), (m, 3); n, m ≥ 1."""
@@ -231,7 +226,7 @@ def _score(ctx: ModelContext, ball: FloatArray, own: FloatArray, opp: FloatArray
     catcher = np.empty((2, n), dtype=np.int64)
     in_goal = np.zeros(n, dtype=np.int8)  # eq. 4, in the kernel
     if n:
-        kernels().score_rows(ball[:, 0], ball[:, 1], own, opp, _constants(ctx), res, catcher,
+        kernels().score_rows(ball[:, 0], ball[:, 1], own, opp, ctx.kernel_constants, res, catcher,
                              in_goal)
     return res, catcher, in_goal
 
@@ -247,7 +242,7 @@ def gss_values(ctx: ModelContext, ball: FloatArray, own: FloatArray, opp: FloatA
     n = len(ball)
     out = np.empty(n)
     if n:
-        kernels().gss_rows(ball[:, 0], ball[:, 1], own, opp, _constants(ctx),
+        kernels().gss_rows(ball[:, 0], ball[:, 1], own, opp, ctx.kernel_constants,
                            out.reshape(1, 1, n))
     return out
 

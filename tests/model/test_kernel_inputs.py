@@ -16,7 +16,7 @@ from gsscli.configs.models import FieldConfig, ModelParams, RobotConfig, default
 from gsscli.model.dribble import KickArrays
 from gsscli.model.native import layout as L
 from gsscli.model.rules import field_vector
-from gsscli.model.scoring import _constants, make_context, make_geometry
+from gsscli.model.scoring import make_context, make_geometry
 
 
 def test_the_field_vector_holds_each_dimension_at_its_position() -> None:
@@ -36,7 +36,7 @@ def test_the_scorer_constants_hold_each_figure_at_its_position() -> None:
                                            default_kick_table()),
                               v=0.31, omega=1.7, nu1=0.45, t_hold=2.9, mu_max=2.3,
                               mu_max_opp=1.9, sigma_theta=0.11, sigma_theta_opp=0.13, tau=0.5)
-    c = _constants(ctx)
+    c = ctx.kernel_constants
     assert len(c) == L.N_CONSTS
     got = {name: float(c[getattr(L, name)]) for name in (
         "C_V", "C_OMEGA", "C_NU1", "C_T_HOLD", "C_HALF_LENGTH", "C_HALF_GOAL", "C_MU_MAX",
@@ -45,12 +45,12 @@ def test_the_scorer_constants_hold_each_figure_at_its_position() -> None:
                    "C_HALF_LENGTH": ctx.geo.half_length, "C_HALF_GOAL": ctx.geo.half_goal,
                    "C_MU_MAX": 2.3, "C_MU_MAX_OPP": 1.9, "C_SIGMA": 0.11, "C_SIGMA_OPP": 0.13,
                    "C_TAU_MU": 0.5 * 2.3, "C_TAU_MU_OPP": 0.5 * 1.9}
-    assert _constants(ctx) is c
+    assert ctx.kernel_constants is c
     with pytest.raises(ValueError, match="read-only"):
         c[0] = 1.0
     # another context (dataclasses.replace builds a new object) has its own
     other = dataclasses.replace(ctx, v=0.5)
-    assert _constants(other)[L.C_V] == 0.5 and c[L.C_V] == 0.31
+    assert other.kernel_constants[L.C_V] == 0.5 and c[L.C_V] == 0.31
 
 
 def test_the_kick_tables_longest_kick_and_filter_keys() -> None:

@@ -143,6 +143,17 @@ def _taken(kick: np.ndarray, n_k: int) -> np.ndarray:
     return taken
 
 
+@_jit
+def _headings_of(kick: np.ndarray, i: int, k: int, at: np.ndarray) -> int:
+    """Write into ``at`` the headings t of radius i whose point takes kick k; return how many."""
+    n = 0
+    for t in range(kick.shape[1]):
+        if kick[i, t] == k:
+            at[n] = t
+            n += 1
+    return n
+
+
 def gaussian_rows(ideal: FloatArray, kick: np.ndarray, radial: np.ndarray, kr: FloatArray,
                   kt: FloatArray, out: FloatArray) -> None:
     """Eq. 18 by the Gaussian filter into ``out`` (n_r, n_θ), which holds π on entry.
@@ -164,15 +175,9 @@ def gaussian_rows(ideal: FloatArray, kick: np.ndarray, radial: np.ndarray, kr: F
         for i in range(n_r):
             computed = False  # row i of this K_r·π, for the first kick that needs it
             for k in range(n_k):
-                if radial[k] != g or not taken[k]:
-                    continue
-                n = 0
-                for t in range(n_t):
-                    if kick[i, t] == k:
-                        at[n] = t
-                        n += 1
+                n = _headings_of(kick, i, k, at) if radial[k] == g and taken[k] else 0
                 if n == 0:
-                    continue  # no point of this radius takes kick k
+                    continue  # kick k is not this kernel's, or no point of radius i takes it
                 if not computed:
                     _radial_row(kr[g, i], ideal, row)
                     computed = True
